@@ -1,0 +1,705 @@
+//! Spec → equations of motion: coordinates, kinematics, virtual work, mass matrix.
+//!
+//! The method is Lagrange's equations in independent coordinates. Every body's pose
+//! (heave, pitch, roll) is an expression of the generalized coordinates `q`: its own
+//! coordinate, a joint's elimination (pin, beam) or zero. Then
+//! - generalized forces: `Q_k = -Σ_terms f·∂gap/∂q_k - Σ_bodies m·g·∂z/∂q_k` (virtual work);
+//! - mass matrix: `M_kl = Σ_poses I·(∂p/∂q_k)(∂p/∂q_l)`;
+//! - convective terms: `γ_p = Σ_k ∂ṗ/∂q_k·q̇_k` with `ṗ = Σ_k ∂p/∂q_k·q̇_k`;
+//! - `M·q̈ = Q - Σ_poses I·(∂p/∂q)·γ_p`, solved by a symbolic sparse LDLᵀ ([`crate::mass`]).
+
+use std::collections::HashMap;
+
+use vdyn_spec::{
+    Body, Diagnostic, ElementQty, ExprNode, Func, JointKind, PointDef, Pose, Ref, Span, Spec,
+};
+
+use crate::calculus::{partial, time_derivative};
+use crate::ir::{Graph, Id, Leaf, Unary};
+use crate::laws::{self, LawInput, Mode};
+
+/// Metadata of one generalized coordinate.
+#[derive(Clone, Debug)]
+pub struct Coordinate {
+    /// Name, e.g. `trailer.pitch`.
+    pub name: String,
+    /// Where the spec declares it.
+    pub span: Span,
+}
+
+/// One named output.
+#[derive(Clone, Debug)]
+pub struct OutputDef {
+    /// Name.
+    pub name: String,
+    /// Unit.
+    pub unit: String,
+    /// Value (may contain `Leaf::Acc`, replaced by the solved accelerations at emission).
+    pub value: Id,
+}
+
+/// A wheel: a tire element.
+#[derive(Clone, Debug)]
+pub struct WheelDef {
+    /// Element name.
+    pub name: String,
+    /// Axle name.
+    pub axle: String,
+    /// Road channel index.
+    pub road: usize,
+    /// Its compression on a flat road at height zero (a function of `q` only).
+    pub deflection: Id,
+    /// Index of its force in the outputs.
+    pub force_output: usize,
+    /// Its force node.
+    pub force: Id,
+}
+
+/// The assembled equations of motion, as IR.
+pub struct System {
+    /// The DAG holding every expression below.
+    pub graph: Graph,
+    /// Generalized coordinates.
+    pub coords: Vec<Coordinate>,
+    /// Generalized forces `Q_k` (full dynamic law), before the mass-matrix solve.
+    pub forces: Vec<Id>,
+    /// Mass matrix, row-major `n × n`.
+    pub mass: Vec<Id>,
+    /// Right-hand sides `Q - convective`, one per coordinate.
+    pub rhs: Vec<Id>,
+    /// Static residual: generalized forces of the static law forms at zero rates and road.
+    pub static_residual: Vec<Id>,
+    /// Ride deflections of stop-bearing elements, in terms of coordinates.
+    pub ride: Vec<(String, Id)>,
+    /// Road offsets (parameter expressions), one per road channel.
+    pub road_offsets: Vec<Id>,
+    /// Wheels in spec order.
+    pub wheels: Vec<WheelDef>,
+    /// Axle names in order of first appearance.
+    pub axles: Vec<String>,
+    /// Named outputs (wheel forces first, then the spec's outputs).
+    pub outputs: Vec<OutputDef>,
+    /// Derived-parameter expressions: `(param index, expression over Param leaves)`.
+    pub derived: Vec<(usize, Id)>,
+    /// Element forces by element index (dynamic law), for outputs and checks.
+    pub element_forces: Vec<Id>,
+    /// Element deflections by element index.
+    pub element_deflections: Vec<Id>,
+    /// Total mechanical energy `T + V` (kinetic, gravitational and elastic).
+    pub energy: Id,
+    /// Quantities that must be positive for the parameters to make sense (masses, inertias),
+    /// with the message to give otherwise.
+    pub positive: Vec<(String, Id)>,
+    /// Name hints for nodes, used as temporaries' names in the emitted code.
+    pub hints: HashMap<Id, String>,
+}
+
+/// Assemble the equations of motion of a validated spec.
+pub fn assemble(spec: &Spec) -> Result<System, Vec<Diagnostic>> {
+    let mut cx = Cx::new(spec);
+    cx.collect_coordinates();
+    let mut errors = Vec::new();
+    let sys = cx.build(&mut errors);
+    if errors.is_empty() {
+        Ok(sys)
+    } else {
+        Err(errors)
+    }
+}
+
+/// Assembly context: lazily resolved kinematics with cycle detection.
+struct Cx<'s> {
+    spec: &'s Spec,
+    g: Graph,
+    coords: Vec<Coordinate>,
+    /// Coordinate index of `(body, pose)` own dofs.
+    dof: HashMap<(usize, Pose), usize>,
+    /// Coordinate index of each hinge joint's angle.
+    hinge: HashMap<usize, usize>,
+    /// Coordinate index of each element's internal coordinate.
+    internal: HashMap<usize, usize>,
+    poses: HashMap<(usize, Pose), Option<Id>>,
+    points: HashMap<usize, Option<Id>>,
+    element_force: HashMap<usize, Id>,
+    element_deflection: HashMap<usize, Id>,
+    hints: HashMap<Id, String>,
+}
+
+/// Cycle in the kinematics (a point or pose defined through itself).
+struct Cycle(Span);
+
+impl<'s> Cx<'s> {
+    fn new(spec: &'s Spec) -> Self {
+        Cx {
+            spec,
+            g: Graph::new(),
+            coords: Vec::new(),
+            dof: HashMap::new(),
+            hinge: HashMap::new(),
+            internal: HashMap::new(),
+            poses: HashMap::new(),
+            points: HashMap::new(),
+            element_force: HashMap::new(),
+            element_deflection: HashMap::new(),
+            hints: HashMap::new(),
+        }
+    }
+
+    fn collect_coordinates(&mut self) {
+        for (b, body) in self.spec.bodies.iter().enumerate() {
+            for &pose in &body.dofs {
+                self.dof.insert((b, pose), self.coords.len());
+                self.coords.push(Coordinate {
+                    name: format!("{}.{}", body.name, pose_name(pose)),
+                    span: body.span,
+                });
+            }
+        }
+        for (j, joint) in self.spec.joints.iter().enumerate() {
+            if let JointKind::Hinge { .. } = joint.kind {
+                self.hinge.insert(j, self.coords.len());
+                self.coords.push(Coordinate {
+                    name: format!("{}.angle", joint.name),
+                    span: joint.span,
+                });
+            }
+        }
+        for (e, el) in self.spec.elements.iter().enumerate() {
+            if vdyn_spec::laws::law(&el.law).is_some_and(|l| l.internal) {
+                self.internal.insert(e, self.coords.len());
+                self.coords.push(Coordinate {
+                    name: format!("{}.internal", el.name),
+                    span: el.span,
+                });
+            }
+        }
+    }
+
+    fn coord(&mut self, k: usize) -> Id {
+        self.g.leaf(Leaf::Coord(k as u32))
+    }
+
+    fn pose(&mut self, body: usize, pose: Pose) -> Result<Id, Cycle> {
+        match self.poses.get(&(body, pose)) {
+            Some(Some(id)) => return Ok(*id),
+            Some(None) => return Err(Cycle(self.spec.bodies[body].span)),
+            None => {}
+        }
+        self.poses.insert((body, pose), None);
+        let id = self.pose_uncached(body, pose)?;
+        self.poses.insert((body, pose), Some(id));
+        Ok(id)
+    }
+
+    fn pose_uncached(&mut self, body: usize, pose: Pose) -> Result<Id, Cycle> {
+        if let Some(&k) = self.dof.get(&(body, pose)) {
+            return Ok(self.coord(k));
+        }
+        for (j, joint) in self.spec.joints.iter().enumerate() {
+            match (&joint.kind, pose) {
+                (
+                    JointKind::Pin {
+                        parent,
+                        child,
+                        x,
+                        y,
+                    },
+                    Pose::Z,
+                ) if *child == body => {
+                    // The child's pin point follows the parent point: z + x·sin(pitch) + y·sin(roll) = z_parent.
+                    let zp = self.point(*parent)?;
+                    let offset = self.on_body_offset(body, &x.node, &y.node)?;
+                    return Ok(self.g.sub(zp, offset));
+                }
+                (
+                    JointKind::Beam {
+                        body: b,
+                        front,
+                        rear,
+                        ..
+                    },
+                    Pose::Z,
+                ) if *b == body => {
+                    let zf = self.point(*front)?;
+                    let zr = self.point(*rear)?;
+                    let s = self.g.add(zf, zr);
+                    let half = self.g.constant(0.5);
+                    return Ok(self.g.mul(half, s));
+                }
+                (
+                    JointKind::Beam {
+                        body: b,
+                        front,
+                        rear,
+                        length,
+                    },
+                    Pose::Pitch,
+                ) if *b == body => {
+                    let zf = self.point(*front)?;
+                    let zr = self.point(*rear)?;
+                    let rise = self.g.sub(zr, zf);
+                    let len = self.lower_params(&length.node);
+                    let s = self.g.div(rise, len);
+                    return Ok(self.g.unary(Unary::Asin, s));
+                }
+                (JointKind::Hinge { body: b, pivot, .. }, Pose::Z) if *b == body => {
+                    return self.point(*pivot);
+                }
+                (
+                    JointKind::Hinge {
+                        body: b, parent, ..
+                    },
+                    Pose::Pitch,
+                ) if *b == body => {
+                    let base = self.pose(*parent, Pose::Pitch)?;
+                    let angle = self.coord(self.hinge[&j]);
+                    return Ok(self.g.add(base, angle));
+                }
+                (
+                    JointKind::Hinge {
+                        body: b, parent, ..
+                    },
+                    Pose::Roll,
+                ) if *b == body => {
+                    return self.pose(*parent, Pose::Roll);
+                }
+                _ => {}
+            }
+        }
+        Ok(self.g.constant(0.0))
+    }
+
+    /// `x·sin(pitch) + y·sin(roll)` of a body.
+    fn on_body_offset(&mut self, body: usize, x: &ExprNode, y: &ExprNode) -> Result<Id, Cycle> {
+        let x = self.lower_params(x);
+        let y = self.lower_params(y);
+        let pitch = self.pose(body, Pose::Pitch)?;
+        let roll = self.pose(body, Pose::Roll)?;
+        let sp = self.g.sin(pitch);
+        let sr = self.g.sin(roll);
+        let a = self.g.mul(x, sp);
+        let b = self.g.mul(y, sr);
+        Ok(self.g.add(a, b))
+    }
+
+    fn point(&mut self, p: usize) -> Result<Id, Cycle> {
+        match self.points.get(&p) {
+            Some(Some(id)) => return Ok(*id),
+            Some(None) => return Err(Cycle(self.spec.points[p].span)),
+            None => {}
+        }
+        self.points.insert(p, None);
+        let point = &self.spec.points[p];
+        let id = match &point.def {
+            PointDef::OnBody { body, x, y, plus } => {
+                let z = self.pose(*body, Pose::Z)?;
+                let off = self.on_body_offset(*body, &x.node, &y.node)?;
+                let base = self.g.add(z, off);
+                match plus {
+                    Some(extra) => {
+                        let e = self.lower(&extra.node)?;
+                        self.g.add(base, e)
+                    }
+                    None => base,
+                }
+            }
+            PointDef::Expr(e) => self.lower(&e.node)?,
+        };
+        self.points.insert(p, Some(id));
+        self.hint(id, format!("z_{}", point.name));
+        Ok(id)
+    }
+
+    /// Name a node for the emitted code (the first name given wins).
+    fn hint(&mut self, id: Id, name: String) {
+        self.hints.entry(id).or_insert(name);
+    }
+
+    /// Lower a parameter-only expression (validated by the spec).
+    fn lower_params(&mut self, e: &ExprNode) -> Id {
+        match self.lower(e) {
+            Ok(id) => id,
+            Err(_) => unreachable!("parameter expressions cannot refer to kinematics"),
+        }
+    }
+
+    /// Lower an expression to IR. `rate()`/`accel()` use Vel/Acc leaves.
+    fn lower(&mut self, e: &ExprNode) -> Result<Id, Cycle> {
+        Ok(match e {
+            ExprNode::Num(v) => self.g.constant(*v),
+            ExprNode::Ref(r) => self.lower_ref(*r)?,
+            ExprNode::Neg(a) => {
+                let a = self.lower(a)?;
+                self.g.neg(a)
+            }
+            ExprNode::Bin(op, a, b) => {
+                let a = self.lower(a)?;
+                let b = self.lower(b)?;
+                match op {
+                    vdyn_spec::BinOp::Add => self.g.add(a, b),
+                    vdyn_spec::BinOp::Sub => self.g.sub(a, b),
+                    vdyn_spec::BinOp::Mul => self.g.mul(a, b),
+                    vdyn_spec::BinOp::Div => self.g.div(a, b),
+                    vdyn_spec::BinOp::Pow => self.g.powf(a, b),
+                }
+            }
+            ExprNode::Call(f, args) => {
+                let mut ids = Vec::with_capacity(args.len());
+                for a in args {
+                    ids.push(self.lower(a)?);
+                }
+                let u = |g: &mut Graph, f: Unary| g.unary(f, ids[0]);
+                match f {
+                    Func::Sin => u(&mut self.g, Unary::Sin),
+                    Func::Cos => u(&mut self.g, Unary::Cos),
+                    Func::Tan => u(&mut self.g, Unary::Tan),
+                    Func::Asin => u(&mut self.g, Unary::Asin),
+                    Func::Acos => u(&mut self.g, Unary::Acos),
+                    Func::Atan => u(&mut self.g, Unary::Atan),
+                    Func::Sqrt => u(&mut self.g, Unary::Sqrt),
+                    Func::Exp => u(&mut self.g, Unary::Exp),
+                    Func::Ln => u(&mut self.g, Unary::Ln),
+                    Func::Abs => u(&mut self.g, Unary::Abs),
+                    Func::Sign => u(&mut self.g, Unary::Sign),
+                    Func::Min => self.g.min(ids[0], ids[1]),
+                    Func::Max => self.g.max(ids[0], ids[1]),
+                    Func::Rate => self.rate(ids[0], false),
+                    Func::Accel => {
+                        let r = self.rate(ids[0], false);
+                        self.rate(r, true)
+                    }
+                }
+            }
+        })
+    }
+
+    fn lower_ref(&mut self, r: Ref) -> Result<Id, Cycle> {
+        Ok(match r {
+            Ref::Time => self.g.leaf(Leaf::Time),
+            Ref::Param(i) => self.g.leaf(Leaf::Param(i as u32)),
+            Ref::Point(p) => self.point(p)?,
+            Ref::Pose(b, pose) => self.pose(b, pose)?,
+            Ref::HingeAngle(j) => self.coord(self.hinge[&j]),
+            Ref::Road(r) => self.g.leaf(Leaf::Road(r as u32)),
+            Ref::Element(e, ElementQty::Force) => self.element_force[&e],
+            Ref::Element(e, ElementQty::Deflection) => self.element_deflection[&e],
+            Ref::Element(e, ElementQty::Internal) => self.coord(self.internal[&e]),
+        })
+    }
+
+    /// Total time derivative. With `second`, velocity leaves advance to accelerations.
+    fn rate(&mut self, e: Id, second: bool) -> Id {
+        let r = time_derivative(&mut self.g, e, &|g, l| match l {
+            Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
+            Leaf::Vel(k) if second => Some(g.leaf(Leaf::Acc(k))),
+            Leaf::Road(r) => Some(g.leaf(Leaf::RoadRate(r))),
+            Leaf::Time => Some(g.constant(1.0)),
+            _ => None,
+        });
+        // The spec forbids what cannot be differentiated (varying exponents); a road rate's
+        // rate (road acceleration) is not an input: it is treated as zero.
+        r.unwrap_or_else(|_| self.g.constant(f64::NAN))
+    }
+
+    fn rates_of_state(&mut self, e: Id) -> Id {
+        time_derivative(&mut self.g, e, &|g, l| match l {
+            Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
+            Leaf::Road(r) => Some(g.leaf(Leaf::RoadRate(r))),
+            Leaf::Time => Some(g.constant(1.0)),
+            _ => None,
+        })
+        .unwrap_or_else(|_| self.g.constant(f64::NAN))
+    }
+
+    /// Generalized-force contributions `-f·∂gap/∂q_k` added into `q`.
+    fn add_virtual_work(&mut self, q: &mut [Id], gap: Id, f: Id) {
+        for (k, qk) in q.iter_mut().enumerate() {
+            let d = partial(&mut self.g, gap, Leaf::Coord(k as u32)).unwrap_or_else(|_| {
+                unreachable!("kinematic expressions are differentiable in the coordinates")
+            });
+            if self.g.as_const(d) == Some(0.0) {
+                continue;
+            }
+            let w = self.g.mul(f, d);
+            *qk = self.g.sub(*qk, w);
+        }
+    }
+
+    fn build(mut self, errors: &mut Vec<Diagnostic>) -> System {
+        let n = self.coords.len();
+        let spec = self.spec;
+        let zero = self.g.constant(0.0);
+        let mut forces = vec![zero; n];
+        let mut static_forces = vec![zero; n];
+        let mut ride = Vec::new();
+        let mut element_forces = Vec::new();
+        let mut element_deflections = Vec::new();
+        let mut wheels = Vec::new();
+        let mut axles: Vec<String> = Vec::new();
+        // Inertias: (pose expression, inertia).
+        let mut inertias: Vec<(Id, Id)> = Vec::new();
+        let mut positive = Vec::new();
+        let mut potential = zero;
+
+        let cycle = |errors: &mut Vec<Diagnostic>, Cycle(span): Cycle| {
+            errors.push(Diagnostic {
+                span: Some(span),
+                message: "kinematics defined through itself (a cycle of points, joints and poses)"
+                    .into(),
+                help: None,
+            });
+        };
+
+        // Gravity and body inertias.
+        let gravity = self.g.leaf(Leaf::Param(spec.gravity as u32));
+        for (b, body) in spec.bodies.iter().enumerate() {
+            let Body {
+                mass,
+                pitch_inertia,
+                roll_inertia,
+                ..
+            } = body;
+            let m = self.lower_params(&mass.node);
+            positive.push((format!("mass of body `{}` must be positive", body.name), m));
+            let z = match self.pose(b, Pose::Z) {
+                Ok(z) => z,
+                Err(c) => {
+                    cycle(errors, c);
+                    continue;
+                }
+            };
+            let weight = self.g.mul(m, gravity);
+            let pg = self.g.mul(weight, z);
+            potential = self.g.add(potential, pg);
+            self.add_virtual_work(&mut forces, z, weight);
+            self.add_virtual_work(&mut static_forces, z, weight);
+            inertias.push((z, m));
+            for (pose, inertia) in [(Pose::Pitch, pitch_inertia), (Pose::Roll, roll_inertia)] {
+                if let Some(i) = inertia {
+                    let ival = self.lower_params(&i.node);
+                    positive.push((
+                        format!(
+                            "{} inertia of body `{}` must be positive",
+                            pose_name(pose),
+                            body.name
+                        ),
+                        ival,
+                    ));
+                    match self.pose(b, pose) {
+                        Ok(p) => inertias.push((p, ival)),
+                        Err(c) => cycle(errors, c),
+                    }
+                }
+            }
+        }
+
+        // Elements.
+        for (e, el) in spec.elements.iter().enumerate() {
+            let ends = (self.lower(&el.ends[0].node), self.lower(&el.ends[1].node));
+            let (a, b) = match ends {
+                (Ok(a), Ok(b)) => (a, b),
+                (Err(c), _) | (_, Err(c)) => {
+                    cycle(errors, c);
+                    element_forces.push(zero);
+                    element_deflections.push(zero);
+                    continue;
+                }
+            };
+            let delta = self.g.sub(a, b);
+            let rate = self.rates_of_state(delta);
+            let args: HashMap<String, Id> = el
+                .args
+                .iter()
+                .map(|(k, v)| (k.clone(), self.lower_params(&v.node)))
+                .collect();
+            let internal = self.internal.get(&e).copied().map(|k| {
+                let q = self.coord(k);
+                let v = self.g.leaf(Leaf::Vel(k as u32));
+                (q, v)
+            });
+            let ride_leaf = laws::needs_ride(&el.law, &args).then(|| {
+                let j = ride.len();
+                ride.push((el.name.clone(), delta));
+                self.g.leaf(Leaf::Ride(j as u32))
+            });
+            let input = LawInput {
+                args: &args,
+                delta,
+                rate,
+                internal,
+                ride: ride_leaf,
+            };
+            let dynamic = laws::build(&mut self.g, &el.law, &input, Mode::Dynamic);
+            let static_rate = zero;
+            let static_input = LawInput {
+                rate: static_rate,
+                ..input
+            };
+            let stat = laws::build(&mut self.g, &el.law, &static_input, Mode::Static);
+            potential = self.g.add(potential, dynamic.potential);
+            for (gap, f) in dynamic.work {
+                self.add_virtual_work(&mut forces, gap, f);
+            }
+            for (gap, f) in stat.work {
+                self.add_virtual_work(&mut static_forces, gap, f);
+            }
+            if let (Some(m), Some((w, _))) = (dynamic.internal_inertia, internal) {
+                inertias.push((w, m));
+            }
+            self.hint(delta, format!("d_{}", el.name));
+            self.hint(rate, format!("r_{}", el.name));
+            self.hint(dynamic.force, format!("f_{}", el.name));
+            self.element_force.insert(e, dynamic.force);
+            self.element_deflection.insert(e, delta);
+            element_forces.push(dynamic.force);
+            element_deflections.push(delta);
+            if let (Some(road), Some(axle)) = (el.road, &el.axle) {
+                if !axles.contains(axle) {
+                    axles.push(axle.clone());
+                }
+                wheels.push(WheelDef {
+                    name: el.name.clone(),
+                    axle: axle.clone(),
+                    road,
+                    deflection: delta,
+                    force_output: wheels.len(),
+                    force: dynamic.force,
+                });
+            }
+        }
+
+        // Mass matrix, convective terms and kinetic energy.
+        let mut kinetic = zero;
+        let mut mass = vec![zero; n * n];
+        let mut rhs = forces.clone();
+        for &(pose, inertia) in &inertias {
+            let jac: Vec<Id> = (0..n)
+                .map(|k| {
+                    partial(&mut self.g, pose, Leaf::Coord(k as u32))
+                        .unwrap_or_else(|_| unreachable!("poses are differentiable"))
+                })
+                .collect();
+            let nz: Vec<usize> = (0..n)
+                .filter(|&k| self.g.as_const(jac[k]) != Some(0.0))
+                .collect();
+            if nz.is_empty() {
+                continue;
+            }
+            for &k in &nz {
+                for &l in &nz {
+                    let t = self.g.mul(jac[k], jac[l]);
+                    let t = self.g.mul(inertia, t);
+                    mass[k * n + l] = self.g.add(mass[k * n + l], t);
+                }
+            }
+            // γ = d/dt(ṗ) at fixed rates.
+            let pdot = {
+                let terms: Vec<Id> = nz
+                    .iter()
+                    .map(|&k| {
+                        let v = self.g.leaf(Leaf::Vel(k as u32));
+                        self.g.mul(jac[k], v)
+                    })
+                    .collect();
+                self.g.sum(terms)
+            };
+            let half = self.g.constant(0.5);
+            let p2 = self.g.powi(pdot, 2);
+            let ke = self.g.mul(inertia, p2);
+            let ke = self.g.mul(half, ke);
+            kinetic = self.g.add(kinetic, ke);
+            let gamma = time_derivative(&mut self.g, pdot, &|g, l| match l {
+                Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
+                _ => None,
+            })
+            .unwrap_or_else(|_| unreachable!("poses are differentiable"));
+            if self.g.as_const(gamma) != Some(0.0) {
+                let ig = self.g.mul(inertia, gamma);
+                for &k in &nz {
+                    let t = self.g.mul(jac[k], ig);
+                    rhs[k] = self.g.sub(rhs[k], t);
+                }
+            }
+        }
+
+        // Statics at zero road input.
+        let mut flat_road = HashMap::new();
+        for r in 0..spec.roads.len() as u32 {
+            flat_road.insert(Leaf::Road(r), zero);
+            flat_road.insert(Leaf::RoadRate(r), zero);
+        }
+        let energy = self.g.add(kinetic, potential);
+        for w in &mut wheels {
+            w.deflection = self.g.substitute(w.deflection, &flat_road);
+        }
+        let static_residual: Vec<Id> = static_forces
+            .iter()
+            .map(|&f| self.g.substitute(f, &flat_road))
+            .collect();
+
+        let road_offsets = spec
+            .roads
+            .iter()
+            .map(|r| self.lower_params(&r.offset.node))
+            .collect();
+
+        // Outputs: wheel forces, then the spec's outputs.
+        let mut outputs: Vec<OutputDef> = wheels
+            .iter()
+            .map(|w| OutputDef {
+                name: format!("{}.force", w.name),
+                unit: "N".into(),
+                value: w.force,
+            })
+            .collect();
+        for out in &spec.outputs {
+            match self.lower(&out.expr.node) {
+                Ok(value) => outputs.push(OutputDef {
+                    name: out.name.clone(),
+                    unit: out.unit.clone(),
+                    value,
+                }),
+                Err(c) => cycle(errors, c),
+            }
+        }
+
+        let derived = spec
+            .params
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| match &p.value {
+                vdyn_spec::ParamValue::Derived(e) => Some((i, self.lower_params(&e.node))),
+                vdyn_spec::ParamValue::Value(_) => None,
+            })
+            .collect();
+
+        System {
+            graph: self.g,
+            coords: self.coords,
+            forces,
+            mass,
+            rhs,
+            static_residual,
+            ride,
+            road_offsets,
+            wheels,
+            axles,
+            outputs,
+            derived,
+            element_forces,
+            element_deflections,
+            energy,
+            positive,
+            hints: self.hints,
+        }
+    }
+}
+
+/// The spec's name of a pose component.
+pub fn pose_name(p: Pose) -> &'static str {
+    match p {
+        Pose::Z => "z",
+        Pose::Pitch => "pitch",
+        Pose::Roll => "roll",
+    }
+}

@@ -1,0 +1,522 @@
+//! The symbolic IR: a hash-consed expression DAG with simplification at construction.
+//!
+//! Every node is created through [`Graph`], which folds constants, applies algebraic
+//! identities (`x + 0`, `x·1`, `x·0`, `--x`, …), orders the operands of commutative
+//! operations and returns the existing node when an identical one was built before. Equal
+//! subexpressions are therefore one node: common-subexpression elimination is a property
+//! of the graph, not a pass. Children are always created before their parents, so node ids
+//! are a topological order.
+
+use std::collections::HashMap;
+
+/// Index of a node in a [`Graph`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Id(pub u32);
+
+/// Leaves: the values a kernel reads.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Leaf {
+    /// Time `t`.
+    Time,
+    /// Parameter `i` of the spec (set or derived).
+    Param(u32),
+    /// Generalized coordinate `k`.
+    Coord(u32),
+    /// Rate of generalized coordinate `k`.
+    Vel(u32),
+    /// Acceleration of coordinate `k` (only in outputs; replaced by the solved value).
+    Acc(u32),
+    /// Road height of channel `r`.
+    Road(u32),
+    /// Road height rate of channel `r`.
+    RoadRate(u32),
+    /// Static ride deflection of stop-bearing element slot `j` (set by the statics).
+    Ride(u32),
+}
+
+/// Elementary functions of one argument.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Unary {
+    /// Sine.
+    Sin,
+    /// Cosine.
+    Cos,
+    /// Tangent.
+    Tan,
+    /// Arc sine.
+    Asin,
+    /// Arc cosine.
+    Acos,
+    /// Arc tangent.
+    Atan,
+    /// Square root.
+    Sqrt,
+    /// Exponential.
+    Exp,
+    /// Natural logarithm.
+    Ln,
+    /// Absolute value.
+    Abs,
+    /// Sign (-1, 0, 1).
+    Sign,
+}
+
+impl Unary {
+    /// The `vdyn_model::math` function name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Unary::Sin => "sin",
+            Unary::Cos => "cos",
+            Unary::Tan => "tan",
+            Unary::Asin => "asin",
+            Unary::Acos => "acos",
+            Unary::Atan => "atan",
+            Unary::Sqrt => "sqrt",
+            Unary::Exp => "exp",
+            Unary::Ln => "ln",
+            Unary::Abs => "abs",
+            Unary::Sign => "sign",
+        }
+    }
+
+    /// Numeric value.
+    pub fn apply(self, x: f64) -> f64 {
+        match self {
+            Unary::Sin => x.sin(),
+            Unary::Cos => x.cos(),
+            Unary::Tan => x.tan(),
+            Unary::Asin => x.asin(),
+            Unary::Acos => x.acos(),
+            Unary::Atan => x.atan(),
+            Unary::Sqrt => x.sqrt(),
+            Unary::Exp => x.exp(),
+            Unary::Ln => x.ln(),
+            Unary::Abs => x.abs(),
+            Unary::Sign => ((x > 0.0) as i32 - (x < 0.0) as i32) as f64,
+        }
+    }
+}
+
+/// A node of the DAG.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    /// A constant, stored by its bits so that nodes hash.
+    Const(u64),
+    /// A leaf.
+    Leaf(Leaf),
+    /// Sum (operands ordered).
+    Add(Id, Id),
+    /// Product (operands ordered).
+    Mul(Id, Id),
+    /// Negation.
+    Neg(Id),
+    /// Quotient.
+    Div(Id, Id),
+    /// Integer power.
+    Powi(Id, i32),
+    /// Real power `a^b`.
+    Powf(Id, Id),
+    /// Elementary function.
+    Unary(Unary, Id),
+    /// Branch-free choice: `if a > b { t } else { e }` — `Select(a, b, t, e)`.
+    Select(Id, Id, Id, Id),
+}
+
+/// What a node depends on, as a bit set (used to hoist parameter-only work).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Deps(u8);
+
+impl Deps {
+    const STATE: u8 = 1;
+    const INPUT: u8 = 2;
+    const TIME: u8 = 4;
+    const RIDE: u8 = 8;
+
+    /// True when the node depends on parameters and constants only (ride deflections excluded).
+    pub fn params_only(self) -> bool {
+        self.0 == 0
+    }
+
+    fn of_leaf(l: Leaf) -> Deps {
+        Deps(match l {
+            Leaf::Param(_) => 0,
+            Leaf::Coord(_) | Leaf::Vel(_) | Leaf::Acc(_) => Self::STATE,
+            Leaf::Road(_) | Leaf::RoadRate(_) => Self::INPUT,
+            Leaf::Time => Self::TIME,
+            Leaf::Ride(_) => Self::RIDE,
+        })
+    }
+}
+
+/// The expression DAG.
+#[derive(Default, Clone)]
+pub struct Graph {
+    nodes: Vec<Node>,
+    deps: Vec<Deps>,
+    index: HashMap<Node, Id>,
+}
+
+impl Graph {
+    /// An empty graph.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// True when no node was built.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The node behind an id.
+    pub fn node(&self, id: Id) -> Node {
+        self.nodes[id.0 as usize]
+    }
+
+    /// What a node depends on.
+    pub fn deps(&self, id: Id) -> Deps {
+        self.deps[id.0 as usize]
+    }
+
+    /// The constant value of a node, if it is a constant.
+    pub fn as_const(&self, id: Id) -> Option<f64> {
+        match self.node(id) {
+            Node::Const(bits) => Some(f64::from_bits(bits)),
+            _ => None,
+        }
+    }
+
+    fn intern(&mut self, node: Node) -> Id {
+        if let Some(&id) = self.index.get(&node) {
+            return id;
+        }
+        let deps = match node {
+            Node::Const(_) => Deps(0),
+            Node::Leaf(l) => Deps::of_leaf(l),
+            Node::Neg(a) | Node::Powi(a, _) | Node::Unary(_, a) => self.deps(a),
+            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => {
+                Deps(self.deps(a).0 | self.deps(b).0)
+            }
+            Node::Select(a, b, t, e) => {
+                Deps(self.deps(a).0 | self.deps(b).0 | self.deps(t).0 | self.deps(e).0)
+            }
+        };
+        let id = Id(self.nodes.len() as u32);
+        self.nodes.push(node);
+        self.deps.push(deps);
+        self.index.insert(node, id);
+        id
+    }
+
+    /// A constant. `-0.0` is stored as `0.0`.
+    pub fn constant(&mut self, v: f64) -> Id {
+        let v = if v == 0.0 { 0.0 } else { v };
+        self.intern(Node::Const(v.to_bits()))
+    }
+
+    /// A leaf.
+    pub fn leaf(&mut self, l: Leaf) -> Id {
+        self.intern(Node::Leaf(l))
+    }
+
+    /// `a + b`.
+    pub fn add(&mut self, a: Id, b: Id) -> Id {
+        match (self.as_const(a), self.as_const(b)) {
+            (Some(x), Some(y)) => return self.constant(x + y),
+            (Some(0.0), None) => return b,
+            (None, Some(0.0)) => return a,
+            _ => {}
+        }
+        if self.node(b) == Node::Neg(a) || self.node(a) == Node::Neg(b) {
+            return self.constant(0.0);
+        }
+        if a == b {
+            let two = self.constant(2.0);
+            return self.mul(two, a);
+        }
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        self.intern(Node::Add(a, b))
+    }
+
+    /// `a - b`.
+    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+        if a == b {
+            return self.constant(0.0);
+        }
+        let nb = self.neg(b);
+        self.add(a, nb)
+    }
+
+    /// `a · b`.
+    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+        match (self.as_const(a), self.as_const(b)) {
+            (Some(x), Some(y)) => return self.constant(x * y),
+            (Some(0.0), _) | (_, Some(0.0)) => return self.constant(0.0),
+            (Some(1.0), None) => return b,
+            (None, Some(1.0)) => return a,
+            (Some(-1.0), None) => return self.neg(b),
+            (None, Some(-1.0)) => return self.neg(a),
+            _ => {}
+        }
+        // Pull negations out so that sign variants share one product.
+        if let Node::Neg(x) = self.node(a) {
+            let p = self.mul(x, b);
+            return self.neg(p);
+        }
+        if let Node::Neg(y) = self.node(b) {
+            let p = self.mul(a, y);
+            return self.neg(p);
+        }
+        if a == b {
+            return self.powi(a, 2);
+        }
+        let (a, b) = if a <= b { (a, b) } else { (b, a) };
+        self.intern(Node::Mul(a, b))
+    }
+
+    /// `-a`.
+    pub fn neg(&mut self, a: Id) -> Id {
+        match self.node(a) {
+            Node::Const(bits) => self.constant(-f64::from_bits(bits)),
+            Node::Neg(x) => x,
+            _ => self.intern(Node::Neg(a)),
+        }
+    }
+
+    /// `a / b`.
+    pub fn div(&mut self, a: Id, b: Id) -> Id {
+        match (self.as_const(a), self.as_const(b)) {
+            (Some(x), Some(y)) => return self.constant(x / y),
+            (Some(0.0), None) => return self.constant(0.0),
+            (None, Some(1.0)) => return a,
+            (None, Some(-1.0)) => return self.neg(a),
+            _ => {}
+        }
+        if a == b {
+            return self.constant(1.0);
+        }
+        if let Node::Neg(x) = self.node(a) {
+            let q = self.div(x, b);
+            return self.neg(q);
+        }
+        self.intern(Node::Div(a, b))
+    }
+
+    /// `a^n` for an integer `n`.
+    pub fn powi(&mut self, a: Id, n: i32) -> Id {
+        match n {
+            0 => return self.constant(1.0),
+            1 => return a,
+            _ => {}
+        }
+        if let Some(x) = self.as_const(a) {
+            return self.constant(x.powi(n));
+        }
+        self.intern(Node::Powi(a, n))
+    }
+
+    /// `a^b`; an integral constant exponent becomes [`Graph::powi`].
+    pub fn powf(&mut self, a: Id, b: Id) -> Id {
+        if let Some(e) = self.as_const(b) {
+            if e.fract() == 0.0 && e.abs() <= 16.0 {
+                return self.powi(a, e as i32);
+            }
+            if let Some(x) = self.as_const(a) {
+                return self.constant(x.powf(e));
+            }
+        }
+        self.intern(Node::Powf(a, b))
+    }
+
+    /// An elementary function.
+    pub fn unary(&mut self, f: Unary, a: Id) -> Id {
+        if let Some(x) = self.as_const(a) {
+            return self.constant(f.apply(x));
+        }
+        match (f, self.node(a)) {
+            (Unary::Abs, Node::Neg(x)) => return self.unary(Unary::Abs, x),
+            (Unary::Abs, Node::Unary(Unary::Abs, _)) => return a,
+            (Unary::Sign, Node::Neg(x)) => {
+                let s = self.unary(Unary::Sign, x);
+                return self.neg(s);
+            }
+            (Unary::Sin | Unary::Tan | Unary::Asin | Unary::Atan, Node::Neg(x)) => {
+                let s = self.unary(f, x);
+                return self.neg(s);
+            }
+            (Unary::Cos, Node::Neg(x)) => return self.unary(Unary::Cos, x),
+            _ => {}
+        }
+        self.intern(Node::Unary(f, a))
+    }
+
+    /// `sin(a)`.
+    pub fn sin(&mut self, a: Id) -> Id {
+        self.unary(Unary::Sin, a)
+    }
+
+    /// `cos(a)`.
+    pub fn cos(&mut self, a: Id) -> Id {
+        self.unary(Unary::Cos, a)
+    }
+
+    /// Branch-free `if a > b { t } else { e }`.
+    pub fn select_gt(&mut self, a: Id, b: Id, t: Id, e: Id) -> Id {
+        if t == e {
+            return t;
+        }
+        if let (Some(x), Some(y)) = (self.as_const(a), self.as_const(b)) {
+            return if x > y { t } else { e };
+        }
+        self.intern(Node::Select(a, b, t, e))
+    }
+
+    /// `max(a, b)` as `select(a > b, a, b)`.
+    pub fn max(&mut self, a: Id, b: Id) -> Id {
+        self.select_gt(a, b, a, b)
+    }
+
+    /// `min(a, b)` as `select(b > a, a, b)`.
+    pub fn min(&mut self, a: Id, b: Id) -> Id {
+        self.select_gt(b, a, a, b)
+    }
+
+    /// Sum of many terms (zero for none).
+    pub fn sum(&mut self, terms: impl IntoIterator<Item = Id>) -> Id {
+        let mut acc = self.constant(0.0);
+        for t in terms {
+            acc = self.add(acc, t);
+        }
+        acc
+    }
+
+    /// The children of a node.
+    pub fn children(&self, id: Id) -> impl Iterator<Item = Id> {
+        let (a, b, c, d) = match self.node(id) {
+            Node::Const(_) | Node::Leaf(_) => (None, None, None, None),
+            Node::Neg(a) | Node::Powi(a, _) | Node::Unary(_, a) => (Some(a), None, None, None),
+            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => {
+                (Some(a), Some(b), None, None)
+            }
+            Node::Select(a, b, t, e) => (Some(a), Some(b), Some(t), Some(e)),
+        };
+        [a, b, c, d].into_iter().flatten()
+    }
+
+    /// Replace leaves by other nodes everywhere below `root`, rebuilding (and re-simplifying)
+    /// what changes.
+    pub fn substitute(&mut self, root: Id, map: &HashMap<Leaf, Id>) -> Id {
+        let mut memo = HashMap::new();
+        self.subst_rec(root, map, &mut memo)
+    }
+
+    fn subst_rec(&mut self, id: Id, map: &HashMap<Leaf, Id>, memo: &mut HashMap<Id, Id>) -> Id {
+        if let Some(&r) = memo.get(&id) {
+            return r;
+        }
+        let r = match self.node(id) {
+            Node::Const(_) => id,
+            Node::Leaf(l) => map.get(&l).copied().unwrap_or(id),
+            Node::Add(a, b) => {
+                let (a, b) = (self.subst_rec(a, map, memo), self.subst_rec(b, map, memo));
+                self.add(a, b)
+            }
+            Node::Mul(a, b) => {
+                let (a, b) = (self.subst_rec(a, map, memo), self.subst_rec(b, map, memo));
+                self.mul(a, b)
+            }
+            Node::Div(a, b) => {
+                let (a, b) = (self.subst_rec(a, map, memo), self.subst_rec(b, map, memo));
+                self.div(a, b)
+            }
+            Node::Powf(a, b) => {
+                let (a, b) = (self.subst_rec(a, map, memo), self.subst_rec(b, map, memo));
+                self.powf(a, b)
+            }
+            Node::Neg(a) => {
+                let a = self.subst_rec(a, map, memo);
+                self.neg(a)
+            }
+            Node::Powi(a, n) => {
+                let a = self.subst_rec(a, map, memo);
+                self.powi(a, n)
+            }
+            Node::Unary(f, a) => {
+                let a = self.subst_rec(a, map, memo);
+                self.unary(f, a)
+            }
+            Node::Select(a, b, t, e) => {
+                let a = self.subst_rec(a, map, memo);
+                let b = self.subst_rec(b, map, memo);
+                let t = self.subst_rec(t, map, memo);
+                let e = self.subst_rec(e, map, memo);
+                self.select_gt(a, b, t, e)
+            }
+        };
+        memo.insert(id, r);
+        r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn identical_subexpressions_are_one_node() {
+        let mut g = Graph::new();
+        let x = g.leaf(Leaf::Coord(0));
+        let y = g.leaf(Leaf::Coord(1));
+        let a = g.add(x, y);
+        let b = g.add(y, x);
+        assert_eq!(a, b);
+        let s1 = g.sin(a);
+        let s2 = g.sin(b);
+        assert_eq!(s1, s2);
+    }
+
+    #[test]
+    fn identities_fold() {
+        let mut g = Graph::new();
+        let x = g.leaf(Leaf::Coord(0));
+        let zero = g.constant(0.0);
+        let one = g.constant(1.0);
+        assert_eq!(g.add(x, zero), x);
+        assert_eq!(g.mul(x, one), x);
+        assert_eq!(g.mul(x, zero), zero);
+        let nx = g.neg(x);
+        assert_eq!(g.neg(nx), x);
+        assert_eq!(g.add(x, nx), zero);
+        assert_eq!(g.sub(x, x), zero);
+        let two = g.constant(2.0);
+        let three = g.constant(3.0);
+        let six = g.mul(two, three);
+        assert_eq!(g.as_const(six), Some(6.0));
+    }
+
+    #[test]
+    fn params_only_tracks_dependencies() {
+        let mut g = Graph::new();
+        let p = g.leaf(Leaf::Param(0));
+        let q = g.leaf(Leaf::Coord(0));
+        let pp = g.mul(p, p);
+        let pq = g.mul(p, q);
+        assert!(g.deps(pp).params_only());
+        assert!(!g.deps(pq).params_only());
+    }
+
+    #[test]
+    fn substitution_resimplifies() {
+        let mut g = Graph::new();
+        let q = g.leaf(Leaf::Coord(0));
+        let v = g.leaf(Leaf::Vel(0));
+        let e = g.mul(q, v);
+        let zero = g.constant(0.0);
+        let r = g.substitute(e, &HashMap::from([(Leaf::Vel(0), zero)]));
+        assert_eq!(r, zero);
+    }
+}

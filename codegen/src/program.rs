@@ -1,0 +1,56 @@
+//! From assembled equations to the kernel functions' roots: the mass-matrix solve, outputs
+//! with accelerations substituted, and the static Jacobian.
+
+use std::collections::HashMap;
+
+use crate::assemble::System;
+use crate::calculus::partial;
+use crate::ir::{Id, Leaf};
+use crate::mass;
+
+/// Every root the emitted module computes, over one graph (inside `sys`).
+pub struct Program {
+    /// The equations.
+    pub sys: System,
+    /// Accelerations `q̈_k`.
+    pub accel: Vec<Id>,
+    /// Output values with `Leaf::Acc` replaced by `accel`.
+    pub outputs: Vec<Id>,
+    /// Static Jacobian `∂r_k/∂q_l`, row-major.
+    pub static_jacobian: Vec<Id>,
+    /// Mass-matrix pivots `D_j` (for the build-time inertia check).
+    pub pivots: Vec<Id>,
+}
+
+/// Solve for the accelerations and derive the remaining roots.
+pub fn lower(mut sys: System) -> Program {
+    let n = sys.coords.len();
+    let g = &mut sys.graph;
+    let ldl = mass::factor(g, &sys.mass, n);
+    let accel = mass::solve(g, &ldl, &sys.rhs);
+    let names: Vec<String> = sys.coords.iter().map(|c| format!("a_{}", c.name)).collect();
+    for (k, &a) in accel.iter().enumerate() {
+        sys.hints.entry(a).or_insert_with(|| names[k].clone());
+    }
+    let acc_map: HashMap<Leaf, Id> = (0..n).map(|k| (Leaf::Acc(k as u32), accel[k])).collect();
+    let outputs = sys
+        .outputs
+        .iter()
+        .map(|o| g.substitute(o.value, &acc_map))
+        .collect();
+    let mut static_jacobian = Vec::with_capacity(n * n);
+    for k in 0..n {
+        for l in 0..n {
+            let d = partial(g, sys.static_residual[k], Leaf::Coord(l as u32))
+                .unwrap_or_else(|_| unreachable!("static forces are differentiable in q"));
+            static_jacobian.push(d);
+        }
+    }
+    Program {
+        pivots: ldl.d,
+        sys,
+        accel,
+        outputs,
+        static_jacobian,
+    }
+}

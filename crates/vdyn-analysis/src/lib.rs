@@ -1,0 +1,209 @@
+//! Linear and static analysis of vdyn kernels: linearisation at the static equilibrium,
+//! modes with their damping ratios and dominant coordinates, and static wheel and axle loads.
+//!
+//! Everything here works on any [`vdyn_model::Model`] through its generated functions; it
+//! allocates freely (it is setup work, not a kernel).
+
+use nalgebra::{Complex, DMatrix, DVector};
+use vdyn_model::{Model, Vector};
+
+/// State-space matrix `A = ∂f/∂x` at state `x` with zero road input, by central differences.
+///
+/// The step is `1e-6·max(1, |x_k|)` per component: the kernels are smooth at a static
+/// equilibrium (every tire in contact, every stop open), so the truncation error is of
+/// order `1e-12` relative.
+pub fn linearize<M: Model>(p: &M::Params, x: &M::State) -> DMatrix<f64> {
+    let ns = M::N_STATE;
+    let u = M::Input::zeros();
+    let mut a = DMatrix::zeros(ns, ns);
+    let mut fp = M::State::zeros();
+    let mut fm = M::State::zeros();
+    for k in 0..ns {
+        let h = 1e-6 * x.as_ref()[k].abs().max(1.0);
+        let mut xp = *x;
+        let mut xm = *x;
+        xp.as_mut()[k] += h;
+        xm.as_mut()[k] -= h;
+        M::derivatives(0.0, &xp, &u, p, &mut fp);
+        M::derivatives(0.0, &xm, &u, p, &mut fm);
+        for i in 0..ns {
+            a[(i, k)] = (fp.as_ref()[i] - fm.as_ref()[i]) / (2.0 * h);
+        }
+    }
+    a
+}
+
+/// One mode of the linearised model.
+#[derive(Clone, Debug)]
+pub struct Mode {
+    /// The eigenvalue `λ` (rad/s), upper half-plane member of a complex pair.
+    pub eigenvalue: Complex<f64>,
+    /// Undamped natural frequency `|λ|/2π` (Hz).
+    pub natural_hz: f64,
+    /// Damped frequency `Im λ/2π` (Hz); zero for a real (overdamped) mode.
+    pub damped_hz: f64,
+    /// Damping ratio `-Re λ/|λ|`.
+    pub damping_ratio: f64,
+    /// Kinetic-energy share of each coordinate, largest first: `(coordinate, share)`.
+    pub participation: Vec<(&'static str, f64)>,
+}
+
+impl Mode {
+    /// The coordinates carrying at least `min_share` of the mode's kinetic energy, as
+    /// `name 62%, name 30%`.
+    pub fn dominant(&self, min_share: f64) -> String {
+        let parts: Vec<String> = self
+            .participation
+            .iter()
+            .filter(|(_, s)| *s >= min_share)
+            .map(|(n, s)| format!("{n} {:.0}%", s * 100.0))
+            .collect();
+        parts.join(", ")
+    }
+
+    /// A short kind name from the dominant coordinate: heave, pitch, roll, rotation
+    /// (a joint's angle) or internal (an element's internal coordinate, e.g. an air column).
+    pub fn kind(&self) -> &'static str {
+        let Some((name, _)) = self.participation.first() else {
+            return "none";
+        };
+        match name.rsplit('.').next() {
+            Some("z") => "heave",
+            Some("pitch") => "pitch",
+            Some("roll") => "roll",
+            Some("angle") => "rotation",
+            Some("internal") => "internal",
+            _ => "other",
+        }
+    }
+}
+
+/// Why a modal analysis failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModalError {
+    /// The equilibrium state is not finite (the statics failed).
+    NoEquilibrium,
+    /// The eigenvalue solver did not converge.
+    Eigen,
+}
+
+impl std::fmt::Display for ModalError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModalError::NoEquilibrium => write!(f, "the model has no finite static equilibrium"),
+            ModalError::Eigen => write!(f, "the eigenvalue iteration did not converge"),
+        }
+    }
+}
+
+impl std::error::Error for ModalError {}
+
+/// Modes at the static equilibrium, sorted by natural frequency. A complex pair is listed
+/// once; real eigenvalues (overdamped or static modes) are listed with damping ratio 1 or -1.
+pub fn modes<M: Model>(p: &M::Params) -> Result<Vec<Mode>, ModalError> {
+    let x = M::equilibrium(p);
+    if x.as_ref().iter().any(|v| !v.is_finite()) {
+        return Err(ModalError::NoEquilibrium);
+    }
+    let a = linearize::<M>(p, &x);
+    let n = M::N_COORD;
+    let mut mass = vec![0.0; n * n];
+    M::mass_matrix(&x, p, &mut mass);
+    let mass = DMatrix::from_row_slice(n, n, &mass);
+    let eig = a
+        .clone()
+        .try_schur(1e-14, 10_000)
+        .ok_or(ModalError::Eigen)?
+        .complex_eigenvalues();
+    let names = M::coordinate_names();
+    let mut out = Vec::new();
+    for &lambda in eig.iter() {
+        if lambda.im < -1e-9 * lambda.norm().max(1.0) {
+            continue;
+        }
+        let shape = eigenvector(&a, lambda);
+        let participation = energy_shares(&mass, &shape.rows(0, n).into_owned(), names);
+        let w = lambda.norm();
+        out.push(Mode {
+            eigenvalue: lambda,
+            natural_hz: w / (2.0 * std::f64::consts::PI),
+            damped_hz: lambda.im.max(0.0) / (2.0 * std::f64::consts::PI),
+            damping_ratio: if w > 0.0 { -lambda.re / w } else { 0.0 },
+            participation,
+        });
+    }
+    out.sort_by(|a, b| a.natural_hz.total_cmp(&b.natural_hz));
+    Ok(out)
+}
+
+/// Eigenvector of `a` for eigenvalue `lambda` by inverse iteration with a slightly shifted
+/// complex `A - λI`.
+fn eigenvector(a: &DMatrix<f64>, lambda: Complex<f64>) -> DVector<Complex<f64>> {
+    let n = a.nrows();
+    let shift = lambda + Complex::new(1e-9 * lambda.norm().max(1.0), 1e-9 * lambda.norm().max(1.0));
+    let mut m: DMatrix<Complex<f64>> = a.map(|v| Complex::new(v, 0.0));
+    for i in 0..n {
+        m[(i, i)] -= shift;
+    }
+    let lu = m.lu();
+    let mut v = DVector::from_element(n, Complex::new(1.0, 0.0));
+    for _ in 0..3 {
+        if let Some(next) = lu.solve(&v) {
+            let norm = next.norm();
+            if norm > 0.0 && norm.is_finite() {
+                v = next / Complex::new(norm, 0.0);
+            }
+        }
+    }
+    v
+}
+
+/// Kinetic-energy share of each coordinate in a mode shape `v`: `|Re(conj(v_k)·(M v)_k)|`,
+/// normalised, largest first.
+fn energy_shares(
+    mass: &DMatrix<f64>,
+    v: &DVector<Complex<f64>>,
+    names: &'static [&'static str],
+) -> Vec<(&'static str, f64)> {
+    let mc: DMatrix<Complex<f64>> = mass.map(|x| Complex::new(x, 0.0));
+    let mv = &mc * v;
+    let e: Vec<f64> = (0..v.len())
+        .map(|k| (v[k].conj() * mv[k]).re.abs())
+        .collect();
+    let total: f64 = e.iter().sum();
+    let mut shares: Vec<(&'static str, f64)> = names
+        .iter()
+        .zip(e)
+        .map(|(n, x)| (*n, if total > 0.0 { x / total } else { 0.0 }))
+        .collect();
+    shares.sort_by(|a, b| b.1.total_cmp(&a.1));
+    shares
+}
+
+/// Static load (N) of every wheel at the equilibrium, in [`Model::wheels`] order.
+pub fn static_wheel_loads<M: Model>(p: &M::Params) -> Vec<f64> {
+    let x = M::equilibrium(p);
+    let u = M::Input::zeros();
+    let mut y = M::Output::zeros();
+    M::outputs(0.0, &x, &u, p, &mut y);
+    M::wheels()
+        .iter()
+        .map(|w| y.as_ref()[w.force_output])
+        .collect()
+}
+
+/// Static load (N) of every axle (sum of its wheels), in [`Model::axles`] order.
+pub fn static_axle_loads<M: Model>(p: &M::Params) -> Vec<f64> {
+    let wheel = static_wheel_loads::<M>(p);
+    M::axles()
+        .iter()
+        .map(|a| {
+            M::wheels()
+                .iter()
+                .zip(&wheel)
+                .filter(|(w, _)| w.axle == *a)
+                .map(|(_, f)| f)
+                .sum()
+        })
+        .collect()
+}

@@ -1,0 +1,186 @@
+//! The contract between vdyn's generated kernels and everything that uses them.
+//!
+//! Every kernel module that `vdyn-codegen` emits implements [`Model`]: fixed-size state,
+//! input and output vectors, a parameter set with its defaults and derived values, and
+//! allocation-free functions for the right-hand side and the named outputs. The crate is
+//! `no_std` (disable the default `std` feature) so that generated code can be embedded
+//! anywhere; it has no heap use at all.
+//!
+//! Conventions shared by every model:
+//! - The state is `[q, q̇]`: `N_COORD` generalized coordinates followed by their rates.
+//! - Coordinates are measured from the configuration in which every elastic element is at
+//!   its free length and the road is at height zero; gravity acts. The static equilibrium
+//!   is therefore a non-zero state, found by [`Model::equilibrium`].
+//! - The input vector holds one road height per road channel followed by its time rate:
+//!   `u[i]` is the height under channel `i` (m), `u[N_ROAD + i]` its rate (m/s).
+#![cfg_attr(not(feature = "std"), no_std)]
+#![warn(missing_docs)]
+
+pub mod linalg;
+pub mod math;
+pub mod statics;
+
+/// A fixed-size vector of `f64`: a state, input or output record.
+pub trait Vector:
+    Copy + Send + Sync + core::fmt::Debug + AsRef<[f64]> + AsMut<[f64]> + 'static
+{
+    /// Number of components.
+    const LEN: usize;
+    /// The all-zero vector.
+    fn zeros() -> Self;
+}
+
+impl<const N: usize> Vector for [f64; N] {
+    const LEN: usize = N;
+    fn zeros() -> Self {
+        [0.0; N]
+    }
+}
+
+/// Which road track (wheel path) a road channel runs in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Track {
+    /// The left wheel path (positive lateral coordinate).
+    Left,
+    /// The right wheel path.
+    Right,
+}
+
+/// One road input channel: the contact of one wheel with one track.
+#[derive(Clone, Copy, Debug)]
+pub struct RoadChannel {
+    /// Channel name, as in the spec.
+    pub name: &'static str,
+    /// The track it runs in.
+    pub track: Track,
+}
+
+/// A wheel: one tire element, the axle it belongs to, and where its data lives.
+#[derive(Clone, Copy, Debug)]
+pub struct Wheel {
+    /// Tire element name, as in the spec.
+    pub name: &'static str,
+    /// Name of the axle the wheel belongs to.
+    pub axle: &'static str,
+    /// Index of its road channel.
+    pub road: usize,
+    /// Index of its total (static + dynamic) tire force in the output vector.
+    pub force_output: usize,
+}
+
+/// Where a parameter value comes from, as tagged in the spec.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Provenance {
+    /// Stated in the source paper.
+    Paper,
+    /// Follows from the paper's numbers (an expression in the spec).
+    Derived,
+    /// A published typical value.
+    Typical,
+    /// Engineering judgement.
+    Assumed,
+}
+
+/// Documentation of one parameter.
+#[derive(Clone, Copy, Debug)]
+pub struct ParamInfo {
+    /// Parameter name, as in the spec.
+    pub name: &'static str,
+    /// Unit, as written in the spec.
+    pub unit: &'static str,
+    /// Where the value comes from.
+    pub provenance: Provenance,
+    /// The spec's one-line source or justification.
+    pub note: &'static str,
+    /// True when the value is computed from other parameters (it cannot be set).
+    pub derived: bool,
+}
+
+/// Errors from changing a parameter set.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ParamError {
+    /// No parameter of that name.
+    Unknown,
+    /// The parameter is derived from others and cannot be set directly.
+    Derived,
+    /// The value is NaN or infinite.
+    NotFinite,
+    /// The new parameter set has no static equilibrium that Newton's method could find.
+    Statics(statics::StaticsError),
+    /// The new parameter set is physically invalid (the message says why).
+    Invalid(&'static str),
+}
+
+impl core::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            ParamError::Unknown => write!(f, "unknown parameter"),
+            ParamError::Derived => write!(f, "parameter is derived from others and cannot be set"),
+            ParamError::NotFinite => write!(f, "value is not finite"),
+            ParamError::Statics(e) => write!(f, "no static equilibrium: {e}"),
+            ParamError::Invalid(why) => write!(f, "{why}"),
+        }
+    }
+}
+
+/// A compiled vehicle model. Implemented by every generated kernel module's `Kernel` type.
+pub trait Model: Send + Sync + 'static {
+    /// Model name (the spec's `model.name`).
+    const NAME: &'static str;
+    /// Number of generalized coordinates.
+    const N_COORD: usize;
+    /// Number of state components (`2 * N_COORD`).
+    const N_STATE: usize;
+    /// Number of road channels.
+    const N_ROAD: usize;
+    /// Number of named outputs.
+    const N_OUTPUT: usize;
+
+    /// The state vector `[q, q̇]`.
+    type State: Vector;
+    /// The input vector `[heights, rates]` of length `2 * N_ROAD`.
+    type Input: Vector;
+    /// The output vector.
+    type Output: Vector;
+    /// Runtime parameter values, with derived values and the static equilibrium kept current.
+    type Params: Clone + Send + Sync + core::fmt::Debug;
+
+    /// Names of the generalized coordinates.
+    fn coordinate_names() -> &'static [&'static str];
+    /// Names of the named outputs.
+    fn output_names() -> &'static [&'static str];
+    /// The road channels.
+    fn road_channels() -> &'static [RoadChannel];
+    /// The wheels (tire elements).
+    fn wheels() -> &'static [Wheel];
+    /// Axle names, front to rear.
+    fn axles() -> &'static [&'static str];
+    /// Documentation of every parameter, in spec order.
+    fn param_info() -> &'static [ParamInfo];
+
+    /// Parameter set with the spec's default values, derived values and statics computed.
+    fn default_params() -> Self::Params;
+    /// Value of a parameter (set or derived) by name.
+    fn get_param(p: &Self::Params, name: &str) -> Option<f64>;
+    /// Set a parameter by name; derived values and the static equilibrium are recomputed.
+    fn set_param(p: &mut Self::Params, name: &str, value: f64) -> Result<(), ParamError>;
+    /// The static equilibrium state on a flat road at height zero (rates zero).
+    fn equilibrium(p: &Self::Params) -> Self::State;
+    /// Distance (m) of each road channel's contact point behind the front axle's.
+    fn road_offsets(p: &Self::Params, out: &mut [f64]);
+
+    /// State derivative: `dx = f(t, x, u)`. Straight-line, allocation-free.
+    fn derivatives(
+        t: f64,
+        x: &Self::State,
+        u: &Self::Input,
+        p: &Self::Params,
+        dx: &mut Self::State,
+    );
+    /// The named outputs at a state.
+    fn outputs(t: f64, x: &Self::State, u: &Self::Input, p: &Self::Params, y: &mut Self::Output);
+    /// The mass matrix at the state's coordinates, row-major into `out` (`N_COORD²` entries).
+    fn mass_matrix(x: &Self::State, p: &Self::Params, out: &mut [f64]);
+    /// Total mechanical energy (J): kinetic, gravitational and the elastic part of every law.
+    fn energy(x: &Self::State, u: &Self::Input, p: &Self::Params) -> f64;
+}

@@ -1,0 +1,117 @@
+//! The road as a model input: each channel reads its track delayed by its axle position.
+
+use vdyn_model::{Model, Track};
+
+use crate::error::finite;
+use crate::{Road, RoadError};
+
+/// Road excitation of a vehicle driving at constant speed: fills a model input vector
+/// `[heights..., rates...]` at any time.
+///
+/// Channel `i` runs in track `tracks[i]` at distance `offsets[i]` behind the front axle, so
+/// at time `t` it is at `x_i = v·t − offsets[i]` and reads `h(x_i)` and `ḣ = v·dh/dx(x_i)`.
+/// At `t = 0` the front axle is at `x = 0`; rear channels read the periodic continuation of
+/// the profile (see [`crate::Profile`]), so nothing is clamped.
+#[derive(Clone, Debug)]
+pub struct RoadInput {
+    road: Road,
+    speed: f64,
+    offsets: Vec<f64>,
+    tracks: Vec<Track>,
+}
+
+impl RoadInput {
+    /// A road input for channels at `offsets` (m) in `tracks`, at `speed` (m/s).
+    pub fn new(
+        road: Road,
+        speed: f64,
+        offsets: Vec<f64>,
+        tracks: Vec<Track>,
+    ) -> Result<Self, RoadError> {
+        finite("speed", speed)?;
+        if offsets.len() != tracks.len() {
+            return Err(RoadError::LengthMismatch {
+                what: "road input offsets and tracks",
+                left: offsets.len(),
+                right: tracks.len(),
+            });
+        }
+        for &o in &offsets {
+            finite("offsets", o)?;
+        }
+        Ok(RoadInput {
+            road,
+            speed,
+            offsets,
+            tracks,
+        })
+    }
+
+    /// A road input for model `M`: offsets from [`Model::road_offsets`], tracks from
+    /// [`Model::road_channels`].
+    pub fn for_model<M: Model>(
+        road: Road,
+        speed: f64,
+        params: &M::Params,
+    ) -> Result<Self, RoadError> {
+        let mut offsets = vec![0.0; M::N_ROAD];
+        M::road_offsets(params, &mut offsets);
+        let tracks = M::road_channels().iter().map(|c| c.track).collect();
+        Self::new(road, speed, offsets, tracks)
+    }
+
+    /// Number of road channels.
+    pub fn channels(&self) -> usize {
+        self.offsets.len()
+    }
+
+    /// Speed, m/s.
+    pub fn speed(&self) -> f64 {
+        self.speed
+    }
+
+    /// Change the speed (m/s); the road stays the same.
+    pub fn set_speed(&mut self, speed: f64) -> Result<(), RoadError> {
+        self.speed = finite("speed", speed)?;
+        Ok(())
+    }
+
+    /// The road.
+    pub fn road(&self) -> &Road {
+        &self.road
+    }
+
+    /// Channel offsets behind the front axle, m.
+    pub fn offsets(&self) -> &[f64] {
+        &self.offsets
+    }
+
+    /// Write `[h_0..h_{N-1}, ḣ_0..ḣ_{N-1}]` at time `t` into `u`. Allocation-free.
+    ///
+    /// `u` must have length `2·channels()`; otherwise every entry is set to NaN, which the
+    /// integrators report as a non-finite state at the first step.
+    #[inline]
+    pub fn fill(&self, t: f64, u: &mut [f64]) {
+        let n = self.offsets.len();
+        if u.len() != 2 * n {
+            u.fill(f64::NAN);
+            return;
+        }
+        let (heights, rates) = u.split_at_mut(n);
+        let x_front = self.speed * t;
+        for (((h, r), &off), &track) in heights
+            .iter_mut()
+            .zip(rates.iter_mut())
+            .zip(&self.offsets)
+            .zip(&self.tracks)
+        {
+            let profile = match track {
+                Track::Left => &self.road.left,
+                Track::Right => &self.road.right,
+            };
+            let (hx, sx) = profile.eval(x_front - off);
+            *h = hx;
+            *r = self.speed * sx;
+        }
+    }
+}

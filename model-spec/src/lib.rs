@@ -1,0 +1,89 @@
+//! vdyn's declarative model-spec format.
+//!
+//! A spec is a TOML file (plus the files it includes) describing a vehicle's bodies, points,
+//! joints, road channels, force elements and outputs, with every quantity an expression over
+//! named parameters. [`load`] reads one and returns the resolved [`Spec`] the generator
+//! consumes, or a [`Report`] of every error found, each located as `file:line:col`.
+//!
+//! Stages, each in its own module: TOML with spans (`tree`), file sections (`parse`), includes
+//! and merging (`include`), templates (`template`), typed items (`items`), name resolution
+//! (`resolve`) and checks (`validate`). Errors are collected within a stage; a stage with errors
+//! stops the pipeline, so later stages never report follow-on errors. See `README.md` for the
+//! format.
+#![warn(missing_docs)]
+
+pub mod ast;
+pub mod diag;
+pub mod eval;
+pub mod expr;
+pub mod laws;
+
+mod include;
+mod items;
+mod parse;
+mod resolve;
+mod spec;
+mod template;
+mod tree;
+mod validate;
+
+use std::path::Path;
+
+pub use ast::*;
+pub use diag::{Diagnostic, Report};
+
+use diag::Ctxt;
+
+/// Loads a spec file and everything it includes.
+///
+/// The file's display name (in messages) is `path` as given.
+pub fn load(path: &Path) -> Result<Spec, Report> {
+    let display = include::normalize(path);
+    match std::fs::read_to_string(path) {
+        Ok(text) => run(include::Top {
+            path: Some(path),
+            base_dir: path.parent(),
+            display: &display,
+            text,
+        }),
+        Err(e) => Err(Report::from_diagnostic(
+            SourceMap::default(),
+            Diagnostic::unlocated(format!("cannot read spec `{display}`: {e}")),
+        )),
+    }
+}
+
+/// Loads a spec from a string; `display_name` names it in messages. Includes are resolved
+/// relative to `base_dir` (an include without one is an error).
+pub fn load_str(display_name: &str, text: &str, base_dir: Option<&Path>) -> Result<Spec, Report> {
+    run(include::Top {
+        path: None,
+        base_dir,
+        display: display_name,
+        text: text.to_string(),
+    })
+}
+
+fn run(top: include::Top) -> Result<Spec, Report> {
+    let mut cx = Ctxt::default();
+    let (sources, merged) = include::load_all(&mut cx, top);
+    let fail =
+        |cx: Ctxt, sources: &SourceMap| Err(Report::new(sources.clone(), cx.into_diagnostics()));
+    let Some(merged) = merged.filter(|_| !cx.has_errors()) else {
+        return fail(cx, &sources);
+    };
+    let sets = template::read_sets(&mut cx, &merged.sets);
+    let entries = template::expand(&mut cx, &sets, merged.entries.clone());
+    let raw = items::read(&mut cx, &sources, &merged, &entries);
+    let Some(raw) = raw.filter(|_| !cx.has_errors()) else {
+        return fail(cx, &sources);
+    };
+    let Some(spec) = resolve::resolve(&mut cx, &sources, &raw) else {
+        return fail(cx, &sources);
+    };
+    validate::validate(&mut cx, &raw, &spec);
+    if cx.has_errors() {
+        return fail(cx, &sources);
+    }
+    Ok(spec)
+}

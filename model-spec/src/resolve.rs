@@ -1,0 +1,751 @@
+//! Stage 6: name resolution. Builds the one namespace of params, bodies, points, joints, roads
+//! and elements (outputs have their own), orders the parameters topologically, parses every
+//! expression with names resolved to [`Ref`]s, and rejects cyclic point definitions.
+
+use std::collections::HashMap;
+
+use crate::ast::*;
+use crate::diag::{did_you_mean, Ctxt};
+use crate::expr::{self, Name, NameError};
+use crate::items::*;
+use crate::tree::SStr;
+
+/// Where an expression is, which decides the names it may use.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Ctx {
+    /// Parameters only (parameter expressions, masses, offsets, law arguments, ...).
+    Params,
+    /// Point heights and element ends: parameters, points, poses, hinge angles, roads, `t`.
+    Kinematic,
+    /// Outputs: anything, and `rate()`/`accel()`.
+    Output,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Param,
+    Body,
+    Point,
+    Joint,
+    Road,
+    Element,
+}
+
+impl Kind {
+    fn article(self) -> &'static str {
+        match self {
+            Kind::Param => "a parameter",
+            Kind::Body => "a body",
+            Kind::Point => "a point",
+            Kind::Joint => "a joint",
+            Kind::Road => "a road channel",
+            Kind::Element => "an element",
+        }
+    }
+
+    fn noun(self) -> &'static str {
+        &self.article()[self.article().find(' ').map_or(0, |i| i + 1)..]
+    }
+
+    fn allowed(self, ctx: Ctx) -> bool {
+        match ctx {
+            Ctx::Params => self == Kind::Param,
+            Ctx::Kinematic => self != Kind::Element,
+            Ctx::Output => true,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Entity {
+    kind: Kind,
+    index: usize,
+    span: Span,
+}
+
+/// The namespace, and what lookups need to know about joints and elements.
+struct Names {
+    map: HashMap<String, Entity>,
+    /// Joint kind names ("pin", "beam", "hinge") by joint index.
+    joint_kinds: Vec<&'static str>,
+    /// (law name, has internal coordinate) by element index.
+    element_laws: Vec<(&'static str, bool)>,
+}
+
+/// Resolves everything; `None` after any error.
+pub(crate) fn resolve(cx: &mut Ctxt, sources: &SourceMap, raw: &RawSpec) -> Option<Spec> {
+    let errors = cx.count();
+    let mut names = Names {
+        map: HashMap::new(),
+        joint_kinds: Vec::new(),
+        element_laws: Vec::new(),
+    };
+
+    for (i, p) in raw.params.iter().enumerate() {
+        names.define(cx, sources, &p.name.name, p.name.span, Kind::Param, i);
+    }
+    for (i, b) in raw.bodies.iter().enumerate() {
+        names.define(cx, sources, &b.name.text, b.name.span, Kind::Body, i);
+    }
+    for (i, p) in raw.points.iter().enumerate() {
+        names.define(cx, sources, &p.name.text, p.name.span, Kind::Point, i);
+    }
+    for (i, j) in raw.joints.iter().enumerate() {
+        names.define(cx, sources, &j.name.text, j.name.span, Kind::Joint, i);
+        names.joint_kinds.push(match j.kind {
+            RawJointKind::Pin { .. } => "pin",
+            RawJointKind::Beam { .. } => "beam",
+            RawJointKind::Hinge { .. } => "hinge",
+        });
+    }
+    for (i, r) in raw.roads.iter().enumerate() {
+        names.define(cx, sources, &r.name.text, r.name.span, Kind::Road, i);
+    }
+    for (i, e) in raw.elements.iter().enumerate() {
+        names.define(cx, sources, &e.name.text, e.name.span, Kind::Element, i);
+        names.element_laws.push((e.law.name, e.law.internal));
+    }
+
+    // Parameter indices are positions in the topological order.
+    let (params, order) = order_params(cx, &names, raw);
+    for (final_idx, &spec_idx) in order.iter().enumerate() {
+        if let Some(e) = names.map.get_mut(&raw.params[spec_idx].name.name) {
+            if e.kind == Kind::Param && e.index == spec_idx {
+                e.index = final_idx;
+            }
+        }
+    }
+    let gravity = names
+        .item(cx, &raw.gravity, Kind::Param, "the gravity parameter")
+        .unwrap_or(0);
+    let bodies = raw.bodies.iter().map(|b| names.body(cx, b)).collect();
+    let points: Vec<Point> = raw.points.iter().map(|p| names.point(cx, p)).collect();
+    let joints: Vec<Joint> = raw.joints.iter().map(|j| names.joint(cx, j)).collect();
+    let roads = raw
+        .roads
+        .iter()
+        .map(|r| Road {
+            name: r.name.text.clone(),
+            track: r.track,
+            offset: names.expr(cx, &r.offset, Ctx::Params),
+            span: r.span,
+        })
+        .collect();
+    let elements = raw.elements.iter().map(|e| names.element(cx, e)).collect();
+
+    let mut outputs: Vec<Output> = Vec::new();
+    let mut output_names: HashMap<&str, Span> = HashMap::new();
+    for o in &raw.outputs {
+        match output_names.get(o.name.text.as_str()) {
+            Some(first) => cx.error(
+                o.name.span,
+                format!(
+                    "duplicate output name `{}`: first defined at {}",
+                    o.name.text,
+                    sources.location(*first)
+                ),
+            ),
+            None => {
+                output_names.insert(&o.name.text, o.name.span);
+            }
+        }
+        outputs.push(Output {
+            name: o.name.text.clone(),
+            expr: names.expr(cx, &o.expr, Ctx::Output),
+            unit: o.unit.clone(),
+            span: o.span,
+        });
+    }
+
+    check_point_cycles(cx, raw, &points, &joints);
+    if cx.count() != errors {
+        return None;
+    }
+    Some(Spec {
+        name: raw.name.text.clone(),
+        doc: raw.doc.clone(),
+        params,
+        bodies,
+        points,
+        joints,
+        roads,
+        elements,
+        outputs,
+        gravity,
+        sources: sources.clone(),
+    })
+}
+
+/// Parses the parameter expressions and orders the parameters so that each derived one follows
+/// the ones it uses (depth-first, otherwise spec order). Returns them, with references
+/// renumbered to the new order, and the order (spec indices).
+fn order_params(cx: &mut Ctxt, names: &Names, raw: &RawSpec) -> (Vec<Param>, Vec<usize>) {
+    let mut parsed: Vec<Param> = raw
+        .params
+        .iter()
+        .map(|p| Param {
+            name: p.name.name.clone(),
+            value: match &p.value {
+                RawParamValue::Value(v) => ParamValue::Value(*v),
+                RawParamValue::Expr(s) => ParamValue::Derived(names.expr(cx, s, Ctx::Params)),
+            },
+            unit: p.unit.clone(),
+            provenance: p.provenance,
+            note: p.note.clone(),
+            span: p.span,
+        })
+        .collect();
+    let deps: Vec<Vec<usize>> = parsed
+        .iter()
+        .map(|p| match &p.value {
+            ParamValue::Derived(e) => e
+                .node
+                .refs()
+                .into_iter()
+                .filter_map(|r| if let Ref::Param(i) = r { Some(i) } else { None })
+                .collect(),
+            ParamValue::Value(_) => Vec::new(),
+        })
+        .collect();
+
+    let n = parsed.len();
+    let mut state = vec![0u8; n]; // 0 new, 1 on the stack, 2 done
+    let mut order = Vec::with_capacity(n);
+    let mut reported: Vec<Vec<usize>> = Vec::new();
+    for root in 0..n {
+        visit(
+            root,
+            &deps,
+            &mut state,
+            &mut Vec::new(),
+            &mut order,
+            &mut |cycle: &[usize]| {
+                let mut key = cycle.to_vec();
+                key.sort_unstable();
+                if reported.contains(&key) {
+                    return;
+                }
+                reported.push(key);
+                let first = cycle[0];
+                let path: Vec<&str> = cycle
+                    .iter()
+                    .chain([&first])
+                    .map(|&i| parsed[i].name.as_str())
+                    .collect();
+                let span = match &parsed[first].value {
+                    ParamValue::Derived(e) => e.span,
+                    ParamValue::Value(_) => parsed[first].span,
+                };
+                cx.error(
+                    span,
+                    format!("parameters form a cycle: {}", path.join(" -> ")),
+                );
+            },
+        );
+    }
+    let mut pos = vec![0; n];
+    for (final_idx, &spec_idx) in order.iter().enumerate() {
+        pos[spec_idx] = final_idx;
+    }
+    for p in &mut parsed {
+        if let ParamValue::Derived(e) = &mut p.value {
+            e.node.map_refs(&mut |r| match r {
+                Ref::Param(i) => Ref::Param(pos[i]),
+                r => r,
+            });
+        }
+    }
+    let mut slots: Vec<Option<Param>> = parsed.into_iter().map(Some).collect();
+    let params = order
+        .iter()
+        .map(|&i| slots[i].take().expect("each param once"))
+        .collect();
+    (params, order)
+}
+
+/// Depth-first post-order visit; calls `on_cycle` with the members of each cycle met.
+fn visit(
+    v: usize,
+    deps: &[Vec<usize>],
+    state: &mut [u8],
+    stack: &mut Vec<usize>,
+    order: &mut Vec<usize>,
+    on_cycle: &mut dyn FnMut(&[usize]),
+) {
+    match state[v] {
+        2 => return,
+        1 => {
+            let at = stack.iter().position(|&s| s == v).unwrap_or(0);
+            on_cycle(&stack[at..]);
+            return;
+        }
+        _ => {}
+    }
+    state[v] = 1;
+    stack.push(v);
+    for &d in &deps[v] {
+        if d < deps.len() {
+            visit(d, deps, state, stack, order, on_cycle);
+        }
+    }
+    stack.pop();
+    state[v] = 2;
+    order.push(v);
+}
+
+impl Names {
+    fn define(
+        &mut self,
+        cx: &mut Ctxt,
+        sources: &SourceMap,
+        name: &str,
+        span: Span,
+        kind: Kind,
+        index: usize,
+    ) {
+        if let Some(first) = self.map.get(name) {
+            let help = (first.kind != kind).then(|| {
+                format!("names are shared by parameters, bodies, points, joints, roads and elements; the first `{name}` is {}", first.kind.article())
+            });
+            cx.error_help(
+                span,
+                format!(
+                    "duplicate name `{name}`: first defined at {}",
+                    sources.location(first.span)
+                ),
+                help,
+            );
+            return;
+        }
+        self.map
+            .insert(name.to_string(), Entity { kind, index, span });
+    }
+
+    /// A name that must denote an item of `kind` (a body, a point, ...).
+    fn item(&self, cx: &mut Ctxt, s: &SStr, kind: Kind, role: &str) -> Option<usize> {
+        match self.map.get(&s.text) {
+            Some(e) if e.kind == kind => Some(e.index),
+            Some(e) => {
+                cx.error(
+                    s.span,
+                    format!(
+                        "{role} must be {}, but `{}` is {}",
+                        kind.article(),
+                        s.text,
+                        e.kind.article()
+                    ),
+                );
+                None
+            }
+            None => {
+                let cands = self
+                    .map
+                    .iter()
+                    .filter(|(_, e)| e.kind == kind)
+                    .map(|(n, _)| n.as_str());
+                let help = did_you_mean(&s.text, sorted(cands));
+                cx.error_help(
+                    s.span,
+                    format!("unknown {} `{}`", kind.noun(), s.text),
+                    help,
+                );
+                None
+            }
+        }
+    }
+
+    fn expr(&self, cx: &mut Ctxt, s: &SStr, ctx: Ctx) -> Expr {
+        let res = expr::parse(&s.text, ctx == Ctx::Output, &mut |n: &Name| {
+            self.lookup(n, ctx)
+        });
+        let node = match res {
+            Ok(node) => node,
+            Err(errs) => {
+                for e in errs {
+                    cx.error_help(s.sub_span(e.start, e.end), e.message, e.help);
+                }
+                ExprNode::Num(f64::NAN)
+            }
+        };
+        Expr {
+            text: s.text.clone(),
+            node,
+            span: s.span,
+        }
+    }
+
+    fn lookup(&self, n: &Name, ctx: Ctx) -> Result<Ref, NameError> {
+        let fail = |message: String, help: Option<String>| Err(NameError { message, help });
+        let only_params = "this value must be a constant: use parameters only".to_string();
+        if n.base == "t" {
+            return match (n.field, ctx) {
+                (Some(f), _) => fail(format!("time `t` has no field `{f}`"), None),
+                (None, Ctx::Params) => {
+                    fail("time `t` cannot be used here".into(), Some(only_params))
+                }
+                (None, _) => Ok(Ref::Time),
+            };
+        }
+        let Some(e) = self.map.get(n.base) else {
+            let cands = self
+                .map
+                .iter()
+                .filter(|(_, e)| e.kind.allowed(ctx))
+                .map(|(k, _)| k.as_str());
+            let what = if ctx == Ctx::Params {
+                "parameter"
+            } else {
+                "name"
+            };
+            return fail(
+                format!("unknown {what} `{}`", n.base),
+                did_you_mean(n.base, sorted(cands)),
+            );
+        };
+        if !e.kind.allowed(ctx) {
+            let help = match ctx {
+                Ctx::Params => Some(only_params),
+                _ => Some("element quantities may only be used in outputs".into()),
+            };
+            return fail(
+                format!(
+                    "`{}` is {}, which cannot be used here",
+                    n.base,
+                    e.kind.article()
+                ),
+                help,
+            );
+        }
+        let i = e.index;
+        match (e.kind, n.field) {
+            (Kind::Param, None) => Ok(Ref::Param(i)),
+            (Kind::Point, None) => Ok(Ref::Point(i)),
+            (Kind::Road, None) => Ok(Ref::Road(i)),
+            (Kind::Param | Kind::Point | Kind::Road, Some(f)) => fail(
+                format!(
+                    "`{}` is {} and has no field `{f}`",
+                    n.base,
+                    e.kind.article()
+                ),
+                None,
+            ),
+            (Kind::Body, f) => match f {
+                Some("z") => Ok(Ref::Pose(i, Pose::Z)),
+                Some("pitch") => Ok(Ref::Pose(i, Pose::Pitch)),
+                Some("roll") => Ok(Ref::Pose(i, Pose::Roll)),
+                Some(f) => fail(
+                    format!("body `{}` has no field `{f}`", n.base),
+                    did_you_mean(f, ["z", "pitch", "roll"])
+                        .or(Some("a body's fields are z, pitch and roll".into())),
+                ),
+                None => fail(
+                    format!("`{}` is a body, not a value", n.base),
+                    Some(format!("use `{0}.z`, `{0}.pitch` or `{0}.roll`", n.base)),
+                ),
+            },
+            (Kind::Joint, f) => {
+                let kind = self.joint_kinds[i];
+                match f {
+                    Some("angle") if kind == "hinge" => Ok(Ref::HingeAngle(i)),
+                    _ if kind != "hinge" => fail(
+                        format!("`{}` is a {kind} joint, which has no value", n.base),
+                        Some("only hinge joints have a coordinate (`.angle`)".into()),
+                    ),
+                    Some(f) => fail(
+                        format!("hinge joint `{}` has no field `{f}`", n.base),
+                        Some(format!("use `{}.angle`", n.base)),
+                    ),
+                    None => fail(
+                        format!("`{}` is a hinge joint, not a value", n.base),
+                        Some(format!("use `{}.angle`", n.base)),
+                    ),
+                }
+            }
+            (Kind::Element, f) => {
+                let (law, internal) = self.element_laws[i];
+                let fields = if internal {
+                    "force, deflection or internal"
+                } else {
+                    "force or deflection"
+                };
+                match f {
+                    Some("force") => Ok(Ref::Element(i, ElementQty::Force)),
+                    Some("deflection") => Ok(Ref::Element(i, ElementQty::Deflection)),
+                    Some("internal") if internal => Ok(Ref::Element(i, ElementQty::Internal)),
+                    Some("internal") => fail(
+                        format!(
+                            "element `{}` (law `{law}`) has no internal coordinate",
+                            n.base
+                        ),
+                        Some(format!("use `{}.force` or `{}.deflection`", n.base, n.base)),
+                    ),
+                    Some(f) => fail(
+                        format!("element `{}` has no field `{f}`", n.base),
+                        Some(format!("an element's fields are {fields}")),
+                    ),
+                    None => fail(
+                        format!("`{}` is an element, not a value", n.base),
+                        Some(format!("use `{}.{}`", n.base, "force")),
+                    ),
+                }
+            }
+        }
+    }
+
+    fn body(&self, cx: &mut Ctxt, b: &RawBody) -> Body {
+        Body {
+            name: b.name.text.clone(),
+            mass: self.expr(cx, &b.mass, Ctx::Params),
+            pitch_inertia: b
+                .pitch_inertia
+                .as_ref()
+                .map(|s| self.expr(cx, s, Ctx::Params)),
+            roll_inertia: b
+                .roll_inertia
+                .as_ref()
+                .map(|s| self.expr(cx, s, Ctx::Params)),
+            dofs: b.dofs.iter().map(|(p, _)| *p).collect(),
+            span: b.span,
+        }
+    }
+
+    fn point(&self, cx: &mut Ctxt, p: &RawPoint) -> Point {
+        let def = match &p.def {
+            RawPointDef::OnBody { body, x, y, plus } => PointDef::OnBody {
+                body: self
+                    .item(cx, body, Kind::Body, "a point's `body`")
+                    .unwrap_or(0),
+                x: self.offset(cx, x.as_ref(), p.span),
+                y: self.offset(cx, y.as_ref(), p.span),
+                plus: plus.as_ref().map(|s| self.expr(cx, s, Ctx::Kinematic)),
+            },
+            RawPointDef::Expr(z) => PointDef::Expr(self.expr(cx, z, Ctx::Kinematic)),
+        };
+        Point {
+            name: p.name.text.clone(),
+            def,
+            span: p.span,
+        }
+    }
+
+    /// A parameter-only offset that defaults to 0 (at the entry's span).
+    fn offset(&self, cx: &mut Ctxt, s: Option<&SStr>, entry: Span) -> Expr {
+        match s {
+            Some(s) => self.expr(cx, s, Ctx::Params),
+            None => Expr {
+                text: "0".into(),
+                node: ExprNode::Num(0.0),
+                span: entry,
+            },
+        }
+    }
+
+    fn joint(&self, cx: &mut Ctxt, j: &RawJoint) -> Joint {
+        let kind = match &j.kind {
+            RawJointKind::Pin {
+                parent,
+                child,
+                x,
+                y,
+            } => JointKind::Pin {
+                parent: self
+                    .item(cx, parent, Kind::Point, "a pin's `parent`")
+                    .unwrap_or(0),
+                child: self
+                    .item(cx, child, Kind::Body, "a pin's `child`")
+                    .unwrap_or(0),
+                x: self.offset(cx, x.as_ref(), j.span),
+                y: self.offset(cx, y.as_ref(), j.span),
+            },
+            RawJointKind::Beam {
+                body,
+                front,
+                rear,
+                length,
+            } => JointKind::Beam {
+                body: self
+                    .item(cx, body, Kind::Body, "a beam's `body`")
+                    .unwrap_or(0),
+                front: self
+                    .item(cx, front, Kind::Point, "a beam's `front`")
+                    .unwrap_or(0),
+                rear: self
+                    .item(cx, rear, Kind::Point, "a beam's `rear`")
+                    .unwrap_or(0),
+                length: self.expr(cx, length, Ctx::Params),
+            },
+            RawJointKind::Hinge {
+                body,
+                parent,
+                pivot,
+            } => JointKind::Hinge {
+                body: self
+                    .item(cx, body, Kind::Body, "a hinge's `body`")
+                    .unwrap_or(0),
+                parent: self
+                    .item(cx, parent, Kind::Body, "a hinge's `parent`")
+                    .unwrap_or(0),
+                pivot: self
+                    .item(cx, pivot, Kind::Point, "a hinge's `pivot`")
+                    .unwrap_or(0),
+            },
+        };
+        Joint {
+            name: j.name.text.clone(),
+            kind,
+            span: j.span,
+        }
+    }
+
+    fn element(&self, cx: &mut Ctxt, e: &RawElement) -> Element {
+        let (ends, road, axle) = match &e.ends {
+            RawEnds::Between([a, b]) => (
+                [
+                    self.expr(cx, a, Ctx::Kinematic),
+                    self.expr(cx, b, Ctx::Kinematic),
+                ],
+                None,
+                None,
+            ),
+            RawEnds::Tire { wheel, road, axle } => {
+                let r = self.item(cx, road, Kind::Road, "a tire's `road`");
+                let road_end = Expr {
+                    text: road.text.clone(),
+                    node: ExprNode::Ref(Ref::Road(r.unwrap_or(0))),
+                    span: road.span,
+                };
+                (
+                    [road_end, self.expr(cx, wheel, Ctx::Kinematic)],
+                    r,
+                    Some(axle.text.clone()),
+                )
+            }
+        };
+        Element {
+            name: e.name.text.clone(),
+            law: e.law.name.to_string(),
+            law_span: e.law_span,
+            ends,
+            args: e
+                .args
+                .iter()
+                .map(|(k, s)| (k.name.clone(), self.expr(cx, s, Ctx::Params)))
+                .collect(),
+            road,
+            axle,
+            span: e.span,
+        }
+    }
+}
+
+fn sorted<'a>(it: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
+    let mut v: Vec<&str> = it.collect();
+    v.sort_unstable();
+    v
+}
+
+/// Rejects points whose height depends on itself, directly or through the joints that position
+/// the bodies they are on.
+fn check_point_cycles(cx: &mut Ctxt, raw: &RawSpec, points: &[Point], joints: &[Joint]) {
+    // The points each body's pose depends on (through the joint positioning it).
+    let mut body_points: Vec<Vec<usize>> = vec![Vec::new(); raw.bodies.len()];
+    let mut hinge_parent: Vec<Option<usize>> = vec![None; raw.bodies.len()];
+    // A joint point on the very body the joint positions is reported by validation instead.
+    let on = |p: usize| match &points[p].def {
+        PointDef::OnBody { body, .. } => Some(*body),
+        PointDef::Expr(_) => None,
+    };
+    let mut push = |b: usize, p: usize| {
+        if on(p) != Some(b) {
+            if let Some(slot) = body_points.get_mut(b) {
+                slot.push(p);
+            }
+        }
+    };
+    for j in joints {
+        match &j.kind {
+            JointKind::Pin { parent, child, .. } => push(*child, *parent),
+            JointKind::Beam {
+                body, front, rear, ..
+            } => {
+                push(*body, *front);
+                push(*body, *rear);
+            }
+            JointKind::Hinge {
+                body,
+                parent,
+                pivot,
+            } => {
+                push(*body, *pivot);
+                if let Some(slot) = hinge_parent.get_mut(*body) {
+                    *slot = Some(*parent);
+                }
+            }
+        }
+    }
+    let pose_deps = |b: usize| -> Vec<usize> {
+        let mut out = Vec::new();
+        let mut cur = Some(b);
+        let mut seen = Vec::new();
+        while let Some(b) = cur.filter(|b| *b < body_points.len() && !seen.contains(b)) {
+            seen.push(b);
+            out.extend(&body_points[b]);
+            cur = hinge_parent[b];
+        }
+        out
+    };
+    let deps: Vec<Vec<usize>> = points
+        .iter()
+        .map(|p| {
+            let mut d = Vec::new();
+            let add_refs = |e: &Expr, d: &mut Vec<usize>| {
+                for r in e.node.refs() {
+                    match r {
+                        Ref::Point(i) => d.push(i),
+                        Ref::Pose(b, _) => d.extend(pose_deps(b)),
+                        _ => {}
+                    }
+                }
+            };
+            match &p.def {
+                PointDef::OnBody { body, plus, .. } => {
+                    d.extend(pose_deps(*body));
+                    if let Some(e) = plus {
+                        add_refs(e, &mut d);
+                    }
+                }
+                PointDef::Expr(e) => add_refs(e, &mut d),
+            }
+            d
+        })
+        .collect();
+    let mut state = vec![0u8; points.len()];
+    let mut reported: Vec<Vec<usize>> = Vec::new();
+    for root in 0..points.len() {
+        visit(
+            root,
+            &deps,
+            &mut state,
+            &mut Vec::new(),
+            &mut Vec::new(),
+            &mut |cycle: &[usize]| {
+                let mut key = cycle.to_vec();
+                key.sort_unstable();
+                if reported.contains(&key) {
+                    return;
+                }
+                reported.push(key);
+                let path: Vec<&str> = cycle
+                    .iter()
+                    .chain([&cycle[0]])
+                    .map(|&i| points[i].name.as_str())
+                    .collect();
+                cx.error_help(
+                raw.points[cycle[0]].name.span,
+                format!("point `{}` depends on itself: {}", points[cycle[0]].name, path.join(" -> ")),
+                Some("a point's height may use other points (and the joints that position its body) only without cycles".into()),
+            );
+            },
+        );
+    }
+}

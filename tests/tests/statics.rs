@@ -1,0 +1,188 @@
+//! Static equilibrium of every shipped model: accelerations vanish, and the static axle
+//! loads equal a hand statics calculation (the leaf vehicle is statically determinate: the
+//! walking beams and equalizers share load equally).
+
+use vdyn_analysis::{static_axle_loads, static_wheel_loads};
+use vdyn_kernels::{
+    quarter_car, tractor_semitrailer_air, tractor_semitrailer_air_4axle, tractor_semitrailer_leaf,
+};
+use vdyn_model::{Model, Vector};
+
+fn accelerations_vanish<M: Model>() {
+    let p = M::default_params();
+    let x = M::equilibrium(&p);
+    assert!(
+        x.as_ref().iter().all(|v| v.is_finite()),
+        "{}: no equilibrium",
+        M::NAME
+    );
+    let mut dx = M::State::zeros();
+    M::derivatives(0.0, &x, &M::Input::zeros(), &p, &mut dx);
+    let g = M::get_param(&p, "g").unwrap();
+    let worst = dx.as_ref()[M::N_COORD..]
+        .iter()
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    println!("{}: max |acceleration| at equilibrium {worst:e}", M::NAME);
+    assert!(
+        worst < 1e-9 * g,
+        "{}: residual acceleration {worst:e}",
+        M::NAME
+    );
+    assert!(dx.as_ref()[..M::N_COORD].iter().all(|v| *v == 0.0));
+}
+
+#[test]
+fn every_model_rests_at_its_equilibrium() {
+    accelerations_vanish::<quarter_car::Kernel>();
+    accelerations_vanish::<tractor_semitrailer_leaf::Kernel>();
+    accelerations_vanish::<tractor_semitrailer_air::Kernel>();
+    accelerations_vanish::<tractor_semitrailer_air_4axle::Kernel>();
+}
+
+fn get<M: Model>(p: &M::Params, name: &str) -> f64 {
+    M::get_param(p, name).unwrap_or_else(|| panic!("{} has parameter {name}", M::NAME))
+}
+
+fn close(a: f64, b: f64, rel: f64) -> bool {
+    (a - b).abs() <= rel * b.abs().max(1.0)
+}
+
+/// Total weight of the tractor and the parts the two share (everything but the semi-trailer).
+struct Tractor {
+    axle1: f64,
+    axle2: f64,
+    axle3: f64,
+}
+
+/// Hand statics of the tractor given the kingpin load.
+fn tractor_hand<M: Model>(p: &M::Params, kingpin: f64) -> Tractor {
+    let g = get::<M>(p, "g");
+    let (l1, l2, l3, lk1) = (
+        get::<M>(p, "l1"),
+        get::<M>(p, "l2"),
+        get::<M>(p, "l3"),
+        get::<M>(p, "lk1"),
+    );
+    let (m1, ma1, ma2, ma3) = (
+        get::<M>(p, "m1"),
+        get::<M>(p, "mA1"),
+        get::<M>(p, "mA2"),
+        get::<M>(p, "mA3"),
+    );
+    let x23 = (l2 + l3) / 2.0;
+    // Tractor body: 2F1 + 2F23 = m1 g + Fk; -l1*2F1 + x23*2F23 - lk1*Fk = 0.
+    let front_springs = ((m1 * g + kingpin) * x23 - lk1 * kingpin) / (l1 + x23);
+    let tandem_springs = m1 * g + kingpin - front_springs;
+    // The walking beams split the tandem spring load (and their own weight) equally.
+    Tractor {
+        axle1: front_springs + ma1 * g,
+        axle2: tandem_springs / 2.0 + ma2 * g,
+        axle3: tandem_springs / 2.0 + ma3 * g,
+    }
+}
+
+#[test]
+fn leaf_axle_loads_match_hand_statics() {
+    type M = tractor_semitrailer_leaf::Kernel;
+    let p = M::default_params();
+    let g = get::<M>(&p, "g");
+    let (m2, lk2, l4, l5, l6) = (
+        get::<M>(&p, "m2"),
+        get::<M>(&p, "lk2"),
+        get::<M>(&p, "l4"),
+        get::<M>(&p, "l5"),
+        get::<M>(&p, "l6"),
+    );
+    let (m_eq, ma) = (get::<M>(&p, "m_eq"), get::<M>(&p, "mA_t"));
+    // Semi-trailer: frame (m2 - 4 m_eq) at its CG, two equalizers per side at their pivots;
+    // the equalizers make the six spring loads equal, so the group acts at the middle axle.
+    let frame = (m2 - 4.0 * m_eq) * g;
+    let moment_about_kingpin = frame * lk2
+        + 2.0 * m_eq * g * (lk2 + (l4 + l5) / 2.0)
+        + 2.0 * m_eq * g * (lk2 + (l5 + l6) / 2.0);
+    let centroid = (l4 + l5 + l6) / 3.0;
+    let group = moment_about_kingpin / (lk2 + centroid);
+    let kingpin = m2 * g - group;
+    let trailer_axle = group / 3.0 + ma * g;
+    let t = tractor_hand::<M>(&p, kingpin);
+    let hand = [
+        t.axle1,
+        t.axle2,
+        t.axle3,
+        trailer_axle,
+        trailer_axle,
+        trailer_axle,
+    ];
+    let model = static_axle_loads::<M>(&p);
+    println!("leaf static axle loads [N]: model {model:.1?}\n                            hand  {hand:.1?}");
+    for (a, (m, h)) in M::axles().iter().zip(model.iter().zip(&hand)) {
+        assert!(close(*m, *h, 1e-9), "axle {a}: model {m} N, hand {h} N");
+    }
+    // The paper's derived value for the semi-trailer spring group (model notes: 208,063 N).
+    let paper_group = m2 * g * lk2 / (lk2 + l5);
+    assert!(
+        close(group, paper_group, 2e-3),
+        "group {group} vs {paper_group}"
+    );
+}
+
+#[test]
+fn total_weight_is_carried_by_the_tires() {
+    fn check<M: Model>(masses: &[&str]) {
+        let p = M::default_params();
+        let g = get::<M>(&p, "g");
+        let weight: f64 = masses.iter().map(|n| get::<M>(&p, n)).sum::<f64>() * g;
+        let tires: f64 = static_wheel_loads::<M>(&p).iter().sum();
+        assert!(
+            close(tires, weight, 1e-10),
+            "{}: tires {tires} N, weight {weight} N",
+            M::NAME
+        );
+    }
+    let tractor = ["m1", "mA1", "mA2", "mA3", "m2"];
+    let mut leaf = tractor.to_vec();
+    leaf.extend(["mA_t"; 3]);
+    check::<tractor_semitrailer_leaf::Kernel>(&leaf);
+    check::<tractor_semitrailer_air::Kernel>(&leaf);
+    let mut four = tractor.to_vec();
+    four.extend(["mA_t"; 4]);
+    check::<tractor_semitrailer_air_4axle::Kernel>(&four);
+    check::<quarter_car::Kernel>(&["ms", "mu"]);
+}
+
+#[test]
+fn air_springs_carry_their_levelled_load() {
+    type M = tractor_semitrailer_air::Kernel;
+    let p = M::default_params();
+    let x = M::equilibrium(&p);
+    let mut y = [0.0; tractor_semitrailer_air::N_OUTPUT];
+    M::outputs(
+        0.0,
+        &x,
+        &[0.0; 2 * tractor_semitrailer_air::N_ROAD],
+        &p,
+        &mut y,
+    );
+    let (p0, pa, ae) = (get::<M>(&p, "p0"), get::<M>(&p, "pa"), get::<M>(&p, "Ae"));
+    let levelled = (p0 - pa) * ae;
+    let springs: Vec<f64> = M::output_names()
+        .iter()
+        .zip(y)
+        .filter(|(n, _)| n.starts_with("air_force_"))
+        .map(|(_, v)| v)
+        .collect();
+    assert_eq!(springs.len(), 6);
+    let total: f64 = springs.iter().sum();
+    println!("air spring static forces [N]: {springs:.1?}; (p0 - pa)*Ae = {levelled:.1}");
+    // Eq. 13: each spring carries (p0 - pa)·Ae. Here the air springs are at their levelling
+    // height in the free reference configuration, so the semi-trailer pitches a little at
+    // rest and the loads spread by about 1 % around it; their sum is the paper's check.
+    for f in &springs {
+        assert!(close(*f, levelled, 0.015), "spring force {f} vs {levelled}");
+    }
+    assert!(
+        close(total, 6.0 * levelled, 2e-3),
+        "sum {total} vs {}",
+        6.0 * levelled
+    );
+}
