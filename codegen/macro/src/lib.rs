@@ -38,30 +38,36 @@ pub fn model(input: TokenStream) -> TokenStream {
     match result {
         Ok(generated) => {
             let module = generated.module();
-            let deps = generated.sources.iter().map(|p| {
-                let full = if p.is_absolute() {
-                    p.clone()
-                } else {
-                    dir.join(p)
-                };
-                let s = full.display().to_string();
+            // Every file read (the spec first, then its includes) is `include_str!`-ed so that
+            // Cargo rebuilds when any of them changes.
+            let files: Vec<PathBuf> = std::iter::once(path.clone())
+                .chain(generated.sources.iter().skip(1).map(|p| {
+                    if p.is_absolute() {
+                        p.clone()
+                    } else {
+                        dir.join(p)
+                    }
+                }))
+                .map(|p| std::fs::canonicalize(&p).unwrap_or(p))
+                .collect();
+            let deps = files.iter().map(|p| {
+                let s = p.display().to_string();
                 quote!(
                     const _: &str = include_str!(#s);
                 )
             });
-            let first = path.display().to_string();
             quote!(
-                const _: &str = include_str!(#first);
                 #(#deps)*
                 #module
             )
             .into()
         }
         Err(report) => {
+            // rustc prints its own `error: ` before the message.
             let msg = report.to_string();
-            syn::Error::new(lit.span(), msg.trim_end())
-                .to_compile_error()
-                .into()
+            let msg = msg.trim_end();
+            let msg = msg.strip_prefix("error: ").unwrap_or(msg);
+            syn::Error::new(lit.span(), msg).to_compile_error().into()
         }
     }
 }

@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/bad_expression.toml");
+
+fn main() {}

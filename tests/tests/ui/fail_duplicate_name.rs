@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/duplicate_name.toml");
+
+fn main() {}

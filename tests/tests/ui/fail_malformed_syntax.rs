@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/malformed_syntax.toml");
+
+fn main() {}

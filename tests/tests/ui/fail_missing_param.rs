@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/missing_param.toml");
+
+fn main() {}

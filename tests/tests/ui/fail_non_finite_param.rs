@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/non_finite_param.toml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/singular.toml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/unknown_body.toml");
+
+fn main() {}
