@@ -1,0 +1,43 @@
+//! Snapshot of the generated quarter-car kernel: a change to the generator that changes the
+//! emitted code shows up here as a diff. Regenerate with `UPDATE_SNAPSHOTS=1 cargo test -p vdyn-codegen`.
+
+use std::path::Path;
+
+#[test]
+fn quarter_car_kernel_matches_snapshot() {
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/specs/quarter_car.toml");
+    let generated = vdyn_codegen::generate_file(&spec).unwrap_or_else(|r| panic!("{r}"));
+    let source = generated.pretty();
+    let snapshot = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/quarter_car.rs.snap");
+    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+        std::fs::write(&snapshot, &source).unwrap();
+        return;
+    }
+    let expected = std::fs::read_to_string(&snapshot).unwrap_or_default();
+    if source != expected {
+        let first = source
+            .lines()
+            .zip(expected.lines())
+            .position(|(a, b)| a != b)
+            .unwrap_or(source.lines().count().min(expected.lines().count()));
+        panic!(
+            "generated quarter car differs from {} from line {} on:\n{}\n(set UPDATE_SNAPSHOTS=1 to accept)",
+            snapshot.display(),
+            first + 1,
+            source.lines().skip(first).take(10).collect::<Vec<_>>().join("\n")
+        );
+    }
+}
+
+#[test]
+fn generated_code_is_deterministic() {
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../model-spec/specs/tractor_semitrailer_leaf.toml");
+    let a = vdyn_codegen::generate_file(&spec)
+        .unwrap_or_else(|r| panic!("{r}"))
+        .pretty();
+    let b = vdyn_codegen::generate_file(&spec)
+        .unwrap_or_else(|r| panic!("{r}"))
+        .pretty();
+    assert_eq!(a, b);
+}
