@@ -5,7 +5,7 @@
 //! them through the same [`Report`], so every vdyn error looks alike:
 //!
 //! ```text
-//! error: mass of body `trailer` must be positive, got -36210 kg
+//! error: mass of body `trailer` must be positive, got -1200 kg
 //!   --> specs/bad.toml:12:8
 //!    |
 //! 12 | mass = "-m2"

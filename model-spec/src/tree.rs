@@ -407,7 +407,7 @@ mod tests {
     #[test]
     fn spans_and_verbatim_bases() {
         let text =
-            "a = \"x + y\"\nb = 'lit'\nc = \"esc\\t\"\nd = +1.5e3\ne.f = 6_490\nt = 2024-01-01\n";
+            "a = \"x + y\"\nb = 'lit'\nc = \"esc\\t\"\nd = +1.5e3\ne.f = 6_491\nt = 2024-01-01\n";
         let root = parse_toml(FileId(0), text).unwrap();
         let keys: Vec<&str> = root.entries.iter().map(|(k, _)| k.name.as_str()).collect();
         assert_eq!(keys, ["a", "b", "c", "d", "e", "t"]);
@@ -435,7 +435,7 @@ mod tests {
         let Val::Int(i, f) = &entry(e, "f").val else {
             panic!()
         };
-        assert_eq!((*i, f.text.as_str(), f.base), (6490, "6490", None));
+        assert_eq!((*i, f.text.as_str(), f.base), (6491, "6491", None));
         assert!(matches!(entry(&root, "t").val, Val::Datetime));
         let (k, _) = &root.entries[4];
         assert_eq!(&text[k.span.start..k.span.end], "e");

@@ -1,0 +1,109 @@
+//! Every shipped spec parses, validates and generates, with the coordinate counts stated in
+//! the README. The paper counts 26 (leaf) and 28 (air) degrees of freedom; vdyn has 5 fewer in
+//! each, for these reasons:
+//! - x1, x2 (2): the forward speed is constant, so the longitudinal coordinates are prescribed;
+//! - z2 (1): the fifth wheel is a vertical pin, so the semi-trailer's heave follows the tractor;
+//! - θ11, θ12 (2): the walking beams are dependent bodies, their angle fixed by axles 2 and 3
+//!   (sin θ = (ξ3 - ξ2)/a; model notes).
+
+use std::path::Path;
+
+use vdyn_kernels::{
+    quarter_car, tractor_semitrailer_air, tractor_semitrailer_air_4axle, tractor_semitrailer_leaf,
+};
+
+const EXPECTED: [(&str, usize); 4] = [
+    ("quarter_car", 2),
+    ("tractor_semitrailer_leaf", 21),
+    ("tractor_semitrailer_air", 23),
+    ("tractor_semitrailer_air_4axle", 27),
+];
+
+#[test]
+fn every_shipped_spec_generates_with_the_stated_coordinates() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/specs");
+    let mut seen = Vec::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_none_or(|e| e != "toml") {
+            continue;
+        }
+        let g = vdyn_codegen::generate_file(&path)
+            .unwrap_or_else(|r| panic!("{}:\n{r}", path.display()));
+        let (_, n) = EXPECTED
+            .iter()
+            .find(|(name, _)| *name == g.name)
+            .unwrap_or_else(|| panic!("unexpected model {}", g.name));
+        assert_eq!(g.stats.coordinates, *n, "{}", g.name);
+        assert_eq!(g.stats.states, 2 * n);
+        println!(
+            "{:32} {:2} coordinates; derivatives: {:.0} ops as trees, {} after CSE, {} per call",
+            g.name,
+            n,
+            g.stats.derivatives_tree_ops,
+            g.stats.derivatives_dag_ops,
+            g.stats.derivatives_kernel_ops
+        );
+        seen.push(g.name);
+    }
+    seen.sort();
+    let mut want: Vec<&str> = EXPECTED.iter().map(|(n, _)| *n).collect();
+    want.sort();
+    assert_eq!(seen, want);
+}
+
+#[test]
+fn compiled_kernels_have_the_stated_coordinates() {
+    assert_eq!(quarter_car::N_COORD, 2);
+    assert_eq!(tractor_semitrailer_leaf::N_COORD, 21);
+    assert_eq!(tractor_semitrailer_air::N_COORD, 23);
+    assert_eq!(tractor_semitrailer_air_4axle::N_COORD, 27);
+    assert_eq!(vdyn_kernels::MODEL_NAMES.len(), EXPECTED.len());
+    // Six air-mass coordinates replace the leaf's four equalizer angles.
+    assert_eq!(
+        tractor_semitrailer_air::COORDINATES
+            .iter()
+            .filter(|c| c.ends_with(".internal"))
+            .count(),
+        6
+    );
+    assert_eq!(
+        tractor_semitrailer_leaf::COORDINATES
+            .iter()
+            .filter(|c| c.starts_with("rocker_"))
+            .count(),
+        4
+    );
+    // Twelve wheels on six axles; the variant has fourteen on seven.
+    assert_eq!(tractor_semitrailer_leaf::N_WHEEL, 12);
+    assert_eq!(
+        tractor_semitrailer_leaf::AXLES,
+        ["1", "2", "3", "4", "5", "6"]
+    );
+    assert_eq!(tractor_semitrailer_air_4axle::N_WHEEL, 14);
+}
+
+#[test]
+fn road_channels_are_delayed_by_axle_position() {
+    let p = tractor_semitrailer_leaf::Params::new();
+    let mut offsets = [0.0; tractor_semitrailer_leaf::N_ROAD];
+    tractor_semitrailer_leaf::road_offsets(&p, &mut offsets);
+    // Left and right channels of an axle share its offset; axles are in order.
+    for w in tractor_semitrailer_leaf::WHEELS.chunks(2) {
+        assert_eq!(offsets[w[0].road], offsets[w[1].road]);
+    }
+    let axle_offsets: Vec<f64> = tractor_semitrailer_leaf::WHEELS
+        .iter()
+        .step_by(2)
+        .map(|w| offsets[w.road])
+        .collect();
+    assert_eq!(axle_offsets[0], 0.0);
+    assert!(
+        axle_offsets.windows(2).all(|a| a[1] > a[0]),
+        "{axle_offsets:?}"
+    );
+    // The model notes' positions behind axle 1: 3.050, 4.350 (tractor), 11.310, 12.620, 13.930 m.
+    let get = |n: &str| p.get(n).unwrap();
+    assert!((axle_offsets[1] - (get("l1") + get("l2"))).abs() < 1e-12);
+    assert!((axle_offsets[3] - (get("l1") + get("lk1") + get("lk2") + get("l4"))).abs() < 1e-12);
+}
