@@ -164,12 +164,7 @@ pub fn emit(spec: &Spec, prog: &Program) -> (TokenStream, Stats) {
             "`{}` [{}] ({}): {}",
             p.name,
             p.unit,
-            match p.provenance {
-                Provenance::Paper => "paper",
-                Provenance::Derived => "derived",
-                Provenance::Typical => "typical",
-                Provenance::Assumed => "assumed",
-            },
+            p.provenance.as_str(),
             p.note
         );
         quote!(#[doc = #doc] #name: f64,)

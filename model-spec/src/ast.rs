@@ -39,18 +39,8 @@ pub struct SourceMap {
     pub files: Vec<SourceFile>,
 }
 
-/// Where a parameter's value comes from (the spec's `source` tag).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Provenance {
-    /// Stated in the paper (Table A1).
-    Paper,
-    /// Follows from the paper's numbers; always the tag of an `expr` parameter.
-    Derived,
-    /// A published typical value (the note cites it).
-    Typical,
-    /// Engineering judgement (the note justifies it).
-    Assumed,
-}
+/// Where a parameter's value comes from (the spec's `source` tag); shared with the kernels.
+pub use vdyn_model::Provenance;
 
 /// A scalar parameter.
 #[derive(Clone, Debug)]
@@ -292,14 +282,8 @@ pub enum JointKind {
     },
 }
 
-/// Left or right road track.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Track {
-    /// Left wheel path.
-    Left,
-    /// Right wheel path.
-    Right,
-}
+/// Left or right road track; shared with the kernels.
+pub use vdyn_model::Track;
 
 /// A road input channel.
 #[derive(Clone, Debug)]

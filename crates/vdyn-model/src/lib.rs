@@ -81,6 +81,18 @@ pub enum Provenance {
     Assumed,
 }
 
+impl Provenance {
+    /// The spec's tag: `paper`, `derived`, `typical` or `assumed`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Provenance::Paper => "paper",
+            Provenance::Derived => "derived",
+            Provenance::Typical => "typical",
+            Provenance::Assumed => "assumed",
+        }
+    }
+}
+
 /// Documentation of one parameter.
 #[derive(Clone, Copy, Debug)]
 pub struct ParamInfo {
