@@ -1,1 +1,64 @@
-//! wip
+//! The paper's dynamic-load study as a library (Ha et al. 2022, Sections 3 and 5).
+//!
+//! - [`StudyConfig`]: models × road classes × speeds × seeds and every numerical setting;
+//!   [`StudyConfig::default`] is the paper's design. Stored as `study.json`.
+//! - [`simulate()`]: one run of any [`vdyn_model::Model`] on any [`RoadSource`] (an ISO 8608
+//!   road, a [`Sinusoid`], a [`CosineBump`]): start at the static equilibrium, fade the road
+//!   in, discard a transient, hand every recorded step to a [`Recorder`]; divergence
+//!   (non-finite state, a coordinate beyond the runaway bound) stops it with the time and
+//!   coordinate named. The step loop is allocation-free.
+//! - [`AxleMeter`]: per axle, the sum of its wheels' tire forces into
+//!   [`vdyn_dlc::BatchStats`] against the static axle load: DLC = std(F)/F_static with a
+//!   batch-means standard error, and the lift-off fraction.
+//! - [`engine::run`]: the missing scenarios in parallel (rayon), each appended to
+//!   `scenarios.jsonl` when done, so an interrupted study resumes; results re-read from the
+//!   journal in canonical order, bit-identical whatever the thread count.
+//! - [`delta_rows`] (paired ΔDLC, Eq. 24), [`dlc_rows`], [`write_tables`]: `dlc.csv`,
+//!   `delta_dlc.csv`, `report.md`.
+//!
+//! ```no_run
+//! use vdyn_study::{engine, write_tables, StudyConfig};
+//!
+//! let config = StudyConfig::default();
+//! let outcome = engine::run("out".as_ref(), &config, &Default::default(), &engine::Quiet)?;
+//! let tables = write_tables(&outcome)?;
+//! # Ok::<(), vdyn_study::StudyError>(())
+//! ```
+#![warn(missing_docs)]
+
+mod config;
+pub mod csv;
+mod delta;
+pub mod engine;
+mod error;
+pub mod journal;
+mod meter;
+mod modal;
+mod output;
+mod params;
+mod record;
+pub mod report;
+mod scenario;
+mod simulate;
+mod source;
+mod trace;
+
+pub use config::{
+    check_model, parse_road, Override, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN,
+    DEFAULT_DT_S, DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_RUNAWAY, DEFAULT_TRANSIENT_S,
+    LEAF_MODEL,
+};
+pub use delta::{delta_rows, dlc_rows, uncertainty_method, DeltaRow, DlcRow};
+pub use error::{ConfigError, ScenarioError, SimError, StudyError};
+pub use meter::{AxleMeter, AxleResult};
+pub use modal::{slowest_decay, Decay};
+pub use output::{write_tables, Tables, MIN_TRANSIENT_DECAYS};
+pub use params::{build_params, check_overrides, has_param};
+pub use record::{FailureRecord, JournalLine, ScenarioRecord};
+pub use scenario::{model_axles, road_input, run_scenario, run_with, scenarios, ScenarioKey};
+pub use simulate::{ramp, simulate, Integrator, Recorder, RunStats, SimSettings};
+pub use source::{model_offsets, CosineBump, RoadSource, Sinusoid};
+pub use trace::{axle_force_trace, static_outputs, AxleTrace};
+
+/// Version of vdyn, recorded in every `study.json`.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");

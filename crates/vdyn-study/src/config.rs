@@ -1,0 +1,346 @@
+//! The study configuration: what to simulate and how. Stored as `study.json`.
+
+use serde::{Deserialize, Serialize};
+use vdyn_road::{RoadClass, RoadSpec, TrackModel};
+
+use crate::error::ConfigError;
+use crate::params::check_overrides;
+use crate::simulate::{Integrator, SimSettings};
+
+/// The paper's leaf-spring vehicle (the ΔDLC reference).
+pub const LEAF_MODEL: &str = "tractor_semitrailer_leaf";
+/// The paper's air-spring vehicle.
+pub const AIR_MODEL: &str = "tractor_semitrailer_air";
+/// ISO 8608 classification band, lower limit (cycles/m).
+pub const BAND_N_MIN: f64 = 0.011;
+/// ISO 8608 classification band, upper limit (cycles/m).
+pub const BAND_N_MAX: f64 = 2.83;
+/// Default road length (m): also the profile's period, so a record is exactly one period.
+pub const DEFAULT_LENGTH_M: f64 = 2000.0;
+/// Default integration step (s).
+pub const DEFAULT_DT_S: f64 = 1e-3;
+/// Default fade-in time of the road (s).
+pub const DEFAULT_RAMP_S: f64 = 2.0;
+/// Default discarded transient (s): at least 6 decay times `1/(ζω)` of the slowest mode of
+/// either semi-trailer variant (trailer roll: 4.8 s leaf, 4.5 s air).
+pub const DEFAULT_TRANSIENT_S: f64 = 30.0;
+/// Default runaway bound: largest distance of any coordinate from equilibrium (m or rad).
+pub const DEFAULT_RUNAWAY: f64 = 1.0;
+
+/// How the right wheel path relates to the left one.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Tracks {
+    /// The same profile under both wheel paths (the paper's most likely reading).
+    #[default]
+    Identical,
+    /// Independent profiles of the same class.
+    Independent,
+    /// Partially coherent profiles of an isotropic road, wheel paths `track_width_m` apart.
+    Isotropic {
+        /// Lateral distance of the wheel paths, m.
+        track_width_m: f64,
+    },
+}
+
+impl Tracks {
+    /// The road generator's track model.
+    pub fn model(self) -> TrackModel {
+        match self {
+            Tracks::Identical => TrackModel::Identical,
+            Tracks::Independent => TrackModel::Independent,
+            Tracks::Isotropic { track_width_m } => TrackModel::Isotropic { track_width_m },
+        }
+    }
+}
+
+/// A parameter override `name = value`, applied to every model that has the parameter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Override {
+    /// Parameter name, as in the specs.
+    pub name: String,
+    /// New value, in the spec's unit.
+    pub value: f64,
+}
+
+impl std::str::FromStr for Override {
+    type Err = ConfigError;
+
+    /// Parses `name=value`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || ConfigError::BadOverride(s.to_string());
+        let (name, value) = s.split_once('=').ok_or_else(bad)?;
+        let name = name.trim();
+        let value: f64 = value.trim().parse().map_err(|_| bad())?;
+        if name.is_empty() || !value.is_finite() {
+            return Err(bad());
+        }
+        Ok(Override {
+            name: name.to_string(),
+            value,
+        })
+    }
+}
+
+/// Everything that determines a study's numbers. Two runs with equal configurations give
+/// bit-identical results; a study directory can only be resumed with an equal one.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StudyConfig {
+    /// Models to simulate, by compiled-in name.
+    pub models: Vec<String>,
+    /// ISO 8608 road classes, as letters.
+    pub roads: Vec<String>,
+    /// Forward speeds, km/h.
+    pub speeds_kmh: Vec<f64>,
+    /// Road seeds (one road realisation per class and seed, shared by all models and speeds).
+    pub seeds: Vec<u64>,
+    /// Road length and period, m; each record drives exactly this distance.
+    pub length_m: f64,
+    /// Lower band limit of the road spectrum, cycles/m.
+    pub n_min: f64,
+    /// Upper band limit of the road spectrum, cycles/m.
+    pub n_max: f64,
+    /// Largest sample spacing of the generated profile, m.
+    pub dx_m: f64,
+    /// Left/right track model.
+    pub tracks: Tracks,
+    /// Integration step (RK4) or sample interval (DP45), s. Every step is recorded.
+    pub dt_s: f64,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// Fade-in time of the road, s.
+    pub ramp_s: f64,
+    /// Discarded transient from the start, s (includes the fade-in).
+    pub transient_s: f64,
+    /// Batches per record for the batch-means standard error.
+    pub batches: usize,
+    /// Runaway bound on every coordinate's distance from equilibrium, m or rad.
+    pub runaway_limit: f64,
+    /// Parameter overrides, applied in order.
+    pub overrides: Vec<Override>,
+    /// The reference model of ΔDLC (leaf springs).
+    pub leaf_model: String,
+    /// The compared model of ΔDLC (air springs).
+    pub air_model: String,
+    /// Axles reported in the ΔDLC tables and plots.
+    pub compare_axles: Vec<String>,
+    /// Version of vdyn that wrote the study.
+    pub version: String,
+}
+
+impl Default for StudyConfig {
+    /// The paper's study design (Section 5): both semi-trailer variants, fully loaded, roads
+    /// A-F, 20-100 km/h in steps of 10, axles 4-6; one road seed of 2000 m; RK4 at 1 ms.
+    fn default() -> Self {
+        StudyConfig {
+            models: vec![LEAF_MODEL.into(), AIR_MODEL.into()],
+            roads: ["A", "B", "C", "D", "E", "F"].map(String::from).to_vec(),
+            speeds_kmh: (2..=10).map(|k| f64::from(k) * 10.0).collect(),
+            seeds: vec![1],
+            length_m: DEFAULT_LENGTH_M,
+            n_min: BAND_N_MIN,
+            n_max: BAND_N_MAX,
+            dx_m: vdyn_road::DEFAULT_DX,
+            tracks: Tracks::Identical,
+            dt_s: DEFAULT_DT_S,
+            integrator: Integrator::Rk4,
+            ramp_s: DEFAULT_RAMP_S,
+            transient_s: DEFAULT_TRANSIENT_S,
+            batches: vdyn_dlc::DEFAULT_BATCHES,
+            runaway_limit: DEFAULT_RUNAWAY,
+            overrides: Vec::new(),
+            leaf_model: LEAF_MODEL.into(),
+            air_model: AIR_MODEL.into(),
+            compare_axles: ["4", "5", "6"].map(String::from).to_vec(),
+            version: crate::VERSION.into(),
+        }
+    }
+}
+
+/// Parse a road class letter.
+pub fn parse_road(s: &str) -> Result<RoadClass, ConfigError> {
+    s.parse()
+        .map_err(|_| ConfigError::UnknownRoad(s.to_string()))
+}
+
+/// Check that a model name is compiled in.
+pub fn check_model(name: &str) -> Result<(), ConfigError> {
+    if vdyn_kernels::MODEL_NAMES.contains(&name) {
+        Ok(())
+    } else {
+        Err(ConfigError::UnknownModel {
+            name: name.to_string(),
+            known: vdyn_kernels::MODEL_NAMES.join(", "),
+        })
+    }
+}
+
+/// `Ok(v)` when `v` is finite and positive.
+pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, ConfigError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(value)
+    } else {
+        Err(ConfigError::NotPositive { what, value })
+    }
+}
+
+/// `Ok(v)` when `v` is finite and not negative.
+pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64, ConfigError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(value)
+    } else {
+        Err(ConfigError::Negative { what, value })
+    }
+}
+
+fn no_duplicates<T: PartialEq + std::fmt::Display>(
+    what: &'static str,
+    items: &[T],
+) -> Result<(), ConfigError> {
+    for (i, a) in items.iter().enumerate() {
+        if items[..i].contains(a) {
+            return Err(ConfigError::Duplicate {
+                what,
+                value: a.to_string(),
+            });
+        }
+    }
+    Ok(())
+}
+
+impl StudyConfig {
+    /// Check every setting; on success the road classes are canonical upper-case letters.
+    pub fn validate(&mut self) -> Result<(), ConfigError> {
+        if self.models.is_empty() {
+            return Err(ConfigError::Empty("models"));
+        }
+        for m in &self.models {
+            check_model(m)?;
+        }
+        no_duplicates("model", &self.models)?;
+        if self.roads.is_empty() {
+            return Err(ConfigError::Empty("road classes"));
+        }
+        for r in &mut self.roads {
+            *r = parse_road(r)?.to_string();
+        }
+        no_duplicates("road class", &self.roads)?;
+        if self.speeds_kmh.is_empty() {
+            return Err(ConfigError::Empty("speeds"));
+        }
+        for &v in &self.speeds_kmh {
+            positive("speed (km/h)", v)?;
+        }
+        no_duplicates("speed", &self.speeds_kmh)?;
+        if self.seeds.is_empty() {
+            return Err(ConfigError::Empty("seeds"));
+        }
+        no_duplicates("seed", &self.seeds)?;
+        positive("road length (m)", self.length_m)?;
+        if let Tracks::Isotropic { track_width_m } = self.tracks {
+            positive("track width (m)", track_width_m)?;
+        }
+        // The road generator checks the band, spacing and length against each other.
+        self.road_spec(RoadClass::A, self.seeds[0]).sampling()?;
+        if self.batches < 2 {
+            return Err(ConfigError::Inconsistent(format!(
+                "at least 2 batches are needed for a standard error, got {}",
+                self.batches
+            )));
+        }
+        positive("runaway bound (m or rad)", self.runaway_limit)?;
+        if self.ramp_s > self.transient_s {
+            return Err(ConfigError::Inconsistent(format!(
+                "the road fade-in ({} s) must end within the discarded transient ({} s)",
+                self.ramp_s, self.transient_s
+            )));
+        }
+        for &v in &self.speeds_kmh {
+            self.sim_settings(v)?.validate()?;
+            let n = self.record_steps(v);
+            if n < 2 * self.batches as u64 {
+                return Err(ConfigError::Inconsistent(format!(
+                    "a {} m record at {v} km/h has {n} samples, fewer than 2 per batch for {} batches: \
+                     use a longer road or a smaller step",
+                    self.length_m, self.batches
+                )));
+            }
+        }
+        check_overrides(&self.models, &self.overrides)?;
+        if self.has_pair() {
+            for a in &self.compare_axles {
+                for m in [&self.leaf_model, &self.air_model] {
+                    if !crate::scenario::model_axles(m)?.iter().any(|x| x == a) {
+                        return Err(ConfigError::Inconsistent(format!(
+                            "model `{m}` has no axle `{a}` to compare"
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// True when both the leaf and the air model are simulated, so ΔDLC can be formed.
+    pub fn has_pair(&self) -> bool {
+        self.leaf_model != self.air_model
+            && self.models.contains(&self.leaf_model)
+            && self.models.contains(&self.air_model)
+    }
+
+    /// The road of class `class` and seed `seed`.
+    pub fn road_spec(&self, class: RoadClass, seed: u64) -> RoadSpec {
+        RoadSpec {
+            class,
+            length_m: self.length_m,
+            n_min: self.n_min,
+            n_max: self.n_max,
+            dx: self.dx_m,
+            seed,
+            tracks: self.tracks.model(),
+        }
+    }
+
+    /// Recorded time at `speed_kmh`: one road period, `L/v`, s.
+    pub fn record_s(&self, speed_kmh: f64) -> f64 {
+        self.length_m / (speed_kmh / 3.6)
+    }
+
+    /// Recorded samples at `speed_kmh`.
+    pub fn record_steps(&self, speed_kmh: f64) -> u64 {
+        (self.record_s(speed_kmh) / self.dt_s).round() as u64
+    }
+
+    /// Simulation settings of one scenario at `speed_kmh`.
+    pub fn sim_settings(&self, speed_kmh: f64) -> Result<SimSettings, ConfigError> {
+        let s = SimSettings {
+            dt: self.dt_s,
+            integrator: self.integrator,
+            ramp_s: self.ramp_s,
+            transient_s: self.transient_s,
+            record_s: self.record_s(speed_kmh),
+            runaway_limit: self.runaway_limit,
+        };
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// The first setting in which `other` differs from `self`: `(name, self's value,
+    /// other's value)` as JSON text, or `None` when they are equal.
+    pub fn first_difference(&self, other: &StudyConfig) -> Option<(String, String, String)> {
+        let a = serde_json::to_value(self).ok()?;
+        let b = serde_json::to_value(other).ok()?;
+        let (serde_json::Value::Object(a), serde_json::Value::Object(b)) = (a, b) else {
+            return None;
+        };
+        for (k, va) in &a {
+            let vb = b.get(k).cloned().unwrap_or(serde_json::Value::Null);
+            if *va != vb {
+                return Some((k.clone(), va.to_string(), vb.to_string()));
+            }
+        }
+        b.keys()
+            .find(|k| !a.contains_key(*k))
+            .map(|k| (k.clone(), "null".into(), b[k].to_string()))
+    }
+}

@@ -1,0 +1,231 @@
+//! The study engine: every missing scenario in parallel, each written to the journal as
+//! soon as it is done, so an interrupted study resumes where it stopped.
+//!
+//! Files in the study directory: `study.json` (the configuration; resuming with a different
+//! one is an error) and `scenarios.jsonl` (one line per finished or failed scenario, in
+//! completion order). Results are always re-read from the journal and put in the canonical
+//! scenario order, so they are bit-identical whatever the thread count or interruption
+//! history: each scenario is computed by one thread alone, from its key and the
+//! configuration only.
+
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use rayon::prelude::*;
+
+use crate::config::StudyConfig;
+use crate::error::StudyError;
+use crate::journal::{self, Journal};
+use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
+use crate::scenario::{run_scenario, scenarios, ScenarioKey};
+
+/// Name of the configuration file in a study directory.
+pub const STUDY_FILE: &str = "study.json";
+/// Name of the journal in a study directory.
+pub const JOURNAL_FILE: &str = "scenarios.jsonl";
+
+/// How to run a study.
+#[derive(Debug, Default)]
+pub struct RunOptions<'a> {
+    /// Worker threads (`None`: one per CPU).
+    pub threads: Option<usize>,
+    /// Discard any previous results in the directory.
+    pub fresh: bool,
+    /// Compute at most this many new scenarios (the first ones missing, in canonical order).
+    pub limit: Option<usize>,
+    /// Set to stop starting new scenarios (running ones finish and are written).
+    pub cancel: Option<&'a AtomicBool>,
+}
+
+/// Observer of a running study (called from worker threads).
+pub trait Progress: Sync {
+    /// Before the work starts: scenarios in total, and how many are already done.
+    fn start(&self, _total: usize, _done: usize) {}
+    /// A scenario finished (`error` is `None` on success).
+    fn finished(&self, _key: &ScenarioKey, _error: Option<&str>) {}
+}
+
+/// A [`Progress`] that does nothing.
+pub struct Quiet;
+impl Progress for Quiet {}
+
+/// The results of a study, in canonical scenario order.
+#[derive(Debug)]
+pub struct Outcome {
+    /// The study directory.
+    pub dir: PathBuf,
+    /// The configuration (validated).
+    pub config: StudyConfig,
+    /// Finished scenarios.
+    pub records: Vec<ScenarioRecord>,
+    /// Failed scenarios.
+    pub failures: Vec<FailureRecord>,
+    /// Scenarios not done (interrupted, cancelled or beyond the limit).
+    pub missing: Vec<ScenarioKey>,
+    /// Scenarios computed by this run.
+    pub computed: usize,
+    /// Scenarios found done in the journal.
+    pub reused: usize,
+    /// Journal lines that were ignored (unreadable, or an unterminated last line).
+    pub ignored_lines: usize,
+}
+
+impl Outcome {
+    /// True when every scenario finished.
+    pub fn complete(&self) -> bool {
+        self.failures.is_empty() && self.missing.is_empty()
+    }
+}
+
+/// Write `study.json`, or check that the stored one equals `config`.
+fn prepare_dir(dir: &Path, config: &StudyConfig, fresh: bool) -> Result<(), StudyError> {
+    std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
+    let study = dir.join(STUDY_FILE);
+    let journal = dir.join(JOURNAL_FILE);
+    if fresh {
+        for f in [&study, &journal] {
+            match std::fs::remove_file(f) {
+                Ok(()) => {}
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+                Err(e) => return Err(StudyError::io(f, e)),
+            }
+        }
+    }
+    match std::fs::read_to_string(&study) {
+        Ok(text) => {
+            let stored: StudyConfig =
+                serde_json::from_str(&text).map_err(|e| StudyError::BadStudyFile {
+                    path: study.clone(),
+                    reason: e.to_string(),
+                })?;
+            if let Some((setting, stored, requested)) = stored.first_difference(config) {
+                return Err(StudyError::Mismatch {
+                    dir: dir.to_path_buf(),
+                    setting,
+                    stored,
+                    requested,
+                });
+            }
+            Ok(())
+        }
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            if journal.exists() {
+                // A journal without its configuration cannot be trusted.
+                std::fs::remove_file(&journal).map_err(|e| StudyError::io(&journal, e))?;
+            }
+            let text = serde_json::to_string_pretty(config)
+                .map_err(|e| StudyError::io(&study, std::io::Error::other(e)))?;
+            std::fs::write(&study, text + "\n").map_err(|e| StudyError::io(&study, e))
+        }
+        Err(e) => Err(StudyError::io(&study, e)),
+    }
+}
+
+/// The journal's lines by scenario id (first line wins).
+fn load_done(path: &Path) -> Result<(HashMap<String, JournalLine>, usize), StudyError> {
+    let loaded = journal::read(path)?;
+    let ignored = loaded.unreadable + usize::from(loaded.truncated_tail);
+    let mut done = HashMap::new();
+    for l in loaded.lines {
+        done.entry(l.key().id()).or_insert(l);
+    }
+    Ok((done, ignored))
+}
+
+/// Run (or resume) the study `config` in `dir`.
+pub fn run(
+    dir: &Path,
+    config: &StudyConfig,
+    opts: &RunOptions<'_>,
+    progress: &dyn Progress,
+) -> Result<Outcome, StudyError> {
+    let mut config = config.clone();
+    config.validate()?;
+    prepare_dir(dir, &config, opts.fresh)?;
+    let journal_path = dir.join(JOURNAL_FILE);
+    let (done, ignored_lines) = load_done(&journal_path)?;
+    let all = scenarios(&config);
+    let mut missing: Vec<&ScenarioKey> =
+        all.iter().filter(|k| !done.contains_key(&k.id())).collect();
+    let reused = all.len() - missing.len();
+    if let Some(n) = opts.limit {
+        missing.truncate(n);
+    }
+    progress.start(reused + missing.len(), reused);
+    let journal = Journal::open(&journal_path)?;
+    let write_error: Mutex<Option<StudyError>> = Mutex::new(None);
+    let stop = AtomicBool::new(false);
+    let computed = AtomicUsize::new(0);
+    let work = || {
+        missing.par_iter().with_max_len(1).for_each(|key| {
+            let cancelled = opts.cancel.is_some_and(|c| c.load(Ordering::SeqCst));
+            if cancelled || stop.load(Ordering::SeqCst) {
+                return;
+            }
+            let line = match run_scenario(&config, key) {
+                Ok(r) => JournalLine::Done(r),
+                Err(e) => JournalLine::Failed(FailureRecord {
+                    key: (*key).clone(),
+                    error: e.source.to_string(),
+                }),
+            };
+            if let Err(e) = journal.append(&line) {
+                stop.store(true, Ordering::SeqCst);
+                let mut slot = write_error
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                slot.get_or_insert(e);
+                return;
+            }
+            computed.fetch_add(1, Ordering::SeqCst);
+            let err = match &line {
+                JournalLine::Failed(f) => Some(f.error.as_str()),
+                JournalLine::Done(_) => None,
+            };
+            progress.finished(key, err);
+        });
+    };
+    match opts.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| StudyError::ThreadPool {
+                threads: n,
+                reason: e.to_string(),
+            })?
+            .install(work),
+        None => work(),
+    }
+    drop(journal);
+    if let Some(e) = write_error
+        .into_inner()
+        .unwrap_or_else(std::sync::PoisonError::into_inner)
+    {
+        return Err(e);
+    }
+    // Re-read everything from the journal: the results do not depend on which run
+    // computed them.
+    let (done, _) = load_done(&journal_path)?;
+    let mut records = Vec::new();
+    let mut failures = Vec::new();
+    let mut still_missing = Vec::new();
+    for k in all {
+        match done.get(&k.id()) {
+            Some(JournalLine::Done(r)) => records.push(r.clone()),
+            Some(JournalLine::Failed(f)) => failures.push(f.clone()),
+            None => still_missing.push(k),
+        }
+    }
+    Ok(Outcome {
+        dir: dir.to_path_buf(),
+        config,
+        records,
+        failures,
+        missing: still_missing,
+        computed: computed.into_inner(),
+        reused,
+        ignored_lines,
+    })
+}

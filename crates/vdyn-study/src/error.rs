@@ -1,0 +1,209 @@
+//! Errors: invalid settings, a failed simulation, a failed scenario, a failed study.
+
+use std::path::PathBuf;
+
+use thiserror::Error;
+
+use crate::ScenarioKey;
+
+/// An invalid study or simulation setting. Every message names the setting.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ConfigError {
+    /// A model name that is not compiled in.
+    #[error("unknown model `{name}` (compiled-in models: {known})")]
+    UnknownModel {
+        /// The name given.
+        name: String,
+        /// The compiled-in names, comma separated.
+        known: String,
+    },
+    /// A road class name that is not A..H.
+    #[error("unknown road class `{0}` (ISO 8608 classes are A to H)")]
+    UnknownRoad(String),
+    /// A parameter that none of the study's models has.
+    #[error("unknown parameter `{name}`: none of the models ({models}) has it")]
+    UnknownParam {
+        /// Parameter name.
+        name: String,
+        /// The models searched, comma separated.
+        models: String,
+    },
+    /// A parameter override that a model refused.
+    #[error("cannot set `{name}` = {value} in model `{model}`: {reason}")]
+    BadParam {
+        /// Model name.
+        model: String,
+        /// Parameter name.
+        name: String,
+        /// Requested value.
+        value: f64,
+        /// Why the model refused it.
+        reason: String,
+    },
+    /// A `name=value` override that does not parse.
+    #[error("bad parameter override `{0}`: expected name=value with a finite number")]
+    BadOverride(String),
+    /// A value that must be finite and positive is not.
+    #[error("{what} must be positive, got {value}")]
+    NotPositive {
+        /// What the value is (with its unit).
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A value that must be finite and non-negative is not.
+    #[error("{what} must be zero or positive, got {value}")]
+    Negative {
+        /// What the value is (with its unit).
+        what: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// A list that must not be empty is.
+    #[error("the list of {0} is empty")]
+    Empty(&'static str),
+    /// A list holds the same entry twice.
+    #[error("{what} `{value}` is listed twice")]
+    Duplicate {
+        /// What the list holds.
+        what: &'static str,
+        /// The repeated entry.
+        value: String,
+    },
+    /// Two settings contradict each other.
+    #[error("{0}")]
+    Inconsistent(String),
+    /// The road specification is invalid.
+    #[error("invalid road: {0}")]
+    Road(#[from] vdyn_road::RoadError),
+    /// The integrator settings are invalid.
+    #[error("invalid integrator setting: {0}")]
+    Integrator(#[from] vdyn_integrate::IntegrateError),
+}
+
+/// Why one simulation run failed.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SimError {
+    /// The model has no finite static equilibrium with these parameters.
+    #[error("the model has no finite static equilibrium")]
+    NoEquilibrium,
+    /// The road source fills a different number of channels than the model has.
+    #[error("the road has {road} channels but the model has {model}")]
+    Channels {
+        /// Channels of the road source.
+        road: usize,
+        /// Road channels of the model.
+        model: usize,
+    },
+    /// A state component became NaN or infinite.
+    #[error("diverged at t = {t:.4} s: {component} is not finite")]
+    NonFinite {
+        /// Model time, s.
+        t: f64,
+        /// The state component.
+        component: String,
+    },
+    /// A coordinate moved further from the equilibrium than the runaway bound.
+    #[error(
+        "diverged at t = {t:.4} s: {coordinate} is {deviation:.3} (m or rad) from its equilibrium, beyond the runaway bound {limit} (--runaway)"
+    )]
+    Runaway {
+        /// Model time, s.
+        t: f64,
+        /// The coordinate.
+        coordinate: String,
+        /// Its distance from the equilibrium (m or rad).
+        deviation: f64,
+        /// The bound (m or rad).
+        limit: f64,
+    },
+    /// A recorded quantity is not finite although the state is.
+    #[error("non-finite result: {0}")]
+    NonFiniteResult(String),
+    /// The integrator stopped.
+    #[error("integration failed: {0}")]
+    Integrate(#[from] vdyn_integrate::IntegrateError),
+    /// The DLC statistics could not be formed.
+    #[error("DLC statistics: {0}")]
+    Dlc(#[from] vdyn_dlc::DlcError),
+    /// The settings or the road are invalid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+}
+
+/// A failed scenario: which one, and why.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("{key}: {source}")]
+pub struct ScenarioError {
+    /// The scenario.
+    pub key: ScenarioKey,
+    /// What went wrong.
+    pub source: Box<SimError>,
+}
+
+impl ScenarioError {
+    /// Scenario `key` failed with `source`.
+    pub fn new(key: ScenarioKey, source: SimError) -> Self {
+        ScenarioError {
+            key,
+            source: Box::new(source),
+        }
+    }
+}
+
+/// Why a study could not run or write its results.
+#[derive(Debug, Error)]
+pub enum StudyError {
+    /// The configuration is invalid.
+    #[error(transparent)]
+    Config(#[from] ConfigError),
+    /// A file could not be read or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file or directory.
+        path: PathBuf,
+        /// The system error.
+        source: std::io::Error,
+    },
+    /// The output directory holds a study with a different configuration.
+    #[error(
+        "{} holds a study with a different configuration: `{setting}` was {stored}, this run asks for {requested}. Use --fresh to start over, or another output directory",
+        dir.display()
+    )]
+    Mismatch {
+        /// The study directory.
+        dir: PathBuf,
+        /// The first differing setting.
+        setting: String,
+        /// Its stored value (JSON).
+        stored: String,
+        /// Its requested value (JSON).
+        requested: String,
+    },
+    /// `study.json` exists but cannot be read as a study configuration.
+    #[error("{} is not a valid study configuration ({reason}); use --fresh to start over", path.display())]
+    BadStudyFile {
+        /// The file.
+        path: PathBuf,
+        /// The parse error.
+        reason: String,
+    },
+    /// The worker thread pool could not be built.
+    #[error("cannot start {threads} worker threads: {reason}")]
+    ThreadPool {
+        /// Threads asked for.
+        threads: usize,
+        /// The reason.
+        reason: String,
+    },
+}
+
+impl StudyError {
+    /// An I/O error on `path`.
+    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+        StudyError::Io {
+            path: path.into(),
+            source,
+        }
+    }
+}

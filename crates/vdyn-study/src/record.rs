@@ -1,0 +1,54 @@
+//! Result records: one JSON line per finished scenario in `scenarios.jsonl`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::meter::AxleResult;
+use crate::scenario::ScenarioKey;
+
+/// The results of one finished scenario.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScenarioRecord {
+    /// The scenario.
+    pub key: ScenarioKey,
+    /// Recorded samples.
+    pub samples: u64,
+    /// Per axle, in the model's axle order.
+    pub axles: Vec<AxleResult>,
+}
+
+impl ScenarioRecord {
+    /// The results of axle `name`.
+    pub fn axle(&self, name: &str) -> Option<&AxleResult> {
+        self.axles.iter().find(|a| a.axle == name)
+    }
+}
+
+/// A scenario that failed (it is not recomputed on resume: the same configuration fails
+/// the same way).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FailureRecord {
+    /// The scenario.
+    pub key: ScenarioKey,
+    /// What went wrong.
+    pub error: String,
+}
+
+/// One line of the journal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum JournalLine {
+    /// A finished scenario.
+    Done(ScenarioRecord),
+    /// A failed scenario.
+    Failed(FailureRecord),
+}
+
+impl JournalLine {
+    /// The scenario of the line.
+    pub fn key(&self) -> &ScenarioKey {
+        match self {
+            JournalLine::Done(r) => &r.key,
+            JournalLine::Failed(f) => &f.key,
+        }
+    }
+}

@@ -1,0 +1,280 @@
+//! `report.md`: the study settings, the ΔDLC tables of the paper's Section 5 (one per
+//! compared axle: speed × road, with per-road and per-axle averages), per-axle averages,
+//! DLC ranges per road class, and any failures.
+
+use std::fmt::Write as _;
+
+use crate::config::{StudyConfig, Tracks};
+use crate::delta::{DeltaRow, DlcRow};
+use crate::engine::Outcome;
+use crate::modal::Decay;
+use crate::simulate::Integrator;
+
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+fn median(v: &[f64]) -> Option<f64> {
+    let mut v = v.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(v[n / 2]),
+        _ => Some(0.5 * (v[n / 2 - 1] + v[n / 2])),
+    }
+}
+
+fn list<T: std::fmt::Display>(v: &[T]) -> String {
+    v.iter()
+        .map(ToString::to_string)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn opt(v: Option<f64>, prec: usize) -> String {
+    v.map_or_else(|| "–".to_string(), |x| format!("{x:.prec$}"))
+}
+
+fn settings(s: &mut String, c: &StudyConfig, decays: &[Decay]) {
+    let tracks = match c.tracks {
+        Tracks::Identical => "identical left and right".to_string(),
+        Tracks::Independent => "independent left and right".to_string(),
+        Tracks::Isotropic { track_width_m } => {
+            format!("isotropic road, wheel paths {track_width_m} m apart")
+        }
+    };
+    let integrator = match c.integrator {
+        Integrator::Rk4 => format!("RK4, fixed step {} ms", c.dt_s * 1e3),
+        Integrator::Dp45 { rtol, atol } => format!(
+            "Dormand–Prince 5(4), rtol {rtol:e}, atol {atol:e}, sampled every {} ms",
+            c.dt_s * 1e3
+        ),
+    };
+    let (vmin, vmax) = c
+        .speeds_kmh
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(a, b), &v| (a.min(v), b.max(v)));
+    let overrides = if c.overrides.is_empty() {
+        "none (spec defaults)".to_string()
+    } else {
+        c.overrides
+            .iter()
+            .map(|o| format!("`{}` = {}", o.name, o.value))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let _ = writeln!(s, "## Settings\n\n| setting | value |\n| --- | --- |");
+    let _ = writeln!(
+        s,
+        "| models | {} |",
+        c.models
+            .iter()
+            .map(|m| format!("`{m}`"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "| road classes | {} (ISO 8608, waviness 2), band {}–{} cycles/m, {tracks} tracks |",
+        list(&c.roads),
+        c.n_min,
+        c.n_max
+    );
+    let _ = writeln!(s, "| speeds | {} km/h |", list(&c.speeds_kmh));
+    let _ = writeln!(s, "| road seeds | {} (one realisation per class and seed, shared by both models and all speeds) |", list(&c.seeds));
+    let _ = writeln!(
+        s,
+        "| road length | {} m, also the profile's period: each record drives it exactly once ({:.1}–{:.1} s) |",
+        c.length_m,
+        c.record_s(vmax),
+        c.record_s(vmin)
+    );
+    let _ = writeln!(s, "| integrator | {integrator}; every step recorded |");
+    let _ = writeln!(
+        s,
+        "| transient | first {} s discarded; road faded in over the first {} s |",
+        c.transient_s, c.ramp_s
+    );
+    for d in decays {
+        let _ = writeln!(
+            s,
+            "| slowest mode, `{}` | {:.3} Hz, ζ = {:.4} ({}): decay time {:.2} s, transient = {:.1} decay times |",
+            d.model,
+            d.natural_hz,
+            d.damping_ratio,
+            d.dominant,
+            d.tau_s,
+            c.transient_s / d.tau_s
+        );
+    }
+    let _ = writeln!(s, "| parameter overrides | {overrides} |");
+    let _ = writeln!(
+        s,
+        "| DLC | standard deviation of the axle's tire force (sum of its wheels) / static axle load from the equilibrium |"
+    );
+    let _ = writeln!(
+        s,
+        "| uncertainty (± one standard error) | {} |",
+        crate::delta::uncertainty_method(c.seeds.len(), c.batches)
+    );
+    let _ = writeln!(s, "| vdyn | {} |\n", c.version);
+}
+
+fn delta_table(s: &mut String, c: &StudyConfig, axle: &str, rows: &[DeltaRow]) -> Option<f64> {
+    let rows: Vec<&DeltaRow> = rows.iter().filter(|r| r.axle == axle).collect();
+    let cell = |road: &str, v: f64| rows.iter().find(|r| r.road == road && r.speed_kmh == v);
+    let _ = writeln!(s, "### Axle {axle}: ΔDLC (%)\n");
+    let _ = writeln!(s, "| speed (km/h) | {} |", c.roads.join(" | "));
+    let _ = writeln!(s, "| ---: |{}", " ---: |".repeat(c.roads.len()));
+    for &v in &c.speeds_kmh {
+        let cells: Vec<String> = c
+            .roads
+            .iter()
+            .map(|r| opt(cell(r, v).map(|x| x.delta_pct), 1))
+            .collect();
+        let _ = writeln!(s, "| {v} | {} |", cells.join(" | "));
+    }
+    let road_means: Vec<String> = c
+        .roads
+        .iter()
+        .map(|r| {
+            let v: Vec<f64> = rows
+                .iter()
+                .filter(|x| &x.road == r)
+                .map(|x| x.delta_pct)
+                .collect();
+            opt(mean(&v), 1)
+        })
+        .collect();
+    let _ = writeln!(s, "| **mean** | {} |", road_means.join(" | "));
+    let all: Vec<f64> = rows.iter().map(|x| x.delta_pct).collect();
+    let se: Vec<f64> = rows.iter().map(|x| x.delta_stderr_pct).collect();
+    let avg = mean(&all);
+    let _ = writeln!(
+        s,
+        "\nAverage over the table (axle {axle}): **{} %**. Standard error of an entry: median ± {}, largest ± {} percentage points.\n",
+        opt(avg, 1),
+        opt(median(&se), 2),
+        opt(se.iter().copied().reduce(f64::max), 2)
+    );
+    avg
+}
+
+fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow]) {
+    let _ = writeln!(
+        s,
+        "## DLC ranges per road class (axles {}, every finished speed)\n",
+        c.compare_axles.join(", ")
+    );
+    let models: Vec<&String> = if c.has_pair() {
+        vec![&c.leaf_model, &c.air_model]
+    } else {
+        c.models.iter().collect()
+    };
+    let _ = write!(s, "| road |");
+    for m in &models {
+        let _ = write!(
+            s,
+            " `{m}` DLC | lift-off, max | rel. stderr, median | speeds |"
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n| --- |{}",
+        " ---: | ---: | ---: | ---: |".repeat(models.len())
+    );
+    for r in &c.roads {
+        let _ = write!(s, "| {r} |");
+        for m in &models {
+            let sel: Vec<&DlcRow> = rows
+                .iter()
+                .filter(|x| &x.model == *m && &x.road == r && c.compare_axles.contains(&x.axle))
+                .collect();
+            let d: Vec<f64> = sel.iter().map(|x| x.dlc).collect();
+            let lo = d.iter().copied().reduce(f64::min);
+            let hi = d.iter().copied().reduce(f64::max);
+            let lift = sel.iter().map(|x| x.liftoff_fraction).reduce(f64::max);
+            let rel: Vec<f64> = sel.iter().map(|x| x.dlc_stderr / x.dlc).collect();
+            let speeds = c
+                .speeds_kmh
+                .iter()
+                .filter(|&&v| sel.iter().any(|x| x.speed_kmh == v))
+                .count();
+            let range = match (lo, hi) {
+                (Some(a), Some(b)) => format!("{a:.4}–{b:.4}"),
+                _ => "–".into(),
+            };
+            let lift = lift.map_or_else(|| "–".into(), |x| format!("{:.2} %", 100.0 * x));
+            let rel = median(&rel).map_or_else(|| "–".into(), |x| format!("{:.1} %", 100.0 * x));
+            let _ = write!(s, " {range} | {lift} | {rel} | {speeds} |");
+        }
+        let _ = writeln!(s);
+    }
+    let gap = rows
+        .iter()
+        .map(|x| ((x.dlc_rms - x.dlc) / x.dlc).abs())
+        .fold(0.0_f64, f64::max);
+    let _ = writeln!(
+        s,
+        "\nLift-off: fraction of recorded samples in which any wheel of the axle has zero contact \
+         force. rel. stderr: batch-means standard error over the DLC. The paper's RMS form of \
+         Eqs. 22–23, rms(F − F_static)/F_static, differs from the reported standard deviation by \
+         at most {:.3} % of the DLC here.\n",
+        100.0 * gap
+    );
+}
+
+/// The text of `report.md`.
+pub fn report_md(o: &Outcome, dlc: &[DlcRow], delta: &[DeltaRow], decays: &[Decay]) -> String {
+    let c = &o.config;
+    let mut s = String::new();
+    let _ = writeln!(s, "# Dynamic load coefficient: leaf vs air suspension\n");
+    let _ = writeln!(
+        s,
+        "The paper's study (Ha et al. 2022, Section 5) computed by vdyn: ΔDLC = (DLC_leaf − DLC_air)/DLC_leaf · 100 \
+         (Eq. 24) of the semi-trailer axles, where DLC is the **standard deviation** of the axle's tire force over its \
+         static load. Positive ΔDLC: the air suspension loads the road less. {} of {} scenarios finished.\n",
+        o.records.len(),
+        o.records.len() + o.failures.len() + o.missing.len()
+    );
+    settings(&mut s, c, decays);
+    if c.has_pair() {
+        let _ = writeln!(
+            s,
+            "## ΔDLC per axle (`{}` vs `{}`)\n",
+            c.leaf_model, c.air_model
+        );
+        let mut avgs = Vec::new();
+        for a in &c.compare_axles {
+            avgs.push((a.clone(), delta_table(&mut s, c, a, delta)));
+        }
+        let _ = writeln!(
+            s,
+            "### Averages per axle\n\n| axle | mean ΔDLC (%) |\n| --- | ---: |"
+        );
+        for (a, v) in &avgs {
+            let _ = writeln!(s, "| {a} | {} |", opt(*v, 1));
+        }
+        let all: Vec<f64> = delta.iter().map(|x| x.delta_pct).collect();
+        let _ = writeln!(s, "| all | {} |\n", opt(mean(&all), 1));
+    } else {
+        let _ = writeln!(
+            s,
+            "No ΔDLC: the study does not contain both `{}` and `{}`.\n",
+            c.leaf_model, c.air_model
+        );
+    }
+    dlc_ranges(&mut s, c, dlc);
+    if !o.failures.is_empty() || !o.missing.is_empty() {
+        let _ = writeln!(s, "## Not in the tables\n");
+        for f in &o.failures {
+            let _ = writeln!(s, "- failed: {}: {}", f.key, f.error);
+        }
+        for k in &o.missing {
+            let _ = writeln!(s, "- not computed yet: {k}");
+        }
+        let _ = writeln!(s);
+    }
+    s
+}

@@ -1,0 +1,290 @@
+//! The simulation core: one run of any [`Model`] on any [`RoadSource`].
+//!
+//! The run starts at `M::equilibrium(p)` at `t = 0` with the road faded in over `ramp_s`
+//! (heights times `r(t) = ½(1 − cos(πt/ramp_s))`, rates `r·ḣ + ṙ·h`), integrates with a
+//! fixed step (RK4) or to a fixed sample grid (DP45), discards `transient_s`, then hands
+//! every step of the next `record_s` to a [`Recorder`]. After every step the state is
+//! checked: a non-finite component or a coordinate further than `runaway_limit` from the
+//! equilibrium stops the run with the time and the coordinate named. The step loop does
+//! not allocate.
+
+use core::f64::consts::PI;
+
+use serde::{Deserialize, Serialize};
+use vdyn_integrate::{DormandPrince45, IntegrateError, Options, Rk4};
+use vdyn_model::{Model, Vector};
+
+use crate::config::{non_negative, positive};
+use crate::error::{ConfigError, SimError};
+use crate::source::RoadSource;
+
+/// The time integrator.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Integrator {
+    /// Classical RK4 with the fixed step `dt`.
+    #[default]
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4), landing on every multiple of `dt`.
+    Dp45 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance (m, rad, m/s, rad/s).
+        atol: f64,
+    },
+}
+
+/// Timing of one run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimSettings {
+    /// Step (RK4) or sample interval (DP45), s.
+    pub dt: f64,
+    /// Integrator.
+    pub integrator: Integrator,
+    /// Fade-in time of the road, s (0: none).
+    pub ramp_s: f64,
+    /// Discarded time from the start, s.
+    pub transient_s: f64,
+    /// Recorded time after the transient, s.
+    pub record_s: f64,
+    /// Runaway bound on each coordinate's distance from equilibrium, m or rad.
+    pub runaway_limit: f64,
+}
+
+impl SimSettings {
+    /// Check the settings.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        positive("time step dt (s)", self.dt)?;
+        non_negative("road fade-in time (s)", self.ramp_s)?;
+        non_negative("transient (s)", self.transient_s)?;
+        positive("recorded time (s)", self.record_s)?;
+        positive("runaway bound", self.runaway_limit)?;
+        if self.record_steps() == 0 {
+            return Err(ConfigError::Inconsistent(format!(
+                "the recorded time {} s is shorter than one step {} s",
+                self.record_s, self.dt
+            )));
+        }
+        if let Integrator::Dp45 { rtol, atol } = self.integrator {
+            Options::with_tolerances(rtol, atol).validate()?;
+        }
+        Ok(())
+    }
+
+    /// Steps in the discarded transient.
+    pub fn transient_steps(&self) -> u64 {
+        (self.transient_s / self.dt).round() as u64
+    }
+
+    /// Recorded steps.
+    pub fn record_steps(&self) -> u64 {
+        (self.record_s / self.dt).round() as u64
+    }
+}
+
+/// Receives every recorded step.
+pub trait Recorder<M: Model> {
+    /// One recorded step: time, state, road input and outputs at that time. Must not
+    /// allocate in steady operation.
+    fn record(&mut self, t: f64, x: &M::State, u: &M::Input, y: &M::Output);
+}
+
+/// Work done by a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RunStats {
+    /// Sample intervals integrated (transient and record).
+    pub steps: u64,
+    /// Recorded samples.
+    pub samples: u64,
+    /// Right-hand-side evaluations.
+    pub rhs_evals: u64,
+}
+
+/// The fade-in factor `r(t)` and its rate.
+#[inline]
+pub fn ramp(t: f64, ramp_s: f64) -> (f64, f64) {
+    if ramp_s <= 0.0 || t >= ramp_s {
+        (1.0, 0.0)
+    } else if t <= 0.0 {
+        (0.0, 0.0)
+    } else {
+        let w = PI / ramp_s;
+        (0.5 * (1.0 - (w * t).cos()), 0.5 * w * (w * t).sin())
+    }
+}
+
+/// The road input with fade-in, cached for the last time asked (RK4 asks twice at the
+/// midpoint, and the outputs ask at the end of the step).
+struct Drive<'a, M: Model, R: ?Sized> {
+    road: &'a R,
+    ramp_s: f64,
+    t: f64,
+    u: M::Input,
+}
+
+impl<M: Model, R: RoadSource + ?Sized> Drive<'_, M, R> {
+    #[inline]
+    fn input(&mut self, t: f64) -> &M::Input {
+        if t.to_bits() != self.t.to_bits() {
+            self.t = t;
+            let u = self.u.as_mut();
+            self.road.fill(t, u);
+            let (r, rdot) = ramp(t, self.ramp_s);
+            if r != 1.0 {
+                let (h, hd) = u.split_at_mut(M::N_ROAD);
+                for (h, hd) in h.iter_mut().zip(hd.iter_mut()) {
+                    *hd = r * *hd + rdot * *h;
+                    *h *= r;
+                }
+            }
+        }
+        &self.u
+    }
+}
+
+/// The state check after every step.
+#[inline]
+fn check<M: Model>(t: f64, x: &M::State, x_eq: &M::State, limit: f64) -> Result<(), SimError> {
+    let (x, x_eq) = (x.as_ref(), x_eq.as_ref());
+    let mut worst = 0.0_f64;
+    let mut finite = true;
+    for (a, b) in x.iter().zip(x_eq).take(M::N_COORD) {
+        let d = (a - b).abs();
+        finite &= d.is_finite();
+        worst = worst.max(d);
+    }
+    for v in &x[M::N_COORD..] {
+        finite &= v.is_finite();
+    }
+    if finite && worst <= limit {
+        return Ok(());
+    }
+    Err(state_error::<M>(t, x, x_eq, limit))
+}
+
+#[cold]
+fn state_error<M: Model>(t: f64, x: &[f64], x_eq: &[f64], limit: f64) -> SimError {
+    let names = M::coordinate_names();
+    if let Some(i) = x.iter().position(|v| !v.is_finite()) {
+        let n = names.get(i % M::N_COORD).copied().unwrap_or("?");
+        let component = if i < M::N_COORD {
+            format!("coordinate {n}")
+        } else {
+            format!("rate of {n}")
+        };
+        return SimError::NonFinite { t, component };
+    }
+    let (i, d) = x
+        .iter()
+        .zip(x_eq)
+        .take(M::N_COORD)
+        .map(|(a, b)| (a - b).abs())
+        .enumerate()
+        .fold((0, 0.0), |acc, (i, d)| if d > acc.1 { (i, d) } else { acc });
+    SimError::Runaway {
+        t,
+        coordinate: names.get(i).copied().unwrap_or("?").to_string(),
+        deviation: d,
+        limit,
+    }
+}
+
+enum Stepper<S: Vector> {
+    Rk4(Rk4),
+    Dp45(Box<DormandPrince45<S>>),
+}
+
+/// Simulate `M` with parameters `p` on `road`: see the module documentation. Returns the
+/// work done; the recorder holds the results.
+pub fn simulate<M, R, O>(
+    p: &M::Params,
+    road: &R,
+    s: &SimSettings,
+    recorder: &mut O,
+) -> Result<RunStats, SimError>
+where
+    M: Model,
+    R: RoadSource + ?Sized,
+    O: Recorder<M> + ?Sized,
+{
+    s.validate()?;
+    if road.channels() != M::N_ROAD {
+        return Err(SimError::Channels {
+            road: road.channels(),
+            model: M::N_ROAD,
+        });
+    }
+    let x_eq = M::equilibrium(p);
+    if x_eq.as_ref().iter().any(|v| !v.is_finite()) {
+        return Err(SimError::NoEquilibrium);
+    }
+    let mut stepper = match s.integrator {
+        Integrator::Rk4 => Stepper::Rk4(Rk4::new()),
+        Integrator::Dp45 { rtol, atol } => Stepper::Dp45(Box::new(DormandPrince45::new(
+            Options::with_tolerances(rtol, atol),
+        )?)),
+    };
+    let mut drive = Drive::<M, R> {
+        road,
+        ramp_s: s.ramp_s,
+        t: f64::NAN,
+        u: M::Input::zeros(),
+    };
+    let (k0, n) = (s.transient_steps(), s.record_steps());
+    let dt = s.dt;
+    let mut x = x_eq;
+    let mut y = M::Output::zeros();
+    let mut stats = RunStats::default();
+    let mut t_dp = 0.0;
+    for k in 1..=k0 + n {
+        let t = k as f64 * dt;
+        match &mut stepper {
+            Stepper::Rk4(rk) => {
+                rk.step(
+                    |t, x, dx| M::derivatives(t, x, drive.input(t), p, dx),
+                    (k - 1) as f64 * dt,
+                    &mut x,
+                    dt,
+                );
+                stats.rhs_evals += 4;
+            }
+            Stepper::Dp45(dp) => {
+                let st = dp
+                    .advance_to(
+                        |t, x, dx| M::derivatives(t, x, drive.input(t), p, dx),
+                        &mut t_dp,
+                        &mut x,
+                        t,
+                    )
+                    .map_err(|e| integrate_error::<M>(e, &x, &x_eq, s.runaway_limit))?;
+                stats.rhs_evals += st.rhs_evals;
+            }
+        }
+        stats.steps += 1;
+        check::<M>(t, &x, &x_eq, s.runaway_limit)?;
+        if k > k0 {
+            let u = drive.input(t);
+            M::outputs(t, &x, u, p, &mut y);
+            recorder.record(t, &x, u, &y);
+            stats.samples += 1;
+        }
+    }
+    Ok(stats)
+}
+
+/// An integrator failure, named by the state where it happened when that is informative.
+fn integrate_error<M: Model>(
+    e: IntegrateError,
+    x: &M::State,
+    x_eq: &M::State,
+    limit: f64,
+) -> SimError {
+    match e {
+        IntegrateError::NonFiniteState { t, .. }
+        | IntegrateError::NonFiniteDerivative { t, .. } => match check::<M>(t, x, x_eq, limit) {
+            Err(err) => err,
+            Ok(()) => SimError::Integrate(e),
+        },
+        _ => SimError::Integrate(e),
+    }
+}

@@ -1,0 +1,105 @@
+//! Time series recorders: the dynamic tire force of chosen axles, and every named output,
+//! both as deviations from their static values.
+
+use vdyn_model::{Model, Vector};
+
+use crate::config::StudyConfig;
+use crate::error::{ConfigError, ScenarioError, SimError};
+use crate::params::build_params;
+use crate::scenario::{road_input, ScenarioKey};
+use crate::simulate::{simulate, Recorder};
+
+/// The static outputs of `M`: the outputs at the equilibrium on a flat road.
+pub fn static_outputs<M: Model>(p: &M::Params) -> Vec<f64> {
+    let x = M::equilibrium(p);
+    let mut y = M::Output::zeros();
+    M::outputs(0.0, &x, &M::Input::zeros(), p, &mut y);
+    y.as_ref().to_vec()
+}
+
+/// Records `F − F_static` of chosen axles (sum of their wheels' tire forces), every step.
+#[derive(Clone, Debug)]
+pub struct AxleTrace {
+    wheels: Vec<Vec<usize>>,
+    statics: Vec<f64>,
+    /// Sample times, s.
+    pub t: Vec<f64>,
+    /// Per axle, the dynamic force at each sample time, N.
+    pub force: Vec<Vec<f64>>,
+}
+
+impl AxleTrace {
+    /// A trace of `axles` (by name) with room for `capacity` samples; `None` if `M` lacks
+    /// one of them.
+    pub fn new<M: Model>(p: &M::Params, axles: &[String], capacity: usize) -> Option<Self> {
+        let y0 = static_outputs::<M>(p);
+        let mut wheels = Vec::new();
+        let mut statics = Vec::new();
+        for a in axles {
+            let w: Vec<usize> = M::wheels()
+                .iter()
+                .filter(|w| w.axle == a.as_str())
+                .map(|w| w.force_output)
+                .collect();
+            if w.is_empty() {
+                return None;
+            }
+            statics.push(w.iter().map(|&i| y0[i]).sum());
+            wheels.push(w);
+        }
+        Some(AxleTrace {
+            force: vec![Vec::with_capacity(capacity); wheels.len()],
+            wheels,
+            statics,
+            t: Vec::with_capacity(capacity),
+        })
+    }
+}
+
+impl<M: Model> Recorder<M> for AxleTrace {
+    fn record(&mut self, t: f64, _x: &M::State, _u: &M::Input, y: &M::Output) {
+        let y = y.as_ref();
+        self.t.push(t);
+        for ((w, f0), out) in self.wheels.iter().zip(&self.statics).zip(&mut self.force) {
+            out.push(w.iter().map(|&i| y[i]).sum::<f64>() - f0);
+        }
+    }
+}
+
+fn trace_typed<M: Model>(
+    c: &StudyConfig,
+    key: &ScenarioKey,
+    axles: &[String],
+    window_s: f64,
+) -> Result<AxleTrace, SimError> {
+    let p = build_params::<M>(&c.overrides)?;
+    let road = road_input::<M>(c, key, &p)?;
+    let mut s = c.sim_settings(key.speed_kmh)?;
+    s.record_s = window_s.min(s.record_s);
+    let mut tr = AxleTrace::new::<M>(&p, axles, s.record_steps() as usize).ok_or_else(|| {
+        ConfigError::Inconsistent(format!(
+            "model `{}` lacks one of the axles {}",
+            M::NAME,
+            axles.join(", ")
+        ))
+    })?;
+    simulate::<M, _, _>(&p, &road, &s, &mut tr)?;
+    Ok(tr)
+}
+
+/// The dynamic tire force of `axles` in scenario `key` over the first `window_s` seconds
+/// after the transient (at most one road period), for time-series plots.
+pub fn axle_force_trace(
+    c: &StudyConfig,
+    key: &ScenarioKey,
+    axles: &[String],
+    window_s: f64,
+) -> Result<AxleTrace, ScenarioError> {
+    let fail = |source| ScenarioError::new(key.clone(), source);
+    crate::config::check_model(&key.model).map_err(|e| fail(e.into()))?;
+    vdyn_kernels::with_model!(key.model.as_str(), |M| trace_typed::<M>(
+        c, key, axles, window_s
+    ))
+    .unwrap_or(Err(SimError::NoEquilibrium))
+    .map_err(fail)
+}

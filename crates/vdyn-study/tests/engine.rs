@@ -1,0 +1,281 @@
+//! The study engine: bit-identical results whatever the thread count and interruption
+//! history, resume without recomputation, configuration checks, failures recorded.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+use vdyn_study::engine::{self, Progress, Quiet, RunOptions, JOURNAL_FILE};
+use vdyn_study::{write_tables, ScenarioKey, StudyConfig, StudyError};
+
+/// A short study: both semi-trailer variants, roads A and C, two speeds, 200 m of road.
+fn tiny() -> StudyConfig {
+    StudyConfig {
+        roads: vec!["A".into(), "C".into()],
+        speeds_kmh: vec![40.0, 80.0],
+        length_m: 200.0,
+        transient_s: 5.0,
+        ..StudyConfig::default()
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("vdyn-study-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+fn opts(threads: usize) -> RunOptions<'static> {
+    RunOptions {
+        threads: Some(threads),
+        ..RunOptions::default()
+    }
+}
+
+const OUTPUTS: [&str; 3] = ["dlc.csv", "delta_dlc.csv", "report.md"];
+
+fn run_and_write(dir: &Path, c: &StudyConfig, o: &RunOptions<'_>) -> engine::Outcome {
+    let out = engine::run(dir, c, o, &Quiet).unwrap();
+    write_tables(&out).unwrap();
+    out
+}
+
+fn assert_same_files(a: &Path, b: &Path) {
+    for f in OUTPUTS {
+        let x = std::fs::read(a.join(f)).unwrap();
+        let y = std::fs::read(b.join(f)).unwrap();
+        assert!(
+            x == y,
+            "{f} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}
+
+#[test]
+fn one_and_two_threads_give_identical_files() {
+    let c = tiny();
+    let (d1, d2) = (scratch("t1"), scratch("t2"));
+    let o1 = run_and_write(&d1, &c, &opts(1));
+    let o2 = run_and_write(&d2, &c, &opts(2));
+    assert!(o1.complete() && o2.complete());
+    assert_eq!(o1.computed, 8);
+    assert_same_files(&d1, &d2);
+    let dlc = std::fs::read_to_string(d1.join("dlc.csv")).unwrap();
+    assert_eq!(dlc.lines().count(), 1 + 2 * 2 * 2 * 6);
+    let text: String = OUTPUTS
+        .iter()
+        .map(|f| std::fs::read_to_string(d1.join(f)).unwrap())
+        .collect();
+    assert!(!text.contains("NaN") && !text.contains("inf"));
+    // A second run finds everything done.
+    let again = run_and_write(&d1, &c, &opts(2));
+    assert_eq!((again.computed, again.reused), (0, 8));
+    assert_same_files(&d1, &d2);
+}
+
+struct CancelAfter<'a> {
+    n: usize,
+    seen: AtomicUsize,
+    flag: &'a AtomicBool,
+}
+
+impl Progress for CancelAfter<'_> {
+    fn finished(&self, _key: &ScenarioKey, _error: Option<&str>) {
+        if self.seen.fetch_add(1, Ordering::SeqCst) + 1 >= self.n {
+            self.flag.store(true, Ordering::SeqCst);
+        }
+    }
+}
+
+#[test]
+fn interrupted_then_resumed_equals_straight() {
+    let c = tiny();
+    let straight = scratch("straight");
+    run_and_write(&straight, &c, &opts(1));
+
+    let resumed = scratch("resumed");
+    // First part: stop starting new scenarios after three have finished.
+    let flag = AtomicBool::new(false);
+    let cancel = CancelAfter {
+        n: 3,
+        seen: AtomicUsize::new(0),
+        flag: &flag,
+    };
+    let o = RunOptions {
+        threads: Some(2),
+        cancel: Some(&flag),
+        ..RunOptions::default()
+    };
+    let first = engine::run(&resumed, &c, &o, &cancel).unwrap();
+    assert!(
+        first.computed >= 3 && first.computed < 8,
+        "{}",
+        first.computed
+    );
+    assert!(!first.missing.is_empty());
+    // A kill in the middle of a write leaves a truncated last line.
+    let journal = resumed.join(JOURNAL_FILE);
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let first_line = text.lines().next().unwrap();
+    std::fs::write(
+        &journal,
+        format!("{text}{}", &first_line[..first_line.len() / 2]),
+    )
+    .unwrap();
+
+    let second = run_and_write(&resumed, &c, &opts(2));
+    assert!(second.complete());
+    assert_eq!(
+        second.reused, first.computed,
+        "done scenarios are not recomputed"
+    );
+    assert_eq!(second.computed, 8 - first.computed);
+    assert_eq!(second.ignored_lines, 1, "the truncated line is ignored");
+    assert_same_files(&straight, &resumed);
+    // The journal holds exactly one line per scenario.
+    let lines = std::fs::read_to_string(&journal).unwrap();
+    assert_eq!(lines.lines().count(), 8);
+
+    // Limit: compute a few, then the rest.
+    let limited = scratch("limited");
+    let o = RunOptions {
+        threads: Some(2),
+        limit: Some(5),
+        ..RunOptions::default()
+    };
+    let part = run_and_write(&limited, &c, &o);
+    assert_eq!((part.computed, part.missing.len()), (5, 3));
+    run_and_write(&limited, &c, &opts(1));
+    assert_same_files(&straight, &limited);
+}
+
+#[test]
+fn a_different_configuration_is_refused_unless_fresh() {
+    let c = tiny();
+    let d = scratch("mismatch");
+    let limit = RunOptions {
+        threads: Some(2),
+        limit: Some(1),
+        ..RunOptions::default()
+    };
+    engine::run(&d, &c, &limit, &Quiet).unwrap();
+    let other = StudyConfig {
+        length_m: 300.0,
+        ..tiny()
+    };
+    let err = engine::run(&d, &other, &limit, &Quiet).unwrap_err();
+    let msg = err.to_string();
+    assert!(matches!(err, StudyError::Mismatch { .. }), "{msg}");
+    assert!(
+        msg.contains("length_m") && msg.contains("200") && msg.contains("300"),
+        "{msg}"
+    );
+    let fresh = RunOptions {
+        fresh: true,
+        ..limit
+    };
+    let o = engine::run(&d, &other, &fresh, &Quiet).unwrap();
+    assert_eq!((o.computed, o.reused), (1, 0));
+}
+
+#[test]
+fn a_diverging_scenario_is_named_and_recorded_not_tabled() {
+    // A 40 ms RK4 step is far beyond the stability limit of the 12 Hz wheel-hop modes.
+    let c = StudyConfig {
+        roads: vec!["C".into()],
+        speeds_kmh: vec![60.0],
+        length_m: 200.0,
+        dt_s: 0.04,
+        transient_s: 5.0,
+        batches: 4,
+        ..StudyConfig::default()
+    };
+    let d = scratch("diverge");
+    let o = engine::run(&d, &c, &opts(2), &Quiet).unwrap();
+    assert_eq!(o.failures.len(), 2);
+    assert!(o.records.is_empty());
+    let f = &o.failures[0];
+    let msg = format!("{}: {}", f.key, f.error);
+    println!("{msg}");
+    assert!(msg.contains("tractor_semitrailer_leaf") && msg.contains("road C"));
+    assert!(msg.contains("60 km/h") && msg.contains("seed 1") && msg.contains("t = "));
+    let t = write_tables(&o).unwrap();
+    assert!(t.dlc.is_empty() && t.delta.is_empty());
+    let report = std::fs::read_to_string(d.join("report.md")).unwrap();
+    assert!(report.contains("failed:") && !report.contains("NaN"));
+    let csv = std::fs::read_to_string(d.join("dlc.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1);
+    // Failures are not recomputed on resume.
+    let again = engine::run(&d, &c, &opts(2), &Quiet).unwrap();
+    assert_eq!((again.computed, again.failures.len()), (0, 2));
+}
+
+#[test]
+fn invalid_configurations_are_rejected_with_the_setting_named() {
+    let d = scratch("invalid");
+    let cases: Vec<(StudyConfig, &str)> = vec![
+        (
+            StudyConfig {
+                models: vec!["no_such_model".into()],
+                ..tiny()
+            },
+            "no_such_model",
+        ),
+        (
+            StudyConfig {
+                roads: vec!["Q".into()],
+                ..tiny()
+            },
+            "road class `Q`",
+        ),
+        (
+            StudyConfig {
+                speeds_kmh: vec![-10.0],
+                ..tiny()
+            },
+            "speed",
+        ),
+        (
+            StudyConfig {
+                length_m: 0.0,
+                ..tiny()
+            },
+            "road length",
+        ),
+        (
+            StudyConfig {
+                length_m: 50.0,
+                ..tiny()
+            },
+            "longest wavelength",
+        ),
+        (
+            StudyConfig {
+                dt_s: 0.0,
+                ..tiny()
+            },
+            "time step",
+        ),
+        (
+            StudyConfig {
+                overrides: vec!["no_param=1".parse().unwrap()],
+                ..tiny()
+            },
+            "unknown parameter `no_param`",
+        ),
+        (
+            StudyConfig {
+                overrides: vec!["c_tire_dual=1".parse().unwrap()],
+                ..tiny()
+            },
+            "derived",
+        ),
+    ];
+    for (c, needle) in cases {
+        let err = engine::run(&d, &c, &opts(1), &Quiet)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains(needle), "`{err}` should name `{needle}`");
+    }
+}

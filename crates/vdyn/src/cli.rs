@@ -1,0 +1,251 @@
+//! Command-line interface: every subcommand and flag, with the embedded defaults.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// vdyn: heavy-vehicle vertical dynamics. Runs the dynamic-load study of Ha et al. (2022),
+/// single simulations, the bump validation and benchmarks on the compiled-in models.
+#[derive(Debug, Parser)]
+#[command(name = "vdyn", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The paper's study: DLC of every axle, leaf vs air, roads × speeds (× seeds), in
+    /// parallel and resumable; writes dlc.csv, delta_dlc.csv, report.md and plots.
+    Study(StudyArgs),
+    /// One run: the time series of every named output (deviation from static) as CSV.
+    Simulate(SimulateArgs),
+    /// The validation scenario (Section 4): a cosine bump under both wheels; ξ4, ξ4−z4
+    /// and z̈4, optionally compared with measurements (Pearson r, error of the highest value).
+    Bump(BumpArgs),
+    /// The compiled-in models with their coordinate and state counts.
+    Models(ModelsArgs),
+    /// Measure ns per `derivatives` call and RK4 steps per second.
+    Bench(BenchArgs),
+}
+
+/// Road track model choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TracksArg {
+    /// The same profile under both wheel paths.
+    Identical,
+    /// Independent profiles of the same class.
+    Independent,
+    /// Partially coherent profiles of an isotropic road (needs --track-width).
+    Isotropic,
+}
+
+/// Integrator choice.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorArg {
+    /// Classical RK4 with the fixed step --dt.
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) (--rtol, --atol), sampled every --dt.
+    Dp45,
+}
+
+/// Integration settings shared by the simulating commands.
+#[derive(Debug, Args, Clone)]
+pub struct SimOpts {
+    /// Integration step (RK4) or sample interval (DP45), s.
+    #[arg(long, default_value_t = vdyn_study::DEFAULT_DT_S, allow_negative_numbers = true)]
+    pub dt: f64,
+    /// Time integrator.
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Rk4)]
+    pub integrator: IntegratorArg,
+    /// Relative tolerance of dp45.
+    #[arg(long, default_value_t = 1e-6, allow_negative_numbers = true)]
+    pub rtol: f64,
+    /// Absolute tolerance of dp45 (m, rad and their rates).
+    #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
+    pub atol: f64,
+    /// Runaway bound: largest distance of any coordinate from equilibrium, m or rad.
+    #[arg(long, default_value_t = vdyn_study::DEFAULT_RUNAWAY, allow_negative_numbers = true)]
+    pub runaway: f64,
+    /// Parameter override name=value, applied to every model that has it (repeatable),
+    /// e.g. --set c_tyre=4000.
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+}
+
+/// Road and record settings shared by `study` and `simulate`.
+#[derive(Debug, Args, Clone)]
+pub struct RoadOpts {
+    /// Road length = profile period = distance recorded, m.
+    #[arg(long, default_value_t = vdyn_study::DEFAULT_LENGTH_M, allow_negative_numbers = true)]
+    pub length: f64,
+    /// Lower band limit of the road spectrum, cycles/m.
+    #[arg(long, default_value_t = vdyn_study::BAND_N_MIN, allow_negative_numbers = true)]
+    pub band_min: f64,
+    /// Upper band limit of the road spectrum, cycles/m.
+    #[arg(long, default_value_t = vdyn_study::BAND_N_MAX, allow_negative_numbers = true)]
+    pub band_max: f64,
+    /// Left/right track model.
+    #[arg(long, value_enum, default_value_t = TracksArg::Identical)]
+    pub tracks: TracksArg,
+    /// Distance between the wheel paths for --tracks isotropic, m.
+    #[arg(long, allow_negative_numbers = true)]
+    pub track_width: Option<f64>,
+    /// Discarded transient from the start, s (the road fades in during it).
+    #[arg(long, default_value_t = vdyn_study::DEFAULT_TRANSIENT_S, allow_negative_numbers = true)]
+    pub transient: f64,
+    /// Fade-in time of the road, s.
+    #[arg(long, default_value_t = vdyn_study::DEFAULT_RAMP_S, allow_negative_numbers = true)]
+    pub ramp: f64,
+}
+
+/// `vdyn study`.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    /// Output directory (created; an existing study there is resumed).
+    #[arg(long, default_value = "study")]
+    pub out: PathBuf,
+    /// Models, comma separated.
+    #[arg(long, value_delimiter = ',', default_values_t = [vdyn_study::LEAF_MODEL.to_string(), vdyn_study::AIR_MODEL.to_string()])]
+    pub models: Vec<String>,
+    /// ISO 8608 road classes, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "A,B,C,D,E,F")]
+    pub roads: Vec<String>,
+    /// Speeds in km/h, comma separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "20,30,40,50,60,70,80,90,100",
+        allow_negative_numbers = true
+    )]
+    pub speeds: Vec<f64>,
+    /// Number of road seeds (realisations per class).
+    #[arg(long, default_value_t = 1)]
+    pub seeds: u64,
+    /// First road seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Batches per record for the batch-means standard error.
+    #[arg(long, default_value_t = vdyn_dlc::DEFAULT_BATCHES)]
+    pub batches: usize,
+    /// Reference (leaf) model of ΔDLC.
+    #[arg(long, default_value = vdyn_study::LEAF_MODEL)]
+    pub leaf: String,
+    /// Compared (air) model of ΔDLC.
+    #[arg(long, default_value = vdyn_study::AIR_MODEL)]
+    pub air: String,
+    /// Axles of the ΔDLC tables and plots, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "4,5,6")]
+    pub axles: Vec<String>,
+    /// Worker threads (default: one per CPU).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Discard previous results in the output directory.
+    #[arg(long)]
+    pub fresh: bool,
+    /// Compute at most this many new scenarios, then write the tables (resume later).
+    #[arg(long)]
+    pub limit: Option<usize>,
+    /// Skip the plots.
+    #[arg(long)]
+    pub no_plots: bool,
+    /// No progress bar.
+    #[arg(long)]
+    pub no_progress: bool,
+    /// Road and record settings.
+    #[command(flatten)]
+    pub road: RoadOpts,
+    /// Integration settings.
+    #[command(flatten)]
+    pub sim: SimOpts,
+}
+
+/// `vdyn simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Model name (see `vdyn models`).
+    #[arg(long)]
+    pub model: String,
+    /// ISO 8608 road class.
+    #[arg(long)]
+    pub road: String,
+    /// Speed, km/h.
+    #[arg(long, allow_negative_numbers = true)]
+    pub speed: f64,
+    /// Road seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output CSV file.
+    #[arg(long, default_value = "run.csv")]
+    pub out: PathBuf,
+    /// Write every N-th step only.
+    #[arg(long, default_value_t = 1)]
+    pub every: u64,
+    /// Road and record settings.
+    #[command(flatten)]
+    pub road_opts: RoadOpts,
+    /// Integration settings.
+    #[command(flatten)]
+    pub sim: SimOpts,
+}
+
+/// `vdyn bump`.
+#[derive(Debug, Args)]
+pub struct BumpArgs {
+    /// Model name; it needs the outputs xi4, xi4_minus_z4, z4_acc and an axle "4".
+    #[arg(long, default_value = vdyn_study::AIR_MODEL)]
+    pub model: String,
+    /// Speeds in km/h, comma separated.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "10,20,30",
+        allow_negative_numbers = true
+    )]
+    pub speeds: Vec<f64>,
+    /// Bump height, m (the paper's 50 mm).
+    #[arg(long, default_value_t = 0.05, allow_negative_numbers = true)]
+    pub height: f64,
+    /// Bump length along the road, m (not given in the paper: assumed).
+    #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+    pub bump_length: f64,
+    /// Time written before axle 4 reaches the bump, s.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub before: f64,
+    /// Time written after axle 4 reaches the bump, s.
+    #[arg(long, default_value_t = 4.0, allow_negative_numbers = true)]
+    pub after: f64,
+    /// Measured data to compare with: CSV with header speed_kmh,t,xi4,xi4_minus_z4,z4_acc.
+    #[arg(long)]
+    pub measured: Option<PathBuf>,
+    /// Output CSV of the simulated series (same format as the measured file).
+    #[arg(long, default_value = "bump.csv")]
+    pub out: PathBuf,
+    /// Integration settings.
+    #[command(flatten)]
+    pub sim: SimOpts,
+}
+
+/// `vdyn models`.
+#[derive(Debug, Args)]
+pub struct ModelsArgs {
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `vdyn bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Only this model (default: every compiled-in model).
+    #[arg(long)]
+    pub model: Option<String>,
+    /// `derivatives` calls to time per model.
+    #[arg(long, default_value_t = 1_000_000)]
+    pub calls: u64,
+    /// RK4 steps of a road run to time per model.
+    #[arg(long, default_value_t = 100_000)]
+    pub steps: u64,
+}

@@ -1,0 +1,7 @@
+//! One module per subcommand.
+
+pub mod bench;
+pub mod bump;
+pub mod models;
+pub mod simulate;
+pub mod study;

@@ -1,0 +1,116 @@
+//! `vdyn simulate`: one scenario's time series of every named output, as deviations from
+//! the static value, written as CSV.
+//!
+//! Columns: `t` (s, model time; the rows cover the record after the discarded transient),
+//! then one column per output named `<output>_dev` = output − its value at the static
+//! equilibrium, in the spec's unit (N for tire forces, m, m/s²).
+
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{BufWriter, Write};
+
+use vdyn_model::Model;
+use vdyn_study::{
+    build_params, run_with, static_outputs, Recorder, ScenarioError, ScenarioKey, StudyConfig,
+};
+
+use crate::cli::SimulateArgs;
+use crate::error::CliError;
+use crate::settings::{apply_road, apply_sim};
+
+/// Streams recorded steps into a CSV writer; keeps the first write error.
+struct CsvRecorder<W: Write> {
+    out: W,
+    every: u64,
+    skip: u64,
+    statics: Vec<f64>,
+    line: String,
+    error: Option<std::io::Error>,
+}
+
+impl<M: Model, W: Write> Recorder<M> for CsvRecorder<W> {
+    fn record(&mut self, t: f64, _x: &M::State, _u: &M::Input, y: &M::Output) {
+        if self.skip > 0 {
+            self.skip -= 1;
+            return;
+        }
+        self.skip = self.every - 1;
+        if self.error.is_some() {
+            return;
+        }
+        self.line.clear();
+        let _ = write!(self.line, "{t:.6}");
+        for (v, v0) in y.as_ref().iter().zip(&self.statics) {
+            let _ = write!(self.line, ",{}", v - v0);
+        }
+        self.line.push('\n');
+        if let Err(e) = self.out.write_all(self.line.as_bytes()) {
+            self.error = Some(e);
+        }
+    }
+}
+
+/// The CSV header of model `M`.
+pub fn header<M: Model>() -> String {
+    let mut h = String::from("t");
+    for n in M::output_names() {
+        let _ = write!(h, ",{n}_dev");
+    }
+    h
+}
+
+fn run_typed<M: Model>(
+    c: &StudyConfig,
+    key: &ScenarioKey,
+    a: &SimulateArgs,
+) -> Result<u64, CliError> {
+    let p = build_params::<M>(&c.overrides)?;
+    let file = File::create(&a.out).map_err(|e| CliError::io(&a.out, e))?;
+    let mut rec = CsvRecorder {
+        out: BufWriter::new(file),
+        every: a.every,
+        skip: 0,
+        statics: static_outputs::<M>(&p),
+        line: String::new(),
+        error: None,
+    };
+    writeln!(rec.out, "{}", header::<M>()).map_err(|e| CliError::io(&a.out, e))?;
+    let stats = run_with::<M, _>(c, key, &p, &mut rec)
+        .map_err(|source| ScenarioError::new(key.clone(), source))?;
+    if let Some(e) = rec.error {
+        return Err(CliError::io(&a.out, e));
+    }
+    rec.out.flush().map_err(|e| CliError::io(&a.out, e))?;
+    Ok(stats.samples.div_ceil(a.every))
+}
+
+/// Run `vdyn simulate`.
+pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
+    if a.every == 0 {
+        return Err(CliError::Usage("--every must be at least 1".into()));
+    }
+    let mut c = StudyConfig {
+        models: vec![a.model.clone()],
+        roads: vec![a.road.clone()],
+        speeds_kmh: vec![a.speed],
+        seeds: vec![a.seed],
+        batches: 2,
+        ..StudyConfig::default()
+    };
+    apply_road(&mut c, &a.road_opts)?;
+    apply_sim(&mut c, &a.sim)?;
+    c.validate()?;
+    let key = ScenarioKey {
+        model: c.models[0].clone(),
+        road: c.roads[0].clone(),
+        speed_kmh: a.speed,
+        seed: a.seed,
+    };
+    let rows = vdyn_kernels::with_model!(key.model.as_str(), |M| run_typed::<M>(&c, &key, a))
+        .ok_or_else(|| CliError::Usage(format!("unknown model `{}`", key.model)))??;
+    eprintln!(
+        "wrote {} ({rows} rows: t, then every output as deviation from static; {key})",
+        a.out.display()
+    );
+    Ok(())
+}

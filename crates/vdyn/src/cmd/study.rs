@@ -1,0 +1,94 @@
+//! `vdyn study`: the paper's study end to end.
+
+use std::time::Instant;
+
+use vdyn_study::engine::{self, RunOptions};
+use vdyn_study::{write_tables, StudyConfig};
+
+use crate::cli::StudyArgs;
+use crate::error::CliError;
+use crate::progress::Bar;
+use crate::settings::{apply_road, apply_sim};
+use crate::ExitStatus;
+
+/// The configuration of the flags.
+pub fn config(a: &StudyArgs) -> Result<StudyConfig, CliError> {
+    if a.seeds == 0 {
+        return Err(CliError::Usage("--seeds must be at least 1".into()));
+    }
+    let seeds = (0..a.seeds)
+        .map(|k| a.seed.checked_add(k))
+        .collect::<Option<Vec<u64>>>()
+        .ok_or_else(|| CliError::Usage("--seed + --seeds overflows".into()))?;
+    let mut c = StudyConfig {
+        models: a.models.clone(),
+        roads: a.roads.clone(),
+        speeds_kmh: a.speeds.clone(),
+        seeds,
+        batches: a.batches,
+        leaf_model: a.leaf.clone(),
+        air_model: a.air.clone(),
+        compare_axles: a.axles.clone(),
+        ..StudyConfig::default()
+    };
+    apply_road(&mut c, &a.road)?;
+    apply_sim(&mut c, &a.sim)?;
+    c.validate()?;
+    Ok(c)
+}
+
+/// Run the study and write its tables and plots.
+pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
+    let c = config(a)?;
+    let t0 = Instant::now();
+    let bar = Bar::new(!a.no_progress);
+    let opts = RunOptions {
+        threads: a.threads,
+        fresh: a.fresh,
+        limit: a.limit,
+        cancel: None,
+    };
+    let outcome = engine::run(&a.out, &c, &opts, &bar);
+    bar.finish();
+    let outcome = outcome?;
+    let compute_s = t0.elapsed().as_secs_f64();
+    let tables = write_tables(&outcome)?;
+    for w in &tables.warnings {
+        eprintln!("warning: {w}");
+    }
+    let mut files = tables.files.clone();
+    if !a.no_plots {
+        files.extend(crate::plots::study_plots(&outcome, &tables)?);
+    }
+    let total = outcome.records.len() + outcome.failures.len() + outcome.missing.len();
+    eprintln!(
+        "study: {total} scenarios, {} computed now ({compute_s:.1} s), {} from earlier runs, {} failed, {} not yet computed",
+        outcome.computed,
+        outcome.reused,
+        outcome.failures.len(),
+        outcome.missing.len()
+    );
+    if outcome.ignored_lines > 0 {
+        eprintln!(
+            "note: {} incomplete journal line(s) from an interrupted run were ignored and recomputed",
+            outcome.ignored_lines
+        );
+    }
+    for f in &files {
+        eprintln!("wrote {}", f.display());
+    }
+    if !outcome.missing.is_empty() {
+        eprintln!("run the same command again to compute the remaining scenarios");
+    }
+    if outcome.failures.is_empty() {
+        return Ok(ExitStatus::Success);
+    }
+    eprintln!(
+        "error: {} scenario(s) failed (they are listed in report.md and left out of the tables):",
+        outcome.failures.len()
+    );
+    for f in &outcome.failures {
+        eprintln!("  {}: {}", f.key, f.error);
+    }
+    Ok(ExitStatus::ScenariosFailed)
+}

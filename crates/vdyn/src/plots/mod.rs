@@ -1,0 +1,141 @@
+//! The study's figures through `plotters`, each as SVG and PNG:
+//! - `fig11_axle_forces`: dynamic tire force `F − F_static` of the compared axles, leaf
+//!   against air, on the first road class at the lowest speed (paper Fig. 11: road A,
+//!   20 km/h), a 10 s window after the transient;
+//! - `fig12_dlc_vs_speed`: DLC against speed, one panel per road class, every compared
+//!   axle, leaf and air, with ±1 standard-error bars (paper Fig. 12);
+//! - `fig13_delta_dlc_map`: ΔDLC as a speed × road heat map per axle (the paper's Tables
+//!   4–6 as Fig. 13).
+//!
+//! PNG text is drawn with DejaVu Sans, embedded in the binary (`assets/`, Bitstream Vera
+//! licence) and registered as "sans-serif".
+
+mod fig11;
+mod fig12;
+mod fig13;
+
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use vdyn_study::engine::Outcome;
+use vdyn_study::Tables;
+
+use crate::error::CliError;
+
+/// Result of drawing onto a backend.
+pub type DrawResult = Result<(), Box<dyn std::error::Error>>;
+
+/// Font family used for every text.
+pub const FONT: &str = "sans-serif";
+
+static FONT_BYTES: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+/// Register the embedded font (once per process).
+fn register_font() -> Result<(), CliError> {
+    static ONCE: Once = Once::new();
+    let mut result = Ok(());
+    ONCE.call_once(|| {
+        if plotters::style::register_font(FONT, FontStyle::Normal, FONT_BYTES).is_err() {
+            result = Err(CliError::Plot {
+                path: PathBuf::from("assets/DejaVuSans.ttf"),
+                message: "the embedded font is invalid".into(),
+            });
+        }
+    });
+    result
+}
+
+/// A figure that can be drawn on any backend.
+pub trait Figure {
+    /// Pixel size.
+    fn size(&self) -> (u32, u32);
+    /// Draw onto `root`.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Draw `fig` to `base.svg` and `base.png`.
+pub fn render(fig: &impl Figure, base: &Path) -> Result<Vec<PathBuf>, CliError> {
+    register_font()?;
+    let svg = base.with_extension("svg");
+    let png = base.with_extension("png");
+    let err = |path: &Path| {
+        let path = path.to_path_buf();
+        move |e: Box<dyn std::error::Error>| CliError::Plot {
+            path,
+            message: e.to_string(),
+        }
+    };
+    {
+        let root = SVGBackend::new(&svg, fig.size()).into_drawing_area();
+        fig.draw(&root)
+            .and_then(|()| root.present().map_err(Into::into))
+            .map_err(err(&svg))?;
+    }
+    {
+        let root = BitMapBackend::new(&png, fig.size()).into_drawing_area();
+        fig.draw(&root)
+            .and_then(|()| root.present().map_err(Into::into))
+            .map_err(err(&png))?;
+    }
+    Ok(vec![svg, png])
+}
+
+/// Line colour of the `i`-th compared axle.
+pub fn axle_color(i: usize) -> RGBColor {
+    const C: [RGBColor; 6] = [
+        RGBColor(31, 119, 180),
+        RGBColor(214, 39, 40),
+        RGBColor(44, 160, 44),
+        RGBColor(148, 103, 189),
+        RGBColor(255, 127, 14),
+        RGBColor(23, 190, 207),
+    ];
+    C[i % C.len()]
+}
+
+/// Short label of a model: "leaf"/"air" for the study's pair, else the name.
+pub fn model_label(o: &Outcome, model: &str) -> String {
+    let c = &o.config;
+    if c.has_pair() && model == c.leaf_model {
+        "leaf".into()
+    } else if c.has_pair() && model == c.air_model {
+        "air".into()
+    } else {
+        model.into()
+    }
+}
+
+/// The models the figures compare: the leaf/air pair, or the study's models.
+pub fn compared_models(o: &Outcome) -> Vec<String> {
+    let c = &o.config;
+    if c.has_pair() {
+        vec![c.leaf_model.clone(), c.air_model.clone()]
+    } else {
+        c.models.clone()
+    }
+}
+
+/// Draw every figure of a finished study into its directory.
+pub fn study_plots(o: &Outcome, t: &Tables) -> Result<Vec<PathBuf>, CliError> {
+    let mut files = Vec::new();
+    if !t.dlc.is_empty() {
+        files.extend(render(
+            &fig12::DlcVsSpeed::new(o, t),
+            &o.dir.join("fig12_dlc_vs_speed"),
+        )?);
+    }
+    if !t.delta.is_empty() {
+        files.extend(render(
+            &fig13::DeltaMap::new(o, t),
+            &o.dir.join("fig13_delta_dlc_map"),
+        )?);
+    }
+    if let Some(fig) = fig11::AxleForces::compute(o)? {
+        files.extend(render(&fig, &o.dir.join("fig11_axle_forces"))?);
+    }
+    Ok(files)
+}

@@ -1,0 +1,60 @@
+//! From command-line flags to a [`StudyConfig`], so every command validates its settings
+//! in one place.
+
+use vdyn_study::{Integrator, Override, StudyConfig, Tracks};
+
+use crate::cli::{IntegratorArg, RoadOpts, SimOpts, TracksArg};
+use crate::error::CliError;
+
+/// The integrator of the flags.
+pub fn integrator(s: &SimOpts) -> Integrator {
+    match s.integrator {
+        IntegratorArg::Rk4 => Integrator::Rk4,
+        IntegratorArg::Dp45 => Integrator::Dp45 {
+            rtol: s.rtol,
+            atol: s.atol,
+        },
+    }
+}
+
+/// The parameter overrides of the flags.
+pub fn overrides(s: &SimOpts) -> Result<Vec<Override>, CliError> {
+    Ok(s.set
+        .iter()
+        .map(|o| o.parse())
+        .collect::<Result<Vec<Override>, _>>()?)
+}
+
+/// Apply the integration flags to `c`.
+pub fn apply_sim(c: &mut StudyConfig, s: &SimOpts) -> Result<(), CliError> {
+    c.dt_s = s.dt;
+    c.integrator = integrator(s);
+    c.runaway_limit = s.runaway;
+    c.overrides = overrides(s)?;
+    Ok(())
+}
+
+/// Apply the road flags to `c`.
+pub fn apply_road(c: &mut StudyConfig, r: &RoadOpts) -> Result<(), CliError> {
+    c.length_m = r.length;
+    c.n_min = r.band_min;
+    c.n_max = r.band_max;
+    c.transient_s = r.transient;
+    c.ramp_s = r.ramp;
+    c.tracks = match (r.tracks, r.track_width) {
+        (TracksArg::Identical, None) => Tracks::Identical,
+        (TracksArg::Independent, None) => Tracks::Independent,
+        (TracksArg::Isotropic, Some(w)) => Tracks::Isotropic { track_width_m: w },
+        (TracksArg::Isotropic, None) => {
+            return Err(CliError::Usage(
+                "--tracks isotropic needs --track-width (distance of the wheel paths, m)".into(),
+            ))
+        }
+        (_, Some(_)) => {
+            return Err(CliError::Usage(
+                "--track-width only applies to --tracks isotropic".into(),
+            ))
+        }
+    };
+    Ok(())
+}
