@@ -23,6 +23,8 @@ use crate::laws::{self, LawInput, Mode};
 pub struct Coordinate {
     /// Name, e.g. `trailer.pitch`.
     pub name: String,
+    /// Unit: `m` (heave, internal displacement) or `rad` (pitch, roll, hinge angle).
+    pub unit: &'static str,
     /// Where the spec declares it.
     pub span: Span,
 }
@@ -151,6 +153,7 @@ impl<'s> Cx<'s> {
                 self.dof.insert((b, pose), self.coords.len());
                 self.coords.push(Coordinate {
                     name: format!("{}.{}", body.name, pose_name(pose)),
+                    unit: if pose == Pose::Z { "m" } else { "rad" },
                     span: body.span,
                 });
             }
@@ -160,6 +163,7 @@ impl<'s> Cx<'s> {
                 self.hinge.insert(j, self.coords.len());
                 self.coords.push(Coordinate {
                     name: format!("{}.angle", joint.name),
+                    unit: "rad",
                     span: joint.span,
                 });
             }
@@ -169,6 +173,7 @@ impl<'s> Cx<'s> {
                 self.internal.insert(e, self.coords.len());
                 self.coords.push(Coordinate {
                     name: format!("{}.internal", el.name),
+                    unit: "m",
                     span: el.span,
                 });
             }

@@ -203,6 +203,8 @@ pub fn emit(spec: &Spec, prog: &Program) -> (TokenStream, Stats) {
         quote!([#(#it),*])
     };
     let coord_list = names(&coord_names);
+    let unit_names: Vec<String> = sys.coords.iter().map(|c| c.unit.to_string()).collect();
+    let coord_units = names(&unit_names);
     let out_names: Vec<String> = sys.outputs.iter().map(|o| o.name.clone()).collect();
     let out_units: Vec<String> = sys.outputs.iter().map(|o| o.unit.clone()).collect();
     let out_list = names(&out_names);
@@ -289,6 +291,8 @@ pub fn emit(spec: &Spec, prog: &Program) -> (TokenStream, Stats) {
 
         /// Names of the generalized coordinates.
         pub const COORDINATES: [&str; N_COORD] = #coord_list;
+        /// Units of the generalized coordinates: `m` or `rad`.
+        pub const COORDINATE_UNITS: [&str; N_COORD] = #coord_units;
         /// Names of the outputs.
         pub const OUTPUTS: [&str; N_OUTPUT] = #out_list;
         /// Units of the outputs.
@@ -510,6 +514,7 @@ pub fn emit(spec: &Spec, prog: &Program) -> (TokenStream, Stats) {
             type Params = Params;
 
             fn coordinate_names() -> &'static [&'static str] { &COORDINATES }
+            fn coordinate_units() -> &'static [&'static str] { &COORDINATE_UNITS }
             fn output_names() -> &'static [&'static str] { &OUTPUTS }
             fn road_channels() -> &'static [::vdyn_model::RoadChannel] { &ROADS }
             fn wheels() -> &'static [::vdyn_model::Wheel] { &WHEELS }

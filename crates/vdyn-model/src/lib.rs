@@ -159,6 +159,9 @@ pub trait Model: Send + Sync + 'static {
 
     /// Names of the generalized coordinates.
     fn coordinate_names() -> &'static [&'static str];
+    /// Units of the generalized coordinates: `m` (heave, internal displacement) or `rad`
+    /// (pitch, roll, hinge angle).
+    fn coordinate_units() -> &'static [&'static str];
     /// Names of the named outputs.
     fn output_names() -> &'static [&'static str];
     /// The road channels.

@@ -5,7 +5,7 @@ use vdyn_road::{RoadClass, RoadSpec, TrackModel};
 
 use crate::error::ConfigError;
 use crate::params::check_overrides;
-use crate::simulate::{Integrator, SimSettings};
+use crate::simulate::{Integrator, RunawayLimit, SimSettings};
 
 /// The paper's leaf-spring vehicle (the ΔDLC reference).
 pub const LEAF_MODEL: &str = "tractor_semitrailer_leaf";
@@ -24,8 +24,14 @@ pub const DEFAULT_RAMP_S: f64 = 2.0;
 /// Default discarded transient (s): at least 6 decay times `1/(ζω)` of the slowest mode of
 /// either semi-trailer variant (trailer roll: 4.8 s leaf, 4.5 s air).
 pub const DEFAULT_TRANSIENT_S: f64 = 30.0;
-/// Default runaway bound: largest distance of any coordinate from equilibrium (m or rad).
-pub const DEFAULT_RUNAWAY: f64 = 1.0;
+/// Default runaway bound on a length coordinate's distance from equilibrium (m). Coordinates
+/// are absolute, and on the roughest roads the whole vehicle follows long road undulations by
+/// decimetres, so the bound is wide: it catches a vehicle thrown off the road, not a rough ride.
+pub const DEFAULT_RUNAWAY: f64 = 5.0;
+/// Default runaway bound on an angle coordinate's distance from equilibrium (rad): the
+/// kinematics use `sin` of body angles and treat the tire contact as vertical, a reading that
+/// holds to about 4 % at 0.5 rad and not beyond.
+pub const DEFAULT_RUNAWAY_ANGLE: f64 = 0.5;
 
 /// How the right wheel path relates to the left one.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
@@ -114,8 +120,8 @@ pub struct StudyConfig {
     pub transient_s: f64,
     /// Batches per record for the batch-means standard error.
     pub batches: usize,
-    /// Runaway bound on every coordinate's distance from equilibrium, m or rad.
-    pub runaway_limit: f64,
+    /// Runaway bounds on the coordinates' distance from equilibrium.
+    pub runaway_limit: RunawayLimit,
     /// Parameter overrides, applied in order.
     pub overrides: Vec<Override>,
     /// The reference model of ΔDLC (leaf springs).
@@ -147,7 +153,7 @@ impl Default for StudyConfig {
             ramp_s: DEFAULT_RAMP_S,
             transient_s: DEFAULT_TRANSIENT_S,
             batches: vdyn_dlc::DEFAULT_BATCHES,
-            runaway_limit: DEFAULT_RUNAWAY,
+            runaway_limit: RunawayLimit::default(),
             overrides: Vec::new(),
             leaf_model: LEAF_MODEL.into(),
             air_model: AIR_MODEL.into(),
@@ -248,7 +254,7 @@ impl StudyConfig {
                 self.batches
             )));
         }
-        positive("runaway bound (m or rad)", self.runaway_limit)?;
+        self.runaway_limit.validate()?;
         if self.ramp_s > self.transient_s {
             return Err(ConfigError::Inconsistent(format!(
                 "the road fade-in ({} s) must end within the discarded transient ({} s)",

@@ -16,10 +16,11 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 
 use crate::config::StudyConfig;
-use crate::error::StudyError;
+use crate::error::{SimError, StudyError};
 use crate::journal::{self, Journal};
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
 use crate::scenario::{run_scenario, scenarios, ScenarioKey};
+use crate::simulate::Integrator;
 
 /// Name of the configuration file in a study directory.
 pub const STUDY_FILE: &str = "study.json";
@@ -166,10 +167,7 @@ pub fn run(
             }
             let line = match run_scenario(&config, key) {
                 Ok(r) => JournalLine::Done(r),
-                Err(e) => JournalLine::Failed(FailureRecord {
-                    key: (*key).clone(),
-                    error: e.source.to_string(),
-                }),
+                Err(e) => failure_record(&config, key, &e.source),
             };
             if let Err(e) = journal.append(&line) {
                 stop.store(true, Ordering::SeqCst);
@@ -228,4 +226,51 @@ pub fn run(
         reused,
         ignored_lines,
     })
+}
+
+/// The journal line of a failed scenario. A run that passed a runaway bound is repeated with a
+/// four times finer RK4 step (or DP45 tolerances a hundred times tighter). If that run leaves
+/// the bounds too, the vehicle really left the model's range: a result of the scenario, not a
+/// failure. If it stays in range (near a bound the rough-road dynamics are sensitive), its
+/// record is the scenario's result, marked as refined. Any other outcome is a failure.
+fn failure_record(config: &StudyConfig, key: &ScenarioKey, error: &SimError) -> JournalLine {
+    let failed = |error: String, out_of_range| {
+        JournalLine::Failed(FailureRecord {
+            key: key.clone(),
+            error,
+            out_of_range,
+        })
+    };
+    if !matches!(error, SimError::Runaway { .. }) {
+        return failed(error.to_string(), false);
+    }
+    let mut finer = config.clone();
+    finer.integrator = match config.integrator {
+        Integrator::Rk4 => {
+            finer.dt_s = config.dt_s / 4.0;
+            Integrator::Rk4
+        }
+        Integrator::Dp45 { rtol, atol } => Integrator::Dp45 {
+            rtol: rtol / 100.0,
+            atol: atol / 100.0,
+        },
+    };
+    match run_scenario(&finer, key) {
+        Ok(mut record) => {
+            record.refined = Some(format!(
+                "{error}; recomputed with a finer step ({}), which stays in range",
+                step_label(&finer)
+            ));
+            JournalLine::Done(record)
+        }
+        Err(e) if matches!(*e.source, SimError::Runaway { .. }) => failed(error.to_string(), true),
+        Err(e) => failed(format!("{error}; with a finer step: {}", e.source), false),
+    }
+}
+
+fn step_label(c: &StudyConfig) -> String {
+    match c.integrator {
+        Integrator::Rk4 => format!("RK4, dt = {} ms", c.dt_s * 1e3),
+        Integrator::Dp45 { rtol, .. } => format!("DP45, rtol = {rtol:e}"),
+    }
 }

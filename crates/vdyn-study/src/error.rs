@@ -103,9 +103,11 @@ pub enum SimError {
         /// The state component.
         component: String,
     },
-    /// A coordinate moved further from the equilibrium than the runaway bound.
+    /// A coordinate moved further from the equilibrium than the runaway bound: the vehicle
+    /// left the range in which the model holds (thrown off the road, or angles beyond the
+    /// small-angle kinematics).
     #[error(
-        "diverged at t = {t:.4} s: {coordinate} is {deviation:.3} (m or rad) from its equilibrium, beyond the runaway bound {limit} (--runaway)"
+        "left the model's range at t = {t:.4} s: {coordinate} is {deviation:.3} {unit} from its equilibrium, beyond the bound {limit} {unit} (--runaway, --runaway-angle)"
     )]
     Runaway {
         /// Model time, s.
@@ -114,8 +116,10 @@ pub enum SimError {
         coordinate: String,
         /// Its distance from the equilibrium (m or rad).
         deviation: f64,
-        /// The bound (m or rad).
+        /// The bound.
         limit: f64,
+        /// Unit of the coordinate, `m` or `rad`.
+        unit: String,
     },
     /// A recorded quantity is not finite although the state is.
     #[error("non-finite result: {0}")]

@@ -45,8 +45,8 @@ mod trace;
 
 pub use config::{
     check_model, parse_road, Override, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN,
-    DEFAULT_DT_S, DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_RUNAWAY, DEFAULT_TRANSIENT_S,
-    LEAF_MODEL,
+    DEFAULT_DT_S, DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_RUNAWAY, DEFAULT_RUNAWAY_ANGLE,
+    DEFAULT_TRANSIENT_S, LEAF_MODEL,
 };
 pub use delta::{delta_rows, dlc_rows, uncertainty_method, DeltaRow, DlcRow};
 pub use error::{ConfigError, ScenarioError, SimError, StudyError};
@@ -56,7 +56,7 @@ pub use output::{write_tables, Tables, MIN_TRANSIENT_DECAYS};
 pub use params::{build_params, check_overrides, has_param};
 pub use record::{FailureRecord, JournalLine, ScenarioRecord};
 pub use scenario::{model_axles, road_input, run_scenario, run_with, scenarios, ScenarioKey};
-pub use simulate::{ramp, simulate, Integrator, Recorder, RunStats, SimSettings};
+pub use simulate::{ramp, simulate, Integrator, Recorder, RunStats, RunawayLimit, SimSettings};
 pub use source::{model_offsets, CosineBump, RoadSource, Sinusoid};
 pub use trace::{axle_force_trace, static_outputs, AxleTrace};
 

@@ -14,6 +14,10 @@ pub struct ScenarioRecord {
     pub samples: u64,
     /// Per axle, in the model's axle order.
     pub axles: Vec<AxleResult>,
+    /// Set when the configured step passed a runaway bound and the scenario was recomputed
+    /// with a finer step, which stayed in range: what happened, for the report.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refined: Option<String>,
 }
 
 impl ScenarioRecord {
@@ -31,6 +35,10 @@ pub struct FailureRecord {
     pub key: ScenarioKey,
     /// What went wrong.
     pub error: String,
+    /// True when the run left the model's range (a runaway bound was passed: the vehicle was
+    /// thrown off the road), a physical outcome of the scenario rather than a numerical failure.
+    #[serde(default)]
+    pub out_of_range: bool,
 }
 
 /// One line of the journal.

@@ -266,10 +266,36 @@ pub fn report_md(o: &Outcome, dlc: &[DlcRow], delta: &[DeltaRow], decays: &[Deca
         );
     }
     dlc_ranges(&mut s, c, dlc);
+    let refined: Vec<_> = o
+        .records
+        .iter()
+        .filter_map(|r| r.refined.as_ref().map(|n| (&r.key, n)))
+        .collect();
+    if !refined.is_empty() {
+        let _ = writeln!(s, "## Recomputed with a finer step\n");
+        for (k, note) in refined {
+            let _ = writeln!(s, "- {k}: {note}");
+        }
+        let _ = writeln!(s);
+    }
     if !o.failures.is_empty() || !o.missing.is_empty() {
         let _ = writeln!(s, "## Not in the tables\n");
+        if o.failures.iter().any(|f| f.out_of_range) {
+            let _ = writeln!(
+                s,
+                "Scenarios *outside the model's range* were stopped when a coordinate passed its \
+                 runaway bound: the vehicle is thrown off the road (on the roughest roads at speed \
+                 every wheel leaves it) or a body angle leaves the small-angle kinematics. They have \
+                 no DLC (shown as –).\n"
+            );
+        }
         for f in &o.failures {
-            let _ = writeln!(s, "- failed: {}: {}", f.key, f.error);
+            let what = if f.out_of_range {
+                "outside the model's range"
+            } else {
+                "failed"
+            };
+            let _ = writeln!(s, "- {what}: {}: {}", f.key, f.error);
         }
         for k in &o.missing {
             let _ = writeln!(s, "- not computed yet: {k}");

@@ -119,5 +119,6 @@ pub fn run_scenario(c: &StudyConfig, key: &ScenarioKey) -> Result<ScenarioRecord
         key: key.clone(),
         samples: c.record_steps(key.speed_kmh),
         axles,
+        refined: None,
     })
 }

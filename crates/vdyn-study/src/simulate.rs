@@ -47,8 +47,45 @@ pub struct SimSettings {
     pub transient_s: f64,
     /// Recorded time after the transient, s.
     pub record_s: f64,
-    /// Runaway bound on each coordinate's distance from equilibrium, m or rad.
-    pub runaway_limit: f64,
+    /// Runaway bounds on the coordinates' distance from equilibrium.
+    pub runaway_limit: RunawayLimit,
+}
+
+/// How far a coordinate may move from the static equilibrium before the run is stopped as
+/// having left the model's range.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunawayLimit {
+    /// Bound for coordinates in metres.
+    pub length_m: f64,
+    /// Bound for coordinates in radians.
+    pub angle_rad: f64,
+}
+
+impl Default for RunawayLimit {
+    fn default() -> Self {
+        RunawayLimit {
+            length_m: crate::config::DEFAULT_RUNAWAY,
+            angle_rad: crate::config::DEFAULT_RUNAWAY_ANGLE,
+        }
+    }
+}
+
+impl RunawayLimit {
+    /// Check that both bounds are positive.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        positive("runaway bound (m)", self.length_m)?;
+        positive("runaway bound (rad)", self.angle_rad)?;
+        Ok(())
+    }
+
+    /// The bound for a coordinate of unit `unit` (`m` or `rad`).
+    fn for_unit(&self, unit: &str) -> f64 {
+        if unit == "rad" {
+            self.angle_rad
+        } else {
+            self.length_m
+        }
+    }
 }
 
 impl SimSettings {
@@ -58,7 +95,7 @@ impl SimSettings {
         non_negative("road fade-in time (s)", self.ramp_s)?;
         non_negative("transient (s)", self.transient_s)?;
         positive("recorded time (s)", self.record_s)?;
-        positive("runaway bound", self.runaway_limit)?;
+        self.runaway_limit.validate()?;
         if self.record_steps() == 0 {
             return Err(ConfigError::Inconsistent(format!(
                 "the recorded time {} s is shorter than one step {} s",
@@ -144,27 +181,32 @@ impl<M: Model, R: RoadSource + ?Sized> Drive<'_, M, R> {
 
 /// The state check after every step.
 #[inline]
-fn check<M: Model>(t: f64, x: &M::State, x_eq: &M::State, limit: f64) -> Result<(), SimError> {
+fn check<M: Model>(
+    t: f64,
+    x: &M::State,
+    x_eq: &M::State,
+    limit: RunawayLimit,
+) -> Result<(), SimError> {
     let (x, x_eq) = (x.as_ref(), x_eq.as_ref());
-    let mut worst = 0.0_f64;
-    let mut finite = true;
-    for (a, b) in x.iter().zip(x_eq).take(M::N_COORD) {
-        let d = (a - b).abs();
-        finite &= d.is_finite();
-        worst = worst.max(d);
+    let units = M::coordinate_units();
+    let mut inside = true;
+    for ((a, b), unit) in x.iter().zip(x_eq).zip(units) {
+        // `!(d <= bound)` also catches NaN.
+        inside &= (a - b).abs() <= limit.for_unit(unit);
     }
     for v in &x[M::N_COORD..] {
-        finite &= v.is_finite();
+        inside &= v.is_finite();
     }
-    if finite && worst <= limit {
+    if inside {
         return Ok(());
     }
     Err(state_error::<M>(t, x, x_eq, limit))
 }
 
 #[cold]
-fn state_error<M: Model>(t: f64, x: &[f64], x_eq: &[f64], limit: f64) -> SimError {
+fn state_error<M: Model>(t: f64, x: &[f64], x_eq: &[f64], limit: RunawayLimit) -> SimError {
     let names = M::coordinate_names();
+    let units = M::coordinate_units();
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {
         let n = names.get(i % M::N_COORD).copied().unwrap_or("?");
         let component = if i < M::N_COORD {
@@ -174,18 +216,21 @@ fn state_error<M: Model>(t: f64, x: &[f64], x_eq: &[f64], limit: f64) -> SimErro
         };
         return SimError::NonFinite { t, component };
     }
-    let (i, d) = x
+    // The coordinate furthest beyond its bound, relative to the bound.
+    let (i, ratio) = x
         .iter()
         .zip(x_eq)
-        .take(M::N_COORD)
-        .map(|(a, b)| (a - b).abs())
+        .zip(units)
+        .map(|((a, b), u)| (a - b).abs() / limit.for_unit(u))
         .enumerate()
-        .fold((0, 0.0), |acc, (i, d)| if d > acc.1 { (i, d) } else { acc });
+        .fold((0, 0.0), |acc, (i, r)| if r > acc.1 { (i, r) } else { acc });
+    let unit = units.get(i).copied().unwrap_or("m");
     SimError::Runaway {
         t,
         coordinate: names.get(i).copied().unwrap_or("?").to_string(),
-        deviation: d,
-        limit,
+        deviation: ratio * limit.for_unit(unit),
+        limit: limit.for_unit(unit),
+        unit: unit.to_string(),
     }
 }
 
@@ -277,7 +322,7 @@ fn integrate_error<M: Model>(
     e: IntegrateError,
     x: &M::State,
     x_eq: &M::State,
-    limit: f64,
+    limit: RunawayLimit,
 ) -> SimError {
     match e {
         IntegrateError::NonFiniteState { t, .. }

@@ -38,7 +38,7 @@ fn allocations_during(integrator: Integrator) -> usize {
         ramp_s: 2.0,
         transient_s: 3.0,
         record_s: 20.0,
-        runaway_limit: 1.0,
+        runaway_limit: vdyn_study::RunawayLimit::default(),
     };
     let mut meter = AxleMeter::new::<Leaf>(&p, s.record_steps(), 20).unwrap();
     let before = ALLOCS.load(Ordering::SeqCst);

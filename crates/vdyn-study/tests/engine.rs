@@ -180,8 +180,10 @@ fn a_different_configuration_is_refused_unless_fresh() {
 }
 
 #[test]
-fn a_diverging_scenario_is_named_and_recorded_not_tabled() {
-    // A 40 ms RK4 step is far beyond the stability limit of the 12 Hz wheel-hop modes.
+fn a_step_that_diverges_is_refined_and_named() {
+    // A 40 ms RK4 step is far beyond the stability limit of the 12 Hz wheel-hop modes: the
+    // run passes a runaway bound, the engine repeats it with a 10 ms step, which stays in
+    // range, and records that result with a note naming what happened.
     let c = StudyConfig {
         roads: vec!["C".into()],
         speeds_kmh: vec![60.0],
@@ -193,22 +195,47 @@ fn a_diverging_scenario_is_named_and_recorded_not_tabled() {
     };
     let d = scratch("diverge");
     let o = engine::run(&d, &c, &opts(2), &Quiet).unwrap();
-    assert_eq!(o.failures.len(), 2);
-    assert!(o.records.is_empty());
-    let f = &o.failures[0];
-    let msg = format!("{}: {}", f.key, f.error);
-    println!("{msg}");
-    assert!(msg.contains("tractor_semitrailer_leaf") && msg.contains("road C"));
-    assert!(msg.contains("60 km/h") && msg.contains("seed 1") && msg.contains("t = "));
-    let t = write_tables(&o).unwrap();
-    assert!(t.dlc.is_empty() && t.delta.is_empty());
+    assert!(o.failures.is_empty());
+    assert_eq!(o.records.len(), 2);
+    for r in &o.records {
+        let note = r.refined.as_deref().expect("refined");
+        println!("{}: {note}", r.key);
+        assert!(
+            note.contains("left the model's range at t = ") && note.contains("dt = 10 ms"),
+            "{note}"
+        );
+        assert!(r.axles.iter().all(|a| a.dlc.is_finite()));
+    }
+    write_tables(&o).unwrap();
     let report = std::fs::read_to_string(d.join("report.md")).unwrap();
-    assert!(report.contains("failed:") && !report.contains("NaN"));
-    let csv = std::fs::read_to_string(d.join("dlc.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1);
-    // Failures are not recomputed on resume.
+    assert!(report.contains("Recomputed with a finer step") && !report.contains("NaN"));
+    // Nothing is recomputed on resume.
     let again = engine::run(&d, &c, &opts(2), &Quiet).unwrap();
-    assert_eq!((again.computed, again.failures.len()), (0, 2));
+    assert_eq!((again.computed, again.records.len()), (0, 2));
+}
+
+#[test]
+fn a_vehicle_thrown_off_the_road_is_outside_the_model_range_not_a_failure() {
+    // Road F at 100 km/h: the road's vertical acceleration is far above g and the tractor is
+    // thrown; the finer-step confirmation run leaves the bounds too.
+    let c = StudyConfig {
+        models: vec!["tractor_semitrailer_leaf".into()],
+        roads: vec!["F".into()],
+        speeds_kmh: vec![100.0],
+        // The default 2 km realisation (seed 1): the tractor is thrown within 4 s, so the
+        // run is short.
+        ..StudyConfig::default()
+    };
+    let d = scratch("thrown");
+    let o = engine::run(&d, &c, &opts(2), &Quiet).unwrap();
+    assert_eq!(o.failures.len(), 1, "{:?}", o.records.len());
+    let f = &o.failures[0];
+    println!("{}: {}", f.key, f.error);
+    assert!(f.out_of_range, "{}", f.error);
+    assert!(f.error.contains("left the model's range"));
+    write_tables(&o).unwrap();
+    let report = std::fs::read_to_string(d.join("report.md")).unwrap();
+    assert!(report.contains("outside the model's range"));
 }
 
 #[test]

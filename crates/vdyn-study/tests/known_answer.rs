@@ -88,7 +88,7 @@ fn quarter_car_dlc_matches_the_frequency_response() {
             ramp_s: 2.0,
             transient_s: 30.0,
             record_s: periods / f_hz,
-            runaway_limit: 1.0,
+            runaway_limit: vdyn_study::RunawayLimit::default(),
         };
         let mut meter = AxleMeter::new::<Qc>(&p, s.record_steps(), 20).unwrap();
         simulate::<Qc, _, _>(&p, &road, &s, &mut meter).unwrap();

@@ -85,7 +85,7 @@ fn the_fade_in_scales_heights_and_rates_consistently() {
         ramp_s: 2.0,
         transient_s: 0.0,
         record_s: 3.0,
-        runaway_limit: 1.0,
+        runaway_limit: vdyn_study::RunawayLimit::default(),
     };
     let mut rec = Inputs(Vec::new());
     simulate::<Leaf, _, _>(&p, &input, &s, &mut rec).unwrap();

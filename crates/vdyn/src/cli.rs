@@ -66,9 +66,12 @@ pub struct SimOpts {
     /// Absolute tolerance of dp45 (m, rad and their rates).
     #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
     pub atol: f64,
-    /// Runaway bound: largest distance of any coordinate from equilibrium, m or rad.
+    /// Runaway bound: largest distance of a length coordinate from equilibrium, m.
     #[arg(long, default_value_t = vdyn_study::DEFAULT_RUNAWAY, allow_negative_numbers = true)]
     pub runaway: f64,
+    /// Runaway bound: largest distance of an angle coordinate from equilibrium, rad.
+    #[arg(long, default_value_t = vdyn_study::DEFAULT_RUNAWAY_ANGLE, allow_negative_numbers = true)]
+    pub runaway_angle: f64,
     /// Parameter override name=value, applied to every model that has it (repeatable),
     /// e.g. --set c_tyre=4000.
     #[arg(long = "set", value_name = "NAME=VALUE")]

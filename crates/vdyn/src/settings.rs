@@ -29,7 +29,10 @@ pub fn overrides(s: &SimOpts) -> Result<Vec<Override>, CliError> {
 pub fn apply_sim(c: &mut StudyConfig, s: &SimOpts) -> Result<(), CliError> {
     c.dt_s = s.dt;
     c.integrator = integrator(s);
-    c.runaway_limit = s.runaway;
+    c.runaway_limit = vdyn_study::RunawayLimit {
+        length_m: s.runaway,
+        angle_rad: s.runaway_angle,
+    };
     c.overrides = overrides(s)?;
     Ok(())
 }

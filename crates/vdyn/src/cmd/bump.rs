@@ -77,7 +77,10 @@ fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError>
         ramp_s: 0.0,
         transient_s: 0.0,
         record_s: t_axle4 + a.after,
-        runaway_limit: a.sim.runaway,
+        runaway_limit: vdyn_study::RunawayLimit {
+            length_m: a.sim.runaway,
+            angle_rad: a.sim.runaway_angle,
+        },
     };
     s.validate()?;
     let mut rec = Collect {

@@ -62,10 +62,11 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
     }
     let total = outcome.records.len() + outcome.failures.len() + outcome.missing.len();
     eprintln!(
-        "study: {total} scenarios, {} computed now ({compute_s:.1} s), {} from earlier runs, {} failed, {} not yet computed",
+        "study: {total} scenarios, {} computed now ({compute_s:.1} s), {} from earlier runs, {} outside the model's range, {} failed, {} not yet computed",
         outcome.computed,
         outcome.reused,
-        outcome.failures.len(),
+        outcome.failures.iter().filter(|f| f.out_of_range).count(),
+        outcome.failures.iter().filter(|f| !f.out_of_range).count(),
         outcome.missing.len()
     );
     if outcome.ignored_lines > 0 {
@@ -80,14 +81,25 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
     if !outcome.missing.is_empty() {
         eprintln!("run the same command again to compute the remaining scenarios");
     }
-    if outcome.failures.is_empty() {
+    let (out_of_range, failed): (Vec<_>, Vec<_>) =
+        outcome.failures.iter().partition(|f| f.out_of_range);
+    if !out_of_range.is_empty() {
+        eprintln!(
+            "note: {} scenario(s) left the model's range (the vehicle is thrown off the road); they are listed in report.md and shown as – in the tables:",
+            out_of_range.len()
+        );
+        for f in &out_of_range {
+            eprintln!("  {}: {}", f.key, f.error);
+        }
+    }
+    if failed.is_empty() {
         return Ok(ExitStatus::Success);
     }
     eprintln!(
         "error: {} scenario(s) failed (they are listed in report.md and left out of the tables):",
-        outcome.failures.len()
+        failed.len()
     );
-    for f in &outcome.failures {
+    for f in &failed {
         eprintln!("  {}: {}", f.key, f.error);
     }
     Ok(ExitStatus::ScenariosFailed)
