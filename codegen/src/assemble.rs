@@ -29,6 +29,49 @@ pub struct Coordinate {
     pub span: Span,
 }
 
+/// A bound a parameter-only quantity must keep.
+#[derive(Clone, Debug)]
+pub struct Bound {
+    /// What the quantity is, e.g. "mass of body `trailer`".
+    pub what: String,
+    /// Its value (parameters only).
+    pub value: Id,
+    /// True: must be > 0; false: must be >= 0.
+    pub strict: bool,
+    /// The spec entry it comes from.
+    pub span: Span,
+}
+
+impl Bound {
+    fn positive(what: String, value: Id, span: Span) -> Self {
+        Bound {
+            what,
+            value,
+            strict: true,
+            span,
+        }
+    }
+
+    fn non_negative(what: String, value: Id, span: Span) -> Self {
+        Bound {
+            what,
+            value,
+            strict: false,
+            span,
+        }
+    }
+
+    /// The message when the bound is broken.
+    pub fn message(&self) -> String {
+        let rule = if self.strict {
+            "positive"
+        } else {
+            "non-negative"
+        };
+        format!("{} must be {rule}", self.what)
+    }
+}
+
 /// One named output.
 #[derive(Clone, Debug)]
 pub struct OutputDef {
@@ -89,9 +132,8 @@ pub struct System {
     pub element_deflections: Vec<Id>,
     /// Total mechanical energy `T + V` (kinetic, gravitational and elastic).
     pub energy: Id,
-    /// Quantities that must be positive for the parameters to make sense (masses, inertias),
-    /// with the message to give otherwise.
-    pub positive: Vec<(String, Id)>,
+    /// Bounds the parameters must keep to make sense (masses, inertias, law arguments).
+    pub bounds: Vec<Bound>,
     /// Name hints for nodes, used as temporaries' names in the emitted code.
     pub hints: HashMap<Id, String>,
 }
@@ -465,7 +507,11 @@ impl<'s> Cx<'s> {
                 ..
             } = body;
             let m = self.lower_params(&mass.node);
-            positive.push((format!("mass of body `{}` must be positive", body.name), m));
+            positive.push(Bound::positive(
+                format!("mass of body `{}`", body.name),
+                m,
+                body.span,
+            ));
             let z = match self.pose(b, Pose::Z) {
                 Ok(z) => z,
                 Err(c) => {
@@ -482,13 +528,10 @@ impl<'s> Cx<'s> {
             for (pose, inertia) in [(Pose::Pitch, pitch_inertia), (Pose::Roll, roll_inertia)] {
                 if let Some(i) = inertia {
                     let ival = self.lower_params(&i.node);
-                    positive.push((
-                        format!(
-                            "{} inertia of body `{}` must be positive",
-                            pose_name(pose),
-                            body.name
-                        ),
+                    positive.push(Bound::positive(
+                        format!("{} inertia of body `{}`", pose_name(pose), body.name),
                         ival,
+                        body.span,
                     ));
                     match self.pose(b, pose) {
                         Ok(p) => inertias.push((p, ival)),
@@ -517,6 +560,17 @@ impl<'s> Cx<'s> {
                 .iter()
                 .map(|(k, v)| (k.clone(), self.lower_params(&v.node)))
                 .collect();
+            if let Some(schema) = vdyn_spec::laws::law(&el.law) {
+                for (key, expr) in &el.args {
+                    let what = format!("argument `{key}` of element `{}`", el.name);
+                    let value = args[key];
+                    if schema.positive.contains(&key.as_str()) {
+                        positive.push(Bound::positive(what, value, expr.span));
+                    } else if schema.non_negative.contains(&key.as_str()) {
+                        positive.push(Bound::non_negative(what, value, expr.span));
+                    }
+                }
+            }
             let internal = self.internal.get(&e).copied().map(|k| {
                 let q = self.coord(k);
                 let v = self.g.leaf(Leaf::Vel(k as u32));
@@ -694,7 +748,7 @@ impl<'s> Cx<'s> {
             element_forces,
             element_deflections,
             energy,
-            positive,
+            bounds: positive,
             hints: self.hints,
         }
     }

@@ -26,6 +26,26 @@ pub struct Checked {
 /// Run the checks.
 pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
     let params = spec.param_values();
+    let bounds: Vec<Diagnostic> = prog
+        .sys
+        .bounds
+        .iter()
+        .filter_map(|b| {
+            let v = crate::eval::eval(&prog.sys.graph, b.value, &|l| match l {
+                Leaf::Param(i) => params[i as usize],
+                _ => f64::NAN,
+            });
+            let ok = if b.strict { v > 0.0 } else { v >= 0.0 };
+            (!ok).then(|| Diagnostic {
+                span: Some(b.span),
+                message: format!("{}, got {v}", b.message()),
+                help: None,
+            })
+        })
+        .collect();
+    if !bounds.is_empty() {
+        return Err(bounds);
+    }
     let n = prog.sys.coords.len();
     let g = &prog.sys.graph;
     let at = |q: &[f64]| {

@@ -131,12 +131,17 @@ pub fn emit(spec: &Spec, prog: &Program) -> (TokenStream, Stats) {
         quote!(if !(#e > 0.0) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
     });
 
-    // Validity: masses and inertias positive.
-    let positive_roots: Vec<Id> = sys.positive.iter().map(|(_, id)| *id).collect();
-    let positive_block = em.block(&positive_roots, Frame::Params);
+    // Validity: masses, inertias and law arguments within their bounds.
+    let bound_roots: Vec<Id> = sys.bounds.iter().map(|b| b.value).collect();
+    let positive_block = em.block(&bound_roots, Frame::Params);
     let positive_lets = &positive_block.lets;
-    let validity_checks = positive_block.outs.iter().zip(&sys.positive).map(|(e, (msg, _))| {
-        quote!(if !(#e > 0.0) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
+    let validity_checks = positive_block.outs.iter().zip(&sys.bounds).map(|(e, b)| {
+        let msg = b.message();
+        if b.strict {
+            quote!(if !(#e > 0.0) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
+        } else {
+            quote!(if !(#e >= 0.0) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
+        }
     });
 
     // Params::refresh: derived values, then the cache (hoisted work of every block above).

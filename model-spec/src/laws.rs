@@ -24,6 +24,10 @@ pub struct LawSchema {
     pub optional: &'static [&'static str],
     /// Groups of optional arguments that must be given all together or not at all.
     pub all_or_none: &'static [&'static [&'static str]],
+    /// Arguments that must be positive (checked at generation and whenever a parameter changes).
+    pub positive: &'static [&'static str],
+    /// Arguments that must not be negative.
+    pub non_negative: &'static [&'static str],
     /// True when the element carries an internal coordinate (`element.internal`).
     pub internal: bool,
     /// One line for documentation.
@@ -38,6 +42,8 @@ pub const LAWS: &[LawSchema] = &[
         required: &["k"],
         optional: &["stop_compression", "stop_rebound", "k_stop"],
         all_or_none: &[&["stop_compression", "stop_rebound", "k_stop"]],
+        positive: &["stop_compression", "stop_rebound"],
+        non_negative: &["k", "k_stop"],
         internal: false,
         doc: "linear spring F = k·δ, with optional bump and rebound stops (travels measured from the static ride position, stop rate k_stop)",
     },
@@ -47,6 +53,8 @@ pub const LAWS: &[LawSchema] = &[
         required: &["c"],
         optional: &[],
         all_or_none: &[],
+        positive: &[],
+        non_negative: &["c"],
         internal: false,
         doc: "linear viscous damper F = c·δ̇",
     },
@@ -56,6 +64,8 @@ pub const LAWS: &[LawSchema] = &[
         required: &["k"],
         optional: &["c"],
         all_or_none: &[],
+        positive: &["k"],
+        non_negative: &["c"],
         internal: false,
         doc: "point-contact tire on a road channel: F = max(0, k·δ + c·δ̇), lift-off when the wheel leaves the road",
     },
@@ -65,6 +75,8 @@ pub const LAWS: &[LawSchema] = &[
         required: &["c_ez", "c_vz", "mass", "k_zb", "beta", "preload"],
         optional: &["c_lam"],
         all_or_none: &[],
+        positive: &["mass", "beta"],
+        non_negative: &["c_ez", "c_vz", "k_zb", "c_lam"],
         internal: true,
         doc: "GENSYS air spring: F = preload + c_ez·δ + c_vz·(δ - w), mass·ẅ = c_vz·(δ - w) - k_zb·|ẇ|^beta·sign(ẇ) - c_lam·ẇ (optional laminar pipe loss)",
     },

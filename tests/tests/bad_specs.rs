@@ -88,3 +88,12 @@ fn missing_file() {
     let msg = error_of("no_such_spec.toml");
     assert!(msg.contains("no_such_spec.toml"), "{msg}");
 }
+
+#[test]
+fn law_argument_out_of_bounds() {
+    assert_error(
+        "negative_rate.toml",
+        "49:5",
+        "argument `k` of element `tire` must be positive, got -200000",
+    );
+}

@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/negative_rate.toml");
+
+fn main() {}
