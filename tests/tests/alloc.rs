@@ -1,53 +1,18 @@
 //! The generated kernels never touch the heap: a counting global allocator sees zero
 //! allocations over 10^5 calls of `derivatives` and `outputs` of every model.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use vdyn_alloc_count::count_allocations;
 use vdyn_kernels::{
     quarter_car, tractor_semitrailer_air, tractor_semitrailer_air_4axle, tractor_semitrailer_leaf,
 };
 use vdyn_model::{Model, Vector};
 
-/// Counts allocations made by the current thread while counting is on (tests run in
-/// parallel threads; each counts only its own).
-struct Counting;
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-fn note_allocation() {
-    if COUNTING.with(|c| c.get()) {
-        ALLOCATIONS.with(|a| a.set(a.get() + 1));
-    }
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        note_allocation();
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        note_allocation();
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: vdyn_alloc_count::CountingAllocator = vdyn_alloc_count::CountingAllocator;
 
-/// Allocations made while running `f`.
+/// Allocations made while running `f` on this thread.
 fn count(f: impl FnOnce()) -> usize {
-    let before = ALLOCATIONS.with(|a| a.get());
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    ALLOCATIONS.with(|a| a.get()) - before
+    count_allocations(f).0
 }
 
 fn calls<M: Model>(n: usize) -> (usize, f64) {

@@ -1,26 +1,11 @@
 //! No step allocates: 10⁵ RK4 steps and 10⁵ adaptive DP45 steps with sampled output.
 
 use core::ops::ControlFlow;
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use vdyn_integrate::{integrate_fixed, DormandPrince45, Options};
 
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: vdyn_alloc_count::CountingAllocator = vdyn_alloc_count::CountingAllocator;
 
 const M: usize = 25;
 
@@ -34,7 +19,6 @@ fn chain(_t: f64, x: &[f64; 2 * M], dx: &mut [f64; 2 * M]) {
     }
 }
 
-// One test only, so no other test thread allocates while this one counts.
 #[test]
 fn integrators_do_not_allocate() {
     let mut x0 = [0.0; 2 * M];
@@ -42,7 +26,7 @@ fn integrators_do_not_allocate() {
     let mut dp = DormandPrince45::new(Options::with_tolerances(1e-9, 1e-12)).unwrap();
     let mut samples = 0u64;
 
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = vdyn_alloc_count::thread_allocations();
     let fixed = integrate_fixed(chain, 0.0, x0, 1e-3, 100_000, |_, _| {
         ControlFlow::Continue(())
     })
@@ -54,7 +38,7 @@ fn integrators_do_not_allocate() {
             ControlFlow::Continue(())
         })
         .unwrap();
-    let after = ALLOCS.load(Ordering::SeqCst);
+    let after = vdyn_alloc_count::thread_allocations();
 
     assert_eq!(fixed.stats.accepted, 100_000);
     assert!(adaptive.stats.accepted >= 100_000, "{:?}", adaptive.stats);

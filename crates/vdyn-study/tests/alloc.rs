@@ -1,29 +1,13 @@
 //! The step loop allocates nothing: a whole RK4 run of the leaf vehicle on an ISO road, with
 //! the fade-in, the outputs and the DLC statistics of every axle at every step.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use vdyn_kernels::tractor_semitrailer_leaf::Kernel as Leaf;
 use vdyn_model::Model;
 use vdyn_road::{RoadClass, RoadInput};
 use vdyn_study::{simulate, AxleMeter, Integrator, SimSettings, StudyConfig};
 
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        unsafe { System.alloc(l) }
-    }
-    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
-        unsafe { System.dealloc(p, l) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: vdyn_alloc_count::CountingAllocator = vdyn_alloc_count::CountingAllocator;
 
 fn allocations_during(integrator: Integrator) -> usize {
     let p = Leaf::default_params();
@@ -41,15 +25,14 @@ fn allocations_during(integrator: Integrator) -> usize {
         runaway_limit: vdyn_study::RunawayLimit::default(),
     };
     let mut meter = AxleMeter::new::<Leaf>(&p, s.record_steps(), 20).unwrap();
-    let before = ALLOCS.load(Ordering::SeqCst);
+    let before = vdyn_alloc_count::thread_allocations();
     let stats = simulate::<Leaf, _, _>(&p, &input, &s, &mut meter).unwrap();
-    let after = ALLOCS.load(Ordering::SeqCst);
+    let after = vdyn_alloc_count::thread_allocations();
     assert_eq!(stats.samples, 20_000);
     assert_eq!(meter.results().unwrap().len(), Leaf::axles().len());
     after - before
 }
 
-/// One test, so that no other test thread allocates while counting.
 #[test]
 fn the_step_loop_allocates_nothing() {
     let rk4 = allocations_during(Integrator::Rk4);
