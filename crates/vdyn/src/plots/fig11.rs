@@ -7,7 +7,7 @@ use plotters::prelude::*;
 use vdyn_study::engine::Outcome;
 use vdyn_study::{axle_force_trace, AxleTrace, ScenarioKey};
 
-use super::{compared_models, model_label, DrawResult, Figure, FONT};
+use super::{compared_models, model_label, titled, DrawResult, Figure, FONT};
 use crate::error::CliError;
 
 /// Length of the window, s.
@@ -64,9 +64,7 @@ impl Figure for AxleForces {
     where
         DB::ErrorType: 'static,
     {
-        root.fill(&WHITE)?;
-        let (title, body) = root.split_vertically(50);
-        title.draw_text(&self.title, &(FONT, 22).into_text_style(&title), (20, 14))?;
+        let body = titled(root, &self.title)?;
         let areas = body.split_evenly((self.axles.len().max(1), 1));
         let (t0, t1) = self
             .traces

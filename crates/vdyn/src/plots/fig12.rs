@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use vdyn_study::engine::Outcome;
 use vdyn_study::Tables;
 
-use super::{axle_color, compared_models, model_label, DrawResult, Figure, FONT};
+use super::{axle_color, compared_models, model_label, titled, DrawResult, Figure, FONT};
 
 /// One line: (speed, DLC, stderr) points of one model and axle.
 struct Series {
@@ -79,12 +79,9 @@ impl Figure for DlcVsSpeed {
     where
         DB::ErrorType: 'static,
     {
-        root.fill(&WHITE)?;
-        let (title, body) = root.split_vertically(50);
-        title.draw_text(
+        let body = titled(
+            root,
             "Dynamic load coefficient against speed (std(F)/F_static, ±1 standard error)",
-            &(FONT, 24).into_text_style(&title),
-            (20, 14),
         )?;
         let cols = self.roads.len().clamp(1, 3);
         let rows = self.roads.len().div_ceil(3).max(1);

@@ -8,7 +8,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use vdyn_study::engine::Outcome;
 use vdyn_study::Tables;
 
-use super::{DrawResult, Figure, FONT};
+use super::{titled, DrawResult, Figure, FONT};
 
 /// The figure's data.
 pub struct DeltaMap {
@@ -83,12 +83,9 @@ impl Figure for DeltaMap {
     where
         DB::ErrorType: 'static,
     {
-        root.fill(&WHITE)?;
-        let (title, body) = root.split_vertically(50);
-        title.draw_text(
+        let body = titled(
+            root,
             "ΔDLC = (DLC_leaf − DLC_air)/DLC_leaf · 100 (%), blue: air suspension lower",
-            &(FONT, 22).into_text_style(&title),
-            (20, 14),
         )?;
         let (maps, bar) = body.split_horizontally(body.dim_in_pixel().0 - 130);
         let panels = maps.split_evenly((1, self.axles.len().max(1)));

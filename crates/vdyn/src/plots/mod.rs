@@ -84,6 +84,20 @@ pub fn render(fig: &impl Figure, base: &Path) -> Result<Vec<PathBuf>, CliError> 
     Ok(vec![svg, png])
 }
 
+/// Clear the figure to white, write `text` as its title, and return the area below it.
+pub fn titled<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    text: &str,
+) -> Result<DrawingArea<DB, Shift>, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    root.fill(&WHITE)?;
+    let (title, body) = root.split_vertically(50);
+    title.draw_text(text, &(FONT, 22).into_text_style(&title), (20, 14))?;
+    Ok(body)
+}
+
 /// Line colour of the `i`-th compared axle.
 pub fn axle_color(i: usize) -> RGBColor {
     const C: [RGBColor; 6] = [
