@@ -448,16 +448,6 @@ impl<'s> Cx<'s> {
         r.unwrap_or_else(|_| self.g.constant(f64::NAN))
     }
 
-    fn rates_of_state(&mut self, e: Id) -> Id {
-        time_derivative(&mut self.g, e, &|g, l| match l {
-            Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
-            Leaf::Road(r) => Some(g.leaf(Leaf::RoadRate(r))),
-            Leaf::Time => Some(g.constant(1.0)),
-            _ => None,
-        })
-        .unwrap_or_else(|_| self.g.constant(f64::NAN))
-    }
-
     /// Generalized-force contributions `-f·∂gap/∂q_k` added into `q`.
     fn add_virtual_work(&mut self, q: &mut [Id], gap: Id, f: Id) {
         for (k, qk) in q.iter_mut().enumerate() {
@@ -554,7 +544,7 @@ impl<'s> Cx<'s> {
                 }
             };
             let delta = self.g.sub(a, b);
-            let rate = self.rates_of_state(delta);
+            let rate = self.rate(delta, false);
             let args: HashMap<String, Id> = el
                 .args
                 .iter()
