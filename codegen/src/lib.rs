@@ -8,23 +8,25 @@
 //! 3. [`program`] solves the mass matrix symbolically ([`mass`]) and derives the static
 //!    Jacobian;
 //! 4. [`check`] evaluates the IR at the default parameters: statics, inertia, contact;
-//! 5. [`emit`] and [`module`] turn the DAG into straight-line Rust through `quote`, with
-//!    common subexpressions bound once and parameter-only work hoisted.
+//! 5. [`kernel`] describes the kernel: the data layout, a table of kernel functions with
+//!    scheduled straight-line bodies (common subexpressions bound once, parameter-only work
+//!    hoisted into a cache), and the parameter programs;
+//! 6. [`backend`] prints the description: [`backend::rust::Rust`] as `quote` tokens.
 //!
 //! Use [`generate_file`] from a `build.rs` (see [`Builder`]) or the `vdyn-macro` crate's
 //! `model!` from Rust code; `cargo run -p vdyn-codegen --bin vdyn-gen -- SPEC` prints the
 //! generated module.
 
 pub mod assemble;
+pub mod backend;
 pub mod builder;
 pub mod calculus;
 pub mod check;
-pub mod emit;
 pub mod eval;
 pub mod ir;
+pub mod kernel;
 pub mod laws;
 pub mod mass;
-pub mod module;
 pub mod program;
 
 use std::path::{Path, PathBuf};
@@ -34,7 +36,9 @@ use quote::quote;
 use vdyn_spec::{Report, Spec};
 
 pub use builder::Builder;
-pub use module::Stats;
+pub use kernel::Stats;
+
+use backend::Backend;
 
 /// A generated kernel module.
 pub struct Generated {
@@ -57,7 +61,7 @@ pub struct Generated {
 impl Generated {
     /// The module as tokens: `pub mod <name> { ... }` with its documentation.
     pub fn module(&self) -> TokenStream {
-        let name = emit::ident(&self.name);
+        let name = backend::rust::ident(&self.name);
         let items = &self.items;
         let doc = self.module_doc();
         quote! {
@@ -103,7 +107,9 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
     let sys = assemble::assemble(spec).map_err(fail)?;
     let prog = program::lower(sys);
     let checked = check::check(spec, &prog).map_err(fail)?;
-    let (items, stats) = module::emit(spec, &prog);
+    let desc = kernel::describe(spec, &prog);
+    let items = backend::rust::Rust.emit(&desc);
+    let stats = desc.stats.clone();
     Ok(Generated {
         name: spec.name.clone(),
         doc: spec.doc.clone(),
