@@ -182,6 +182,11 @@ impl Graph {
         self.deps[id.0 as usize]
     }
 
+    /// The id of a node, if it was built.
+    pub fn lookup(&self, node: Node) -> Option<Id> {
+        self.index.get(&node).copied()
+    }
+
     /// The constant value of a node, if it is a constant.
     pub fn as_const(&self, id: Id) -> Option<f64> {
         match self.node(id) {

@@ -129,7 +129,7 @@ fn rk4_converges_at_fourth_order_on_a_generated_kernel() {
         x[0] += 0.02;
         let u = [0.0; 2];
         let sol = integrate_fixed(
-            |t, x: &[f64; 4], dx: &mut [f64; 4]| quarter_car::derivatives(t, x, &u, &p, dx),
+            |t, x: &[f64; 4], dx: &mut [f64; 4]| quarter_car::derivatives(t, x, &u, p.values(), dx),
             0.0,
             x,
             h,

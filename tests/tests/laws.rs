@@ -22,7 +22,7 @@ fn forces(p: &leaf::Params, dz: f64) -> (f64, f64) {
     let mut x = p.equilibrium();
     x[coord("axle_4.z")] += dz;
     let mut y = [0.0; leaf::N_OUTPUT];
-    leaf::outputs(0.0, &x, &[0.0; leaf::N_INPUT], p, &mut y);
+    leaf::outputs(0.0, &x, &[0.0; leaf::N_INPUT], p.values(), &mut y);
     let tire = leaf::WHEELS
         .iter()
         .find(|w| w.name == "tire_4L")

@@ -28,7 +28,13 @@ fn derived_values_and_statics_follow_a_change() {
     assert!((p.get("C_ez").unwrap() / c_ez - 1.1).abs() < 1e-12);
     assert_ne!(p.equilibrium(), eq);
     let mut dx = [0.0; air::N_STATE];
-    air::derivatives(0.0, &p.equilibrium(), &[0.0; air::N_INPUT], &p, &mut dx);
+    air::derivatives(
+        0.0,
+        &p.equilibrium(),
+        &[0.0; air::N_INPUT],
+        p.values(),
+        &mut dx,
+    );
     assert!(
         dx.iter().all(|v| v.abs() < 1e-8),
         "not at rest after the change"

@@ -38,7 +38,7 @@ fn generated_quarter_car_equals_hand_written() {
         ];
         let u = [rng.gen_range(-0.05..0.05), rng.gen_range(-0.5..0.5)];
         let mut dx = [0.0; 4];
-        quarter_car::derivatives(0.0, &x, &u, &p, &mut dx);
+        quarter_car::derivatives(0.0, &x, &u, p.values(), &mut dx);
         let (hand, scale) = hand_rhs(&x, &u, &p);
         for k in 0..4 {
             assert!(
@@ -49,7 +49,7 @@ fn generated_quarter_car_equals_hand_written() {
             );
         }
         let mut y = [0.0; quarter_car::N_OUTPUT];
-        quarter_car::outputs(0.0, &x, &u, &p, &mut y);
+        quarter_car::outputs(0.0, &x, &u, p.values(), &mut y);
         if y[0] == 0.0 {
             lifted += 1;
         }

@@ -87,7 +87,7 @@ fn compiled_kernels_have_the_stated_coordinates() {
 fn road_channels_are_delayed_by_axle_position() {
     let p = tractor_semitrailer_leaf::Params::new();
     let mut offsets = [0.0; tractor_semitrailer_leaf::N_ROAD];
-    tractor_semitrailer_leaf::road_offsets(&p, &mut offsets);
+    tractor_semitrailer_leaf::road_offsets(p.values(), &mut offsets);
     // Left and right channels of an axle share its offset; axles are in order.
     for w in tractor_semitrailer_leaf::WHEELS.chunks(2) {
         assert_eq!(offsets[w[0].road], offsets[w[1].road]);

@@ -10,6 +10,8 @@
 
 use vdyn_spec::{ParamValue, Provenance, Spec, Track};
 
+use super::names::Namespace;
+use crate::ir::Id;
 use crate::program::Program;
 
 /// A generalized coordinate.
@@ -17,6 +19,8 @@ use crate::program::Program;
 pub struct CoordSlot {
     /// Name, e.g. `trailer.pitch`.
     pub name: String,
+    /// Identifier, e.g. `trailer_pitch` (unique among the coordinates).
+    pub ident: String,
     /// `m` or `rad`.
     pub unit: &'static str,
 }
@@ -26,6 +30,8 @@ pub struct CoordSlot {
 pub struct RoadSlot {
     /// Name, as in the spec.
     pub name: String,
+    /// Identifier (unique among the road channels).
+    pub ident: String,
     /// The wheel path it runs in.
     pub track: Track,
 }
@@ -44,6 +50,8 @@ pub struct OutputSlot {
 pub struct ParamSlot {
     /// Name, as in the spec.
     pub name: String,
+    /// Field identifier in the values struct.
+    pub ident: String,
     /// Unit, as written in the spec.
     pub unit: String,
     /// Where the value comes from.
@@ -52,6 +60,26 @@ pub struct ParamSlot {
     pub note: String,
     /// Default value; `None` for a derived parameter.
     pub default: Option<f64>,
+}
+
+/// A cache slot: a hoisted parameter-only node.
+#[derive(Clone, Debug)]
+pub struct CacheSlot {
+    /// The node.
+    pub node: Id,
+    /// Field identifier in the values struct (`c_…`).
+    pub ident: String,
+    /// Its formula over parameter names, for documentation.
+    pub formula: String,
+}
+
+/// A ride slot: the static deflection of an element measured from the ride position.
+#[derive(Clone, Debug)]
+pub struct RideSlot {
+    /// Element name.
+    pub element: String,
+    /// Field identifier in the values struct (`ride_…`).
+    pub ident: String,
 }
 
 /// A wheel (tire element).
@@ -92,20 +120,50 @@ pub struct Layout {
     pub outputs: Vec<OutputSlot>,
     /// Parameters, in spec order.
     pub params: Vec<ParamSlot>,
+    /// Hoisted parameter-only work, by slot (filled when the functions are scheduled).
+    pub cache: Vec<CacheSlot>,
     /// Elements measured from the static ride position (one ride slot each).
-    pub ride: Vec<String>,
+    pub ride: Vec<RideSlot>,
     /// Axle names in order of first appearance.
     pub axles: Vec<String>,
     /// Wheels.
     pub wheels: Vec<WheelSlot>,
     /// Parameter bounds, in the order of the bounds program's results.
     pub bounds: Vec<BoundSlot>,
+    /// The values struct's field names (parameters, ride, then cache slots).
+    fields: Namespace,
 }
 
 impl Layout {
-    /// The layout of a lowered spec.
+    /// The layout of a lowered spec; the cache is empty until [`Layout::name_cache`].
     pub fn new(spec: &Spec, prog: &Program) -> Self {
         let sys = &prog.sys;
+        let mut coord_names = Namespace::new();
+        let mut road_names = Namespace::new();
+        let mut fields = Namespace::new();
+        let params: Vec<ParamSlot> = spec
+            .params
+            .iter()
+            .map(|p| ParamSlot {
+                name: p.name.clone(),
+                ident: fields.claim(&p.name),
+                unit: p.unit.clone(),
+                provenance: p.provenance,
+                note: p.note.clone(),
+                default: match p.value {
+                    ParamValue::Value(v) => Some(v),
+                    ParamValue::Derived(_) => None,
+                },
+            })
+            .collect();
+        let ride = sys
+            .ride
+            .iter()
+            .map(|(n, _)| RideSlot {
+                element: n.clone(),
+                ident: fields.claim(&format!("ride_{n}")),
+            })
+            .collect();
         Layout {
             name: spec.name.clone(),
             doc: spec.doc.clone(),
@@ -114,6 +172,7 @@ impl Layout {
                 .iter()
                 .map(|c| CoordSlot {
                     name: c.name.clone(),
+                    ident: coord_names.claim(&c.name),
                     unit: c.unit,
                 })
                 .collect(),
@@ -122,6 +181,7 @@ impl Layout {
                 .iter()
                 .map(|r| RoadSlot {
                     name: r.name.clone(),
+                    ident: road_names.claim(&r.name),
                     track: r.track,
                 })
                 .collect(),
@@ -133,21 +193,10 @@ impl Layout {
                     unit: o.unit.clone(),
                 })
                 .collect(),
-            params: spec
-                .params
-                .iter()
-                .map(|p| ParamSlot {
-                    name: p.name.clone(),
-                    unit: p.unit.clone(),
-                    provenance: p.provenance,
-                    note: p.note.clone(),
-                    default: match p.value {
-                        ParamValue::Value(v) => Some(v),
-                        ParamValue::Derived(_) => None,
-                    },
-                })
-                .collect(),
-            ride: sys.ride.iter().map(|(n, _)| n.clone()).collect(),
+            params,
+            cache: Vec::new(),
+            ride,
+            fields,
             axles: sys.axles.clone(),
             wheels: sys
                 .wheels
@@ -170,6 +219,22 @@ impl Layout {
         }
     }
 
+    /// Name the cache slots: each gets a `c_…` field spelled after its formula.
+    pub fn name_cache(&mut self, slots: &[(Id, String, Option<String>)]) {
+        self.cache = slots
+            .iter()
+            .enumerate()
+            .map(|(k, (node, formula, short))| CacheSlot {
+                node: *node,
+                ident: self.fields.claim(&match short {
+                    Some(s) => format!("c_{s}"),
+                    None => format!("c{k}"),
+                }),
+                formula: formula.clone(),
+            })
+            .collect();
+    }
+
     /// Number of coordinates.
     pub fn n_coord(&self) -> usize {
         self.coords.len()
@@ -188,5 +253,30 @@ impl Layout {
     /// Number of input components.
     pub fn n_input(&self) -> usize {
         2 * self.roads.len()
+    }
+}
+
+/// A layout of `n` coordinates `c0, c1, …` and nothing else, for unit tests of the passes.
+#[cfg(test)]
+pub fn test_layout(n: usize) -> Layout {
+    Layout {
+        name: "test".into(),
+        doc: String::new(),
+        coords: (0..n)
+            .map(|k| CoordSlot {
+                name: format!("c{k}"),
+                ident: format!("c{k}"),
+                unit: "m",
+            })
+            .collect(),
+        roads: Vec::new(),
+        outputs: Vec::new(),
+        params: Vec::new(),
+        cache: Vec::new(),
+        ride: Vec::new(),
+        axles: Vec::new(),
+        wheels: Vec::new(),
+        bounds: Vec::new(),
+        fields: Namespace::new(),
     }
 }

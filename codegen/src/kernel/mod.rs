@@ -7,10 +7,12 @@
 //! the cache fill). Which nodes are hoisted into the cache is decided here, from the IR's
 //! dependency classes, once for every function; backends only print.
 
+pub mod dump;
 pub mod layout;
 pub mod names;
 pub mod schedule;
 pub mod stats;
+pub mod text;
 
 use crate::ir::Id;
 use crate::program::Program;
@@ -37,6 +39,8 @@ pub enum FnKind {
     Derivatives,
     /// The named outputs.
     Outputs,
+    /// Derivatives and outputs in one body: results are the accelerations, then the outputs.
+    DerivativesOutputs,
     /// Static generalized forces at `q` (zero at the equilibrium).
     StaticResidual,
     /// `∂r/∂q` of the static residual, row-major.
@@ -55,9 +59,10 @@ pub enum FnKind {
 
 impl FnKind {
     /// Every function, in emission order.
-    pub const ALL: [FnKind; 9] = [
+    pub const ALL: [FnKind; 10] = [
         FnKind::Derivatives,
         FnKind::Outputs,
+        FnKind::DerivativesOutputs,
         FnKind::StaticResidual,
         FnKind::StaticJacobian,
         FnKind::MassMatrix,
@@ -67,10 +72,28 @@ impl FnKind {
         FnKind::Contact,
     ];
 
+    /// The function's name in generated code.
+    pub fn name(self) -> &'static str {
+        match self {
+            FnKind::Derivatives => "derivatives",
+            FnKind::Outputs => "outputs",
+            FnKind::DerivativesOutputs => "derivatives_outputs",
+            FnKind::StaticResidual => "static_residual",
+            FnKind::StaticJacobian => "static_jacobian",
+            FnKind::MassMatrix => "mass_matrix",
+            FnKind::Energy => "energy",
+            FnKind::RideDeflections => "ride_deflections",
+            FnKind::RoadOffsets => "road_offsets",
+            FnKind::Contact => "check_contact",
+        }
+    }
+
     /// What the function reads.
     pub fn reads(self) -> Reads {
         match self {
-            FnKind::Derivatives | FnKind::Outputs | FnKind::Energy => Reads::Dynamic,
+            FnKind::Derivatives | FnKind::Outputs | FnKind::DerivativesOutputs | FnKind::Energy => {
+                Reads::Dynamic
+            }
             FnKind::StaticResidual
             | FnKind::StaticJacobian
             | FnKind::MassMatrix
@@ -86,6 +109,11 @@ impl FnKind {
         match self {
             FnKind::Derivatives => prog.accel.clone(),
             FnKind::Outputs => prog.outputs.clone(),
+            FnKind::DerivativesOutputs => {
+                let mut r = prog.accel.clone();
+                r.extend(&prog.outputs);
+                r
+            }
             FnKind::StaticResidual => sys.static_residual.clone(),
             FnKind::StaticJacobian => prog.static_jacobian.clone(),
             FnKind::MassMatrix => sys.mass.clone(),
@@ -126,8 +154,8 @@ pub struct KernelDesc {
     pub functions: Vec<Function>,
     /// Derived values, bounds and the cache fill.
     pub params: ParamPrograms,
-    /// Hoisted nodes by cache slot.
-    pub cache: Vec<Id>,
+    /// Mass-matrix sparsity: `(row, column)` of every entry that is not structurally zero.
+    pub mass_pattern: Vec<(usize, usize)>,
     /// Operation counts.
     pub stats: Stats,
 }
@@ -146,24 +174,56 @@ impl KernelDesc {
 pub fn describe(spec: &vdyn_spec::Spec, prog: &Program) -> KernelDesc {
     let sys = &prog.sys;
     let g = &sys.graph;
-    let mut sch = Scheduler::new(g, &sys.hints);
-    let functions: Vec<Function> = FnKind::ALL
+    let mut layout = Layout::new(spec, prog);
+    let (functions, params, cache) = {
+        let mut sch = Scheduler::new(g, &sys.hints, &layout);
+        let functions: Vec<Function> = FnKind::ALL
+            .iter()
+            .map(|&kind| Function {
+                kind,
+                block: sch.block(&kind.roots(prog), Hoist::Cache),
+            })
+            .collect();
+        let bound_roots: Vec<Id> = sys.bounds.iter().map(|b| b.value).collect();
+        let bounds = sch.block(&bound_roots, Hoist::Nothing);
+        let cache_nodes = sch.cache.nodes.clone();
+        let cache = sch.block(&cache_nodes, Hoist::Nothing);
+        let derived = sys
+            .derived
+            .iter()
+            .map(|&(i, id)| (i, sch.block(&[id], Hoist::Nothing)))
+            .collect();
+        (
+            functions,
+            ParamPrograms {
+                derived,
+                bounds,
+                cache,
+            },
+            cache_nodes,
+        )
+    };
+    let param_name = |i: u32| layout.params[i as usize].ident.clone();
+    let leaf_text = |l: crate::ir::Leaf| match l {
+        crate::ir::Leaf::Param(i) => layout.params[i as usize].name.clone(),
+        other => format!("{other:?}"),
+    };
+    let slots: Vec<(Id, String, Option<String>)> = cache
         .iter()
-        .map(|&kind| Function {
-            kind,
-            block: sch.block(&kind.roots(prog), Hoist::Cache),
+        .map(|&id| {
+            (
+                id,
+                text::formula(g, id, &leaf_text),
+                text::short_name(g, id, &param_name),
+            )
         })
         .collect();
-    let bound_roots: Vec<Id> = sys.bounds.iter().map(|b| b.value).collect();
-    let bounds = sch.block(&bound_roots, Hoist::Nothing);
-    let cache_nodes = sch.cache.nodes.clone();
-    let cache = sch.block(&cache_nodes, Hoist::Nothing);
-    let derived = sys
-        .derived
-        .iter()
-        .map(|&(i, id)| (i, sch.block(&[id], Hoist::Nothing)))
+    layout.name_cache(&slots);
+    let n = layout.n_coord();
+    let mass_pattern = (0..n * n)
+        .filter(|&i| g.as_const(sys.mass[i]) != Some(0.0))
+        .map(|i| (i / n, i % n))
         .collect();
-    let layout = Layout::new(spec, prog);
     let find = |k: FnKind| &functions[FnKind::ALL.iter().position(|&x| x == k).unwrap_or(0)];
     let stats = Stats {
         coordinates: layout.n_coord(),
@@ -172,18 +232,15 @@ pub fn describe(spec: &vdyn_spec::Spec, prog: &Program) -> KernelDesc {
         derivatives_dag_ops: stats::dag_ops(g, &prog.accel),
         derivatives_kernel_ops: find(FnKind::Derivatives).block.ops,
         outputs_kernel_ops: find(FnKind::Outputs).block.ops,
-        hoisted_ops: cache.ops,
+        fused_kernel_ops: find(FnKind::DerivativesOutputs).block.ops,
+        hoisted_ops: params.cache.ops,
         graph_nodes: g.len(),
     };
     KernelDesc {
         layout,
         functions,
-        params: ParamPrograms {
-            derived,
-            bounds,
-            cache,
-        },
-        cache: cache_nodes,
+        params,
+        mass_pattern,
         stats,
     }
 }

@@ -3,17 +3,20 @@
 //!
 //! For a set of root nodes the pass walks the DAG down to leaves, constants and (when the
 //! function hoists) parameter-only nodes, which become cache reads. A reached node becomes a
-//! named statement when it is used more than once, carries a name hint (an element's force,
-//! a point's height), or when inlining it would nest expressions deeper than
-//! [`MAX_INLINE_DEPTH`]; everything else is inlined into its single user. Statements come in
-//! node-id order, which is a topological order, so every operand is defined before use.
-//! The result is a language-neutral [`Block`] of [`Expr`] trees that every backend prints.
+//! named variable when it is used more than once, carries a name hint (an element's force,
+//! a point's height), is the sine or cosine of an angle whose other function the block also
+//! needs (one `sin_cos` statement computes both), or when inlining it would nest
+//! expressions deeper than [`MAX_INLINE_DEPTH`]; everything else is inlined into its single
+//! user. Statements come in node-id order, which is a topological order, so every operand
+//! is defined before use. The result is a language-neutral [`Block`] of [`Expr`] trees that
+//! every backend prints.
 
 use std::collections::{BTreeSet, HashMap, HashSet};
 
 use crate::ir::{Graph, Id, Leaf, Node, Unary};
 
-use super::names::sanitize;
+use super::layout::Layout;
+use super::names::Namespace;
 
 /// Inlined expressions nest at most this deep; a deeper node becomes a statement. Keeps
 /// every printer's recursion (and the compiler's) shallow whatever the spec.
@@ -48,17 +51,68 @@ pub enum Expr {
     Call(Unary, Box<Expr>),
     /// `if a > b { t } else { e }`, branch-free.
     Select(Box<[Expr; 4]>),
+    /// `a·b + c`, which a backend may fuse into one rounding.
+    MulAdd(Box<[Expr; 3]>),
+    /// `a·b - c`, fusable.
+    MulSub(Box<[Expr; 3]>),
+    /// `c - a·b`, fusable.
+    NegMulAdd(Box<[Expr; 3]>),
 }
 
-/// One statement: a named value.
+/// `x + y`, as a multiply-add when either side is a product.
+fn add(x: Expr, y: Expr) -> Expr {
+    match (x, y) {
+        (Expr::Mul(a, b), c) | (c, Expr::Mul(a, b)) => Expr::MulAdd(Box::new([*a, *b, c])),
+        (x, y) => Expr::Add(Box::new(x), Box::new(y)),
+    }
+}
+
+/// `x - y`, as a multiply-subtract when either side is a product.
+fn sub(x: Expr, y: Expr) -> Expr {
+    match (x, y) {
+        (Expr::Mul(a, b), c) => Expr::MulSub(Box::new([*a, *b, c])),
+        (c, Expr::Mul(a, b)) => Expr::NegMulAdd(Box::new([*a, *b, c])),
+        (x, y) => Expr::Sub(Box::new(x), Box::new(y)),
+    }
+}
+
+/// A named value of a block.
 #[derive(Clone, Debug, PartialEq)]
-pub struct Stmt {
-    /// Identifier, unique in its block.
+pub struct Var {
+    /// Identifier, unique among the block's locals.
     pub name: String,
-    /// The IR node it computes.
+    /// The IR node it holds.
     pub node: Id,
-    /// Its definition.
-    pub expr: Expr,
+}
+
+/// One statement.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Stmt {
+    /// `var = expr`.
+    Let {
+        /// The variable defined.
+        var: usize,
+        /// Its definition.
+        expr: Expr,
+    },
+    /// `(sin, cos) = sin_cos(arg)`: both from one argument reduction.
+    SinCos {
+        /// The variable holding the sine.
+        sin: usize,
+        /// The variable holding the cosine.
+        cos: usize,
+        /// The angle.
+        arg: Expr,
+    },
+}
+
+/// A local leaf binding: a leaf read from the function's arguments into a named local.
+#[derive(Clone, Debug, PartialEq)]
+pub struct LeafVar {
+    /// The leaf.
+    pub leaf: Leaf,
+    /// The local's name.
+    pub name: String,
 }
 
 /// A scheduled function body.
@@ -66,12 +120,44 @@ pub struct Stmt {
 pub struct Block {
     /// Leaves the block reads, sorted.
     pub reads: Vec<Leaf>,
+    /// The locals bound from arguments (coordinates, rates, road inputs), sorted by leaf.
+    pub leaf_vars: Vec<LeafVar>,
+    /// Variables, in definition order.
+    pub vars: Vec<Var>,
     /// Statements in order.
     pub stmts: Vec<Stmt>,
     /// One expression per root.
     pub results: Vec<Expr>,
-    /// Arithmetic operations in the block (cache reads excluded).
+    /// Arithmetic operations in the block (cache reads excluded; a `sin_cos` counts two).
     pub ops: usize,
+}
+
+impl Block {
+    /// The local name of a leaf read from the arguments, if it has one.
+    pub fn leaf_name(&self, l: Leaf) -> Option<&str> {
+        self.leaf_vars
+            .iter()
+            .find(|v| v.leaf == l)
+            .map(|v| v.name.as_str())
+    }
+}
+
+/// Names of the arguments and helpers every function's scope holds.
+pub const SCOPE: &[&str] = &[
+    "t", "x", "u", "p", "q", "dx", "y", "r", "j", "mass", "out", "m", "R", "L", "v",
+];
+
+/// The local name of a leaf read from the arguments: `q_`, `v_`, `h_` or `hd_` and the
+/// coordinate's or road channel's identifier. Parameters, cache and ride slots, and time
+/// are read in place and have none.
+pub fn leaf_local(layout: &Layout, l: Leaf) -> Option<String> {
+    Some(match l {
+        Leaf::Coord(k) => format!("q_{}", layout.coords[k as usize].ident),
+        Leaf::Vel(k) => format!("v_{}", layout.coords[k as usize].ident),
+        Leaf::Road(r) => format!("h_{}", layout.roads[r as usize].ident),
+        Leaf::RoadRate(r) => format!("hd_{}", layout.roads[r as usize].ident),
+        Leaf::Time | Leaf::Param(_) | Leaf::Ride(_) | Leaf::Acc(_) => return None,
+    })
 }
 
 /// The cache: hoisted parameter-only nodes by slot, numbered in order of first use.
@@ -117,18 +203,43 @@ pub enum Hoist {
 pub struct Scheduler<'g> {
     g: &'g Graph,
     hints: &'g HashMap<Id, String>,
+    layout: &'g Layout,
     /// Hoisted nodes, shared by every block scheduled with [`Hoist::Cache`].
     pub cache: CacheSlots,
 }
 
 impl<'g> Scheduler<'g> {
-    /// A scheduler over a graph with name hints.
-    pub fn new(g: &'g Graph, hints: &'g HashMap<Id, String>) -> Self {
+    /// A scheduler over a graph with name hints, naming locals after `layout`.
+    pub fn new(g: &'g Graph, hints: &'g HashMap<Id, String>, layout: &'g Layout) -> Self {
         Scheduler {
             g,
             hints,
+            layout,
             cache: CacheSlots::default(),
         }
+    }
+
+    /// The sine/cosine partner of a node in the block (`sin a` ↔ `cos a`).
+    fn partner(&self, id: Id, in_block: &HashSet<Id>) -> Option<Id> {
+        let other = match self.g.node(id) {
+            Node::Unary(Unary::Sin, a) => Node::Unary(Unary::Cos, a),
+            Node::Unary(Unary::Cos, a) => Node::Unary(Unary::Sin, a),
+            _ => return None,
+        };
+        self.g.lookup(other).filter(|o| in_block.contains(o))
+    }
+
+    /// The name a variable asks for: its hint, `sin_`/`cos_` and a coordinate, or `t<id>`.
+    fn var_base(&self, id: Id) -> String {
+        if let Some(h) = self.hints.get(&id) {
+            return h.clone();
+        }
+        if let Node::Unary(f @ (Unary::Sin | Unary::Cos), a) = self.g.node(id) {
+            if let Node::Leaf(Leaf::Coord(k)) = self.g.node(a) {
+                return format!("{}_{}", f.name(), self.layout.coords[k as usize].ident);
+            }
+        }
+        format!("t{}", id.0)
     }
 
     /// True when `id` is read from the cache under `hoist`.
@@ -165,25 +276,27 @@ impl<'g> Scheduler<'g> {
                 stack.push(c);
             }
         }
+        let reads: Vec<Leaf> = reads.into_iter().collect();
         let mut order: Vec<Id> = seen
             .into_iter()
             .filter(|&id| is_interior(g, id) && !self.hoisted(id, hoist))
             .collect();
         order.sort();
 
-        // Which interior nodes are statements: shared, named, or too deep to inline.
-        let mut bound: HashMap<Id, usize> = HashMap::new();
+        // Which interior nodes are variables: shared, named, paired, or too deep to inline.
+        let in_block: HashSet<Id> = order.iter().copied().collect();
         let mut depth: HashMap<Id, usize> = HashMap::new();
         let mut to_bind = Vec::new();
         for &id in &order {
             let named = self.hints.contains_key(&id);
             let shared = uses.get(&id).copied().unwrap_or(0) >= 2;
+            let paired = self.partner(id, &in_block).is_some();
             let d = 1 + g
                 .children(id)
                 .map(|c| depth.get(&c).copied().unwrap_or(0))
                 .max()
                 .unwrap_or(0);
-            if named || shared || d >= MAX_INLINE_DEPTH {
+            if named || shared || paired || d >= MAX_INLINE_DEPTH {
                 to_bind.push(id);
                 depth.insert(id, 0);
             } else {
@@ -191,33 +304,69 @@ impl<'g> Scheduler<'g> {
             }
         }
 
-        let mut names_used: HashSet<String> = HashSet::new();
-        let mut stmts = Vec::with_capacity(to_bind.len());
-        for id in to_bind {
-            let base = match self.hints.get(&id) {
-                Some(h) => sanitize(h),
-                None => format!("t{}", id.0),
-            };
-            let name = if names_used.insert(base.clone()) {
-                base
-            } else {
-                format!("{base}_{}", id.0)
-            };
-            names_used.insert(name.clone());
-            let expr = self.expr(id, &bound, hoist, true);
-            bound.insert(id, stmts.len());
-            stmts.push(Stmt {
-                name,
+        // Names: leaf locals first, then variables, in one namespace with the scope's own.
+        let mut names = Namespace::new();
+        for s in SCOPE {
+            names.claim(s);
+        }
+        let leaf_vars: Vec<LeafVar> = reads
+            .iter()
+            .filter_map(|&l| {
+                leaf_local(self.layout, l).map(|n| LeafVar {
+                    leaf: l,
+                    name: names.claim(&n),
+                })
+            })
+            .collect();
+        let mut var_of: HashMap<Id, usize> = HashMap::new();
+        let mut vars = Vec::with_capacity(to_bind.len());
+        for &id in &to_bind {
+            var_of.insert(id, vars.len());
+            vars.push(Var {
+                name: names.claim(&self.var_base(id)),
                 node: id,
-                expr,
             });
+        }
+
+        let mut bound: HashMap<Id, usize> = HashMap::new();
+        let mut stmts = Vec::with_capacity(to_bind.len());
+        for &id in &to_bind {
+            if bound.contains_key(&id) {
+                continue;
+            }
+            match self.partner(id, &in_block) {
+                Some(other) => {
+                    let Node::Unary(f, a) = g.node(id) else {
+                        unreachable!("partners are sines and cosines")
+                    };
+                    let arg = self.expr(a, &bound, hoist, false);
+                    let (sin, cos) = if f == Unary::Sin {
+                        (var_of[&id], var_of[&other])
+                    } else {
+                        (var_of[&other], var_of[&id])
+                    };
+                    bound.insert(id, var_of[&id]);
+                    bound.insert(other, var_of[&other]);
+                    stmts.push(Stmt::SinCos { sin, cos, arg });
+                }
+                None => {
+                    let expr = self.expr(id, &bound, hoist, true);
+                    bound.insert(id, var_of[&id]);
+                    stmts.push(Stmt::Let {
+                        var: var_of[&id],
+                        expr,
+                    });
+                }
+            }
         }
         let results = roots
             .iter()
             .map(|&r| self.expr(r, &bound, hoist, false))
             .collect();
         Block {
-            reads: reads.into_iter().collect(),
+            reads,
+            leaf_vars,
+            vars,
             stmts,
             results,
             ops: order.len(),
@@ -240,27 +389,27 @@ impl<'g> Scheduler<'g> {
         if self.hoisted(id, hoist) {
             return Expr::Cache(self.cache.slot(id));
         }
-        let sub = |me: &mut Self, x: Id| Box::new(me.expr(x, bound, hoist, false));
+        let operand = |me: &mut Self, x: Id| Box::new(me.expr(x, bound, hoist, false));
         match g.node(id) {
             Node::Add(a, b) => {
-                let ea = sub(self, a);
+                let ea = *operand(self, a);
                 // a + (-b) reads better as a - b.
                 if let Node::Neg(nb) = g.node(b) {
                     if !bound.contains_key(&b) && !self.hoisted(b, hoist) {
-                        return Expr::Sub(ea, sub(self, nb));
+                        return sub(ea, *operand(self, nb));
                     }
                 }
-                Expr::Add(ea, sub(self, b))
+                add(ea, *operand(self, b))
             }
-            Node::Mul(a, b) => Expr::Mul(sub(self, a), sub(self, b)),
-            Node::Div(a, b) => Expr::Div(sub(self, a), sub(self, b)),
-            Node::Neg(a) => Expr::Neg(sub(self, a)),
-            Node::Powi(a, n) => Expr::Powi(sub(self, a), n),
-            Node::Powf(a, b) => Expr::Powf(sub(self, a), sub(self, b)),
-            Node::Unary(f, a) => Expr::Call(f, sub(self, a)),
+            Node::Mul(a, b) => Expr::Mul(operand(self, a), operand(self, b)),
+            Node::Div(a, b) => Expr::Div(operand(self, a), operand(self, b)),
+            Node::Neg(a) => Expr::Neg(operand(self, a)),
+            Node::Powi(a, n) => Expr::Powi(operand(self, a), n),
+            Node::Powf(a, b) => Expr::Powf(operand(self, a), operand(self, b)),
+            Node::Unary(f, a) => Expr::Call(f, operand(self, a)),
             Node::Select(a, b, t, e) => {
-                let (a, b) = (*sub(self, a), *sub(self, b));
-                let (t, e) = (*sub(self, t), *sub(self, e));
+                let (a, b) = (*operand(self, a), *operand(self, b));
+                let (t, e) = (*operand(self, t), *operand(self, e));
                 Expr::Select(Box::new([a, b, t, e]))
             }
             Node::Const(_) | Node::Leaf(_) => unreachable!("handled above"),
@@ -276,6 +425,7 @@ pub fn is_interior(g: &Graph, id: Id) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::kernel::layout::test_layout;
 
     #[test]
     fn shared_nodes_are_statements_and_single_uses_are_inlined() {
@@ -286,10 +436,11 @@ mod tests {
         let a = g.sin(s);
         let b = g.mul(s, x);
         let hints = HashMap::new();
-        let mut sch = Scheduler::new(&g, &hints);
+        let layout = test_layout(2);
+        let mut sch = Scheduler::new(&g, &hints, &layout);
         let blk = sch.block(&[a, b], Hoist::Cache);
         assert_eq!(blk.stmts.len(), 1);
-        assert_eq!(blk.stmts[0].node, s);
+        assert_eq!(blk.vars[0].node, s);
         assert_eq!(
             blk.results[0],
             Expr::Call(Unary::Sin, Box::new(Expr::Var(0)))
@@ -307,7 +458,8 @@ mod tests {
         let q = g.leaf(Leaf::Coord(0));
         let r = g.mul(inv, q);
         let hints = HashMap::new();
-        let mut sch = Scheduler::new(&g, &hints);
+        let layout = test_layout(2);
+        let mut sch = Scheduler::new(&g, &hints, &layout);
         let k = sch.block(&[r], Hoist::Cache);
         assert_eq!(
             k.results[0],
@@ -332,7 +484,8 @@ mod tests {
             acc = g.sin(s);
         }
         let hints = HashMap::new();
-        let mut sch = Scheduler::new(&g, &hints);
+        let layout = test_layout(2);
+        let mut sch = Scheduler::new(&g, &hints, &layout);
         let blk = sch.block(&[acc], Hoist::Cache);
         // Operations nested in one expression (leaves, constants and variables count 0).
         fn depth(e: &Expr) -> usize {
@@ -343,11 +496,46 @@ mod tests {
                 Expr::Powf(a, b) => 1 + depth(a).max(depth(b)),
                 Expr::Neg(a) | Expr::Powi(a, _) | Expr::Call(_, a) => 1 + depth(a),
                 Expr::Select(v) => 1 + v.iter().map(depth).max().unwrap_or(0),
+                Expr::MulAdd(v) | Expr::MulSub(v) | Expr::NegMulAdd(v) => {
+                    2 + v.iter().map(depth).max().unwrap_or(0)
+                }
                 _ => 0,
             }
         }
-        let deepest = blk.stmts.iter().map(|s| depth(&s.expr)).max().unwrap_or(0);
+        let deepest = blk
+            .stmts
+            .iter()
+            .map(|s| match s {
+                Stmt::Let { expr, .. } => depth(expr),
+                Stmt::SinCos { arg, .. } => depth(arg) + 1,
+            })
+            .max()
+            .unwrap_or(0);
         assert!(deepest <= MAX_INLINE_DEPTH, "{deepest}");
         assert!(blk.stmts.len() >= 1000 / MAX_INLINE_DEPTH);
+    }
+
+    #[test]
+    fn sine_and_cosine_of_one_angle_are_one_statement() {
+        let mut g = Graph::new();
+        let a = g.leaf(Leaf::Coord(0));
+        let (s, c) = (g.sin(a), g.cos(a));
+        let b = g.leaf(Leaf::Coord(1));
+        let only_sin = g.sin(b);
+        let hints = HashMap::new();
+        let layout = test_layout(2);
+        let mut sch = Scheduler::new(&g, &hints, &layout);
+        let blk = sch.block(&[s, c, only_sin], Hoist::Cache);
+        assert_eq!(blk.stmts.len(), 1);
+        let Stmt::SinCos { sin, cos, .. } = &blk.stmts[0] else {
+            panic!("expected sin_cos, got {:?}", blk.stmts[0]);
+        };
+        assert_eq!(blk.vars[*sin].name, "sin_c0");
+        assert_eq!(blk.vars[*cos].name, "cos_c0");
+        assert_eq!(
+            blk.results[2],
+            Expr::Call(Unary::Sin, Box::new(Expr::Leaf(Leaf::Coord(1))))
+        );
+        assert_eq!(blk.ops, 3);
     }
 }

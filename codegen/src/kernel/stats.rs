@@ -21,6 +21,8 @@ pub struct Stats {
     pub derivatives_kernel_ops: usize,
     /// Operations of `outputs` per call after CSE and hoisting.
     pub outputs_kernel_ops: usize,
+    /// Operations of the fused `derivatives_outputs` per call.
+    pub fused_kernel_ops: usize,
     /// Parameter-only operations hoisted into the cache fill.
     pub hoisted_ops: usize,
     /// IR nodes built in all.

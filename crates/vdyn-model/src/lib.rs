@@ -18,7 +18,10 @@
 
 pub mod linalg;
 pub mod math;
+mod real;
 pub mod statics;
+
+pub use real::{Lanes, Real};
 
 /// A fixed-size vector of `f64`: a state, input or output record.
 pub trait Vector:
@@ -34,6 +37,23 @@ impl<const N: usize> Vector for [f64; N] {
     const LEN: usize = N;
     fn zeros() -> Self {
         [0.0; N]
+    }
+}
+
+/// A fixed-size array of a [`Real`] type: a state, input or output record, scalar or in lanes.
+pub trait Array<R>:
+    Copy + Send + Sync + core::fmt::Debug + AsRef<[R]> + AsMut<[R]> + 'static
+{
+    /// Number of components.
+    const LEN: usize;
+    /// Every component `v`.
+    fn splat(v: R) -> Self;
+}
+
+impl<R: Real, const N: usize> Array<R> for [R; N] {
+    const LEN: usize = N;
+    fn splat(v: R) -> Self {
+        [v; N]
     }
 }
 
@@ -194,8 +214,60 @@ pub trait Model: Send + Sync + 'static {
     );
     /// The named outputs at a state.
     fn outputs(t: f64, x: &Self::State, u: &Self::Input, p: &Self::Params, y: &mut Self::Output);
+    /// The state derivative and the named outputs in one call (sharing every common
+    /// subexpression); the same values as [`Model::derivatives`] and [`Model::outputs`].
+    fn derivatives_outputs(
+        t: f64,
+        x: &Self::State,
+        u: &Self::Input,
+        p: &Self::Params,
+        dx: &mut Self::State,
+        y: &mut Self::Output,
+    ) {
+        Self::derivatives(t, x, u, p, dx);
+        Self::outputs(t, x, u, p, y);
+    }
     /// The mass matrix at the state's coordinates, row-major into `out` (`N_COORD²` entries).
     fn mass_matrix(x: &Self::State, p: &Self::Params, out: &mut [f64]);
     /// Total mechanical energy (J): kinetic, gravitational and the elastic part of every law.
     fn energy(x: &Self::State, u: &Self::Input, p: &Self::Params) -> f64;
+}
+
+/// A [`Model`] whose kernels are generic over the scalar type: the same straight-line code
+/// runs on `f64` and on [`Lanes`] of independent scenarios, each lane with its own
+/// parameters, state and input. Lane `i` of a lane evaluation equals the scalar evaluation
+/// on lane `i`'s data bit for bit.
+pub trait LaneModel: Model {
+    /// What the kernels read: parameter values, the cache of hoisted parameter-only work and
+    /// the static ride deflections.
+    type Values<R: Real>: Copy + Send + Sync + core::fmt::Debug;
+    /// The state `[q, q̇]` in `R`.
+    type StateOf<R: Real>: Array<R>;
+    /// The input `[heights, rates]` in `R`.
+    type InputOf<R: Real>: Array<R>;
+    /// The outputs in `R`.
+    type OutputOf<R: Real>: Array<R>;
+
+    /// The kernel values of a parameter set.
+    fn values(p: &Self::Params) -> &Self::Values<f64>;
+    /// Lane `i` from parameter set `v[i]`; lanes beyond `v.len()` repeat the last set (an
+    /// empty `v` gives NaN in every lane).
+    fn gather<R: Real>(v: &[&Self::Values<f64>]) -> Self::Values<R>;
+    /// [`Model::derivatives`] in `R`.
+    fn derivatives_in<R: Real>(
+        t: R,
+        x: &Self::StateOf<R>,
+        u: &Self::InputOf<R>,
+        v: &Self::Values<R>,
+        dx: &mut Self::StateOf<R>,
+    );
+    /// [`Model::derivatives_outputs`] in `R`.
+    fn derivatives_outputs_in<R: Real>(
+        t: R,
+        x: &Self::StateOf<R>,
+        u: &Self::InputOf<R>,
+        v: &Self::Values<R>,
+        dx: &mut Self::StateOf<R>,
+        y: &mut Self::OutputOf<R>,
+    );
 }

@@ -45,7 +45,8 @@ pub fn items(d: &KernelDesc) -> TokenStream {
     let out_units: Vec<&str> = lay.outputs.iter().map(|o| o.unit.as_str()).collect();
     let (coord_list, coord_units) = (str_array(&coord_names), str_array(&coord_units));
     let (out_list, unit_list) = (str_array(&out_names), str_array(&out_units));
-    let ride_list = str_array(&lay.ride);
+    let ride_names: Vec<&str> = lay.ride.iter().map(|r| r.element.as_str()).collect();
+    let ride_list = str_array(&ride_names);
     let axle_list = str_array(&lay.axles);
     let roads = lay.roads.iter().map(|r| {
         let name = &r.name;
@@ -66,18 +67,19 @@ pub fn items(d: &KernelDesc) -> TokenStream {
     );
     let (nride_lit, ncache_lit, nparam_lit, nwheel_lit, naxle_lit) = (
         index(lay.ride.len()),
-        index(d.cache.len()),
+        index(lay.cache.len()),
         index(lay.params.len()),
         index(lay.wheels.len()),
         index(lay.axles.len()),
     );
     let ops_lit = index(st.derivatives_kernel_ops);
+    let fused_lit = index(st.fused_kernel_ops);
     let stats_doc = format!(
-        "Operations per `derivatives` call: {} as expression trees, {} after CSE, {} after hoisting {} parameter-only operations into `Params::refresh`.",
+        "Operations per `derivatives` call: {} as expression trees, {} after CSE, {} after hoisting {} parameter-only operations into the cache.",
         st.derivatives_tree_ops, st.derivatives_dag_ops, st.derivatives_kernel_ops, st.hoisted_ops
     );
     quote! {
-        use ::vdyn_model::math as m;
+        use ::vdyn_model::Real;
 
         /// Model name.
         pub const NAME: &str = #model_name;
@@ -99,9 +101,12 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         pub const N_WHEEL: usize = #nwheel_lit;
         /// Number of axles.
         pub const N_AXLE: usize = #naxle_lit;
-        const N_CACHE: usize = #ncache_lit;
+        /// Number of cache slots (hoisted parameter-only work).
+        pub const N_CACHE: usize = #ncache_lit;
         #[doc = #stats_doc]
         pub const OPS_PER_CALL: usize = #ops_lit;
+        /// Operations per fused `derivatives_outputs` call.
+        pub const FUSED_OPS_PER_CALL: usize = #fused_lit;
 
         /// Names of the generalized coordinates.
         pub const COORDINATES: [&str; N_COORD] = #coord_list;
@@ -122,13 +127,13 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         /// Parameter documentation, in spec order.
         pub const PARAMS: [::vdyn_model::ParamInfo; N_PARAM] = [#(#param_infos)*];
 
-        /// State vector `[q, q̇]`.
-        pub type State = [f64; N_STATE];
+        /// State vector `[q, q̇]`, scalar or in lanes.
+        pub type State<R = f64> = [R; N_STATE];
         /// Input vector `[road heights, road rates]`.
-        pub type Input = [f64; N_INPUT];
+        pub type Input<R = f64> = [R; N_INPUT];
         /// Output vector.
-        pub type Output = [f64; N_OUTPUT];
+        pub type Output<R = f64> = [R; N_OUTPUT];
         /// Generalized coordinates.
-        pub type Coords = [f64; N_COORD];
+        pub type Coords<R = f64> = [R; N_COORD];
     }
 }

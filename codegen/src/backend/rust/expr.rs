@@ -1,11 +1,18 @@
 //! Expressions, statements and leaf bindings as Rust tokens.
+//!
+//! Kernel functions are generic over the scalar `R: vdyn_model::Real` (`f64` or lanes):
+//! constants are `R::from(c)`, functions `R::sin(a)`, piecewise choices
+//! `R::select_gt(a, b, t, e)`, products added to something `R::mul_add(a, b, c)` (fused in
+//! lanes, two roundings on `f64`). The parameter programs run on `f64` only and use the
+//! `vdyn_model::math` functions, which give the same values.
 
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
 use crate::ir::Leaf;
 use crate::kernel::names::sanitize;
-use crate::kernel::{Block, Expr, Layout, Reads};
+use crate::kernel::schedule::leaf_local;
+use crate::kernel::{Block, Expr, Layout, Reads, Stmt};
 
 /// A Rust identifier from a spec name; raw (`r#type`) for keywords.
 pub fn ident(name: &str) -> Ident {
@@ -15,6 +22,11 @@ pub fn ident(name: &str) -> Ident {
     } else {
         Ident::new_raw(&s, Span::call_site())
     }
+}
+
+/// An identifier the kernel description made legal.
+pub fn name(s: &str) -> Ident {
+    Ident::new(s, Span::call_site())
 }
 
 /// A float literal token (parenthesised when negative; named constants for non-finite).
@@ -41,55 +53,70 @@ pub fn index(v: usize) -> Literal {
     Literal::usize_unsuffixed(v)
 }
 
+/// Which scalar type a body computes in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Scalar {
+    /// Generic `R: Real` (kernel functions).
+    Generic,
+    /// `f64` (parameter programs).
+    F64,
+}
+
 /// Spells the expressions of one block.
 pub struct Printer<'a> {
     layout: &'a Layout,
-    vars: Vec<Ident>,
+    block: &'a Block,
+    scalar: Scalar,
 }
 
 impl<'a> Printer<'a> {
     /// A printer for `block` of a model with `layout`.
-    pub fn new(layout: &'a Layout, block: &Block) -> Self {
+    pub fn new(layout: &'a Layout, block: &'a Block, scalar: Scalar) -> Self {
         Printer {
             layout,
-            vars: block
-                .stmts
-                .iter()
-                .map(|s| Ident::new(&s.name, Span::call_site()))
-                .collect(),
+            block,
+            scalar,
         }
     }
 
     /// How a leaf is spelled inside a function body.
-    pub fn leaf(&self, l: Leaf) -> TokenStream {
+    fn leaf(&self, l: Leaf) -> TokenStream {
+        if let Some(n) = self.block.leaf_name(l) {
+            let n = name(n);
+            return quote!(#n);
+        }
         let lay = self.layout;
         match l {
             Leaf::Time => quote!(t),
             Leaf::Param(i) => {
-                let n = ident(&lay.params[i as usize].name);
+                let n = name(&lay.params[i as usize].ident);
                 quote!(p.#n)
             }
-            Leaf::Coord(k) => {
-                let n = format_ident!("q_{}", sanitize(&lay.coords[k as usize].name));
-                quote!(#n)
-            }
-            Leaf::Vel(k) => {
-                let n = format_ident!("v_{}", sanitize(&lay.coords[k as usize].name));
-                quote!(#n)
-            }
-            Leaf::Road(r) => {
-                let n = format_ident!("h_{}", sanitize(&lay.roads[r as usize].name));
-                quote!(#n)
-            }
-            Leaf::RoadRate(r) => {
-                let n = format_ident!("hd_{}", sanitize(&lay.roads[r as usize].name));
-                quote!(#n)
-            }
             Leaf::Ride(j) => {
-                let j = index(j as usize);
-                quote!(p.ride[#j])
+                let n = name(&lay.ride[j as usize].ident);
+                quote!(p.#n)
             }
-            Leaf::Acc(_) => unreachable!("accelerations are substituted before scheduling"),
+            // Coordinates, rates and road inputs are bound to locals (`leaf_vars`) first.
+            Leaf::Coord(_) | Leaf::Vel(_) | Leaf::Road(_) | Leaf::RoadRate(_) | Leaf::Acc(_) => {
+                let n = name(&leaf_local(lay, l).unwrap_or_else(|| "unbound".into()));
+                quote!(#n)
+            }
+        }
+    }
+
+    fn constant(&self, v: f64) -> TokenStream {
+        let f = float(v);
+        match self.scalar {
+            Scalar::Generic => quote!(R::from(#f)),
+            Scalar::F64 => f,
+        }
+    }
+
+    fn call(&self, f: &str, args: &[TokenStream]) -> TokenStream {
+        let f = format_ident!("{}", f);
+        match self.scalar {
+            Scalar::Generic => quote!(R::#f(#(#args),*)),
+            Scalar::F64 => quote!(::vdyn_model::math::#f(#(#args),*)),
         }
     }
 
@@ -97,15 +124,15 @@ impl<'a> Printer<'a> {
     pub fn expr(&self, e: &Expr) -> TokenStream {
         let x = |e: &Expr| self.expr(e);
         match e {
-            Expr::Const(v) => float(*v),
+            Expr::Const(v) => self.constant(*v),
             Expr::Leaf(l) => self.leaf(*l),
             Expr::Var(i) => {
-                let v = &self.vars[*i];
+                let v = name(&self.block.vars[*i].name);
                 quote!(#v)
             }
             Expr::Cache(s) => {
-                let s = index(*s);
-                quote!(p.cache[#s])
+                let n = name(&self.layout.cache[*s].ident);
+                quote!(p.#n)
             }
             Expr::Add(a, b) => {
                 let (a, b) = (x(a), x(b));
@@ -134,53 +161,68 @@ impl<'a> Printer<'a> {
                     3 => quote!((#a * #a * #a)),
                     _ => {
                         let n = Literal::i32_unsuffixed(*n);
-                        quote!(m::powi(#a, #n))
+                        self.call("powi", &[a, quote!(#n)])
                     }
                 }
             }
-            Expr::Powf(a, b) => {
-                let (a, b) = (x(a), x(b));
-                quote!(m::powf(#a, #b))
-            }
-            Expr::Call(f, a) => {
-                let a = x(a);
-                let f = format_ident!("{}", f.name());
-                quote!(m::#f(#a))
+            Expr::Powf(a, b) => self.call("powf", &[x(a), x(b)]),
+            Expr::Call(f, a) => self.call(f.name(), &[x(a)]),
+            Expr::MulAdd(v) | Expr::MulSub(v) | Expr::NegMulAdd(v) => {
+                let [a, b, c] = &**v;
+                let (a, b, c) = (x(a), x(b), x(c));
+                match (self.scalar, e) {
+                    (Scalar::Generic, Expr::MulAdd(_)) => quote!(R::mul_add(#a, #b, #c)),
+                    (Scalar::Generic, Expr::MulSub(_)) => quote!(R::mul_sub(#a, #b, #c)),
+                    (Scalar::Generic, _) => quote!(R::neg_mul_add(#a, #b, #c)),
+                    (Scalar::F64, Expr::MulAdd(_)) => quote!(((#a * #b) + #c)),
+                    (Scalar::F64, Expr::MulSub(_)) => quote!(((#a * #b) - #c)),
+                    (Scalar::F64, _) => quote!((#c - (#a * #b))),
+                }
             }
             Expr::Select(v) => {
                 let [a, b, t, e] = &**v;
                 let (a, b, t, e) = (x(a), x(b), x(t), x(e));
-                quote!(m::select(#a > #b, #t, #e))
+                match self.scalar {
+                    Scalar::Generic => quote!(R::select_gt(#a, #b, #t, #e)),
+                    Scalar::F64 => quote!(::vdyn_model::math::select(#a > #b, #t, #e)),
+                }
             }
         }
     }
 
-    /// The block's `let` statements.
-    pub fn lets(&self, block: &Block) -> Vec<TokenStream> {
-        block
-            .stmts
+    /// The block's statements.
+    pub fn stmts(&self) -> Vec<TokenStream> {
+        let b = self.block;
+        b.stmts
             .iter()
-            .zip(&self.vars)
-            .map(|(s, v)| {
-                let e = self.expr(&s.expr);
-                quote!(let #v = #e;)
+            .map(|s| match s {
+                Stmt::Let { var, expr } => {
+                    let v = name(&b.vars[*var].name);
+                    let e = self.expr(expr);
+                    quote!(let #v = #e;)
+                }
+                Stmt::SinCos { sin, cos, arg } => {
+                    let (s, c) = (name(&b.vars[*sin].name), name(&b.vars[*cos].name));
+                    let call = self.call("sin_cos", &[self.expr(arg)]);
+                    quote!(let (#s, #c) = #call;)
+                }
             })
             .collect()
     }
 
     /// The block's results.
-    pub fn results(&self, block: &Block) -> Vec<TokenStream> {
-        block.results.iter().map(|e| self.expr(e)).collect()
+    pub fn results(&self) -> Vec<TokenStream> {
+        self.block.results.iter().map(|e| self.expr(e)).collect()
     }
 
     /// `let` bindings of the leaves the block reads from the function's arguments.
-    pub fn bindings(&self, block: &Block, reads: Reads) -> Vec<TokenStream> {
+    pub fn bindings(&self, reads: Reads) -> Vec<TokenStream> {
         let (n, n_road) = (self.layout.n_coord(), self.layout.n_road());
-        block
-            .reads
+        self.block
+            .leaf_vars
             .iter()
-            .filter_map(|&l| {
-                let src = match (l, reads) {
+            .filter_map(|v| {
+                let src = match (v.leaf, reads) {
                     (Leaf::Coord(k), Reads::Dynamic) => {
                         let k = index(k as usize);
                         quote!(x[#k])
@@ -203,8 +245,8 @@ impl<'a> Printer<'a> {
                     }
                     _ => return None,
                 };
-                let name = self.leaf(l);
-                Some(quote!(let #name = #src;))
+                let local = name(&v.name);
+                Some(quote!(let #local = #src;))
             })
             .collect()
     }
@@ -214,18 +256,18 @@ impl<'a> Printer<'a> {
 pub struct Printed {
     /// Leaf bindings.
     pub binds: Vec<TokenStream>,
-    /// `let` statements.
-    pub lets: Vec<TokenStream>,
+    /// Statements.
+    pub stmts: Vec<TokenStream>,
     /// Result expressions.
     pub results: Vec<TokenStream>,
 }
 
 /// Print a block whose leaves are read as `reads` says.
-pub fn print(layout: &Layout, block: &Block, reads: Reads) -> Printed {
-    let pr = Printer::new(layout, block);
+pub fn print(layout: &Layout, block: &Block, reads: Reads, scalar: Scalar) -> Printed {
+    let pr = Printer::new(layout, block, scalar);
     Printed {
-        binds: pr.bindings(block, reads),
-        lets: pr.lets(block),
-        results: pr.results(block),
+        binds: pr.bindings(reads),
+        stmts: pr.stmts(),
+        results: pr.results(),
     }
 }

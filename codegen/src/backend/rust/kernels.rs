@@ -1,10 +1,12 @@
-//! The kernel functions: one Rust function per [`FnKind`] (the contact check lives with
-//! `Params`).
+//! The kernel functions: one generic Rust function per [`FnKind`] (the contact check lives
+//! with `Params`). The hot ones (`derivatives`, `outputs`, `derivatives_outputs`) are
+//! `#[inline(always)]`, so that a caller compiled for wider SIMD (a `#[target_feature]`
+//! function of the batched engine) compiles the whole body for it.
 
-use proc_macro2::TokenStream;
+use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
-use super::expr::{index, print, Printed};
+use super::expr::{index, print, Printed, Scalar};
 use crate::kernel::{FnKind, Function, KernelDesc};
 
 /// Every kernel function.
@@ -17,27 +19,42 @@ pub fn items(d: &KernelDesc) -> TokenStream {
     quote!(#(#fns)*)
 }
 
+fn ident(s: &str) -> Ident {
+    Ident::new(s, Span::call_site())
+}
+
 /// Row-major matrix destination `name[k][l]` of result `i`.
 fn matrix(name: &str, n: usize, i: usize) -> TokenStream {
-    let (k, l) = (index(i / n), index(i % n));
-    let name = proc_macro2::Ident::new(name, proc_macro2::Span::call_site());
+    let (k, l, name) = (index(i / n), index(i % n), ident(name));
     quote!(#name[#k][#l])
 }
 
 /// Vector destination `name[k]`.
 fn vector(name: &str, k: usize) -> TokenStream {
-    let k = index(k);
-    let name = proc_macro2::Ident::new(name, proc_macro2::Span::call_site());
+    let (k, name) = (index(k), ident(name));
     quote!(#name[#k])
 }
 
-fn assigns(results: &[TokenStream], dest: impl Fn(usize) -> TokenStream) -> Vec<TokenStream> {
+fn assigns<'a>(
+    results: impl IntoIterator<Item = &'a TokenStream>,
+    dest: impl Fn(usize) -> TokenStream,
+) -> Vec<TokenStream> {
     results
-        .iter()
+        .into_iter()
         .enumerate()
         .map(|(k, e)| {
             let to = dest(k);
             quote!(#to = #e;)
+        })
+        .collect()
+}
+
+/// `dx[k] = x[n + k]` for every coordinate.
+fn rate_copies(n: usize) -> Vec<TokenStream> {
+    (0..n)
+        .map(|k| {
+            let (i, j) = (index(k), index(n + k));
+            quote!(dx[#i] = x[#j];)
         })
         .collect()
 }
@@ -47,23 +64,20 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
     let n = lay.n_coord();
     let Printed {
         binds,
-        lets,
+        stmts,
         results,
-    } = print(lay, &f.block, f.kind.reads());
+    } = print(lay, &f.block, f.kind.reads(), Scalar::Generic);
+    let body = quote!(#(#binds)* #(#stmts)*);
     match f.kind {
         FnKind::Derivatives => {
-            let vel_copies = (0..n).map(|k| {
-                let (i, j) = (index(k), index(n + k));
-                quote!(dx[#i] = x[#j];)
-            });
+            let rates = rate_copies(n);
             let acc = assigns(&results, |k| vector("dx", n + k));
             quote! {
                 /// State derivative `dx = f(t, x, u)`: straight-line code, no heap, no panics.
-                #[inline]
-                pub fn derivatives(t: f64, x: &State, u: &Input, p: &Params, dx: &mut State) {
-                    #(#binds)*
-                    #(#lets)*
-                    #(#vel_copies)*
+                #[inline(always)]
+                pub fn derivatives<R: Real>(t: R, x: &State<R>, u: &Input<R>, p: &Values<R>, dx: &mut State<R>) {
+                    #body
+                    #(#rates)*
                     #(#acc)*
                 }
             }
@@ -72,10 +86,32 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             let outs = assigns(&results, |k| vector("y", k));
             quote! {
                 /// The named outputs ([`OUTPUTS`]) at a state.
-                #[inline]
-                pub fn outputs(t: f64, x: &State, u: &Input, p: &Params, y: &mut Output) {
-                    #(#binds)*
-                    #(#lets)*
+                #[inline(always)]
+                pub fn outputs<R: Real>(t: R, x: &State<R>, u: &Input<R>, p: &Values<R>, y: &mut Output<R>) {
+                    #body
+                    #(#outs)*
+                }
+            }
+        }
+        FnKind::DerivativesOutputs => {
+            let rates = rate_copies(n);
+            let acc = assigns(&results[..n], |k| vector("dx", n + k));
+            let outs = assigns(&results[n..], |k| vector("y", k));
+            quote! {
+                /// [`derivatives`] and [`outputs`] in one call, every common subexpression
+                /// computed once.
+                #[inline(always)]
+                pub fn derivatives_outputs<R: Real>(
+                    t: R,
+                    x: &State<R>,
+                    u: &Input<R>,
+                    p: &Values<R>,
+                    dx: &mut State<R>,
+                    y: &mut Output<R>,
+                ) {
+                    #body
+                    #(#rates)*
+                    #(#acc)*
                     #(#outs)*
                 }
             }
@@ -85,9 +121,8 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             quote! {
                 /// Static generalized forces at coordinates `q` (rates and road zero; unilateral
                 /// contacts bilateral, travel stops off). Zero at the static equilibrium.
-                pub fn static_residual(q: &Coords, p: &Params, r: &mut Coords) {
-                    #(#binds)*
-                    #(#lets)*
+                pub fn static_residual<R: Real>(q: &Coords<R>, p: &Values<R>, r: &mut Coords<R>) {
+                    #body
                     #(#outs)*
                 }
             }
@@ -96,9 +131,8 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             let outs = assigns(&results, |i| matrix("j", n, i));
             quote! {
                 /// Jacobian `∂r/∂q` of [`static_residual`].
-                pub fn static_jacobian(q: &Coords, p: &Params, j: &mut [[f64; N_COORD]; N_COORD]) {
-                    #(#binds)*
-                    #(#lets)*
+                pub fn static_jacobian<R: Real>(q: &Coords<R>, p: &Values<R>, j: &mut [[R; N_COORD]; N_COORD]) {
+                    #body
                     #(#outs)*
                 }
             }
@@ -107,9 +141,8 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             let outs = assigns(&results, |i| matrix("mass", n, i));
             quote! {
                 /// The mass matrix `M(q)` of the equations `M·q̈ = Q(q, q̇, u)`.
-                pub fn mass_matrix(q: &Coords, p: &Params, mass: &mut [[f64; N_COORD]; N_COORD]) {
-                    #(#binds)*
-                    #(#lets)*
+                pub fn mass_matrix<R: Real>(q: &Coords<R>, p: &Values<R>, mass: &mut [[R; N_COORD]; N_COORD]) {
+                    #body
                     #(#outs)*
                 }
             }
@@ -119,9 +152,8 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             quote! {
                 /// Total mechanical energy (J): kinetic, gravitational and elastic (the conservative
                 /// part of every law; with every damping coefficient zero it is conserved on a flat road).
-                pub fn energy(x: &State, u: &Input, p: &Params) -> f64 {
-                    #(#binds)*
-                    #(#lets)*
+                pub fn energy<R: Real>(x: &State<R>, u: &Input<R>, p: &Values<R>) -> R {
+                    #body
                     #e
                 }
             }
@@ -130,9 +162,8 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             let outs = assigns(&results, |k| vector("out", k));
             quote! {
                 /// Deflections at `q` of the elements in [`RIDE_ELEMENTS`].
-                pub fn ride_deflections(q: &Coords, p: &Params, out: &mut [f64; N_RIDE]) {
-                    #(#binds)*
-                    #(#lets)*
+                pub fn ride_deflections<R: Real>(q: &Coords<R>, p: &Values<R>, out: &mut [R; N_RIDE]) {
+                    #body
                     #(#outs)*
                 }
             }
@@ -141,8 +172,8 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             let outs = assigns(&results, |k| vector("out", k));
             quote! {
                 /// Distance (m) of each road channel's contact behind the front axle's.
-                pub fn road_offsets(p: &Params, out: &mut [f64; N_ROAD]) {
-                    #(#lets)*
+                pub fn road_offsets<R: Real>(p: &Values<R>, out: &mut [R; N_ROAD]) {
+                    #body
                     #(#outs)*
                 }
             }

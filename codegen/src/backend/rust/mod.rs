@@ -1,14 +1,16 @@
 //! The Rust backend: a kernel module as `quote` tokens (formatted by prettyplease).
 //!
-//! The module holds constants and name tables ([`consts`]), `Params` with its parameter
-//! programs and statics ([`params`]), the kernel functions ([`kernels`]) and the
-//! `vdyn_model::Model` impl ([`model`]). [`expr`] spells expressions and statements.
+//! The module holds constants and name tables ([`consts`]), the `Values` the kernels read
+//! ([`values`]), `Params` with its parameter programs and statics ([`params`]), the kernel
+//! functions, generic over the scalar ([`kernels`]), and the `vdyn_model::Model` and
+//! `LaneModel` impls ([`model`]). [`expr`] spells expressions and statements.
 
 pub mod consts;
 pub mod expr;
 pub mod kernels;
 pub mod model;
 pub mod params;
+pub mod values;
 
 use proc_macro2::TokenStream;
 use quote::quote;
@@ -27,11 +29,13 @@ impl Backend for Rust {
 
     fn emit(&self, d: &KernelDesc) -> TokenStream {
         let consts = consts::items(d);
+        let values = values::items(d);
         let params = params::items(d);
         let kernels = kernels::items(d);
         let model = model::items();
         quote! {
             #consts
+            #values
             #params
             #kernels
             #model

@@ -1,12 +1,12 @@
-//! `Kernel`: the module as a `vdyn_model::Model`.
+//! `Kernel`: the module as a `vdyn_model::Model` and a `vdyn_model::LaneModel`.
 
 use proc_macro2::TokenStream;
 use quote::quote;
 
-/// The `Kernel` type and its `Model` impl, delegating to the module's functions.
+/// The `Kernel` type and its trait impls, delegating to the module's functions.
 pub fn items() -> TokenStream {
     quote! {
-        /// This model as a [`::vdyn_model::Model`].
+        /// This model as a [`::vdyn_model::Model`] and a [`::vdyn_model::LaneModel`].
         #[derive(Clone, Copy, Debug, Default)]
         pub struct Kernel;
 
@@ -34,25 +34,58 @@ pub fn items() -> TokenStream {
             fn equilibrium(p: &Params) -> State { p.equilibrium() }
             fn road_offsets(p: &Params, out: &mut [f64]) {
                 let mut o = [0.0; N_ROAD];
-                road_offsets(p, &mut o);
+                road_offsets(&p.values, &mut o);
                 for (d, s) in out.iter_mut().zip(o.iter()) {
                     *d = *s;
                 }
             }
             #[inline]
-            fn derivatives(t: f64, x: &State, u: &Input, p: &Params, dx: &mut State) { derivatives(t, x, u, p, dx) }
+            fn derivatives(t: f64, x: &State, u: &Input, p: &Params, dx: &mut State) {
+                derivatives(t, x, u, &p.values, dx)
+            }
             #[inline]
-            fn outputs(t: f64, x: &State, u: &Input, p: &Params, y: &mut Output) { outputs(t, x, u, p, y) }
+            fn outputs(t: f64, x: &State, u: &Input, p: &Params, y: &mut Output) {
+                outputs(t, x, u, &p.values, y)
+            }
+            #[inline]
+            fn derivatives_outputs(t: f64, x: &State, u: &Input, p: &Params, dx: &mut State, y: &mut Output) {
+                derivatives_outputs(t, x, u, &p.values, dx, y)
+            }
             fn mass_matrix(x: &State, p: &Params, out: &mut [f64]) {
                 let mut q = [0.0; N_COORD];
                 q.copy_from_slice(&x[..N_COORD]);
                 let mut mm = [[0.0; N_COORD]; N_COORD];
-                mass_matrix(&q, p, &mut mm);
+                mass_matrix(&q, &p.values, &mut mm);
                 for (d, s) in out.iter_mut().zip(mm.iter().flat_map(|r| r.iter())) {
                     *d = *s;
                 }
             }
-            fn energy(x: &State, u: &Input, p: &Params) -> f64 { energy(x, u, p) }
+            fn energy(x: &State, u: &Input, p: &Params) -> f64 { energy(x, u, &p.values) }
+        }
+
+        impl ::vdyn_model::LaneModel for Kernel {
+            type Values<R: Real> = Values<R>;
+            type StateOf<R: Real> = State<R>;
+            type InputOf<R: Real> = Input<R>;
+            type OutputOf<R: Real> = Output<R>;
+
+            fn values(p: &Params) -> &Values { p.values() }
+            fn gather<R: Real>(v: &[&Values]) -> Values<R> { Values::gather(v) }
+            #[inline(always)]
+            fn derivatives_in<R: Real>(t: R, x: &State<R>, u: &Input<R>, v: &Values<R>, dx: &mut State<R>) {
+                derivatives(t, x, u, v, dx)
+            }
+            #[inline(always)]
+            fn derivatives_outputs_in<R: Real>(
+                t: R,
+                x: &State<R>,
+                u: &Input<R>,
+                v: &Values<R>,
+                dx: &mut State<R>,
+                y: &mut Output<R>,
+            ) {
+                derivatives_outputs(t, x, u, v, dx, y)
+            }
         }
     }
 }

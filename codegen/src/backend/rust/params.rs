@@ -3,22 +3,19 @@
 use proc_macro2::TokenStream;
 use quote::quote;
 
-use super::expr::{float, ident, index, print, Printer};
+use super::expr::{float, index, name, print, Printer, Scalar};
 use crate::kernel::{FnKind, KernelDesc, Reads};
 
 /// The `Params` struct, its `impl` and `check_contact`.
 pub fn items(d: &KernelDesc) -> TokenStream {
-    let fields = fields(d);
     let body = methods(d);
     let contact = contact(d);
     quote! {
-        /// Parameter values, with derived values, hoisted parameter-only work, the static ride
-        /// deflections and the static equilibrium kept current by every change.
+        /// A parameter set: the values the kernels read, with derived values, the cache and
+        /// the static ride deflections and equilibrium kept consistent by every change.
         #[derive(Clone, Debug)]
         pub struct Params {
-            #(#fields)*
-            ride: [f64; N_RIDE],
-            cache: [f64; N_CACHE],
+            values: Values,
             equilibrium: State,
             iterations: usize,
         }
@@ -35,45 +32,39 @@ pub fn items(d: &KernelDesc) -> TokenStream {
     }
 }
 
-fn fields(d: &KernelDesc) -> Vec<TokenStream> {
-    d.layout
+fn methods(d: &KernelDesc) -> TokenStream {
+    let lay = &d.layout;
+    let inits = lay
         .params
         .iter()
         .map(|p| {
-            let name = ident(&p.name);
-            let doc = format!(
-                "`{}` [{}] ({}): {}",
-                p.name,
-                p.unit,
-                p.provenance.as_str(),
-                p.note
-            );
-            quote!(#[doc = #doc] #name: f64,)
+            let n = name(&p.ident);
+            let v = match p.default {
+                Some(v) => float(v),
+                None => quote!(f64::NAN),
+            };
+            quote!(#n: #v,)
         })
-        .collect()
-}
-
-fn methods(d: &KernelDesc) -> TokenStream {
-    let lay = &d.layout;
-    let param_inits = lay.params.iter().map(|p| {
-        let name = ident(&p.name);
-        let v = match p.default {
-            Some(v) => float(v),
-            None => quote!(f64::NAN),
-        };
-        quote!(#name: #v,)
-    });
+        .chain(lay.ride.iter().map(|r| {
+            let n = name(&r.ident);
+            quote!(#n: 0.0,)
+        }))
+        .chain(lay.cache.iter().map(|c| {
+            let n = name(&c.ident);
+            quote!(#n: 0.0,)
+        }));
     let get_arms = lay.params.iter().map(|p| {
-        let (name, s) = (ident(&p.name), &p.name);
-        quote!(#s => Some(self.#name),)
+        let (n, s) = (name(&p.ident), &p.name);
+        quote!(#s => Some(self.values.#n),)
     });
     let set_arms = lay.params.iter().map(|p| {
-        let (name, s) = (ident(&p.name), &p.name);
+        let (n, s) = (name(&p.ident), &p.name);
         match p.default {
-            Some(_) => quote!(#s => &mut self.#name,),
+            Some(_) => quote!(#s => &mut self.values.#n,),
             None => quote!(#s => return Err(::vdyn_model::ParamError::Derived),),
         }
     });
+    let ride_fields = lay.ride.iter().map(|r| name(&r.ident));
     let refresh = refresh(d);
     let validate = validate(d);
     quote! {
@@ -82,9 +73,7 @@ fn methods(d: &KernelDesc) -> TokenStream {
             /// this kernel was generated.
             pub fn new() -> Self {
                 let mut p = Params {
-                    #(#param_inits)*
-                    ride: [0.0; N_RIDE],
-                    cache: [0.0; N_CACHE],
+                    values: Values { #(#inits)* },
                     equilibrium: [f64::NAN; N_STATE],
                     iterations: 0,
                 };
@@ -123,6 +112,11 @@ fn methods(d: &KernelDesc) -> TokenStream {
                 }
             }
 
+            /// What the kernels read.
+            pub fn values(&self) -> &Values {
+                &self.values
+            }
+
             /// The static equilibrium state on a flat road at height zero.
             pub fn equilibrium(&self) -> State {
                 self.equilibrium
@@ -130,7 +124,7 @@ fn methods(d: &KernelDesc) -> TokenStream {
 
             /// Static ride deflections of the elements in [`RIDE_ELEMENTS`].
             pub fn ride(&self) -> [f64; N_RIDE] {
-                self.ride
+                [#(self.values.#ride_fields),*]
             }
 
             /// Newton iterations the last static solve took.
@@ -145,44 +139,46 @@ fn methods(d: &KernelDesc) -> TokenStream {
     }
 }
 
-/// `refresh`: derived values, bounds, the cache, then the statics.
+/// `refresh`: derived values, bounds, the cache, then the statics and ride deflections.
 fn refresh(d: &KernelDesc) -> TokenStream {
     let lay = &d.layout;
-    let derived_assigns = d.params.derived.iter().map(|(i, b)| {
-        let pb = print(lay, b, Reads::Params);
-        let lets = &pb.lets;
-        let e = &pb.results[0];
-        let name = ident(&lay.params[*i].name);
-        quote!({ let p = &*self; #(#lets)* let v = #e; self.#name = v; })
+    let derived = d.params.derived.iter().map(|(i, b)| {
+        let pb = print(lay, b, Reads::Params, Scalar::F64);
+        let (stmts, e) = (&pb.stmts, &pb.results[0]);
+        let n = name(&lay.params[*i].ident);
+        quote!({ let p = &self.values; #(#stmts)* let v = #e; self.values.#n = v; })
     });
-    let cache = print(lay, &d.params.cache, Reads::Params);
-    let cache_lets = &cache.lets;
-    let cache_assigns = cache.results.iter().enumerate().map(|(k, e)| {
-        let k = index(k);
-        quote!(cache[#k] = #e;)
+    let cache = print(lay, &d.params.cache, Reads::Params, Scalar::F64);
+    let cache_stmts = &cache.stmts;
+    let cache_assigns = cache.results.iter().zip(&lay.cache).map(|(e, c)| {
+        let n = name(&c.ident);
+        quote!(self.values.#n = #e;)
+    });
+    let ride_assigns = lay.ride.iter().enumerate().map(|(k, r)| {
+        let (n, k) = (name(&r.ident), index(k));
+        quote!(self.values.#n = ride[#k];)
     });
     quote! {
         /// Recompute derived values, the cache and the statics.
         fn refresh(&mut self) -> Result<(), ::vdyn_model::ParamError> {
-            #(#derived_assigns)*
+            #(#derived)*
             self.validate()?;
-            let mut cache = [0.0; N_CACHE];
             {
-                let p = &*self;
-                #(#cache_lets)*
+                // The cache reads parameters only, never itself: a copy is consistent.
+                let p = self.values;
+                #(#cache_stmts)*
                 #(#cache_assigns)*
             }
-            self.cache = cache;
             let mut q = [0.0; N_COORD];
             let iterations = ::vdyn_model::statics::newton(&mut q, |q, r, j| {
-                static_residual(q, self, r);
-                static_jacobian(q, self, j);
+                static_residual(q, &self.values, r);
+                static_jacobian(q, &self.values, j);
             })
             .map_err(::vdyn_model::ParamError::Statics)?;
-            check_contact(&q, self)?;
+            check_contact(&q, &self.values)?;
             let mut ride = [0.0; N_RIDE];
-            ride_deflections(&q, self, &mut ride);
-            self.ride = ride;
+            ride_deflections(&q, &self.values, &mut ride);
+            #(#ride_assigns)*
             self.iterations = iterations;
             let mut x = [0.0; N_STATE];
             x[..N_COORD].copy_from_slice(&q);
@@ -195,10 +191,9 @@ fn refresh(d: &KernelDesc) -> TokenStream {
 /// `validate`: masses, inertias and law arguments within their bounds.
 fn validate(d: &KernelDesc) -> TokenStream {
     let lay = &d.layout;
-    let b = &d.params.bounds;
-    let pr = Printer::new(lay, b);
-    let lets = pr.lets(b);
-    let checks = pr.results(b).into_iter().zip(&lay.bounds).map(|(e, b)| {
+    let pr = Printer::new(lay, &d.params.bounds, Scalar::F64);
+    let stmts = pr.stmts();
+    let checks = pr.results().into_iter().zip(&lay.bounds).map(|(e, b)| {
         let msg = &b.message;
         if b.strict {
             quote!(if !(#e > 0.0) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
@@ -208,8 +203,8 @@ fn validate(d: &KernelDesc) -> TokenStream {
     });
     quote! {
         fn validate(&self) -> Result<(), ::vdyn_model::ParamError> {
-            let p = self;
-            #(#lets)*
+            let p = &self.values;
+            #(#stmts)*
             #(#checks)*
             Ok(())
         }
@@ -220,8 +215,8 @@ fn validate(d: &KernelDesc) -> TokenStream {
 fn contact(d: &KernelDesc) -> TokenStream {
     let lay = &d.layout;
     let f = d.function(FnKind::Contact);
-    let pb = print(lay, &f.block, f.kind.reads());
-    let (binds, lets) = (&pb.binds, &pb.lets);
+    let pb = print(lay, &f.block, f.kind.reads(), Scalar::F64);
+    let (binds, stmts) = (&pb.binds, &pb.stmts);
     let conds = pb.results.iter().zip(&lay.wheels).map(|(e, w)| {
         let msg = format!(
             "wheel `{}` does not press on the road at static equilibrium",
@@ -230,9 +225,9 @@ fn contact(d: &KernelDesc) -> TokenStream {
         quote!(if !(#e > 0.0) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
     });
     quote! {
-        fn check_contact(q: &Coords, p: &Params) -> Result<(), ::vdyn_model::ParamError> {
+        fn check_contact(q: &Coords, p: &Values) -> Result<(), ::vdyn_model::ParamError> {
             #(#binds)*
-            #(#lets)*
+            #(#stmts)*
             #(#conds)*
             Ok(())
         }

@@ -1,8 +1,14 @@
 //! Elementary functions for generated code, the same with and without `std`.
 //!
-//! With the `std` feature these forward to `f64`'s inherent methods; without it, to `libm`.
-//! Generated kernels call only these, so a kernel builds unchanged for `no_std` targets.
-//! `select` is the branch-free choice used for every piecewise law.
+//! The scalar functions here forward to `f64`'s inherent methods (the platform's libm) with
+//! the `std` feature and to the `libm` crate without it: the fastest accurate choice for one
+//! value at a time. [`elementary`] holds vdyn's own branch-free `sin`, `cos`, `sin_cos`,
+//! `exp`, `ln` and `powf`, written once over [`simd::Simd`] so that SIMD lanes and a scalar
+//! reference give the same bits (within 1 ulp of these). `select` is the branch-free choice
+//! used for every piecewise law.
+
+pub mod elementary;
+pub mod simd;
 
 macro_rules! unary {
     ($($(#[$m:meta])* $name:ident => $libm:ident;)*) => {$(
@@ -22,6 +28,10 @@ unary! {
     sin => sin;
     /// Cosine.
     cos => cos;
+    /// Exponential.
+    exp => exp;
+    /// Natural logarithm.
+    ln => log;
     /// Tangent.
     tan => tan;
     /// Arc sine.
@@ -30,12 +40,34 @@ unary! {
     acos => acos;
     /// Arc tangent.
     atan => atan;
-    /// Square root.
+    /// Square root (IEEE-exact).
     sqrt => sqrt;
-    /// Exponential.
-    exp => exp;
-    /// Natural logarithm.
-    ln => log;
+}
+
+/// Sine and cosine together.
+#[inline(always)]
+pub fn sin_cos(x: f64) -> (f64, f64) {
+    #[cfg(feature = "std")]
+    {
+        x.sin_cos()
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::sincos(x)
+    }
+}
+
+/// `a·b + c` rounded once (correctly rounded; in software where the target has no FMA).
+#[inline(always)]
+pub fn fma(a: f64, b: f64, c: f64) -> f64 {
+    #[cfg(feature = "std")]
+    {
+        a.mul_add(b, c)
+    }
+    #[cfg(not(feature = "std"))]
+    {
+        libm::fma(a, b, c)
+    }
 }
 
 /// `x` raised to a real power.
@@ -77,10 +109,10 @@ pub fn abs(x: f64) -> f64 {
     f64::from_bits(x.to_bits() & !(1u64 << 63))
 }
 
-/// Sign: -1, 0 or +1 (0 at 0, unlike `f64::signum`), computed without branches.
+/// Sign: -1, 0 or +1 (0 at 0 and NaN, unlike `f64::signum`), as selects.
 #[inline(always)]
 pub fn sign(x: f64) -> f64 {
-    ((x > 0.0) as i32 - (x < 0.0) as i32) as f64
+    select(x > 0.0, 1.0, select(x < 0.0, -1.0, 0.0))
 }
 
 /// Branch-free choice: `a` where `c`, else `b`. Compiles to a select, never a jump.
