@@ -98,8 +98,18 @@ impl Generated {
     }
 }
 
-/// Generate the kernel of a parsed spec.
-pub fn generate(spec: &Spec) -> Result<Generated, Report> {
+/// A checked kernel description: everything a backend needs.
+pub struct Described {
+    /// The description.
+    pub desc: kernel::KernelDesc,
+    /// Static equilibrium at the default parameters found at generation time.
+    pub equilibrium: Vec<f64>,
+    /// Every file the spec was read from.
+    pub sources: Vec<PathBuf>,
+}
+
+/// Assemble, lower, check and describe a parsed spec.
+pub fn describe(spec: &Spec) -> Result<Described, Report> {
     let fail = |diagnostics| Report {
         sources: spec.sources.clone(),
         diagnostics,
@@ -107,7 +117,26 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
     let sys = assemble::assemble(spec).map_err(fail)?;
     let prog = program::lower(sys);
     let checked = check::check(spec, &prog).map_err(fail)?;
-    let desc = kernel::describe(spec, &prog);
+    Ok(Described {
+        desc: kernel::describe(spec, &prog),
+        equilibrium: checked.equilibrium,
+        sources: spec.sources.files.iter().map(|f| f.path.clone()).collect(),
+    })
+}
+
+/// Load a spec file and describe its kernel.
+pub fn describe_file(path: &Path) -> Result<kernel::KernelDesc, Report> {
+    let spec = vdyn_spec::load(path)?;
+    describe(&spec).map(|d| d.desc)
+}
+
+/// Generate the kernel of a parsed spec.
+pub fn generate(spec: &Spec) -> Result<Generated, Report> {
+    let Described {
+        desc,
+        equilibrium,
+        sources,
+    } = describe(spec)?;
     let items = backend::rust::Rust.emit(&desc);
     let stats = desc.stats.clone();
     Ok(Generated {
@@ -115,9 +144,9 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
         doc: spec.doc.clone(),
         items,
         stats,
-        equilibrium: checked.equilibrium,
-        coordinates: prog.sys.coords.iter().map(|c| c.name.clone()).collect(),
-        sources: spec.sources.files.iter().map(|f| f.path.clone()).collect(),
+        equilibrium,
+        coordinates: desc.layout.coords.iter().map(|c| c.name.clone()).collect(),
+        sources,
     })
 }
 

@@ -41,3 +41,45 @@ fn generated_code_is_deterministic() {
         .pretty();
     assert_eq!(a, b);
 }
+
+/// `vdyn-gen --ir` of every shipped spec: the kernel description (layout, mass-matrix
+/// sparsity, cache slots, every function's schedule) as text, so a change of the assembler
+/// or the scheduler shows up as a reviewed diff without reading emitted code.
+#[test]
+fn kernel_descriptions_match_snapshots() {
+    let specs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/specs");
+    let mut names: Vec<_> = std::fs::read_dir(&specs)
+        .unwrap()
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    names.sort();
+    assert!(!names.is_empty());
+    for spec in names {
+        let d = vdyn_codegen::describe_file(&spec).unwrap_or_else(|r| panic!("{r}"));
+        let text = vdyn_codegen::kernel::dump::dump(&d);
+        let stem = spec.file_stem().unwrap().to_string_lossy().to_string();
+        let snapshot = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/ir")
+            .join(format!("{stem}.ir"));
+        if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
+            std::fs::create_dir_all(snapshot.parent().unwrap()).unwrap();
+            std::fs::write(&snapshot, &text).unwrap();
+            continue;
+        }
+        let expected = std::fs::read_to_string(&snapshot).unwrap_or_default();
+        if text != expected {
+            let first = text
+                .lines()
+                .zip(expected.lines())
+                .position(|(a, b)| a != b)
+                .unwrap_or(text.lines().count().min(expected.lines().count()));
+            panic!(
+                "kernel description of {stem} differs from {} from line {} on:\n{}\n(set UPDATE_SNAPSHOTS=1 to accept)",
+                snapshot.display(),
+                first + 1,
+                text.lines().skip(first).take(10).collect::<Vec<_>>().join("\n")
+            );
+        }
+    }
+}

@@ -1,4 +1,4 @@
-//! Print the kernel module generated from a spec: `vdyn-gen SPEC.toml [--stats]`.
+//! Print the kernel module generated from a spec: `vdyn-gen SPEC.toml [--stats | --ir]`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -7,11 +7,13 @@ fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let mut spec: Option<PathBuf> = None;
     let mut stats = false;
+    let mut ir = false;
     for a in args.by_ref() {
         match a.as_str() {
             "--stats" => stats = true,
+            "--ir" => ir = true,
             "-h" | "--help" => {
-                println!("usage: vdyn-gen SPEC.toml [--stats]\n\nPrints the Rust kernel module generated from SPEC.toml (formatted).\n--stats prints coordinate names and operation counts instead.");
+                println!("usage: vdyn-gen SPEC.toml [--stats | --ir]\n\nPrints the Rust kernel module generated from SPEC.toml (formatted).\n--stats prints coordinate names and operation counts instead.\n--ir prints the kernel description: layout, mass-matrix sparsity, cache slots and\n     every function's schedule.");
                 return ExitCode::SUCCESS;
             }
             s if s.starts_with('-') => {
@@ -22,9 +24,21 @@ fn main() -> ExitCode {
         }
     }
     let Some(spec) = spec else {
-        eprintln!("error: no spec file given (usage: vdyn-gen SPEC.toml [--stats])");
+        eprintln!("error: no spec file given (usage: vdyn-gen SPEC.toml [--stats | --ir])");
         return ExitCode::from(2);
     };
+    if ir {
+        return match vdyn_codegen::describe_file(&spec) {
+            Ok(d) => {
+                print!("{}", vdyn_codegen::kernel::dump::dump(&d));
+                ExitCode::SUCCESS
+            }
+            Err(report) => {
+                eprint!("{report}");
+                ExitCode::FAILURE
+            }
+        };
+    }
     match vdyn_codegen::generate_file(&spec) {
         Ok(g) if stats => {
             let s = &g.stats;
