@@ -28,6 +28,7 @@ pub mod kernel;
 pub mod laws;
 pub mod mass;
 pub mod program;
+pub mod rewrite;
 
 use std::path::{Path, PathBuf};
 

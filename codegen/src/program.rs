@@ -33,11 +33,15 @@ pub fn lower(mut sys: System) -> Program {
         sys.hints.entry(a).or_insert_with(|| names[k].clone());
     }
     let acc_map: HashMap<Leaf, Id> = (0..n).map(|k| (Leaf::Acc(k as u32), accel[k])).collect();
-    let outputs = sys
+    let outputs: Vec<Id> = sys
         .outputs
         .iter()
         .map(|o| g.substitute(o.value, &acc_map))
         .collect();
+    // Cheaper kernels: divisions by parameter-only values become cached reciprocals.
+    let roots: Vec<Id> = accel.iter().chain(&outputs).copied().collect();
+    let rewritten = crate::rewrite::reciprocals(g, &roots, &mut sys.hints);
+    let (accel, outputs) = (rewritten[..n].to_vec(), rewritten[n..].to_vec());
     let mut static_jacobian = Vec::with_capacity(n * n);
     for k in 0..n {
         for l in 0..n {
