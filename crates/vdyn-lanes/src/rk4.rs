@@ -16,12 +16,22 @@ fn lin<R: Real, S: Array<R>>(out: &mut S, x: &S, h: R, terms: &[(f64, &S)]) {
     }
 }
 
+/// The stage of an RK4 step an evaluation belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// The second and third stages, at the midpoint `t + h/2`.
+    Mid,
+    /// The fourth stage, at `t + h`.
+    End,
+}
+
 /// Advance every lane of `x` from `t` to `t + h` by one RK4 step; `k1 = f(t, x)` is given
-/// (a fused derivatives-and-outputs call at the start of the step computes it). The stage
-/// vectors live on the stack; nothing is allocated.
+/// (a fused derivatives-and-outputs call at the start of the step computes it), and
+/// `f(stage, t, x, dx)` evaluates the others. The stage vectors live on the stack; nothing
+/// is allocated.
 #[inline(always)]
 pub fn rk4_step<R: Real, S: Array<R>>(
-    mut f: impl FnMut(R, &S, &mut S),
+    mut f: impl FnMut(Stage, R, &S, &mut S),
     t: R,
     x: &mut S,
     h: R,
@@ -31,11 +41,11 @@ pub fn rk4_step<R: Real, S: Array<R>>(
     let (mut k2, mut k3, mut k4, mut y) = (zero, zero, zero, zero);
     let half = R::from(0.5) * h;
     lin(&mut y, x, half, &[(1.0, k1)]);
-    f(t + half, &y, &mut k2);
+    f(Stage::Mid, t + half, &y, &mut k2);
     lin(&mut y, x, half, &[(1.0, &k2)]);
-    f(t + half, &y, &mut k3);
+    f(Stage::Mid, t + half, &y, &mut k3);
     lin(&mut y, x, h, &[(1.0, &k3)]);
-    f(t + h, &y, &mut k4);
+    f(Stage::End, t + h, &y, &mut k4);
     let x0 = *x;
     lin(
         x,

@@ -231,6 +231,12 @@ macro_rules! lane_type {
                 }
                 *self = Self::from_array(a);
             }
+            #[inline(always)]
+            fn store(self, out: &mut [f64]) {
+                for (o, v) in out.iter_mut().zip(self.to_array()) {
+                    *o = v;
+                }
+            }
         }
 
         impl $name {

@@ -74,6 +74,8 @@ pub trait Real:
     fn lane(self, i: usize) -> f64;
     /// Set lane `i` (ignored for a lane that does not exist).
     fn set_lane(&mut self, i: usize, v: f64);
+    /// Write lanes `0..min(LANES, out.len())` into `out`.
+    fn store(self, out: &mut [f64]);
 }
 
 impl Real for f64 {
@@ -168,6 +170,12 @@ impl Real for f64 {
     fn set_lane(&mut self, i: usize, v: f64) {
         if i == 0 {
             *self = v;
+        }
+    }
+    #[inline(always)]
+    fn store(self, out: &mut [f64]) {
+        if let Some(o) = out.first_mut() {
+            *o = self;
         }
     }
 }
@@ -362,6 +370,12 @@ impl<const N: usize> Real for Lanes<N> {
     fn set_lane(&mut self, i: usize, v: f64) {
         if let Some(l) = self.0.get_mut(i) {
             *l = v;
+        }
+    }
+    #[inline(always)]
+    fn store(self, out: &mut [f64]) {
+        for (o, v) in out.iter_mut().zip(self.0) {
+            *o = v;
         }
     }
 }
