@@ -4,8 +4,10 @@ use serde::{Deserialize, Serialize};
 use vdyn_road::{RoadClass, RoadSpec, TrackModel};
 
 use crate::error::ConfigError;
-use crate::params::check_overrides;
+use crate::models::{check_model, model_axles};
+use crate::params::{check_overrides, Override};
 use crate::simulate::{Integrator, RunawayLimit, SimSettings};
+use crate::values::{no_duplicates, positive};
 
 /// The paper's leaf-spring vehicle (the ΔDLC reference).
 pub const LEAF_MODEL: &str = "tractor_semitrailer_leaf";
@@ -24,15 +26,6 @@ pub const DEFAULT_RAMP_S: f64 = 2.0;
 /// Default discarded transient (s): at least 6 decay times `1/(ζω)` of the slowest mode of
 /// either semi-trailer variant (trailer roll: 4.8 s leaf, 4.5 s air).
 pub const DEFAULT_TRANSIENT_S: f64 = 30.0;
-/// Default runaway bound on a length coordinate's distance from equilibrium (m). Coordinates
-/// are absolute, and on the roughest roads the whole vehicle follows long road undulations by
-/// decimetres, so the bound is wide: it catches a vehicle thrown off the road, not a rough ride.
-pub const DEFAULT_RUNAWAY: f64 = 5.0;
-/// Default runaway bound on an angle coordinate's distance from equilibrium (rad): the
-/// kinematics use `sin` of body angles and treat the tire contact as vertical, a reading that
-/// holds to about 4 % at 0.5 rad and not beyond.
-pub const DEFAULT_RUNAWAY_ANGLE: f64 = 0.5;
-
 /// How the right wheel path relates to the left one.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -57,34 +50,6 @@ impl Tracks {
             Tracks::Independent => TrackModel::Independent,
             Tracks::Isotropic { track_width_m } => TrackModel::Isotropic { track_width_m },
         }
-    }
-}
-
-/// A parameter override `name = value`, applied to every model that has the parameter.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Override {
-    /// Parameter name, as in the specs.
-    pub name: String,
-    /// New value, in the spec's unit.
-    pub value: f64,
-}
-
-impl std::str::FromStr for Override {
-    type Err = ConfigError;
-
-    /// Parses `name=value`.
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let bad = || ConfigError::BadOverride(s.to_string());
-        let (name, value) = s.split_once('=').ok_or_else(bad)?;
-        let name = name.trim();
-        let value: f64 = value.trim().parse().map_err(|_| bad())?;
-        if name.is_empty() || !value.is_finite() {
-            return Err(bad());
-        }
-        Ok(Override {
-            name: name.to_string(),
-            value,
-        })
     }
 }
 
@@ -169,51 +134,6 @@ pub fn parse_road(s: &str) -> Result<RoadClass, ConfigError> {
         .map_err(|_| ConfigError::UnknownRoad(s.to_string()))
 }
 
-/// Check that a model name is compiled in.
-pub fn check_model(name: &str) -> Result<(), ConfigError> {
-    if vdyn_kernels::MODEL_NAMES.contains(&name) {
-        Ok(())
-    } else {
-        Err(ConfigError::UnknownModel {
-            name: name.to_string(),
-            known: vdyn_kernels::MODEL_NAMES.join(", "),
-        })
-    }
-}
-
-/// `Ok(v)` when `v` is finite and positive.
-pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, ConfigError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ConfigError::NotPositive { what, value })
-    }
-}
-
-/// `Ok(v)` when `v` is finite and not negative.
-pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64, ConfigError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ConfigError::Negative { what, value })
-    }
-}
-
-fn no_duplicates<T: PartialEq + std::fmt::Display>(
-    what: &'static str,
-    items: &[T],
-) -> Result<(), ConfigError> {
-    for (i, a) in items.iter().enumerate() {
-        if items[..i].contains(a) {
-            return Err(ConfigError::Duplicate {
-                what,
-                value: a.to_string(),
-            });
-        }
-    }
-    Ok(())
-}
-
 impl StudyConfig {
     /// Check every setting; on success the road classes are canonical upper-case letters.
     pub fn validate(&mut self) -> Result<(), ConfigError> {
@@ -276,7 +196,7 @@ impl StudyConfig {
         if self.has_pair() {
             for a in &self.compare_axles {
                 for m in [&self.leaf_model, &self.air_model] {
-                    if !crate::scenario::model_axles(m)?.iter().any(|x| x == a) {
+                    if !model_axles(m)?.iter().any(|x| x == a) {
                         return Err(ConfigError::Inconsistent(format!(
                             "model `{m}` has no axle `{a}` to compare"
                         )));

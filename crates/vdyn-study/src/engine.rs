@@ -18,8 +18,9 @@ use rayon::prelude::*;
 use crate::config::StudyConfig;
 use crate::error::{SimError, StudyError};
 use crate::journal::{self, Journal};
+use crate::key::ScenarioKey;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
-use crate::scenario::{run_scenario, scenarios, ScenarioKey};
+use crate::scenario::{run_scenario, scenarios};
 use crate::simulate::Integrator;
 
 /// Name of the configuration file in a study directory.

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
-use crate::ScenarioKey;
+use crate::key::ScenarioKey;
 
 /// An invalid study or simulation setting. Every message names the setting.
 #[derive(Debug, Error, Clone, PartialEq)]

@@ -32,8 +32,11 @@ mod delta;
 pub mod engine;
 mod error;
 pub mod journal;
+mod key;
 mod meter;
 mod modal;
+mod models;
+mod num;
 mod output;
 mod params;
 mod record;
@@ -42,21 +45,27 @@ mod scenario;
 mod simulate;
 mod source;
 mod trace;
+mod values;
 
 pub use config::{
-    check_model, parse_road, Override, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN,
-    DEFAULT_DT_S, DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_RUNAWAY, DEFAULT_RUNAWAY_ANGLE,
-    DEFAULT_TRANSIENT_S, LEAF_MODEL,
+    parse_road, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
+    DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL,
 };
 pub use delta::{delta_rows, dlc_rows, uncertainty_method, DeltaRow, DlcRow};
 pub use error::{ConfigError, ScenarioError, SimError, StudyError};
+pub use key::ScenarioKey;
 pub use meter::{AxleMeter, AxleResult};
 pub use modal::{slowest_decay, Decay};
+pub use models::{check_model, model_axles};
+pub use num::Num;
 pub use output::{write_tables, Tables, MIN_TRANSIENT_DECAYS};
-pub use params::{build_params, check_overrides, has_param};
+pub use params::{build_params, check_overrides, has_param, Override};
 pub use record::{FailureRecord, JournalLine, ScenarioRecord};
-pub use scenario::{model_axles, road_input, run_scenario, run_with, scenarios, ScenarioKey};
-pub use simulate::{ramp, simulate, Integrator, Recorder, RunStats, RunawayLimit, SimSettings};
+pub use scenario::{road_input, run_scenario, run_with, scenarios};
+pub use simulate::{
+    ramp, simulate, Integrator, Recorder, RunStats, RunawayLimit, SimSettings, DEFAULT_RUNAWAY,
+    DEFAULT_RUNAWAY_ANGLE,
+};
 pub use source::{model_offsets, CosineBump, RoadSource, Sinusoid};
 pub use trace::{axle_force_trace, static_outputs, AxleTrace};
 

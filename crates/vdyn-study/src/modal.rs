@@ -2,9 +2,9 @@
 
 use vdyn_model::Model;
 
-use crate::config::{check_model, Override};
 use crate::error::ConfigError;
-use crate::params::build_params;
+use crate::models::check_model;
+use crate::params::{build_params, Override};
 
 /// The mode with the longest decay time `1/(ζω) = −1/Re λ`.
 #[derive(Clone, Debug, PartialEq)]

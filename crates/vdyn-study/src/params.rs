@@ -1,9 +1,38 @@
 //! Parameter overrides: `--set name=value`, applied to every model that has the parameter.
 
+use serde::{Deserialize, Serialize};
 use vdyn_model::Model;
 
-use crate::config::{check_model, Override};
 use crate::error::ConfigError;
+use crate::models::check_model;
+
+/// A parameter override `name = value`, applied to every model that has the parameter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Override {
+    /// Parameter name, as in the specs.
+    pub name: String,
+    /// New value, in the spec's unit.
+    pub value: f64,
+}
+
+impl std::str::FromStr for Override {
+    type Err = ConfigError;
+
+    /// Parses `name=value`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || ConfigError::BadOverride(s.to_string());
+        let (name, value) = s.split_once('=').ok_or_else(bad)?;
+        let name = name.trim();
+        let value: f64 = value.trim().parse().map_err(|_| bad())?;
+        if name.is_empty() || !value.is_finite() {
+            return Err(bad());
+        }
+        Ok(Override {
+            name: name.to_string(),
+            value,
+        })
+    }
+}
 
 /// The default parameters of `M` with every override that `M` has applied, in order.
 /// Overrides of parameters `M` does not have are skipped (another model of the study has

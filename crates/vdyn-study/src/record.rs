@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::key::ScenarioKey;
 use crate::meter::AxleResult;
-use crate::scenario::ScenarioKey;
 
 /// The results of one finished scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -1,50 +1,16 @@
 //! One scenario of a study: a model on one road realisation at one speed.
 
-use std::fmt;
-
-use serde::{Deserialize, Serialize};
 use vdyn_model::Model;
 use vdyn_road::RoadInput;
 
-use crate::config::{check_model, parse_road, StudyConfig};
+use crate::config::{parse_road, StudyConfig};
 use crate::error::{ConfigError, ScenarioError, SimError};
+use crate::key::ScenarioKey;
 use crate::meter::{AxleMeter, AxleResult};
+use crate::models::check_model;
 use crate::params::build_params;
 use crate::record::ScenarioRecord;
 use crate::simulate::{simulate, Recorder, RunStats};
-
-/// Identifies a scenario: model, road class, speed and road seed.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ScenarioKey {
-    /// Model name.
-    pub model: String,
-    /// Road class letter.
-    pub road: String,
-    /// Speed, km/h.
-    pub speed_kmh: f64,
-    /// Road seed.
-    pub seed: u64,
-}
-
-impl ScenarioKey {
-    /// A stable text identity (used to match journal lines).
-    pub fn id(&self) -> String {
-        format!(
-            "{}/{}/{}/{}",
-            self.model, self.road, self.speed_kmh, self.seed
-        )
-    }
-}
-
-impl fmt::Display for ScenarioKey {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "model {}, road {}, {} km/h, seed {}",
-            self.model, self.road, self.speed_kmh, self.seed
-        )
-    }
-}
 
 /// Every scenario of a configuration, in the canonical order: models, roads, speeds and
 /// seeds as listed. Results are always reported in this order.
@@ -65,16 +31,6 @@ pub fn scenarios(c: &StudyConfig) -> Vec<ScenarioKey> {
         }
     }
     out
-}
-
-/// Axle names of a compiled-in model.
-pub fn model_axles(model: &str) -> Result<Vec<String>, ConfigError> {
-    check_model(model)?;
-    Ok(vdyn_kernels::with_model!(model, |M| M::axles()
-        .iter()
-        .map(|a| a.to_string())
-        .collect())
-    .unwrap_or_default())
 }
 
 /// The ISO road of scenario `key` as an input of `M`.

@@ -14,9 +14,18 @@ use serde::{Deserialize, Serialize};
 use vdyn_integrate::{DormandPrince45, IntegrateError, Options, Rk4};
 use vdyn_model::{Model, Vector};
 
-use crate::config::{non_negative, positive};
 use crate::error::{ConfigError, SimError};
 use crate::source::RoadSource;
+use crate::values::{non_negative, positive};
+
+/// Default runaway bound on a length coordinate's distance from equilibrium (m). Coordinates
+/// are absolute, and on the roughest roads the whole vehicle follows long road undulations by
+/// decimetres, so the bound is wide: it catches a vehicle thrown off the road, not a rough ride.
+pub const DEFAULT_RUNAWAY: f64 = 5.0;
+/// Default runaway bound on an angle coordinate's distance from equilibrium (rad): the
+/// kinematics use `sin` of body angles and treat the tire contact as vertical, a reading that
+/// holds to about 4 % at 0.5 rad and not beyond.
+pub const DEFAULT_RUNAWAY_ANGLE: f64 = 0.5;
 
 /// The time integrator.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
@@ -64,8 +73,8 @@ pub struct RunawayLimit {
 impl Default for RunawayLimit {
     fn default() -> Self {
         RunawayLimit {
-            length_m: crate::config::DEFAULT_RUNAWAY,
-            angle_rad: crate::config::DEFAULT_RUNAWAY_ANGLE,
+            length_m: DEFAULT_RUNAWAY,
+            angle_rad: DEFAULT_RUNAWAY_ANGLE,
         }
     }
 }

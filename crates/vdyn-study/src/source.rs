@@ -9,8 +9,8 @@ use core::f64::consts::TAU;
 use vdyn_model::Model;
 use vdyn_road::RoadInput;
 
-use crate::config::{non_negative, positive};
 use crate::error::ConfigError;
+use crate::values::{non_negative, positive};
 
 /// A road excitation of a vehicle at constant speed.
 pub trait RoadSource: Send + Sync {

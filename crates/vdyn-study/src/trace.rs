@@ -5,8 +5,10 @@ use vdyn_model::{Model, Vector};
 
 use crate::config::StudyConfig;
 use crate::error::{ConfigError, ScenarioError, SimError};
+use crate::key::ScenarioKey;
+use crate::models::check_model;
 use crate::params::build_params;
-use crate::scenario::{road_input, ScenarioKey};
+use crate::scenario::road_input;
 use crate::simulate::{simulate, Recorder};
 
 /// The static outputs of `M`: the outputs at the equilibrium on a flat road.
@@ -96,7 +98,7 @@ pub fn axle_force_trace(
     window_s: f64,
 ) -> Result<AxleTrace, ScenarioError> {
     let fail = |source| ScenarioError::new(key.clone(), source);
-    crate::config::check_model(&key.model).map_err(|e| fail(e.into()))?;
+    check_model(&key.model).map_err(|e| fail(e.into()))?;
     vdyn_kernels::with_model!(key.model.as_str(), |M| trace_typed::<M>(
         c, key, axles, window_s
     ))
