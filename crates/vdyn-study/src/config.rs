@@ -251,6 +251,16 @@ impl StudyConfig {
         Ok(s)
     }
 
+    /// The configuration's fingerprint: FNV-1a (64 bit) of its JSON form, as 16 hex digits.
+    /// Every journal line carries it, so a line of another configuration is recognised.
+    pub fn fingerprint(&self) -> String {
+        let text = serde_json::to_string(self).unwrap_or_default();
+        let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        format!("{hash:016x}")
+    }
+
     /// The first setting in which `other` differs from `self`: `(name, self's value,
     /// other's value)` as JSON text, or `None` when they are equal.
     pub fn first_difference(&self, other: &StudyConfig) -> Option<(String, String, String)> {

@@ -1,32 +1,31 @@
 //! The study engine: every missing scenario in parallel, each written to the journal as
 //! soon as it is done, so an interrupted study resumes where it stopped.
 //!
-//! Files in the study directory: `study.json` (the configuration; resuming with a different
-//! one is an error) and `scenarios.jsonl` (one line per finished or failed scenario, in
-//! completion order). Results are always re-read from the journal and put in the canonical
-//! scenario order, so they are bit-identical whatever the thread count or interruption
-//! history: each scenario is computed by one thread alone, from its key and the
-//! configuration only.
+//! Files in the study directory ([`StudyDir`], held exclusively for the run): `study.json`
+//! (the configuration; resuming with a different one is an error) and `scenarios.jsonl`
+//! (one line per finished or failed scenario, in completion order, each with the
+//! configuration's fingerprint: lines of another configuration are ignored and counted).
+//! Results are always re-read from the journal and put in the canonical scenario order, so
+//! they are bit-identical whatever the thread count or interruption history: each scenario
+//! is computed by one thread alone, from its key and the configuration only.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
 
 use crate::config::StudyConfig;
+use crate::dir::StudyDir;
 use crate::error::{SimError, StudyError};
-use crate::journal::{self, Journal};
+use crate::journal::{self, Journal, Loaded};
 use crate::key::ScenarioKey;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
 use crate::scenario::{run_scenario, scenarios};
 use crate::simulate::Integrator;
 
-/// Name of the configuration file in a study directory.
-pub const STUDY_FILE: &str = "study.json";
-/// Name of the journal in a study directory.
-pub const JOURNAL_FILE: &str = "scenarios.jsonl";
+pub use crate::dir::{JOURNAL_FILE, STUDY_FILE};
 
 /// How to run a study.
 #[derive(Debug, Default)]
@@ -72,6 +71,9 @@ pub struct Outcome {
     pub reused: usize,
     /// Journal lines that were ignored (unreadable, or an unterminated last line).
     pub ignored_lines: usize,
+    /// Journal lines of another configuration (another fingerprint, or none), ignored:
+    /// their scenarios were computed from this configuration.
+    pub foreign_lines: usize,
 }
 
 impl Outcome {
@@ -81,73 +83,71 @@ impl Outcome {
     }
 }
 
-/// Write `study.json`, or check that the stored one equals `config`.
-fn prepare_dir(dir: &Path, config: &StudyConfig, fresh: bool) -> Result<(), StudyError> {
-    std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
-    let study = dir.join(STUDY_FILE);
-    let journal = dir.join(JOURNAL_FILE);
-    if fresh {
-        for f in [&study, &journal] {
-            match std::fs::remove_file(f) {
-                Ok(()) => {}
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(e) => return Err(StudyError::io(f, e)),
-            }
-        }
-    }
-    match std::fs::read_to_string(&study) {
-        Ok(text) => {
-            let stored: StudyConfig =
-                serde_json::from_str(&text).map_err(|e| StudyError::BadStudyFile {
-                    path: study.clone(),
-                    reason: e.to_string(),
-                })?;
-            if let Some((setting, stored, requested)) = stored.first_difference(config) {
-                return Err(StudyError::Mismatch {
-                    dir: dir.to_path_buf(),
-                    setting,
-                    stored,
-                    requested,
-                });
-            }
-            Ok(())
-        }
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            if journal.exists() {
-                // A journal without its configuration cannot be trusted.
-                std::fs::remove_file(&journal).map_err(|e| StudyError::io(&journal, e))?;
-            }
-            let text = serde_json::to_string_pretty(config)
-                .map_err(|e| StudyError::io(&study, std::io::Error::other(e)))?;
-            std::fs::write(&study, text + "\n").map_err(|e| StudyError::io(&study, e))
-        }
-        Err(e) => Err(StudyError::io(&study, e)),
+/// Whether `dir` holds a study, and if so, that it is the study `config`.
+fn stored_study(dir: &StudyDir, config: &StudyConfig) -> Result<bool, StudyError> {
+    let path = dir.file(STUDY_FILE);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+        Err(e) => return Err(StudyError::io(&path, e)),
+    };
+    let stored: StudyConfig =
+        serde_json::from_str(&text).map_err(|e| StudyError::BadStudyFile {
+            path: path.clone(),
+            reason: e.to_string(),
+        })?;
+    match stored.first_difference(config) {
+        Some((setting, stored, requested)) => Err(StudyError::Mismatch {
+            dir: dir.path().to_path_buf(),
+            setting,
+            stored,
+            requested,
+        }),
+        None => Ok(true),
     }
 }
 
+/// Start the study `config` in `dir` from nothing: the journal goes first (a journal
+/// without its configuration is never read), then `study.json` is replaced atomically.
+fn start_over(dir: &StudyDir, config: &StudyConfig) -> Result<(), StudyError> {
+    dir.remove(JOURNAL_FILE)?;
+    let text = serde_json::to_string_pretty(config)
+        .map_err(|e| StudyError::io(dir.file(STUDY_FILE), std::io::Error::other(e)))?;
+    dir.write(STUDY_FILE, (text + "\n").as_bytes())?;
+    Ok(())
+}
+
 /// The journal's lines by scenario id (first line wins).
-fn load_done(path: &Path) -> Result<(HashMap<String, JournalLine>, usize), StudyError> {
-    let loaded = journal::read(path)?;
-    let ignored = loaded.unreadable + usize::from(loaded.truncated_tail);
+fn by_id(loaded: Loaded) -> HashMap<String, JournalLine> {
     let mut done = HashMap::new();
     for l in loaded.lines {
         done.entry(l.key().id()).or_insert(l);
     }
-    Ok((done, ignored))
+    done
 }
 
-/// Run (or resume) the study `config` in `dir`.
+/// Run (or resume) the study `config` in `dir`. Nothing in `dir` changes before the
+/// configuration is validated and compared with the stored one.
 pub fn run(
-    dir: &Path,
+    dir: &StudyDir,
     config: &StudyConfig,
     opts: &RunOptions<'_>,
     progress: &dyn Progress,
 ) -> Result<Outcome, StudyError> {
     let mut config = config.clone();
     config.validate()?;
-    prepare_dir(dir, &config, opts.fresh)?;
-    let journal_path = dir.join(JOURNAL_FILE);
-    let (done, ignored_lines) = load_done(&journal_path)?;
+    let fingerprint = config.fingerprint();
+    let journal_path = dir.file(JOURNAL_FILE);
+    let resumable = !opts.fresh && stored_study(dir, &config)?;
+    let loaded = if resumable {
+        journal::read(&journal_path, &fingerprint)?
+    } else {
+        Loaded::default()
+    };
+    let ignored_lines = loaded.unreadable + usize::from(loaded.truncated_tail);
+    let foreign_lines = loaded.foreign;
+    let (complete_len, truncated_tail) = (loaded.complete_len, loaded.truncated_tail);
+    let done = by_id(loaded);
     let all = scenarios(&config);
     let mut missing: Vec<&ScenarioKey> =
         all.iter().filter(|k| !done.contains_key(&k.id())).collect();
@@ -155,8 +155,13 @@ pub fn run(
     if let Some(n) = opts.limit {
         missing.truncate(n);
     }
+    if !resumable {
+        start_over(dir, &config)?;
+    } else if truncated_tail {
+        journal::cut_tail(&journal_path, complete_len)?;
+    }
     progress.start(reused + missing.len(), reused);
-    let journal = Journal::open(&journal_path)?;
+    let journal = Journal::open(&journal_path, &fingerprint)?;
     let write_error: Mutex<Option<StudyError>> = Mutex::new(None);
     let stop = AtomicBool::new(false);
     let computed = AtomicUsize::new(0);
@@ -206,7 +211,7 @@ pub fn run(
     }
     // Re-read everything from the journal: the results do not depend on which run
     // computed them.
-    let (done, _) = load_done(&journal_path)?;
+    let done = by_id(journal::read(&journal_path, &fingerprint)?);
     let mut records = Vec::new();
     let mut failures = Vec::new();
     let mut still_missing = Vec::new();
@@ -218,7 +223,7 @@ pub fn run(
         }
     }
     Ok(Outcome {
-        dir: dir.to_path_buf(),
+        dir: dir.path().to_path_buf(),
         config,
         records,
         failures,
@@ -226,6 +231,7 @@ pub fn run(
         computed: computed.into_inner(),
         reused,
         ignored_lines,
+        foreign_lines,
     })
 }
 

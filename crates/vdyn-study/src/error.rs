@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
+use crate::holder::Holder;
 use crate::key::ScenarioKey;
 
 /// An invalid study or simulation setting. Every message names the setting.
@@ -168,6 +169,40 @@ pub enum StudyError {
         path: PathBuf,
         /// The system error.
         source: std::io::Error,
+    },
+    /// A file could not be replaced; the previous version, if any, is unchanged.
+    #[error(
+        "cannot write {}: {source}; the previous version of the file, if any, is unchanged (free space or fix the permissions, then run the same command again: finished scenarios are kept)",
+        path.display()
+    )]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The system error.
+        source: std::io::Error,
+    },
+    /// Another run holds the study directory.
+    #[error(
+        "the study directory {} is in use by another vdyn run ({}); a second run into it, --fresh included, is refused. Wait for that run to end{}, or use another output directory",
+        dir.display(),
+        holder.as_ref().map_or_else(|| "it has not written its details yet".to_string(), ToString::to_string),
+        holder.as_ref().map_or_else(String::new, |h| format!(" or stop it (kill {})", h.pid))
+    )]
+    Busy {
+        /// The study directory.
+        dir: PathBuf,
+        /// Who holds it, when it could be read.
+        holder: Option<Holder>,
+    },
+    /// The study directory's path names an existing file.
+    #[error(
+        "the study directory {} is an existing file, not a directory: give a directory path (created if missing), e.g. {}",
+        path.display(),
+        path.with_extension("study").display()
+    )]
+    NotADirectory {
+        /// The path.
+        path: PathBuf,
     },
     /// The output directory holds a study with a different configuration.
     #[error(

@@ -1,5 +1,6 @@
-//! `scenarios.jsonl`: append one whole line per finished scenario; read back tolerating a
-//! line cut short by an interruption.
+//! `scenarios.jsonl`: one whole line per finished scenario, each carrying the fingerprint of
+//! the configuration that computed it; read back tolerating a line cut short by an
+//! interruption and ignoring lines of any other configuration.
 
 use std::fs::{File, OpenOptions};
 use std::io::Write;
@@ -7,23 +8,27 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use crate::error::StudyError;
-use crate::record::JournalLine;
+use crate::record::{JournalEntry, JournalLine};
 
 /// What [`read`] found.
 #[derive(Debug, Default)]
 pub struct Loaded {
-    /// The complete, readable lines, in file order.
+    /// The complete, readable lines of this configuration, in file order.
     pub lines: Vec<JournalLine>,
     /// Complete lines that could not be parsed (ignored; their scenarios are recomputed).
     pub unreadable: usize,
+    /// Lines of another configuration (another fingerprint, or none): ignored, never used.
+    pub foreign: usize,
+    /// Length of the file up to its last complete line, bytes.
+    pub complete_len: u64,
     /// True when the file ended in an unterminated line (cut by an interruption); it is
-    /// ignored and removed.
+    /// ignored, and [`cut_tail`] removes it before appending.
     pub truncated_tail: bool,
 }
 
-/// Read the journal at `path` (a missing file is empty). An unterminated last line is cut
-/// off the file so that appending continues on a fresh line.
-pub fn read(path: &Path) -> Result<Loaded, StudyError> {
+/// Read the journal at `path` (a missing file is empty), keeping the lines of the
+/// configuration with fingerprint `fingerprint`. The file is not changed.
+pub fn read(path: &Path, fingerprint: &str) -> Result<Loaded, StudyError> {
     let bytes = match std::fs::read(path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Loaded::default()),
@@ -31,6 +36,7 @@ pub fn read(path: &Path) -> Result<Loaded, StudyError> {
     };
     let complete = bytes.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
     let mut out = Loaded {
+        complete_len: complete as u64,
         truncated_tail: complete < bytes.len(),
         ..Loaded::default()
     };
@@ -38,32 +44,40 @@ pub fn read(path: &Path) -> Result<Loaded, StudyError> {
         if line.iter().all(u8::is_ascii_whitespace) {
             continue;
         }
-        match serde_json::from_slice::<JournalLine>(line) {
-            Ok(l) => out.lines.push(l),
+        match serde_json::from_slice::<JournalEntry>(line) {
+            Ok(e) if e.config.as_deref() == Some(fingerprint) => out.lines.push(e.line),
+            Ok(_) => out.foreign += 1,
             Err(_) => out.unreadable += 1,
         }
     }
-    if out.truncated_tail {
-        let f = OpenOptions::new()
-            .write(true)
-            .open(path)
-            .map_err(|e| StudyError::io(path, e))?;
-        f.set_len(complete as u64)
-            .map_err(|e| StudyError::io(path, e))?;
-    }
     Ok(out)
+}
+
+/// Cut the journal at `path` to `len` bytes (its last complete line), so that appending
+/// continues on a fresh line.
+pub fn cut_tail(path: &Path, len: u64) -> Result<(), StudyError> {
+    let f = OpenOptions::new()
+        .write(true)
+        .open(path)
+        .map_err(|e| StudyError::io(path, e))?;
+    f.set_len(len)
+        .and_then(|()| f.sync_data())
+        .map_err(|e| StudyError::io(path, e))
 }
 
 /// The journal open for appending; shared by the worker threads.
 #[derive(Debug)]
 pub struct Journal {
     path: PathBuf,
-    file: Mutex<File>,
+    fingerprint: String,
+    /// `None` after a failed write: nothing more is appended behind a partial line.
+    file: Mutex<Option<File>>,
 }
 
 impl Journal {
-    /// Open (create) `path` for appending.
-    pub fn open(path: &Path) -> Result<Self, StudyError> {
+    /// Open (create) `path` for appending lines of the configuration with fingerprint
+    /// `fingerprint`.
+    pub fn open(path: &Path, fingerprint: &str) -> Result<Self, StudyError> {
         let file = OpenOptions::new()
             .create(true)
             .append(true)
@@ -71,21 +85,38 @@ impl Journal {
             .map_err(|e| StudyError::io(path, e))?;
         Ok(Journal {
             path: path.to_path_buf(),
-            file: Mutex::new(file),
+            fingerprint: fingerprint.to_string(),
+            file: Mutex::new(Some(file)),
         })
     }
 
-    /// Append one line, written whole with one `write_all` under the lock.
+    /// Append one line, written whole with one `write_all` under the lock and flushed to
+    /// the disk (`fsync`) before returning, so a finished scenario survives a crash. After a
+    /// failed write (a full disk) every later append fails too, so nothing is written behind
+    /// the partial line (which the next run ignores and cuts off).
     pub fn append(&self, line: &JournalLine) -> Result<(), StudyError> {
-        let mut text = serde_json::to_string(line)
+        let entry = JournalEntry {
+            config: Some(self.fingerprint.clone()),
+            line: line.clone(),
+        };
+        let mut text = serde_json::to_string(&entry)
             .map_err(|e| StudyError::io(&self.path, std::io::Error::other(e)))?;
         text.push('\n');
-        let mut f = self
+        let mut slot = self
             .file
             .lock()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
-        f.write_all(text.as_bytes())
-            .and_then(|()| f.flush())
-            .map_err(|e| StudyError::io(&self.path, e))
+        let Some(f) = slot.as_mut() else {
+            return Err(StudyError::io(
+                &self.path,
+                std::io::Error::other("not appended: an earlier write to the journal failed"),
+            ));
+        };
+        let written = f.write_all(text.as_bytes()).and_then(|()| f.sync_data());
+        if let Err(e) = written {
+            *slot = None;
+            return Err(StudyError::io(&self.path, e));
+        }
+        Ok(())
     }
 }

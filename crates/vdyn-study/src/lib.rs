@@ -10,29 +10,37 @@
 //! - [`AxleMeter`]: per axle, the sum of its wheels' tire forces into
 //!   [`vdyn_dlc::BatchStats`] against the static axle load: DLC = std(F)/F_static with a
 //!   batch-means standard error, and the lift-off fraction.
+//! - [`StudyDir`]: the study directory, held exclusively by one run (a second run is
+//!   refused, naming the holder), every file in it replaced atomically.
 //! - [`engine::run`]: the missing scenarios in parallel (rayon), each appended to
-//!   `scenarios.jsonl` when done, so an interrupted study resumes; results re-read from the
-//!   journal in canonical order, bit-identical whatever the thread count.
+//!   `scenarios.jsonl` with the configuration's fingerprint when done, so an interrupted
+//!   study resumes; results re-read from the journal in canonical order, bit-identical
+//!   whatever the thread count.
 //! - [`delta_rows`] (paired ΔDLC, Eq. 24), [`dlc_rows`], [`write_tables`]: `dlc.csv`,
 //!   `delta_dlc.csv`, `report.md`.
 //!
 //! ```no_run
-//! use vdyn_study::{engine, write_tables, StudyConfig};
+//! use vdyn_study::{engine, write_tables, StudyConfig, StudyDir};
 //!
 //! let config = StudyConfig::default();
-//! let outcome = engine::run("out".as_ref(), &config, &Default::default(), &engine::Quiet)?;
-//! let tables = write_tables(&outcome)?;
+//! let dir = StudyDir::open("out")?;
+//! let outcome = engine::run(&dir, &config, &Default::default(), &engine::Quiet)?;
+//! let tables = write_tables(&dir, &outcome)?;
 //! # Ok::<(), vdyn_study::StudyError>(())
 //! ```
 #![warn(missing_docs)]
 
+mod atomic;
 mod config;
 pub mod csv;
 mod delta;
+mod dir;
 pub mod engine;
 mod error;
+mod holder;
 pub mod journal;
 mod key;
+mod lock;
 mod meter;
 mod modal;
 mod models;
@@ -52,8 +60,11 @@ pub use config::{
     DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL,
 };
 pub use delta::{delta_rows, dlc_rows, uncertainty_method, DeltaRow, DlcRow};
+pub use dir::{StudyDir, JOURNAL_FILE, STUDY_FILE};
 pub use error::{ConfigError, ScenarioError, SimError, StudyError};
+pub use holder::Holder;
 pub use key::ScenarioKey;
+pub use lock::LOCK_FILE;
 pub use meter::{AxleMeter, AxleResult};
 pub use modal::{slowest_decay, Decay};
 pub use models::{check_model, model_axles};

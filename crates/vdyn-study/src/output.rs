@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 use crate::csv::{delta_csv, dlc_csv};
 use crate::delta::{delta_rows, dlc_rows, DeltaRow, DlcRow};
+use crate::dir::StudyDir;
 use crate::engine::Outcome;
 use crate::error::StudyError;
 use crate::modal::{slowest_decay, Decay};
@@ -28,8 +29,9 @@ pub struct Tables {
 pub const MIN_TRANSIENT_DECAYS: f64 = 5.0;
 
 /// Compute the tables of `o` and write `dlc.csv`, `delta_dlc.csv` and `report.md` into its
-/// directory. The files depend only on the configuration and the journal.
-pub fn write_tables(o: &Outcome) -> Result<Tables, StudyError> {
+/// directory `dir`, each replaced atomically. The files depend only on the configuration
+/// and the journal.
+pub fn write_tables(dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
     let c = &o.config;
     let dlc = dlc_rows(c, &o.records);
     let delta = delta_rows(c, &o.records);
@@ -53,9 +55,7 @@ pub fn write_tables(o: &Outcome) -> Result<Tables, StudyError> {
         ("delta_dlc.csv", delta_csv(&delta)),
         ("report.md", report),
     ] {
-        let path = o.dir.join(name);
-        std::fs::write(&path, text).map_err(|e| StudyError::io(&path, e))?;
-        files.push(path);
+        files.push(dir.write(name, text.as_bytes())?);
     }
     Ok(Tables {
         dlc,

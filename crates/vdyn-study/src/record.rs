@@ -60,3 +60,17 @@ impl JournalLine {
         }
     }
 }
+
+/// One line of the journal as stored: the fingerprint of the configuration that computed it
+/// ([`crate::StudyConfig::fingerprint`]) and the line. A line whose fingerprint is not the
+/// study's own (copied from another study, or written before fingerprints existed) is never
+/// used.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JournalEntry {
+    /// Fingerprint of the configuration that computed the line.
+    #[serde(default)]
+    pub config: Option<String>,
+    /// The line.
+    #[serde(flatten)]
+    pub line: JournalLine,
+}

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use vdyn_study::engine::{self, Progress, Quiet, RunOptions, JOURNAL_FILE};
-use vdyn_study::{write_tables, ScenarioKey, StudyConfig, StudyError};
+use vdyn_study::{write_tables, ScenarioKey, StudyConfig, StudyDir, StudyError};
 
 /// A short study: both semi-trailer variants, roads A and C, two speeds, 200 m of road.
 fn tiny() -> StudyConfig {
@@ -34,9 +34,14 @@ fn opts(threads: usize) -> RunOptions<'static> {
 const OUTPUTS: [&str; 3] = ["dlc.csv", "delta_dlc.csv", "report.md"];
 
 fn run_and_write(dir: &Path, c: &StudyConfig, o: &RunOptions<'_>) -> engine::Outcome {
-    let out = engine::run(dir, c, o, &Quiet).unwrap();
-    write_tables(&out).unwrap();
+    let dir = StudyDir::open(dir).unwrap();
+    let out = engine::run(&dir, c, o, &Quiet).unwrap();
+    write_tables(&dir, &out).unwrap();
     out
+}
+
+fn run(dir: &Path, c: &StudyConfig, o: &RunOptions<'_>) -> Result<engine::Outcome, StudyError> {
+    engine::run(&StudyDir::open(dir)?, c, o, &Quiet)
 }
 
 fn assert_same_files(a: &Path, b: &Path) {
@@ -107,7 +112,7 @@ fn interrupted_then_resumed_equals_straight() {
         cancel: Some(&flag),
         ..RunOptions::default()
     };
-    let first = engine::run(&resumed, &c, &o, &cancel).unwrap();
+    let first = engine::run(&StudyDir::open(&resumed).unwrap(), &c, &o, &cancel).unwrap();
     assert!(
         first.computed >= 3 && first.computed < 8,
         "{}",
@@ -159,12 +164,12 @@ fn a_different_configuration_is_refused_unless_fresh() {
         limit: Some(1),
         ..RunOptions::default()
     };
-    engine::run(&d, &c, &limit, &Quiet).unwrap();
+    run(&d, &c, &limit).unwrap();
     let other = StudyConfig {
         length_m: 300.0,
         ..tiny()
     };
-    let err = engine::run(&d, &other, &limit, &Quiet).unwrap_err();
+    let err = run(&d, &other, &limit).unwrap_err();
     let msg = err.to_string();
     assert!(matches!(err, StudyError::Mismatch { .. }), "{msg}");
     assert!(
@@ -175,7 +180,7 @@ fn a_different_configuration_is_refused_unless_fresh() {
         fresh: true,
         ..limit
     };
-    let o = engine::run(&d, &other, &fresh, &Quiet).unwrap();
+    let o = run(&d, &other, &fresh).unwrap();
     assert_eq!((o.computed, o.reused), (1, 0));
 }
 
@@ -194,7 +199,7 @@ fn a_step_that_diverges_is_refined_and_named() {
         ..StudyConfig::default()
     };
     let d = scratch("diverge");
-    let o = engine::run(&d, &c, &opts(2), &Quiet).unwrap();
+    let o = run_and_write(&d, &c, &opts(2));
     assert!(o.failures.is_empty());
     assert_eq!(o.records.len(), 2);
     for r in &o.records {
@@ -206,11 +211,10 @@ fn a_step_that_diverges_is_refined_and_named() {
         );
         assert!(r.axles.iter().all(|a| a.dlc.is_finite()));
     }
-    write_tables(&o).unwrap();
     let report = std::fs::read_to_string(d.join("report.md")).unwrap();
     assert!(report.contains("Recomputed with a finer step") && !report.contains("NaN"));
     // Nothing is recomputed on resume.
-    let again = engine::run(&d, &c, &opts(2), &Quiet).unwrap();
+    let again = run(&d, &c, &opts(2)).unwrap();
     assert_eq!((again.computed, again.records.len()), (0, 2));
 }
 
@@ -227,13 +231,12 @@ fn a_vehicle_thrown_off_the_road_is_outside_the_model_range_not_a_failure() {
         ..StudyConfig::default()
     };
     let d = scratch("thrown");
-    let o = engine::run(&d, &c, &opts(2), &Quiet).unwrap();
+    let o = run_and_write(&d, &c, &opts(2));
     assert_eq!(o.failures.len(), 1, "{:?}", o.records.len());
     let f = &o.failures[0];
     println!("{}: {}", f.key, f.error);
     assert!(f.out_of_range, "{}", f.error);
     assert!(f.error.contains("left the model's range"));
-    write_tables(&o).unwrap();
     let report = std::fs::read_to_string(d.join("report.md")).unwrap();
     assert!(report.contains("outside the model's range"));
 }
@@ -300,9 +303,7 @@ fn invalid_configurations_are_rejected_with_the_setting_named() {
         ),
     ];
     for (c, needle) in cases {
-        let err = engine::run(&d, &c, &opts(1), &Quiet)
-            .unwrap_err()
-            .to_string();
+        let err = run(&d, &c, &opts(1)).unwrap_err().to_string();
         assert!(err.contains(needle), "`{err}` should name `{needle}`");
     }
 }

@@ -2,37 +2,13 @@
 //! parses; a tiny study writes every file without NaN; `simulate` and `bump` write their
 //! CSVs; a killed study resumes to the same files as a straight one.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn vdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vdyn"))
-        .args(args)
-        .output()
-        .expect("run vdyn")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("vdyn-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn fails_with(args: &[&str], code: i32, needle: &str) {
-    let o = vdyn(args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(code), "vdyn {args:?}: {err}");
-    assert!(
-        err.contains(needle),
-        "vdyn {args:?}: `{err}` should contain `{needle}`"
-    );
-}
+use common::{fails_with, scratch, stderr, vdyn};
 
 #[test]
 fn bad_input_is_named_and_exits_non_zero() {

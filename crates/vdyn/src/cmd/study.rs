@@ -3,7 +3,7 @@
 use std::time::Instant;
 
 use vdyn_study::engine::{self, RunOptions};
-use vdyn_study::{write_tables, StudyConfig};
+use vdyn_study::{write_tables, StudyConfig, StudyDir};
 
 use crate::cli::StudyArgs;
 use crate::error::CliError;
@@ -48,17 +48,24 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
         limit: a.limit,
         cancel: None,
     };
-    let outcome = engine::run(&a.out, &c, &opts, &bar);
+    let dir = StudyDir::open(&a.out)?;
+    if let Some(h) = dir.took_over() {
+        eprintln!(
+            "note: {}: took over the lock of a run that ended without releasing it ({h}; killed?); its finished scenarios are kept",
+            dir.path().display()
+        );
+    }
+    let outcome = engine::run(&dir, &c, &opts, &bar);
     bar.finish();
     let outcome = outcome?;
     let compute_s = t0.elapsed().as_secs_f64();
-    let tables = write_tables(&outcome)?;
+    let tables = write_tables(&dir, &outcome)?;
     for w in &tables.warnings {
         eprintln!("warning: {w}");
     }
     let mut files = tables.files.clone();
     if !a.no_plots {
-        files.extend(crate::plots::study_plots(&outcome, &tables)?);
+        files.extend(crate::plots::study_plots(&dir, &outcome, &tables)?);
     }
     let total = outcome.records.len() + outcome.failures.len() + outcome.missing.len();
     eprintln!(
@@ -73,6 +80,13 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
         eprintln!(
             "note: {} incomplete journal line(s) from an interrupted run were ignored and recomputed",
             outcome.ignored_lines
+        );
+    }
+    if outcome.foreign_lines > 0 {
+        eprintln!(
+            "note: {} journal line(s) in {} were written by another configuration (or before lines carried one) and were ignored; their scenarios were computed from this configuration",
+            outcome.foreign_lines,
+            dir.file(vdyn_study::JOURNAL_FILE).display()
         );
     }
     for f in &files {

@@ -14,13 +14,13 @@ mod fig11;
 mod fig12;
 mod fig13;
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Once;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use vdyn_study::engine::Outcome;
-use vdyn_study::Tables;
+use vdyn_study::{StudyDir, Tables};
 
 use crate::error::CliError;
 
@@ -57,30 +57,23 @@ pub trait Figure {
         DB::ErrorType: 'static;
 }
 
-/// Draw `fig` to `base.svg` and `base.png`.
-pub fn render(fig: &impl Figure, base: &Path) -> Result<Vec<PathBuf>, CliError> {
+/// Draw `fig` to `base.svg` and `base.png` in the study directory, each replaced
+/// atomically (drawn to a temporary file, flushed, renamed).
+pub fn render(fig: &impl Figure, dir: &StudyDir, base: &str) -> Result<Vec<PathBuf>, CliError> {
     register_font()?;
-    let svg = base.with_extension("svg");
-    let png = base.with_extension("png");
-    let err = |path: &Path| {
-        let path = path.to_path_buf();
-        move |e: Box<dyn std::error::Error>| CliError::Plot {
-            path,
-            message: e.to_string(),
-        }
-    };
-    {
-        let root = SVGBackend::new(&svg, fig.size()).into_drawing_area();
+    let drawn = |e: Box<dyn std::error::Error>| std::io::Error::other(e.to_string());
+    let svg = dir.write_with(&format!("{base}.svg"), |tmp| {
+        let root = SVGBackend::new(tmp, fig.size()).into_drawing_area();
         fig.draw(&root)
             .and_then(|()| root.present().map_err(Into::into))
-            .map_err(err(&svg))?;
-    }
-    {
-        let root = BitMapBackend::new(&png, fig.size()).into_drawing_area();
+            .map_err(drawn)
+    })?;
+    let png = dir.write_with(&format!("{base}.png"), |tmp| {
+        let root = BitMapBackend::new(tmp, fig.size()).into_drawing_area();
         fig.draw(&root)
             .and_then(|()| root.present().map_err(Into::into))
-            .map_err(err(&png))?;
-    }
+            .map_err(drawn)
+    })?;
     Ok(vec![svg, png])
 }
 
@@ -134,22 +127,24 @@ pub fn compared_models(o: &Outcome) -> Vec<String> {
 }
 
 /// Draw every figure of a finished study into its directory.
-pub fn study_plots(o: &Outcome, t: &Tables) -> Result<Vec<PathBuf>, CliError> {
+pub fn study_plots(dir: &StudyDir, o: &Outcome, t: &Tables) -> Result<Vec<PathBuf>, CliError> {
     let mut files = Vec::new();
     if !t.dlc.is_empty() {
         files.extend(render(
             &fig12::DlcVsSpeed::new(o, t),
-            &o.dir.join("fig12_dlc_vs_speed"),
+            dir,
+            "fig12_dlc_vs_speed",
         )?);
     }
     if !t.delta.is_empty() {
         files.extend(render(
             &fig13::DeltaMap::new(o, t),
-            &o.dir.join("fig13_delta_dlc_map"),
+            dir,
+            "fig13_delta_dlc_map",
         )?);
     }
     if let Some(fig) = fig11::AxleForces::compute(o)? {
-        files.extend(render(&fig, &o.dir.join("fig11_axle_forces"))?);
+        files.extend(render(&fig, dir, "fig11_axle_forces")?);
     }
     Ok(files)
 }

@@ -1,0 +1,111 @@
+//! The study directory as a small database: one run at a time holds it (an exclusive lock
+//! for the whole run, refused runs name the holder), and every file in it is replaced
+//! atomically (a table, report or plot is its previous version or its new one, whole).
+//!
+//! ```no_run
+//! use vdyn_study::{engine, write_tables, StudyConfig, StudyDir};
+//!
+//! let dir = StudyDir::open("out")?;          // created; refused while another run holds it
+//! let outcome = engine::run(&dir, &StudyConfig::default(), &Default::default(), &engine::Quiet)?;
+//! write_tables(&dir, &outcome)?;              // each file replaced atomically
+//! # Ok::<(), vdyn_study::StudyError>(())
+//! ```
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+use crate::atomic;
+use crate::error::StudyError;
+use crate::holder::Holder;
+use crate::lock::DirLock;
+
+/// Name of the configuration file in a study directory.
+pub const STUDY_FILE: &str = "study.json";
+/// Name of the journal in a study directory.
+pub const JOURNAL_FILE: &str = "scenarios.jsonl";
+
+/// An open study directory, exclusively held by this run until dropped.
+#[derive(Debug)]
+pub struct StudyDir {
+    path: PathBuf,
+    lock: DirLock,
+    leftovers: usize,
+}
+
+impl StudyDir {
+    /// Create `path` if needed and take its lock. Fails with [`StudyError::Busy`] (naming the
+    /// holder) while another run holds it, and with [`StudyError::NotADirectory`] when `path`
+    /// is an existing file. Temporary files of a writer that was killed are removed.
+    pub fn open(path: impl AsRef<Path>) -> Result<Self, StudyError> {
+        let path = path.as_ref();
+        if path.exists() && !path.is_dir() {
+            return Err(StudyError::NotADirectory {
+                path: path.to_path_buf(),
+            });
+        }
+        std::fs::create_dir_all(path).map_err(|e| StudyError::io(path, e))?;
+        let lock = DirLock::acquire(path)?;
+        let leftovers = atomic::remove_leftovers(path).map_err(|e| StudyError::io(path, e))?;
+        Ok(StudyDir {
+            path: path.to_path_buf(),
+            lock,
+            leftovers,
+        })
+    }
+
+    /// The directory.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The path of file `name` in the directory.
+    pub fn file(&self, name: &str) -> PathBuf {
+        self.path.join(name)
+    }
+
+    /// The previous holder of the lock when it ended without releasing it (a killed run).
+    pub fn took_over(&self) -> Option<&Holder> {
+        self.lock.took_over()
+    }
+
+    /// Temporary files of an interrupted writer that opening the directory removed.
+    pub fn leftovers_removed(&self) -> usize {
+        self.leftovers
+    }
+
+    /// Replace file `name` with `bytes`, atomically; returns its path.
+    pub fn write(&self, name: &str, bytes: &[u8]) -> Result<PathBuf, StudyError> {
+        let path = self.file(name);
+        atomic::write(&path, bytes).map_err(|source| StudyError::Write {
+            path: path.clone(),
+            source,
+        })?;
+        Ok(path)
+    }
+
+    /// Replace file `name` with what `fill` writes at the temporary path it is given,
+    /// atomically (for writers that want a path, such as plotting back ends); returns its
+    /// path.
+    pub fn write_with(
+        &self,
+        name: &str,
+        fill: impl FnOnce(&Path) -> io::Result<()>,
+    ) -> Result<PathBuf, StudyError> {
+        let path = self.file(name);
+        atomic::write_with(&path, fill).map_err(|source| StudyError::Write {
+            path: path.clone(),
+            source,
+        })?;
+        Ok(path)
+    }
+
+    /// Remove file `name` if it exists.
+    pub fn remove(&self, name: &str) -> Result<(), StudyError> {
+        let path = self.file(name);
+        match std::fs::remove_file(&path) {
+            Ok(()) => atomic::sync_dir(&self.path).map_err(|e| StudyError::io(&self.path, e)),
+            Err(e) if e.kind() == io::ErrorKind::NotFound => Ok(()),
+            Err(e) => Err(StudyError::io(path, e)),
+        }
+    }
+}

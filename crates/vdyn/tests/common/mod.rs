@@ -1,0 +1,78 @@
+//! Helpers shared by the end-to-end tests of the `vdyn` binary.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+/// The binary under test.
+pub fn bin() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vdyn"))
+}
+
+/// Run `vdyn args` to completion.
+pub fn vdyn(args: &[&str]) -> Output {
+    bin().args(args).output().expect("run vdyn")
+}
+
+/// Start `vdyn args` in the background, output discarded.
+pub fn spawn(args: &[String]) -> Child {
+    bin()
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start vdyn")
+}
+
+/// The standard error of a finished run.
+pub fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh, empty scratch directory for test `name`.
+pub fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("vdyn-cli-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `vdyn args` exits with `code` and its standard error contains `needle`.
+pub fn fails_with(args: &[&str], code: i32, needle: &str) {
+    let o = vdyn(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(code), "vdyn {args:?}: {err}");
+    assert!(
+        err.contains(needle),
+        "vdyn {args:?}: `{err}` should contain `{needle}`"
+    );
+}
+
+/// Lines in the file at `path` (0 if it does not exist).
+pub fn lines(path: &Path) -> usize {
+    std::fs::read_to_string(path)
+        .map(|t| t.lines().count())
+        .unwrap_or(0)
+}
+
+/// Wait until `cond` holds (polling every 2 ms), at most `limit`; true if it did.
+pub fn wait_for(limit: Duration, mut cond: impl FnMut() -> bool) -> bool {
+    let t0 = Instant::now();
+    while t0.elapsed() < limit {
+        if cond() {
+            return true;
+        }
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    cond()
+}
+
+/// `study` arguments into `out`: `extra` then `--out out`.
+pub fn study_args(out: &Path, extra: &[&str]) -> Vec<String> {
+    std::iter::once("study")
+        .chain(extra.iter().copied())
+        .map(String::from)
+        .chain(["--out".to_string(), out.to_str().unwrap().to_string()])
+        .collect()
+}
