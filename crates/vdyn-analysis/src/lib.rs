@@ -4,8 +4,12 @@
 //! Everything here works on any [`vdyn_model::Model`] through its generated functions; it
 //! allocates freely (it is setup work, not a kernel).
 
-use nalgebra::{Complex, DMatrix, DVector};
+use nalgebra::{DMatrix, DVector};
 use vdyn_model::{Model, Vector};
+
+/// Complex numbers of the eigenvalues (`nalgebra`'s, re-exported so callers need no
+/// `nalgebra` dependency).
+pub use nalgebra::Complex;
 
 /// State-space matrix `A = ∂f/∂x` at state `x` with zero road input, by central differences.
 ///
@@ -85,6 +89,9 @@ pub enum ModalError {
     NoEquilibrium,
     /// The eigenvalue solver did not converge.
     Eigen,
+    /// The linearised model has a non-finite entry (a parameter so extreme that the
+    /// derivatives overflow).
+    NotFinite,
 }
 
 impl std::fmt::Display for ModalError {
@@ -92,46 +99,91 @@ impl std::fmt::Display for ModalError {
         match self {
             ModalError::NoEquilibrium => write!(f, "the model has no finite static equilibrium"),
             ModalError::Eigen => write!(f, "the eigenvalue iteration did not converge"),
+            ModalError::NotFinite => write!(
+                f,
+                "the linearised model is not finite at the equilibrium (its derivatives overflow)"
+            ),
         }
     }
 }
 
 impl std::error::Error for ModalError {}
 
-/// Modes at the static equilibrium, sorted by natural frequency. A complex pair is listed
-/// once; real eigenvalues (overdamped or static modes) are listed with damping ratio 1 or -1.
-pub fn modes<M: Model>(p: &M::Params) -> Result<Vec<Mode>, ModalError> {
+/// The state-space matrix at the static equilibrium and the mass matrix there.
+struct Linear {
+    a: DMatrix<f64>,
+    mass: DMatrix<f64>,
+}
+
+fn at_equilibrium<M: Model>(p: &M::Params) -> Result<Linear, ModalError> {
     let x = M::equilibrium(p);
     if x.as_ref().iter().any(|v| !v.is_finite()) {
         return Err(ModalError::NoEquilibrium);
     }
     let a = linearize::<M>(p, &x);
+    if a.iter().any(|v| !v.is_finite()) {
+        return Err(ModalError::NotFinite);
+    }
     let n = M::N_COORD;
     let mut mass = vec![0.0; n * n];
     M::mass_matrix(&x, p, &mut mass);
-    let mass = DMatrix::from_row_slice(n, n, &mass);
+    Ok(Linear {
+        a,
+        mass: DMatrix::from_row_slice(n, n, &mass),
+    })
+}
+
+/// The eigenvalues of the linearised model at the static equilibrium: one member (the upper
+/// half-plane one) of each complex pair, and the real ones. Cheaper than [`modes`] (no mode
+/// shapes); [`mode_of`] gives the shape of one.
+pub fn eigenvalues<M: Model>(p: &M::Params) -> Result<Vec<Complex<f64>>, ModalError> {
+    pair_members(&at_equilibrium::<M>(p)?.a)
+}
+
+fn pair_members(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, ModalError> {
     let eig = a
         .clone()
         .try_schur(1e-14, 10_000)
         .ok_or(ModalError::Eigen)?
         .complex_eigenvalues();
-    let names = M::coordinate_names();
-    let mut out = Vec::new();
-    for &lambda in eig.iter() {
-        if lambda.im < -1e-9 * lambda.norm().max(1.0) {
-            continue;
-        }
-        let shape = eigenvector(&a, lambda);
-        let participation = energy_shares(&mass, &shape.rows(0, n).into_owned(), names);
-        let w = lambda.norm();
-        out.push(Mode {
-            eigenvalue: lambda,
-            natural_hz: w / (2.0 * std::f64::consts::PI),
-            damped_hz: lambda.im.max(0.0) / (2.0 * std::f64::consts::PI),
-            damping_ratio: if w > 0.0 { -lambda.re / w } else { 0.0 },
-            participation,
-        });
+    Ok(eig
+        .iter()
+        .copied()
+        .filter(|l| l.im >= -1e-9 * l.norm().max(1.0))
+        .collect())
+}
+
+/// The mode of eigenvalue `lambda` (one of [`eigenvalues`]).
+pub fn mode_of<M: Model>(p: &M::Params, lambda: Complex<f64>) -> Result<Mode, ModalError> {
+    Ok(mode(
+        &at_equilibrium::<M>(p)?,
+        lambda,
+        M::coordinate_names(),
+    ))
+}
+
+fn mode(lin: &Linear, lambda: Complex<f64>, names: &'static [&'static str]) -> Mode {
+    let n = lin.mass.nrows();
+    let shape = eigenvector(&lin.a, lambda);
+    let participation = energy_shares(&lin.mass, &shape.rows(0, n).into_owned(), names);
+    let w = lambda.norm();
+    Mode {
+        eigenvalue: lambda,
+        natural_hz: w / (2.0 * std::f64::consts::PI),
+        damped_hz: lambda.im.max(0.0) / (2.0 * std::f64::consts::PI),
+        damping_ratio: if w > 0.0 { -lambda.re / w } else { 0.0 },
+        participation,
     }
+}
+
+/// Modes at the static equilibrium, sorted by natural frequency. A complex pair is listed
+/// once; real eigenvalues (overdamped or static modes) are listed with damping ratio 1 or -1.
+pub fn modes<M: Model>(p: &M::Params) -> Result<Vec<Mode>, ModalError> {
+    let lin = at_equilibrium::<M>(p)?;
+    let mut out: Vec<Mode> = pair_members(&lin.a)?
+        .into_iter()
+        .map(|l| mode(&lin, l, M::coordinate_names()))
+        .collect();
     out.sort_by(|a, b| a.natural_hz.total_cmp(&b.natural_hz));
     Ok(out)
 }

@@ -1,5 +1,6 @@
 //! What users compare: ns per `derivatives` call and per RK4 step of every compiled-in
-//! model, and scenarios per second of a short study scenario (200 m at 80 km/h, 1 s
+//! model, the cost of the RK4 stability check run before every scenario (linearisation,
+//! eigenvalues, the limiting mode's shape), and scenarios per second of a short study scenario (200 m at 80 km/h, 1 s
 //! transient: 10 000 recorded steps with road, outputs and DLC statistics).
 //!
 //! `cargo bench -p vdyn-study --bench kernels`
@@ -9,7 +10,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use vdyn_integrate::Rk4;
 use vdyn_model::{Model, Vector};
-use vdyn_study::{run_scenario, scenarios, StudyConfig};
+use vdyn_study::{check_rk4_step, run_scenario, scenarios, StudyConfig};
 
 fn per_model<M: Model>(c: &mut Criterion) {
     let p = M::default_params();
@@ -36,6 +37,9 @@ fn per_model<M: Model>(c: &mut Criterion) {
             );
             black_box(&s);
         })
+    });
+    g.bench_function("rk4_step_check", |b| {
+        b.iter(|| black_box(check_rk4_step::<M>(black_box(&p), &[], 1e-3)))
     });
     g.finish();
 }

@@ -18,12 +18,13 @@ use rayon::prelude::*;
 
 use crate::config::StudyConfig;
 use crate::dir::StudyDir;
-use crate::error::{SimError, StudyError};
+use crate::error::StudyError;
 use crate::journal::{self, Journal, Loaded};
 use crate::key::ScenarioKey;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
-use crate::scenario::{run_scenario, scenarios};
-use crate::simulate::Integrator;
+use crate::scenario::scenarios;
+use crate::stability::check_rk4_steps;
+use crate::verdict::run_and_classify;
 
 pub use crate::dir::{JOURNAL_FILE, STUDY_FILE};
 
@@ -127,7 +128,8 @@ fn by_id(loaded: Loaded) -> HashMap<String, JournalLine> {
 }
 
 /// Run (or resume) the study `config` in `dir`. Nothing in `dir` changes before the
-/// configuration is validated and compared with the stored one.
+/// configuration is validated (the RK4 step against every model's stability limit
+/// included) and compared with the stored one.
 pub fn run(
     dir: &StudyDir,
     config: &StudyConfig,
@@ -136,6 +138,7 @@ pub fn run(
 ) -> Result<Outcome, StudyError> {
     let mut config = config.clone();
     config.validate()?;
+    check_rk4_steps(&config)?;
     let fingerprint = config.fingerprint();
     let journal_path = dir.file(JOURNAL_FILE);
     let resumable = !opts.fresh && stored_study(dir, &config)?;
@@ -171,10 +174,7 @@ pub fn run(
             if cancelled || stop.load(Ordering::SeqCst) {
                 return;
             }
-            let line = match run_scenario(&config, key) {
-                Ok(r) => JournalLine::Done(r),
-                Err(e) => failure_record(&config, key, &e.source),
-            };
+            let line = run_and_classify(&config, key);
             if let Err(e) = journal.append(&line) {
                 stop.store(true, Ordering::SeqCst);
                 let mut slot = write_error
@@ -233,51 +233,4 @@ pub fn run(
         ignored_lines,
         foreign_lines,
     })
-}
-
-/// The journal line of a failed scenario. A run that passed a runaway bound is repeated with a
-/// four times finer RK4 step (or DP45 tolerances a hundred times tighter). If that run leaves
-/// the bounds too, the vehicle really left the model's range: a result of the scenario, not a
-/// failure. If it stays in range (near a bound the rough-road dynamics are sensitive), its
-/// record is the scenario's result, marked as refined. Any other outcome is a failure.
-fn failure_record(config: &StudyConfig, key: &ScenarioKey, error: &SimError) -> JournalLine {
-    let failed = |error: String, out_of_range| {
-        JournalLine::Failed(FailureRecord {
-            key: key.clone(),
-            error,
-            out_of_range,
-        })
-    };
-    if !matches!(error, SimError::Runaway { .. }) {
-        return failed(error.to_string(), false);
-    }
-    let mut finer = config.clone();
-    finer.integrator = match config.integrator {
-        Integrator::Rk4 => {
-            finer.dt_s = config.dt_s / 4.0;
-            Integrator::Rk4
-        }
-        Integrator::Dp45 { rtol, atol } => Integrator::Dp45 {
-            rtol: rtol / 100.0,
-            atol: atol / 100.0,
-        },
-    };
-    match run_scenario(&finer, key) {
-        Ok(mut record) => {
-            record.refined = Some(format!(
-                "{error}; recomputed with a finer step ({}), which stays in range",
-                step_label(&finer)
-            ));
-            JournalLine::Done(record)
-        }
-        Err(e) if matches!(*e.source, SimError::Runaway { .. }) => failed(error.to_string(), true),
-        Err(e) => failed(format!("{error}; with a finer step: {}", e.source), false),
-    }
-}
-
-fn step_label(c: &StudyConfig) -> String {
-    match c.integrator {
-        Integrator::Rk4 => format!("RK4, dt = {} ms", c.dt_s * 1e3),
-        Integrator::Dp45 { rtol, .. } => format!("DP45, rtol = {rtol:e}"),
-    }
 }

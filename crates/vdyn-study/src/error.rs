@@ -6,6 +6,7 @@ use thiserror::Error;
 
 use crate::holder::Holder;
 use crate::key::ScenarioKey;
+use crate::num::Num;
 
 /// An invalid study or simulation setting. Every message names the setting.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -40,6 +41,30 @@ pub enum ConfigError {
         value: f64,
         /// Why the model refused it.
         reason: String,
+    },
+    /// An RK4 step beyond the stability limit of the linearised model.
+    #[error(
+        "RK4 with dt = {} s is unstable for model `{model}`: its fastest mode ({mode}) needs dt ≤ {} s (RK4's stability limit |1 + z + z²/2 + z³/6 + z⁴/24| ≤ 1, z = λ·dt, at the static equilibrium){}. Use --dt {} or smaller{hint}",
+        Num(*dt),
+        Num(*max_step_s),
+        if *unstable_modes > 1 { format!("; {unstable_modes} modes are unstable at this step") } else { String::new() },
+        Num(*suggested_s)
+    )]
+    UnstableStep {
+        /// Model name.
+        model: String,
+        /// The step asked for, s.
+        dt: f64,
+        /// The largest stable step, s.
+        max_step_s: f64,
+        /// The mode that sets it: dominant coordinates, frequency, damping.
+        mode: String,
+        /// How many modes the step integrates unstably.
+        unstable_modes: usize,
+        /// A round step with a margin below the limit, s.
+        suggested_s: f64,
+        /// What else to check (suspicious overrides, the limit with the spec defaults).
+        hint: String,
     },
     /// A `name=value` override that does not parse.
     #[error("bad parameter override `{0}`: expected name=value with a finite number")]

@@ -52,8 +52,10 @@ pub mod report;
 mod scenario;
 mod simulate;
 mod source;
+mod stability;
 mod trace;
 mod values;
+mod verdict;
 
 pub use config::{
     parse_road, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
@@ -70,7 +72,9 @@ pub use modal::{slowest_decay, Decay};
 pub use models::{check_model, model_axles};
 pub use num::Num;
 pub use output::{write_tables, Tables, MIN_TRANSIENT_DECAYS};
-pub use params::{build_params, check_overrides, has_param, Override};
+pub use params::{
+    build_params, check_overrides, has_param, unusual_override, unusual_overrides, Override,
+};
 pub use record::{FailureRecord, JournalLine, ScenarioRecord};
 pub use scenario::{road_input, run_scenario, run_with, scenarios};
 pub use simulate::{
@@ -78,7 +82,14 @@ pub use simulate::{
     DEFAULT_RUNAWAY_ANGLE,
 };
 pub use source::{model_offsets, CosineBump, RoadSource, Sinusoid};
+pub use stability::{
+    check_rk4_step, check_rk4_steps, rk4_amplification, rk4_limit, rk4_max_step, round_step_below,
+    StepLimit,
+};
 pub use trace::{axle_force_trace, static_outputs, AxleTrace};
+pub use verdict::{
+    divergence, run_and_classify, step_label, Divergence, REFINEMENTS, SMOOTH_CROSSING,
+};
 
 /// Version of vdyn, recorded in every `study.json`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

@@ -20,9 +20,15 @@ impl fmt::Display for Num {
     }
 }
 
+/// `x` rounded to `digits` significant digits (for messages: `13.299999999999999` → `13.3`).
+pub fn sig(x: f64, digits: usize) -> f64 {
+    let d = digits.clamp(1, 17) - 1;
+    format!("{x:.d$e}").parse().unwrap_or(x)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Num;
+    use super::{sig, Num};
 
     #[test]
     fn everyday_numbers_stay_plain_and_extreme_ones_are_short() {
@@ -38,5 +44,7 @@ mod tests {
         ] {
             assert_eq!(Num(x).to_string(), s);
         }
+        assert_eq!(sig(0.0133 / 4.0 * 1e3, 12), 3.325);
+        assert_eq!(sig(5.5123e-5, 3), 5.51e-5);
     }
 }

@@ -5,6 +5,7 @@ use vdyn_model::Model;
 
 use crate::error::ConfigError;
 use crate::models::check_model;
+use crate::num::{sig, Num};
 
 /// A parameter override `name = value`, applied to every model that has the parameter.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -50,6 +51,33 @@ pub fn build_params<M: Model>(overrides: &[Override]) -> Result<M::Params, Confi
         }
     }
     Ok(p)
+}
+
+/// How far an override is from the spec default when it is suspicious (at least 100 times
+/// larger or smaller, or of the other sign): `` `mA_t` = 0.75 kg is 0.001 × its spec default
+/// 750 kg``. A unit slip (tonnes for kilograms, kN for N) shows this way.
+pub fn unusual_override<M: Model>(o: &Override) -> Option<String> {
+    let default = M::get_param(&M::default_params(), &o.name)?;
+    let ratio = o.value / default;
+    if default == 0.0 || !ratio.is_finite() || (0.01..=100.0).contains(&ratio) {
+        return None;
+    }
+    let unit = M::param_info()
+        .iter()
+        .find(|i| i.name == o.name)
+        .map_or("", |i| i.unit);
+    Some(format!(
+        "`{}` = {} {unit} is {} × its spec default {} {unit}",
+        o.name,
+        Num(o.value),
+        Num(sig(ratio, 3)),
+        Num(default)
+    ))
+}
+
+/// [`unusual_override`] of every override `M` has.
+pub fn unusual_overrides<M: Model>(overrides: &[Override]) -> Vec<String> {
+    overrides.iter().filter_map(unusual_override::<M>).collect()
 }
 
 /// True when model `M` has a parameter called `name`.

@@ -10,7 +10,8 @@ use crate::meter::{AxleMeter, AxleResult};
 use crate::models::check_model;
 use crate::params::build_params;
 use crate::record::ScenarioRecord;
-use crate::simulate::{simulate, Recorder, RunStats};
+use crate::simulate::{simulate, Integrator, Recorder, RunStats};
+use crate::stability::check_rk4_step;
 
 /// Every scenario of a configuration, in the canonical order: models, roads, speeds and
 /// seeds as listed. Results are always reported in this order.
@@ -45,13 +46,17 @@ pub fn road_input<M: Model>(
 }
 
 /// Run scenario `key` of configuration `c` with any recorder (the recorded window is the
-/// configured record after the transient).
+/// configured record after the transient). An RK4 step beyond the stability limit of the
+/// linearised model is refused before integrating.
 pub fn run_with<M: Model, O: Recorder<M> + ?Sized>(
     c: &StudyConfig,
     key: &ScenarioKey,
     p: &M::Params,
     recorder: &mut O,
 ) -> Result<RunStats, SimError> {
+    if c.integrator == Integrator::Rk4 {
+        check_rk4_step::<M>(p, &c.overrides, c.dt_s)?;
+    }
     let road = road_input::<M>(c, key, p)?;
     let s = c.sim_settings(key.speed_kmh)?;
     simulate::<M, _, _>(p, &road, &s, recorder)

@@ -185,37 +185,89 @@ fn a_different_configuration_is_refused_unless_fresh() {
 }
 
 #[test]
-fn a_step_that_diverges_is_refined_and_named() {
-    // A 40 ms RK4 step is far beyond the stability limit of the 12 Hz wheel-hop modes: the
-    // run passes a runaway bound, the engine repeats it with a 10 ms step, which stays in
-    // range, and records that result with a note naming what happened.
+fn an_rk4_step_beyond_the_stability_limit_is_refused_naming_the_mode() {
+    let d = scratch("unstable-step");
+    // 40 ms is beyond the limit of the leaf equalizers' 35 Hz rocker modes.
     let c = StudyConfig {
-        roads: vec!["C".into()],
-        speeds_kmh: vec![60.0],
-        length_m: 200.0,
         dt_s: 0.04,
+        ..tiny()
+    };
+    let msg = run(&d, &c, &opts(1)).unwrap_err().to_string();
+    println!("{msg}");
+    assert!(
+        msg.contains("RK4 with dt = 0.04 s is unstable for model `tractor_semitrailer_leaf`")
+            && msg.contains("rocker_")
+            && msg.contains(" Hz, ζ = ")
+            && msg.contains("needs dt ≤ 0.0133 s")
+            && msg.contains("Use --dt 0.01 or smaller"),
+        "{msg}"
+    );
+    // The case: an axle mass typed in tonnes. Today's study would call the blow-up
+    // at t = 0.003 s the vehicle leaving the model's range.
+    let tonnes = StudyConfig {
+        overrides: vec!["mA_t=0.75".parse().unwrap()],
+        ..tiny()
+    };
+    let msg = run(&d, &tonnes, &opts(1)).unwrap_err().to_string();
+    println!("{msg}");
+    assert!(
+        msg.contains("RK4 with dt = 0.001 s is unstable")
+            && msg.contains("axle_")
+            && msg.contains("`mA_t` = 0.75 kg is 0.001 × its spec default 750 kg")
+            && msg.contains("with the spec defaults the largest stable step is 0.0133 s"),
+        "{msg}"
+    );
+    assert!(
+        !d.join("study.json").exists(),
+        "a refused study writes nothing"
+    );
+    // The suggested step passes the check.
+    let step: f64 = msg
+        .split("Use --dt ")
+        .nth(1)
+        .and_then(|s| s.split_whitespace().next())
+        .and_then(|s| s.parse().ok())
+        .expect("a suggested step");
+    vdyn_study::check_rk4_steps(&StudyConfig {
+        dt_s: step,
+        ..tonnes
+    })
+    .unwrap();
+}
+
+#[test]
+fn a_step_that_blows_up_is_refined_and_named() {
+    // 13.3 ms is within the linear stability limit of the air model (at the equilibrium),
+    // but on road F at 100 km/h the air columns blow up within a second. The engine re-runs
+    // with finer steps until one stays in range and records that run, with a note naming
+    // what happened.
+    let c = StudyConfig {
+        models: vec!["tractor_semitrailer_air".into()],
+        roads: vec!["F".into()],
+        speeds_kmh: vec![100.0],
+        length_m: 200.0,
+        dt_s: 0.0133,
         transient_s: 5.0,
         batches: 4,
         ..StudyConfig::default()
     };
     let d = scratch("diverge");
     let o = run_and_write(&d, &c, &opts(2));
-    assert!(o.failures.is_empty());
-    assert_eq!(o.records.len(), 2);
-    for r in &o.records {
-        let note = r.refined.as_deref().expect("refined");
-        println!("{}: {note}", r.key);
-        assert!(
-            note.contains("left the model's range at t = ") && note.contains("dt = 10 ms"),
-            "{note}"
-        );
-        assert!(r.axles.iter().all(|a| a.dlc.is_finite()));
-    }
+    assert!(o.failures.is_empty(), "{:?}", o.failures);
+    let r = &o.records[0];
+    let note = r.refined.as_deref().expect("refined");
+    println!("{}: {note}", r.key);
+    assert!(
+        note.starts_with("with RK4, dt = 13.3 ms: blew up at t = ")
+            && note.contains("the run stays in range: this record"),
+        "{note}"
+    );
+    assert!(r.axles.iter().all(|a| a.dlc.is_finite()));
     let report = std::fs::read_to_string(d.join("report.md")).unwrap();
     assert!(report.contains("Recomputed with a finer step") && !report.contains("NaN"));
     // Nothing is recomputed on resume.
     let again = run(&d, &c, &opts(2)).unwrap();
-    assert_eq!((again.computed, again.records.len()), (0, 2));
+    assert_eq!((again.computed, again.records.len()), (0, 1));
 }
 
 #[test]
@@ -236,7 +288,13 @@ fn a_vehicle_thrown_off_the_road_is_outside_the_model_range_not_a_failure() {
     let f = &o.failures[0];
     println!("{}: {}", f.key, f.error);
     assert!(f.out_of_range, "{}", f.error);
-    assert!(f.error.contains("left the model's range"));
+    assert!(
+        f.error.starts_with("left the model's range")
+            && f.error
+                .contains("(confirmed with RK4, dt = 0.25 ms: left the model's range"),
+        "{}",
+        f.error
+    );
     let report = std::fs::read_to_string(d.join("report.md")).unwrap();
     assert!(report.contains("outside the model's range"));
 }

@@ -14,8 +14,8 @@ use std::fmt::Write as _;
 
 use vdyn_model::Model;
 use vdyn_study::{
-    build_params, check_model, model_offsets, simulate, static_outputs, CosineBump, Recorder,
-    ScenarioError, ScenarioKey, SimSettings,
+    build_params, check_model, check_rk4_step, model_offsets, simulate, static_outputs,
+    CosineBump, Integrator, Recorder, ScenarioError, ScenarioKey, SimSettings,
 };
 
 use crate::cli::BumpArgs;
@@ -48,7 +48,11 @@ impl<M: Model> Recorder<M> for Collect {
 }
 
 fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError> {
-    let p = build_params::<M>(&overrides(&a.sim)?)?;
+    let overrides = overrides(&a.sim)?;
+    let p = build_params::<M>(&overrides)?;
+    if integrator(&a.sim) == Integrator::Rk4 {
+        check_rk4_step::<M>(&p, &overrides, a.sim.dt)?;
+    }
     let missing = |what: String| {
         CliError::Usage(format!(
             "model `{}` cannot run the bump scenario: it has no {what}",
