@@ -1,10 +1,11 @@
 //! The study configuration: what to simulate and how. Stored as `study.json`.
 
 use serde::{Deserialize, Serialize};
-use vdyn_road::{RoadClass, RoadSpec, TrackModel};
+use vdyn_road::{RoadClass, RoadError, RoadSpec, TrackModel};
 
 use crate::error::ConfigError;
 use crate::models::{check_model, model_axles};
+use crate::num::{sig, Num};
 use crate::params::{check_overrides, Override};
 use crate::simulate::{Integrator, RunawayLimit, SimSettings};
 use crate::values::{no_duplicates, positive};
@@ -167,7 +168,20 @@ impl StudyConfig {
             positive("track width (m)", track_width_m)?;
         }
         // The road generator checks the band, spacing and length against each other.
-        self.road_spec(RoadClass::A, self.seeds[0]).sampling()?;
+        self.road_spec(RoadClass::A, self.seeds[0])
+            .sampling()
+            .map_err(|e| match e {
+                RoadError::TooManySamples { samples } => ConfigError::Inconsistent(format!(
+                    "a {} m road sampled every {} m or finer needs {} profile samples per track, more than the limit {} (2^24, {} MB per track): use --length {} or shorter",
+                    Num(self.length_m),
+                    Num(self.dx_m),
+                    Num(sig(samples, 3)),
+                    vdyn_road::MAX_SAMPLES,
+                    vdyn_road::MAX_SAMPLES * 16 / 1_000_000,
+                    Num((vdyn_road::MAX_SAMPLES as f64 * self.dx_m).floor())
+                )),
+                e => e.into(),
+            })?;
         if self.batches < 2 {
             return Err(ConfigError::Inconsistent(format!(
                 "at least 2 batches are needed for a standard error, got {}",
@@ -182,7 +196,13 @@ impl StudyConfig {
             )));
         }
         for &v in &self.speeds_kmh {
-            self.sim_settings(v)?.validate()?;
+            self.sim_settings(v).map_err(|e| {
+                ConfigError::Inconsistent(format!(
+                    "at {} km/h (a record drives the {} m road once): {e}",
+                    Num(v),
+                    Num(self.length_m)
+                ))
+            })?;
             let n = self.record_steps(v);
             if n < 2 * self.batches as u64 {
                 return Err(ConfigError::Inconsistent(format!(

@@ -16,6 +16,7 @@ use std::sync::Mutex;
 
 use rayon::prelude::*;
 
+use crate::budget::{self, Estimate};
 use crate::config::StudyConfig;
 use crate::dir::StudyDir;
 use crate::error::StudyError;
@@ -39,10 +40,14 @@ pub struct RunOptions<'a> {
     pub limit: Option<usize>,
     /// Set to stop starting new scenarios (running ones finish and are written).
     pub cancel: Option<&'a AtomicBool>,
+    /// Refuse to start when the estimated wall time is longer, s (`None`: no limit).
+    pub max_wall_s: Option<f64>,
 }
 
 /// Observer of a running study (called from worker threads).
 pub trait Progress: Sync {
+    /// Before the work starts: the estimated cost of the scenarios to compute.
+    fn estimated(&self, _estimate: &Estimate) {}
     /// Before the work starts: scenarios in total, and how many are already done.
     fn start(&self, _total: usize, _done: usize) {}
     /// A scenario finished (`error` is `None` on success).
@@ -129,7 +134,8 @@ fn by_id(loaded: Loaded) -> HashMap<String, JournalLine> {
 
 /// Run (or resume) the study `config` in `dir`. Nothing in `dir` changes before the
 /// configuration is validated (the RK4 step against every model's stability limit
-/// included) and compared with the stored one.
+/// included), compared with the stored one, and the work it asks for is estimated and
+/// found to fit in memory and in `opts.max_wall_s` ([`budget`]).
 pub fn run(
     dir: &StudyDir,
     config: &StudyConfig,
@@ -158,6 +164,10 @@ pub fn run(
     if let Some(n) = opts.limit {
         missing.truncate(n);
     }
+    let threads = opts.threads.unwrap_or_else(rayon::current_num_threads);
+    let estimate = budget::study_estimate(&config, &missing, threads)?;
+    budget::check(&estimate, Some(dir.path()), opts.max_wall_s)?;
+    progress.estimated(&estimate);
     if !resumable {
         start_over(dir, &config)?;
     } else if truncated_tail {
@@ -192,11 +202,12 @@ pub fn run(
         });
     };
     match opts.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
+        // No more threads than scenarios: the results do not depend on the count.
+        Some(_) => rayon::ThreadPoolBuilder::new()
+            .num_threads(estimate.threads)
             .build()
             .map_err(|e| StudyError::ThreadPool {
-                threads: n,
+                threads: estimate.threads,
                 reason: e.to_string(),
             })?
             .install(work),

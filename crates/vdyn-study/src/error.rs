@@ -31,14 +31,16 @@ pub enum ConfigError {
         models: String,
     },
     /// A parameter override that a model refused.
-    #[error("cannot set `{name}` = {value} in model `{model}`: {reason}")]
+    #[error("cannot set `{name}` = {value} in model `{model}` (spec default {default}): {reason}")]
     BadParam {
         /// Model name.
         model: String,
         /// Parameter name.
         name: String,
-        /// Requested value.
-        value: f64,
+        /// Requested value, with the spec's unit.
+        value: String,
+        /// The spec default, with its unit.
+        default: String,
         /// Why the model refused it.
         reason: String,
     },
@@ -66,6 +68,9 @@ pub enum ConfigError {
         /// What else to check (suspicious overrides, the limit with the spec defaults).
         hint: String,
     },
+    /// The run needs more memory or time than it may use (the message gives the estimate).
+    #[error("{0}")]
+    OverBudget(String),
     /// A `name=value` override that does not parse.
     #[error("bad parameter override `{0}`: expected name=value with a finite number")]
     BadOverride(String),

@@ -30,7 +30,8 @@
 //! ```
 #![warn(missing_docs)]
 
-mod atomic;
+pub mod atomic;
+pub mod budget;
 mod config;
 pub mod csv;
 mod delta;

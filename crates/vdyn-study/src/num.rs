@@ -3,14 +3,20 @@
 
 use std::fmt;
 
-/// Displays an `f64` as Rust's shortest round-trip decimal when `1e-4 ≤ |x| < 1e7` (or 0),
-/// else in scientific notation (`1e308`, `7.2e-298`).
+/// Displays an `f64` rounded to 12 significant digits (so `13.299999999999999`, a product's
+/// rounding noise, reads `13.3`, and any value typed with fewer digits reads as typed), as a
+/// plain decimal when `1e-4 ≤ |x| < 1e7` (or 0), else in scientific notation (`1e308`,
+/// `7.2e-298`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Num(pub f64);
 
 impl fmt::Display for Num {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let x = self.0;
+        let x = if self.0.is_finite() {
+            sig(self.0, 12)
+        } else {
+            self.0
+        };
         let a = x.abs();
         if x == 0.0 || !x.is_finite() || (1e-4..1e7).contains(&a) {
             write!(f, "{x}")
@@ -40,6 +46,8 @@ mod tests {
             (1e-300, "1e-300"),
             (-2.5e9, "-2.5e9"),
             (0.0, "0"),
+            (13.299999999999999, "13.3"),
+            (7.199999999999999e-298, "7.2e-298"),
             (f64::INFINITY, "inf"),
         ] {
             assert_eq!(Num(x).to_string(), s);

@@ -2,12 +2,14 @@
 
 use std::path::PathBuf;
 
+use crate::config::StudyConfig;
 use crate::csv::{delta_csv, dlc_csv};
 use crate::delta::{delta_rows, dlc_rows, DeltaRow, DlcRow};
 use crate::dir::StudyDir;
 use crate::engine::Outcome;
 use crate::error::StudyError;
 use crate::modal::{slowest_decay, Decay};
+use crate::num::{sig, Num};
 use crate::report::report_md;
 
 /// The tables of a study and the files they were written to.
@@ -28,6 +30,49 @@ pub struct Tables {
 /// Smallest transient, in decay times of the slowest mode, that is not warned about.
 pub const MIN_TRANSIENT_DECAYS: f64 = 5.0;
 
+/// Longest transient the warning advises, s: one hour of model time (at 1 ms, 3.6 million
+/// steps per scenario, which a study's time budget still takes). A mode that needs more is
+/// practically undamped, and the advice is to damp it.
+pub const MAX_ADVISED_TRANSIENT_S: f64 = 3600.0;
+
+/// The warning for a transient shorter than [`MIN_TRANSIENT_DECAYS`] decay times of the
+/// slowest mode `d`: a `--transient` that fixes it, or, for a mode too lightly damped for
+/// any workable transient, that it needs damping.
+fn transient_warning(c: &StudyConfig, d: &Decay) -> String {
+    let needed = (MIN_TRANSIENT_DECAYS * d.tau_s).ceil();
+    let mode = format!(
+        "the slowest mode of `{}` ({} Hz, ζ = {}, {})",
+        d.model,
+        Num(sig(d.natural_hz, 3)),
+        Num(sig(d.damping_ratio, 2)),
+        d.dominant
+    );
+    if needed <= MAX_ADVISED_TRANSIENT_S {
+        return format!(
+            "the transient of {} s is shorter than {MIN_TRANSIENT_DECAYS} decay times of {mode}, whose decay time is {} s: use --transient {} or more",
+            Num(c.transient_s),
+            Num(sig(d.tau_s, 3)),
+            Num(needed)
+        );
+    }
+    let zeros: Vec<String> = c
+        .overrides
+        .iter()
+        .filter(|o| o.value == 0.0)
+        .map(|o| format!("`{}` = 0", o.name))
+        .collect();
+    format!(
+        "{mode} is practically undamped: its decay time is {} s, so no transient lets it die out ({MIN_TRANSIENT_DECAYS} decay times would exceed {} s of model time), and its start-up oscillation stays in every record. Give it damping{}",
+        Num(sig(d.tau_s, 3)),
+        Num(MAX_ADVISED_TRANSIENT_S),
+        if zeros.is_empty() {
+            " in the spec".to_string()
+        } else {
+            format!(" (the overrides {} remove damping)", zeros.join(", "))
+        }
+    )
+}
+
 /// Compute the tables of `o` and write `dlc.csv`, `delta_dlc.csv` and `report.md` into its
 /// directory `dir`, each replaced atomically. The files depend only on the configuration
 /// and the journal.
@@ -40,10 +85,7 @@ pub fn write_tables(dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
     for m in &c.models {
         if let Some(d) = slowest_decay(m, &c.overrides)? {
             if c.transient_s < MIN_TRANSIENT_DECAYS * d.tau_s {
-                warnings.push(format!(
-                    "the transient of {} s is shorter than {MIN_TRANSIENT_DECAYS} decay times of the slowest mode of `{m}` ({:.2} s at {:.3} Hz): use --transient {:.0} or more",
-                    c.transient_s, d.tau_s, d.natural_hz, (MIN_TRANSIENT_DECAYS * d.tau_s).ceil()
-                ));
+                warnings.push(transient_warning(c, &d));
             }
             decays.push(d);
         }

@@ -1,7 +1,8 @@
 //! Parameter overrides: `--set name=value`, applied to every model that has the parameter.
 
 use serde::{Deserialize, Serialize};
-use vdyn_model::Model;
+use vdyn_model::statics::StaticsError;
+use vdyn_model::{Model, ParamError};
 
 use crate::error::ConfigError;
 use crate::models::check_model;
@@ -45,12 +46,38 @@ pub fn build_params<M: Model>(overrides: &[Override]) -> Result<M::Params, Confi
             M::set_param(&mut p, &o.name, o.value).map_err(|e| ConfigError::BadParam {
                 model: M::NAME.to_string(),
                 name: o.name.clone(),
-                value: o.value,
-                reason: e.to_string(),
+                value: format!("{} {}", Num(o.value), unit::<M>(&o.name)),
+                default: M::get_param(&M::default_params(), &o.name)
+                    .map(|d| format!("{} {}", Num(d), unit::<M>(&o.name)))
+                    .unwrap_or_default(),
+                reason: refusal::<M>(&e),
             })?;
         }
     }
     Ok(p)
+}
+
+/// The spec's unit of parameter `name` of `M` (empty when it has none).
+fn unit<M: Model>(name: &str) -> &'static str {
+    M::param_info()
+        .iter()
+        .find(|i| i.name == name)
+        .map_or("", |i| i.unit)
+}
+
+/// Why `M` refused a value, with coordinates named rather than numbered.
+fn refusal<M: Model>(e: &ParamError) -> String {
+    match e {
+        ParamError::Statics(StaticsError::Singular { coordinate }) => format!(
+            "with it the statics fail: the stiffness matrix is singular where the elimination reached coordinate `{}` (with this value some coordinate has no usable stiffness path to the ground: a zero rate, or a rate so far from the others that they vanish beside it)",
+            M::coordinate_names().get(*coordinate).copied().unwrap_or("?")
+        ),
+        ParamError::Statics(StaticsError::NotFinite) => {
+            "with it the statics fail: the static forces overflow (they are not finite)".into()
+        }
+        ParamError::Statics(s) => format!("with it the statics fail: {s}"),
+        e => e.to_string(),
+    }
 }
 
 /// How far an override is from the spec default when it is suspicious (at least 100 times
@@ -62,10 +89,7 @@ pub fn unusual_override<M: Model>(o: &Override) -> Option<String> {
     if default == 0.0 || !ratio.is_finite() || (0.01..=100.0).contains(&ratio) {
         return None;
     }
-    let unit = M::param_info()
-        .iter()
-        .find(|i| i.name == o.name)
-        .map_or("", |i| i.unit);
+    let unit = unit::<M>(&o.name);
     Some(format!(
         "`{}` = {} {unit} is {} × its spec default {} {unit}",
         o.name,

@@ -15,6 +15,7 @@ use vdyn_integrate::{DormandPrince45, IntegrateError, Options, Rk4};
 use vdyn_model::{Model, Vector};
 
 use crate::error::{ConfigError, SimError};
+use crate::num::Num;
 use crate::source::RoadSource;
 use crate::values::{non_negative, positive};
 
@@ -26,6 +27,9 @@ pub const DEFAULT_RUNAWAY: f64 = 5.0;
 /// kinematics use `sin` of body angles and treat the tire contact as vertical, a reading that
 /// holds to about 4 % at 0.5 rad and not beyond.
 pub const DEFAULT_RUNAWAY_ANGLE: f64 = 0.5;
+
+/// Most steps of one run: step times `k·dt` are exact up to 2^53.
+pub const MAX_STEPS: f64 = 9_007_199_254_740_992.0;
 
 /// The time integrator.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
@@ -105,10 +109,20 @@ impl SimSettings {
         non_negative("transient (s)", self.transient_s)?;
         positive("recorded time (s)", self.record_s)?;
         self.runaway_limit.validate()?;
+        let steps = (self.transient_s + self.record_s) / self.dt;
+        if steps > MAX_STEPS {
+            return Err(ConfigError::Inconsistent(format!(
+                "{} s of transient and record at dt = {} s make {} steps, more than a run can count exactly (2^53 ≈ 9e15): use a larger step or a shorter run",
+                Num(self.transient_s),
+                Num(self.dt),
+                Num(steps)
+            )));
+        }
         if self.record_steps() == 0 {
             return Err(ConfigError::Inconsistent(format!(
-                "the recorded time {} s is shorter than one step {} s",
-                self.record_s, self.dt
+                "the recorded time {} s is shorter than one step {} s: use a longer road or a smaller --dt",
+                Num(self.record_s),
+                Num(self.dt)
             )));
         }
         if let Integrator::Dp45 { rtol, atol } = self.integrator {

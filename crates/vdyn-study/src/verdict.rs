@@ -69,7 +69,7 @@ fn finer(c: &StudyConfig) -> StudyConfig {
 /// `RK4, dt = 0.25 ms` or `DP45, rtol = 1e-8`.
 pub fn step_label(c: &StudyConfig) -> String {
     match c.integrator {
-        Integrator::Rk4 => format!("RK4, dt = {} ms", Num(sig(c.dt_s * 1e3, 12))),
+        Integrator::Rk4 => format!("RK4, dt = {} ms", Num(c.dt_s * 1e3)),
         Integrator::Dp45 { rtol, .. } => format!("DP45, rtol = {rtol:e}"),
     }
 }
@@ -187,7 +187,7 @@ fn classify(
 /// The command-line flags of the step of `c`.
 fn step_flags(c: &StudyConfig) -> String {
     match c.integrator {
-        Integrator::Rk4 => format!("--dt {}", Num(sig(c.dt_s, 12))),
+        Integrator::Rk4 => format!("--dt {}", Num(c.dt_s)),
         Integrator::Dp45 { rtol, atol } => format!("--rtol {rtol:e} --atol {atol:e}"),
     }
 }

@@ -76,6 +76,10 @@ pub struct SimOpts {
     /// e.g. --set c_tyre=4000.
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
+    /// Refuse to start a run estimated to take longer than this, hours (the estimate
+    /// measures this machine's step time before any work).
+    #[arg(long, default_value_t = 24.0, allow_negative_numbers = true)]
+    pub max_hours: f64,
 }
 
 /// Road and record settings shared by `study` and `simulate`.
@@ -142,7 +146,7 @@ pub struct StudyArgs {
     /// Axles of the ΔDLC tables and plots, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "4,5,6")]
     pub axles: Vec<String>,
-    /// Worker threads (default: one per CPU).
+    /// Worker threads (default: one per CPU; never more than the scenarios to compute).
     #[arg(long)]
     pub threads: Option<usize>,
     /// Discard previous results in the output directory.

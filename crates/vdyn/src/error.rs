@@ -17,9 +17,9 @@ pub enum CliError {
     /// A simulation failed (diverged); the scenario is named.
     #[error("{0}")]
     Scenario(#[from] ScenarioError),
-    /// A file could not be read or written.
-    #[error("{}: {source}", path.display())]
-    Io {
+    /// An input file could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
         /// The file.
         path: PathBuf,
         /// The system error.
@@ -46,14 +46,4 @@ pub enum CliError {
     /// A command-line value that clap cannot check.
     #[error("{0}")]
     Usage(String),
-}
-
-impl CliError {
-    /// An I/O error on `path`.
-    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
-        CliError::Io {
-            path: path.into(),
-            source,
-        }
-    }
 }

@@ -6,7 +6,8 @@
 //! seconds with `t = 0` when the 4th axle reaches the start of the bump (the same time
 //! origin as `vdyn bump`'s output); the channels are deviations from the static values
 //! (m, m, m/s²). Rows of one speed need not be sorted. Empty lines and lines starting with
-//! `#` are skipped.
+//! `#` are skipped. UTF-8 (with or without a byte-order mark) or ASCII; `\r\n` line ends
+//! are fine.
 
 use std::path::Path;
 
@@ -28,31 +29,75 @@ pub struct Series {
 
 /// Read a measured-data file, one series per speed, in order of first appearance.
 pub fn read(path: &Path) -> Result<Vec<Series>, CliError> {
-    let text = std::fs::read_to_string(path).map_err(|e| CliError::io(path, e))?;
-    parse(&text).map_err(|(line, message)| CliError::Measured {
+    let bytes = std::fs::read(path).map_err(|source| CliError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let bad = |line, message| CliError::Measured {
         path: path.to_path_buf(),
         line,
         message,
+    };
+    let text = decode(&bytes).map_err(|(line, m)| bad(line, m))?;
+    parse(text).map_err(|(line, m)| bad(line, m))
+}
+
+/// The text of a measured file: UTF-8 without its byte-order mark; UTF-16 and other bytes
+/// are refused with the line where they start.
+fn decode(bytes: &[u8]) -> Result<&str, (usize, String)> {
+    if bytes.starts_with(&[0xff, 0xfe]) || bytes.starts_with(&[0xfe, 0xff]) {
+        return Err((
+            1,
+            "the file is UTF-16 encoded: save it as UTF-8 (or plain ASCII) CSV".into(),
+        ));
+    }
+    let bytes = bytes.strip_prefix(b"\xef\xbb\xbf").unwrap_or(bytes);
+    std::str::from_utf8(bytes).map_err(|e| {
+        let at = e.valid_up_to();
+        let line = 1 + bytes[..at].iter().filter(|&&b| b == b'\n').count();
+        (
+            line,
+            format!("byte {at} is not UTF-8 text: save the file as UTF-8 (or plain ASCII) CSV"),
+        )
     })
 }
 
 /// Parse measured data (see the module documentation); errors carry the line number.
 pub fn parse(text: &str) -> Result<Vec<Series>, (usize, String)> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut lines = text
         .lines()
         .enumerate()
         .map(|(i, l)| (i + 1, l.trim()))
         .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     let (hline, header) = lines.next().ok_or((0, "the file is empty".to_string()))?;
+    if !header.contains(',') {
+        if let Some(sep) = [';', '\t'].into_iter().find(|&c| header.contains(c)) {
+            return Err((
+                hline,
+                format!(
+                    "the header is separated by {}, not by commas: vdyn reads comma-separated values (export as \"CSV, comma delimited\", with `.` as decimal point)",
+                    if sep == ';' { "`;`" } else { "tabs" }
+                ),
+            ));
+        }
+    }
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
     let col = |n: &str| {
-        names.iter().position(|h| *h == n).ok_or((
-            hline,
-            format!(
-                "the header has no column `{n}` (need speed_kmh,t,{})",
-                CHANNELS.join(",")
-            ),
-        ))
+        names.iter().position(|h| *h == n).ok_or_else(|| {
+            (
+                hline,
+                format!(
+                    "the header has no column `{n}`: it has {}; the file needs speed_kmh,t,{}",
+                    names
+                        .iter()
+                        .map(|h| format!("`{h}`"))
+                        .collect::<Vec<_>>()
+                        .join(", "),
+                    CHANNELS.join(",")
+                ),
+            )
+        })
     };
     let (cs, ct) = (col("speed_kmh")?, col("t")?);
     let cc = [col(CHANNELS[0])?, col(CHANNELS[1])?, col(CHANNELS[2])?];
@@ -123,8 +168,56 @@ pub fn interp(t: &[f64], v: &[f64], x: f64) -> Option<f64> {
     Some(v[j - 1] + w * (v[j] - v[j - 1]))
 }
 
-/// Pearson correlation coefficient (Eq. 25) of measured `x` and simulated `y`.
-pub fn pearson(x: &[f64], y: &[f64]) -> f64 {
+/// Why a comparison metric has no value.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Undefined {
+    /// Fewer than 2 simulated times fall inside the measured time range.
+    NoOverlap,
+    /// The measured values are constant: r has no meaning.
+    MeasuredConstant,
+    /// The simulated values are constant: r has no meaning.
+    SimulatedConstant,
+    /// The highest measured value is zero: the relative error has no meaning.
+    ZeroPeak,
+}
+
+impl std::fmt::Display for Undefined {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Undefined::NoOverlap => {
+                "fewer than 2 simulated times fall inside the measured time range (compare the files' `t`: t = 0 when axle 4 reaches the bump)"
+            }
+            Undefined::MeasuredConstant => "the measured values are constant, so r is undefined",
+            Undefined::SimulatedConstant => "the simulated values are constant, so r is undefined",
+            Undefined::ZeroPeak => {
+                "the highest measured value is 0, so the relative error is undefined"
+            }
+        })
+    }
+}
+
+/// A metric's value, or why it has none.
+pub type Metric = Result<f64, Undefined>;
+
+/// True when `v` is constant up to rounding (its range is at most 1e-12 of its magnitude).
+fn constant(v: &[f64]) -> bool {
+    let (lo, hi) = v
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    hi - lo <= 1e-12 * lo.abs().max(hi.abs())
+}
+
+/// Pearson correlation coefficient (Eq. 25) of measured `x` and simulated `y`; undefined
+/// when either is constant (the formula would divide rounding noise by rounding noise).
+pub fn pearson(x: &[f64], y: &[f64]) -> Metric {
+    if constant(x) {
+        return Err(Undefined::MeasuredConstant);
+    }
+    if constant(y) {
+        return Err(Undefined::SimulatedConstant);
+    }
     let n = x.len().min(y.len()) as f64;
     let mx = x.iter().sum::<f64>() / n;
     let my = y.iter().sum::<f64>() / n;
@@ -134,19 +227,24 @@ pub fn pearson(x: &[f64], y: &[f64]) -> f64 {
         sxx += (a - mx) * (a - mx);
         syy += (b - my) * (b - my);
     }
-    sxy / (sxx * syy).sqrt()
+    Ok(sxy / (sxx * syy).sqrt())
 }
 
-/// Error of the highest value (Eq. 26), %: `(max y − max x)/max x·100`.
-pub fn peak_error_pct(x: &[f64], y: &[f64]) -> f64 {
+/// Error of the highest value (Eq. 26), %: `(max y − max x)/max x·100`; undefined when the
+/// highest measured value is 0.
+pub fn peak_error_pct(x: &[f64], y: &[f64]) -> Metric {
     let xm = x.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let ym = y.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    (ym - xm) / xm * 100.0
+    if xm == 0.0 {
+        return Err(Undefined::ZeroPeak);
+    }
+    Ok((ym - xm) / xm * 100.0)
 }
 
 /// Metrics of one speed: per channel, `(r, error of the highest value %, points compared)`.
-pub fn compare(measured: &Series, sim: &Series) -> [(f64, f64, usize); 3] {
-    let mut out = [(f64::NAN, f64::NAN, 0); 3];
+pub fn compare(measured: &Series, sim: &Series) -> [(Metric, Metric, usize); 3] {
+    let none = (Err(Undefined::NoOverlap), Err(Undefined::NoOverlap), 0);
+    let mut out = [none; 3];
     for (k, o) in out.iter_mut().enumerate() {
         let (mut x, mut y) = (Vec::new(), Vec::new());
         for (&t, &v) in sim.t.iter().zip(&sim.ch[k]) {
@@ -176,10 +274,40 @@ mod tests {
         assert_eq!(s[0].ch[0], vec![10.0, 20.0, 30.0]);
         assert_eq!(interp(&s[0].t, &s[0].ch[1], 0.05), Some(1.5));
         assert_eq!(interp(&s[0].t, &s[0].ch[1], 0.3), None);
-        assert!((pearson(&[1.0, 2.0, 3.0], &[2.0, 4.0, 6.5]) - 0.9986).abs() < 1e-3);
-        assert!((peak_error_pct(&[1.0, 2.0], &[1.0, 2.1]) - 5.0).abs() < 1e-9);
+        assert!((pearson(&[1.0, 2.0, 3.0], &[2.0, 4.0, 6.5]).unwrap() - 0.9986).abs() < 1e-3);
+        assert!((peak_error_pct(&[1.0, 2.0], &[1.0, 2.1]).unwrap() - 5.0).abs() < 1e-9);
         let m = compare(&s[0], &s[0]);
-        assert!((m[1].0 - 1.0).abs() < 1e-12 && m[1].1 == 0.0 && m[1].2 == 3);
+        assert!((m[1].0.unwrap() - 1.0).abs() < 1e-12 && m[1].1 == Ok(0.0) && m[1].2 == 3);
+    }
+
+    #[test]
+    fn a_constant_channel_has_no_correlation() {
+        // 0.1 three times: the mean is off by rounding, and the plain formula gives a
+        // number made of rounding noise.
+        let x = [0.1, 0.1, 0.1];
+        assert_eq!(
+            pearson(&x, &[1.0, 2.0, 3.0]),
+            Err(Undefined::MeasuredConstant)
+        );
+        assert_eq!(
+            pearson(&[1.0, 2.0, 3.0], &x),
+            Err(Undefined::SimulatedConstant)
+        );
+        assert_eq!(
+            peak_error_pct(&[0.0, -1.0], &[1.0, 2.0]),
+            Err(Undefined::ZeroPeak)
+        );
+    }
+
+    #[test]
+    fn a_byte_order_mark_and_crlf_are_read_and_other_encodings_named() {
+        let text = "\u{feff}speed_kmh,t,xi4,xi4_minus_z4,z4_acc\r\n10,0,1,1,1\r\n10,0.1,2,2,2\r\n";
+        assert_eq!(parse(text).unwrap()[0].t, vec![0.0, 0.1]);
+        assert_eq!(decode(b"\xef\xbb\xbfa,b").unwrap(), "a,b");
+        assert!(decode(b"\xff\xfes\x00").unwrap_err().1.contains("UTF-16"));
+        assert_eq!(decode(b"a,b\nc,\xe9").unwrap_err().0, 2);
+        let e = parse("speed_kmh;t;xi4;xi4_minus_z4;z4_acc\n").unwrap_err();
+        assert!(e.1.contains("separated by `;`"), "{}", e.1);
     }
 
     #[test]

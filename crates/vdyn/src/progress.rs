@@ -3,6 +3,7 @@
 use std::sync::Mutex;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use vdyn_study::budget::{Estimate, ANNOUNCE_S};
 use vdyn_study::engine::Progress;
 use vdyn_study::ScenarioKey;
 
@@ -36,6 +37,12 @@ impl Bar {
 }
 
 impl Progress for Bar {
+    fn estimated(&self, e: &Estimate) {
+        if e.wall_s > ANNOUNCE_S {
+            eprintln!("estimated: {e}");
+        }
+    }
+
     fn start(&self, total: usize, done: usize) {
         let target = if self.enabled {
             ProgressDrawTarget::stderr()

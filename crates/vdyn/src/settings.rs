@@ -25,6 +25,18 @@ pub fn overrides(s: &SimOpts) -> Result<Vec<Override>, CliError> {
         .collect::<Result<Vec<Override>, _>>()?)
 }
 
+/// The wall-time limit of the flags, s.
+pub fn max_wall_s(s: &SimOpts) -> Result<f64, CliError> {
+    if s.max_hours.is_finite() && s.max_hours > 0.0 {
+        Ok(s.max_hours * 3600.0)
+    } else {
+        Err(CliError::Usage(format!(
+            "--max-hours must be a positive number of hours, got {}",
+            s.max_hours
+        )))
+    }
+}
+
 /// Apply the integration flags to `c`.
 pub fn apply_sim(c: &mut StudyConfig, s: &SimOpts) -> Result<(), CliError> {
     c.dt_s = s.dt;

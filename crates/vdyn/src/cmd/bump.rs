@@ -14,14 +14,16 @@ use std::fmt::Write as _;
 
 use vdyn_model::Model;
 use vdyn_study::{
-    build_params, check_model, check_rk4_step, model_offsets, simulate, static_outputs,
-    CosineBump, Integrator, Recorder, ScenarioError, ScenarioKey, SimSettings,
+    atomic, budget, build_params, check_model, check_rk4_step, model_offsets, simulate,
+    static_outputs, CosineBump, Integrator, Recorder, ScenarioError, ScenarioKey, SimSettings,
+    StudyError,
 };
 
 use crate::cli::BumpArgs;
+use crate::cmd::simulate::check_out_file;
 use crate::error::CliError;
-use crate::measured::{self, Series, CHANNELS};
-use crate::settings::{integrator, overrides};
+use crate::measured::{self, Metric, Series, CHANNELS};
+use crate::settings::{integrator, max_wall_s, overrides};
 
 /// Time from the start until the front axle reaches the bump, s.
 pub const LEAD_S: f64 = 1.0;
@@ -87,6 +89,12 @@ fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError>
         },
     };
     s.validate()?;
+    // Kept in memory: time and three channels per sample.
+    budget::check(
+        &budget::run_estimate::<M>(&p, &s, 32.0, 0.0),
+        None,
+        Some(max_wall_s(&a.sim)?),
+    )?;
     let mut rec = Collect {
         idx,
         statics: idx.map(|i| y0[i]),
@@ -111,6 +119,7 @@ fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError>
 
 fn check_args(a: &BumpArgs) -> Result<(), CliError> {
     check_model(&a.model)?;
+    check_out_file(&a.out, "bump.csv")?;
     if a.speeds.is_empty() {
         return Err(CliError::Usage("--speeds is empty".into()));
     }
@@ -175,7 +184,10 @@ pub fn run(a: &BumpArgs) -> Result<(), CliError> {
             .ok_or_else(|| CliError::Usage(format!("unknown model `{}`", a.model)))??;
         series.push(s);
     }
-    std::fs::write(&a.out, csv(&series)).map_err(|e| CliError::io(&a.out, e))?;
+    atomic::write(&a.out, csv(&series).as_bytes()).map_err(|source| StudyError::Write {
+        path: a.out.clone(),
+        source,
+    })?;
     println!(
         "bump {} m high, {} m long, model {}; deviations from static, t = 0 when axle 4 reaches the bump",
         a.height, a.bump_length, a.model
@@ -215,34 +227,48 @@ fn report_comparison(measured: &[Series], series: &[Series]) {
             ),
         }
     }
-    let fmt = |v: f64, p: usize| {
-        if v.is_finite() {
-            format!("{v:.p$}")
-        } else {
-            "–".into()
+    // An undefined metric is printed as "–" with a numbered note saying why.
+    let mut notes: Vec<String> = Vec::new();
+    let mut cell = |m: &Metric, p: usize, what: String| match m {
+        Ok(v) => format!("{v:.p$}"),
+        Err(why) => {
+            let note = format!("{what}: {why}");
+            let i = notes.iter().position(|n| *n == note).unwrap_or_else(|| {
+                notes.push(note);
+                notes.len() - 1
+            });
+            format!("– ({})", i + 1)
         }
     };
+    let names = ["ξ4−z4", "ξ4", "z̈4"];
+    let mut r_lines = Vec::new();
+    let mut e_lines = Vec::new();
+    for (v, m) in &rows {
+        let r: Vec<String> = (0..3)
+            .map(|k| cell(&m[k].0, 4, format!("r({}) at {v} km/h", names[k])))
+            .collect();
+        r_lines.push(format!("| {v} | {} | {} |", r.join(" | "), m[1].2));
+        let e: Vec<String> = (0..3)
+            .map(|k| cell(&m[k].1, 2, format!("max({}) at {v} km/h", names[k])))
+            .collect();
+        e_lines.push(format!("| {v} | {} |", e.join(" | ")));
+    }
     println!("\nPearson correlation coefficient, simulation vs measurement (Eq. 25; Table 2)\n");
     println!("| speed (km/h) | r(ξ4−z4) | r(ξ4) | r(z̈4) | points |");
     println!("| ---: | ---: | ---: | ---: | ---: |");
-    for (v, m) in &rows {
-        println!(
-            "| {v} | {} | {} | {} | {} |",
-            fmt(m[0].0, 4),
-            fmt(m[1].0, 4),
-            fmt(m[2].0, 4),
-            m[1].2
-        );
+    for l in &r_lines {
+        println!("{l}");
     }
     println!("\nError of the highest value, % (Eq. 26; Table 3)\n");
     println!("| speed (km/h) | max(ξ4−z4) | max(ξ4) | max(z̈4) |");
     println!("| ---: | ---: | ---: | ---: |");
-    for (v, m) in &rows {
-        println!(
-            "| {v} | {} | {} | {} |",
-            fmt(m[0].1, 2),
-            fmt(m[1].1, 2),
-            fmt(m[2].1, 2)
-        );
+    for l in &e_lines {
+        println!("{l}");
+    }
+    if !notes.is_empty() {
+        println!();
+        for (i, n) in notes.iter().enumerate() {
+            println!("({}) {n}", i + 1);
+        }
     }
 }

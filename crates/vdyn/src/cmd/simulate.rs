@@ -8,15 +8,17 @@
 use std::fmt::Write as _;
 use std::fs::File;
 use std::io::{BufWriter, Write};
+use std::path::Path;
 
 use vdyn_model::Model;
 use vdyn_study::{
-    build_params, run_with, static_outputs, Recorder, ScenarioError, ScenarioKey, StudyConfig,
+    atomic, budget, build_params, run_with, static_outputs, Recorder, ScenarioError, ScenarioKey,
+    StudyConfig, StudyError,
 };
 
 use crate::cli::SimulateArgs;
 use crate::error::CliError;
-use crate::settings::{apply_road, apply_sim};
+use crate::settings::{apply_road, apply_sim, max_wall_s};
 
 /// Streams recorded steps into a CSV writer; keeps the first write error.
 struct CsvRecorder<W: Write> {
@@ -59,29 +61,68 @@ pub fn header<M: Model>() -> String {
     h
 }
 
+/// Bytes of one written number, for the size estimate of the file.
+const NUMBER_BYTES: f64 = 20.0;
+
 fn run_typed<M: Model>(
     c: &StudyConfig,
     key: &ScenarioKey,
     a: &SimulateArgs,
 ) -> Result<u64, CliError> {
     let p = build_params::<M>(&c.overrides)?;
-    let file = File::create(&a.out).map_err(|e| CliError::io(&a.out, e))?;
-    let mut rec = CsvRecorder {
-        out: BufWriter::new(file),
-        every: a.every,
-        skip: 0,
-        statics: static_outputs::<M>(&p),
-        line: String::new(),
-        error: None,
-    };
-    writeln!(rec.out, "{}", header::<M>()).map_err(|e| CliError::io(&a.out, e))?;
-    let stats = run_with::<M, _>(c, key, &p, &mut rec)
-        .map_err(|source| ScenarioError::new(key.clone(), source))?;
-    if let Some(e) = rec.error {
-        return Err(CliError::io(&a.out, e));
+    let s = c.sim_settings(key.speed_kmh)?;
+    // Every N-th sample, each a line of numbers.
+    let line_bytes = (M::N_OUTPUT + 1) as f64 * NUMBER_BYTES / a.every as f64;
+    let estimate = budget::run_estimate::<M>(&p, &s, 0.0, line_bytes);
+    let dir = a.out.parent().unwrap_or(Path::new("."));
+    budget::check(&estimate, Some(dir), Some(max_wall_s(&a.sim)?))?;
+    if estimate.wall_s > budget::ANNOUNCE_S {
+        eprintln!("estimated: {estimate}");
     }
-    rec.out.flush().map_err(|e| CliError::io(&a.out, e))?;
-    Ok(stats.samples.div_ceil(a.every))
+    let mut outcome: Result<u64, CliError> = Ok(0);
+    let written = atomic::write_with(&a.out, |tmp| {
+        let mut rec = CsvRecorder {
+            out: BufWriter::new(File::create(tmp)?),
+            every: a.every,
+            skip: 0,
+            statics: static_outputs::<M>(&p),
+            line: String::new(),
+            error: None,
+        };
+        writeln!(rec.out, "{}", header::<M>())?;
+        match run_with::<M, _>(c, key, &p, &mut rec) {
+            Ok(stats) => {
+                if let Some(e) = rec.error {
+                    return Err(e);
+                }
+                rec.out.flush()?;
+                outcome = Ok(stats.samples.div_ceil(a.every));
+                Ok(())
+            }
+            Err(source) => {
+                outcome = Err(ScenarioError::new(key.clone(), source).into());
+                Err(std::io::Error::other("the run failed"))
+            }
+        }
+    });
+    let rows = outcome?;
+    written.map_err(|source| StudyError::Write {
+        path: a.out.clone(),
+        source,
+    })?;
+    Ok(rows)
+}
+
+/// `--out` names a file to write, not a directory (`example`: a file name to suggest).
+pub fn check_out_file(out: &Path, example: &str) -> Result<(), CliError> {
+    if out.is_dir() {
+        return Err(CliError::Usage(format!(
+            "--out {} is a directory: give the name of the CSV file to write, e.g. {}",
+            out.display(),
+            out.join(example).display()
+        )));
+    }
+    Ok(())
 }
 
 /// Run `vdyn simulate`.
@@ -89,6 +130,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     if a.every == 0 {
         return Err(CliError::Usage("--every must be at least 1".into()));
     }
+    check_out_file(&a.out, "run.csv")?;
     let mut c = StudyConfig {
         models: vec![a.model.clone()],
         roads: vec![a.road.clone()],

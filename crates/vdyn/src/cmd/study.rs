@@ -3,28 +3,38 @@
 use std::time::Instant;
 
 use vdyn_study::engine::{self, RunOptions};
-use vdyn_study::{write_tables, StudyConfig, StudyDir};
+use vdyn_study::{budget, write_tables, StudyConfig, StudyDir};
 
 use crate::cli::StudyArgs;
 use crate::error::CliError;
 use crate::progress::Bar;
-use crate::settings::{apply_road, apply_sim};
+use crate::settings::{apply_road, apply_sim, max_wall_s};
 use crate::ExitStatus;
 
-/// The configuration of the flags.
+/// The configuration of the flags. The number of seeds is checked against the memory
+/// before their list is built.
 pub fn config(a: &StudyArgs) -> Result<StudyConfig, CliError> {
     if a.seeds == 0 {
         return Err(CliError::Usage("--seeds must be at least 1".into()));
     }
-    let seeds = (0..a.seeds)
-        .map(|k| a.seed.checked_add(k))
-        .collect::<Option<Vec<u64>>>()
-        .ok_or_else(|| CliError::Usage("--seed + --seeds overflows".into()))?;
+    let last = a.seed.checked_add(a.seeds - 1).ok_or_else(|| {
+        CliError::Usage(format!(
+            "--seed {} with --seeds {} passes the largest seed {}: use a smaller --seed",
+            a.seed,
+            a.seeds,
+            u64::MAX
+        ))
+    })?;
+    if a.threads == Some(0) {
+        return Err(CliError::Usage(
+            "--threads must be at least 1 (leave it out for one per CPU)".into(),
+        ));
+    }
     let mut c = StudyConfig {
         models: a.models.clone(),
         roads: a.roads.clone(),
         speeds_kmh: a.speeds.clone(),
-        seeds,
+        seeds: vec![a.seed],
         batches: a.batches,
         leaf_model: a.leaf.clone(),
         air_model: a.air.clone(),
@@ -33,6 +43,8 @@ pub fn config(a: &StudyArgs) -> Result<StudyConfig, CliError> {
     };
     apply_road(&mut c, &a.road)?;
     apply_sim(&mut c, &a.sim)?;
+    budget::check_scenario_count(&c, a.seeds)?;
+    c.seeds = (a.seed..=last).collect();
     c.validate()?;
     Ok(c)
 }
@@ -47,6 +59,7 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
         fresh: a.fresh,
         limit: a.limit,
         cancel: None,
+        max_wall_s: Some(max_wall_s(&a.sim)?),
     };
     let dir = StudyDir::open(&a.out)?;
     if let Some(h) = dir.took_over() {
