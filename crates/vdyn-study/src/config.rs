@@ -156,16 +156,16 @@ impl StudyConfig {
             return Err(ConfigError::Empty("speeds"));
         }
         for &v in &self.speeds_kmh {
-            positive("speed (km/h)", v)?;
+            positive("speed (--speeds, km/h)", v)?;
         }
         no_duplicates("speed", &self.speeds_kmh)?;
         if self.seeds.is_empty() {
             return Err(ConfigError::Empty("seeds"));
         }
         no_duplicates("seed", &self.seeds)?;
-        positive("road length (m)", self.length_m)?;
+        positive("road length (--length, m)", self.length_m)?;
         if let Tracks::Isotropic { track_width_m } = self.tracks {
-            positive("track width (m)", track_width_m)?;
+            positive("track width (--track-width, m)", track_width_m)?;
         }
         // The road generator checks the band, spacing and length against each other.
         self.road_spec(RoadClass::A, self.seeds[0])
@@ -188,11 +188,13 @@ impl StudyConfig {
                 self.batches
             )));
         }
-        self.runaway_limit.validate()?;
+        // The timing settings before the speeds, so that their errors name no speed.
+        self.settings(self.speeds_kmh[0]).validate_timing()?;
         if self.ramp_s > self.transient_s {
             return Err(ConfigError::Inconsistent(format!(
-                "the road fade-in ({} s) must end within the discarded transient ({} s)",
-                self.ramp_s, self.transient_s
+                "the road fade-in (--ramp {} s) must end within the discarded transient (--transient {} s)",
+                Num(self.ramp_s),
+                Num(self.transient_s)
             )));
         }
         for &v in &self.speeds_kmh {
@@ -259,16 +261,21 @@ impl StudyConfig {
 
     /// Simulation settings of one scenario at `speed_kmh`.
     pub fn sim_settings(&self, speed_kmh: f64) -> Result<SimSettings, ConfigError> {
-        let s = SimSettings {
+        let s = self.settings(speed_kmh);
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Simulation settings at `speed_kmh`, unchecked.
+    fn settings(&self, speed_kmh: f64) -> SimSettings {
+        SimSettings {
             dt: self.dt_s,
             integrator: self.integrator,
             ramp_s: self.ramp_s,
             transient_s: self.transient_s,
             record_s: self.record_s(speed_kmh),
             runaway_limit: self.runaway_limit,
-        };
-        s.validate()?;
-        Ok(s)
+        }
     }
 
     /// The configuration's fingerprint: FNV-1a (64 bit) of its JSON form, as 16 hex digits.

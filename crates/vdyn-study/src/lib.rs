@@ -71,7 +71,7 @@ pub use lock::LOCK_FILE;
 pub use meter::{AxleMeter, AxleResult};
 pub use modal::{slowest_decay, Decay};
 pub use models::{check_model, model_axles};
-pub use num::Num;
+pub use num::{sig, Num};
 pub use output::{write_tables, Tables, MIN_TRANSIENT_DECAYS};
 pub use params::{
     build_params, check_overrides, has_param, unusual_override, unusual_overrides, Override,

@@ -86,8 +86,8 @@ impl Default for RunawayLimit {
 impl RunawayLimit {
     /// Check that both bounds are positive.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("runaway bound (m)", self.length_m)?;
-        positive("runaway bound (rad)", self.angle_rad)?;
+        positive("runaway bound (--runaway, m)", self.length_m)?;
+        positive("runaway bound (--runaway-angle, rad)", self.angle_rad)?;
         Ok(())
     }
 
@@ -102,13 +102,31 @@ impl RunawayLimit {
 }
 
 impl SimSettings {
+    /// Check the settings that do not depend on the record: step, fade-in, transient,
+    /// runaway bounds, DP45 tolerances.
+    pub fn validate_timing(&self) -> Result<(), ConfigError> {
+        positive("time step (--dt, s)", self.dt)?;
+        non_negative("road fade-in (--ramp, s)", self.ramp_s)?;
+        non_negative("discarded transient (--transient, s)", self.transient_s)?;
+        self.runaway_limit.validate()?;
+        if let Integrator::Dp45 { rtol, atol } = self.integrator {
+            Options::with_tolerances(rtol, atol)
+                .validate()
+                .map_err(|e| {
+                    ConfigError::Inconsistent(format!(
+                        "DP45 tolerances --rtol {} --atol {}: {e} (both must be positive, e.g. --rtol 1e-6 --atol 1e-9)",
+                        Num(rtol),
+                        Num(atol)
+                    ))
+                })?;
+        }
+        Ok(())
+    }
+
     /// Check the settings.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("time step dt (s)", self.dt)?;
-        non_negative("road fade-in time (s)", self.ramp_s)?;
-        non_negative("transient (s)", self.transient_s)?;
+        self.validate_timing()?;
         positive("recorded time (s)", self.record_s)?;
-        self.runaway_limit.validate()?;
         let steps = (self.transient_s + self.record_s) / self.dt;
         if steps > MAX_STEPS {
             return Err(ConfigError::Inconsistent(format!(
@@ -124,9 +142,6 @@ impl SimSettings {
                 Num(self.record_s),
                 Num(self.dt)
             )));
-        }
-        if let Integrator::Dp45 { rtol, atol } = self.integrator {
-            Options::with_tolerances(rtol, atol).validate()?;
         }
         Ok(())
     }

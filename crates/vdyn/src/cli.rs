@@ -78,9 +78,12 @@ pub struct SimOpts {
     pub set: Vec<String>,
     /// Refuse to start a run estimated to take longer than this, hours (the estimate
     /// measures this machine's step time before any work).
-    #[arg(long, default_value_t = 24.0, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = MAX_HOURS, allow_negative_numbers = true)]
     pub max_hours: f64,
 }
+
+/// Default of `--max-hours`.
+pub const MAX_HOURS: f64 = 24.0;
 
 /// Road and record settings shared by `study` and `simulate`.
 #[derive(Debug, Args, Clone)]
@@ -255,4 +258,7 @@ pub struct BenchArgs {
     /// RK4 steps of a road run to time per model.
     #[arg(long, default_value_t = 100_000)]
     pub steps: u64,
+    /// Refuse to start a bench estimated to take longer than this, hours.
+    #[arg(long, default_value_t = MAX_HOURS, allow_negative_numbers = true)]
+    pub max_hours: f64,
 }

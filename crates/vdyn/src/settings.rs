@@ -27,12 +27,16 @@ pub fn overrides(s: &SimOpts) -> Result<Vec<Override>, CliError> {
 
 /// The wall-time limit of the flags, s.
 pub fn max_wall_s(s: &SimOpts) -> Result<f64, CliError> {
-    if s.max_hours.is_finite() && s.max_hours > 0.0 {
-        Ok(s.max_hours * 3600.0)
+    max_hours_s(s.max_hours)
+}
+
+/// `--max-hours` in seconds.
+pub fn max_hours_s(hours: f64) -> Result<f64, CliError> {
+    if hours.is_finite() && hours > 0.0 {
+        Ok(hours * 3600.0)
     } else {
         Err(CliError::Usage(format!(
-            "--max-hours must be a positive number of hours, got {}",
-            s.max_hours
+            "--max-hours must be a positive number of hours, got {hours}"
         )))
     }
 }

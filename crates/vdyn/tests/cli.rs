@@ -30,12 +30,12 @@ fn bad_input_is_named_and_exits_non_zero() {
     fails_with(
         &["study", "--out", out, "--speeds", "-10"],
         1,
-        "speed (km/h) must be positive, got -10",
+        "speed (--speeds, km/h) must be positive, got -10",
     );
     fails_with(
         &["study", "--out", out, "--length", "0"],
         1,
-        "road length (m) must be positive, got 0",
+        "road length (--length, m) must be positive, got 0",
     );
     fails_with(
         &["study", "--out", out, "--set", "no_such=1"],
@@ -60,7 +60,7 @@ fn bad_input_is_named_and_exits_non_zero() {
             "-60",
         ],
         1,
-        "speed (km/h) must be positive, got -60",
+        "--speed must be positive, got -60 km/h",
     );
     fails_with(
         &[
@@ -88,7 +88,7 @@ fn bad_input_is_named_and_exits_non_zero() {
             "0",
         ],
         1,
-        "road length (m) must be positive, got 0",
+        "road length (--length, m) must be positive, got 0",
     );
     fails_with(
         &["bump", "--speeds", "10,-5"],

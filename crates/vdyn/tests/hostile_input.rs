@@ -350,3 +350,44 @@ fn a_parameter_the_statics_cannot_take_names_its_coordinate_and_default() {
         "{err}"
     );
 }
+
+#[test]
+fn setting_errors_name_the_flag_and_no_unrelated_speed() {
+    let d = scratch("flags").join("s");
+    let out = d.to_str().unwrap();
+    for (extra, needle) in [
+        (
+            &["--ramp", "-1"][..],
+            "road fade-in (--ramp, s) must be zero or positive, got -1",
+        ),
+        (
+            &["--transient", "-3"][..],
+            "discarded transient (--transient, s) must be zero or positive, got -3",
+        ),
+        (
+            &["--integrator", "dp45", "--rtol", "-1"][..],
+            "DP45 tolerances --rtol -1 --atol 1e-9",
+        ),
+        (
+            &["--dt", "0"][..],
+            "time step (--dt, s) must be positive, got 0",
+        ),
+        (&["--runaway", "-5"][..], "runaway bound (--runaway, m)"),
+    ] {
+        let o = run(&study(out, extra));
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{extra:?}: {err}");
+        assert!(
+            err.contains(needle) && !err.contains("km/h"),
+            "{extra:?}: `{err}` should contain `{needle}` and name no speed"
+        );
+    }
+    // A bench that would run for days is refused before it starts.
+    let o = within(
+        Duration::from_secs(20),
+        &["bench", "--model", "quarter_car", "--steps", "100000000000"].map(String::from),
+    );
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(err.contains("use --steps 50331648 or fewer"), "{err}");
+}

@@ -7,16 +7,61 @@ use std::time::Instant;
 
 use vdyn_integrate::Rk4;
 use vdyn_model::{Model, Vector};
-use vdyn_study::{check_model, AxleMeter, ScenarioKey, StudyConfig};
+use vdyn_study::{budget, check_model, sig, AxleMeter, Num, ScenarioKey, StudyConfig};
 
 use crate::cli::BenchArgs;
 use crate::error::CliError;
+use crate::settings::max_hours_s;
 
 struct Row {
     name: &'static str,
     ns_per_call: f64,
     rk4_steps_per_s: f64,
     study_steps_per_s: f64,
+}
+
+/// The study-loop configuration of a bench of `steps` steps: road C at 60 km/h, long
+/// enough for the steps.
+fn loop_config<M: Model>(steps: u64) -> StudyConfig {
+    StudyConfig {
+        models: vec![M::NAME.into()],
+        roads: vec!["C".into()],
+        speeds_kmh: vec![60.0],
+        transient_s: 0.0,
+        ramp_s: 0.0,
+        length_m: (steps as f64 * 1e-3 * 60.0 / 3.6).max(200.0),
+        ..StudyConfig::default()
+    }
+}
+
+/// Refuse a bench whose settings are invalid or that would run longer than `max_wall_s`:
+/// `2·steps + calls/4` RK4 steps at the measured cost of one.
+fn check_bench<M: Model>(calls: u64, steps: u64, max_wall_s: f64) -> Result<(), CliError> {
+    let mut c = loop_config::<M>(steps);
+    let longest = vdyn_road::MAX_SAMPLES as f64 * c.dx_m;
+    if c.length_m > longest {
+        return Err(CliError::Usage(format!(
+            "--steps {steps} needs a study loop over {} m of road at 60 km/h, longer than the longest road ({} m): use --steps {} or fewer",
+            Num(sig(c.length_m, 3)),
+            Num(longest),
+            (longest / (1e-3 * 60.0 / 3.6)).floor()
+        )));
+    }
+    c.validate()?;
+    let p = M::default_params();
+    let one = budget::run_estimate::<M>(&p, &c.sim_settings(60.0)?, 0.0, 0.0);
+    let work = 2.0 * steps as f64 + calls as f64 / 4.0;
+    let wall_s = work * one.step_s;
+    if wall_s > max_wall_s {
+        return Err(CliError::Usage(format!(
+            "--calls {calls} --steps {steps} for `{}` would take ≈ {} ({} µs per step), beyond --max-hours {}: use fewer",
+            M::NAME,
+            budget::duration(wall_s),
+            Num(sig(one.step_s * 1e6, 2)),
+            Num(max_wall_s / 3600.0)
+        )));
+    }
+    Ok(())
 }
 
 fn bench<M: Model>(calls: u64, steps: u64) -> Result<Row, CliError> {
@@ -47,15 +92,7 @@ fn bench<M: Model>(calls: u64, steps: u64) -> Result<Row, CliError> {
     black_box(&x);
     let rk4_steps_per_s = steps as f64 / t0.elapsed().as_secs_f64();
 
-    let c = StudyConfig {
-        models: vec![M::NAME.into()],
-        roads: vec!["C".into()],
-        speeds_kmh: vec![60.0],
-        transient_s: 0.0,
-        ramp_s: 0.0,
-        length_m: (steps as f64 * 1e-3 * 60.0 / 3.6).max(200.0),
-        ..StudyConfig::default()
-    };
+    let c = loop_config::<M>(steps);
     let key = ScenarioKey {
         model: M::NAME.into(),
         road: "C".into(),
@@ -88,6 +125,11 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
         return Err(CliError::Usage(
             "--calls and --steps must be at least 1".into(),
         ));
+    }
+    let max_wall_s = max_hours_s(a.max_hours)?;
+    for &n in &names {
+        vdyn_kernels::with_model!(n, |M| check_bench::<M>(a.calls, a.steps, max_wall_s))
+            .unwrap_or(Ok(()))?;
     }
     println!(
         "{:<32} {:>14} {:>16} {:>18}",

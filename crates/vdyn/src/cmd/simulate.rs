@@ -131,6 +131,12 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         return Err(CliError::Usage("--every must be at least 1".into()));
     }
     check_out_file(&a.out, "run.csv")?;
+    if !(a.speed.is_finite() && a.speed > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--speed must be positive, got {} km/h",
+            a.speed
+        )));
+    }
     let mut c = StudyConfig {
         models: vec![a.model.clone()],
         roads: vec![a.road.clone()],
