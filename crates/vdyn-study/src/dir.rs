@@ -109,3 +109,27 @@ impl StudyDir {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn opening_removes_a_killed_writer_s_temporary_files_and_refuses_a_file() {
+        let base = std::env::temp_dir().join(format!("vdyn-dir-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&base);
+        let d = base.join("s");
+        std::fs::create_dir_all(&d).unwrap();
+        std::fs::write(d.join("dlc.csv"), "kept").unwrap();
+        std::fs::write(atomic::temp_path(&d.join("dlc.csv")), "half").unwrap();
+        let dir = StudyDir::open(&d).unwrap();
+        assert_eq!(dir.leftovers_removed(), 1);
+        assert_eq!(std::fs::read_to_string(d.join("dlc.csv")).unwrap(), "kept");
+        drop(dir);
+        let file = base.join("f");
+        std::fs::write(&file, "").unwrap();
+        let err = StudyDir::open(&file).unwrap_err();
+        assert!(matches!(err, StudyError::NotADirectory { .. }), "{err}");
+        let _ = std::fs::remove_dir_all(&base);
+    }
+}

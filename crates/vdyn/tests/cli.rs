@@ -338,6 +338,11 @@ fn a_killed_study_resumes_to_the_same_files() {
     assert!(resumed.status.success(), "{}", stderr(&resumed));
     let msg = stderr(&resumed);
     assert!(msg.contains("from earlier runs"), "{msg}");
+    // The killed run could not release its lock: the rerun takes it over and says whose.
+    assert!(
+        msg.contains("took over the lock of a run that ended without releasing it (pid "),
+        "{msg}"
+    );
 
     let straight = base.join("straight");
     let o = Command::new(env!("CARGO_BIN_EXE_vdyn"))
