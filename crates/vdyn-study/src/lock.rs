@@ -79,12 +79,12 @@ impl Drop for DirLock {
 const RELEASED: &str = "released";
 
 /// Replace the content of `file` with `text` in place (written from the start, then cut to
-/// its length), flushed to the disk.
+/// its length). Not flushed to the disk: the lock is the kernel's, and the description only
+/// informs a refused run, which reads it from the same kernel.
 fn rewrite(file: &mut File, text: &[u8]) -> std::io::Result<()> {
     file.seek(SeekFrom::Start(0))?;
     file.write_all(text)?;
-    file.set_len(text.len() as u64)?;
-    file.sync_data()
+    file.set_len(text.len() as u64)
 }
 
 /// The description in an open lock file, if it holds one.
