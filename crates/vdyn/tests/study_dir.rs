@@ -105,22 +105,49 @@ fn read_tables(d: &Path) -> Vec<Vec<u8>> {
         .collect()
 }
 
+/// The smallest study: the quarter car on road A at 60 km/h (≈ 30 ms a run).
+fn smallest(out: &Path, length: &str) -> Vec<String> {
+    study_args(
+        out,
+        &[
+            "--models",
+            "quarter_car",
+            "--roads",
+            "A",
+            "--speeds",
+            "60",
+            "--length",
+            length,
+            "--transient",
+            "5",
+            "--threads",
+            "1",
+            "--no-plots",
+            "--no-progress",
+        ],
+    )
+}
+
 #[test]
 fn simultaneous_runs_with_different_settings_leave_one_consistent_study() {
+    // Without the lock both runs can miss each other's study.json and both exit 0 with
+    // mixed files, in about 1 of 25 simultaneous starts (measured: 2 of 50); 100 trials
+    // meet that window with a probability of 98 % (on the code before the lock, trial 19
+    // did).
     let base = scratch("race");
     let lengths = ["200", "300"];
     let reference: Vec<Vec<Vec<u8>>> = lengths
         .iter()
         .map(|l| {
             let d = base.join(format!("ref{l}"));
-            let o = run(&tiny(&d, l));
+            let o = run(&smallest(&d, l));
             assert!(o.status.success(), "{}", stderr(&o));
             read_tables(&d)
         })
         .collect();
-    for trial in 0..6 {
+    for trial in 0..100 {
         let d = base.join(format!("trial{trial}"));
-        let children: Vec<_> = lengths.iter().map(|l| spawn(&tiny(&d, l))).collect();
+        let children: Vec<_> = lengths.iter().map(|l| spawn(&smallest(&d, l))).collect();
         let outputs: Vec<_> = children
             .into_iter()
             .map(|c| c.wait_with_output().unwrap())
@@ -149,6 +176,7 @@ fn simultaneous_runs_with_different_settings_leave_one_consistent_study() {
             study.contains(&format!("\"length_m\": {}.0", lengths[w])),
             "{study}"
         );
+        let _ = std::fs::remove_dir_all(&d);
     }
 }
 
