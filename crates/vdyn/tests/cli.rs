@@ -8,7 +8,7 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{fails_with, scratch, stderr, vdyn};
+use common::{fails_with, scratch, stderr, study_args, vdyn, SLOW};
 
 #[test]
 fn bad_input_is_named_and_exits_non_zero() {
@@ -281,27 +281,8 @@ fn bump_runs_and_compares_with_measurements() {
 #[test]
 fn a_killed_study_resumes_to_the_same_files() {
     let base = scratch("kill");
-    let args = |out: &Path, threads: &str| -> Vec<String> {
-        [
-            "study",
-            "--roads",
-            "A,B,C,D",
-            "--speeds",
-            "20,30,40",
-            "--length",
-            "1000",
-            "--transient",
-            "5",
-            "--no-plots",
-            "--threads",
-            threads,
-            "--out",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .chain([out.to_str().unwrap().to_string()])
-        .collect()
-    };
+    let args =
+        |out: &Path, threads: &str| study_args(out, &[&SLOW[..], &["--threads", threads]].concat());
     let killed = base.join("killed");
     let mut child = Command::new(env!("CARGO_BIN_EXE_vdyn"))
         .args(args(&killed, "2"))

@@ -7,7 +7,7 @@ mod common;
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use common::{bin, fails_with, scratch, stderr, vdyn};
+use common::{bin, fails_with, scratch, stderr, vdyn, QUARTER};
 
 const TINY: [&str; 8] = [
     "--roads",
@@ -27,6 +27,25 @@ fn study(out: &str, extra: &[&str]) -> Vec<String> {
         .chain(extra)
         .map(|s| s.to_string())
         .collect()
+}
+
+/// `simulate` of the quarter car on road A at `speed` km/h into `out`, then `extra`.
+fn simulate(speed: &str, out: &str, extra: &[&str]) -> Vec<String> {
+    [
+        "simulate",
+        "--model",
+        "quarter_car",
+        "--road",
+        "A",
+        "--speed",
+        speed,
+        "--out",
+        out,
+    ]
+    .iter()
+    .chain(extra)
+    .map(|s| s.to_string())
+    .collect()
 }
 
 fn run(args: &[String]) -> std::process::Output {
@@ -85,39 +104,39 @@ fn within(limit: Duration, args: &[String]) -> std::process::Output {
     child.wait_with_output().unwrap()
 }
 
+/// `vdyn args` is refused (exit 1) within 20 s with every one of `needles` in its message.
+fn refused_quickly(args: &[String], needles: &[&str]) {
+    let o = within(Duration::from_secs(20), args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: `{err}` should contain `{n}`");
+    }
+}
+
 #[test]
 fn work_beyond_memory_or_time_is_refused_before_it_starts() {
     let base = scratch("bounds");
     let out = |n: &str| base.join(n).to_str().unwrap().to_string();
     let quick = Duration::from_secs(20);
     // A billion seeds: today it allocates until the kernel kills it.
-    let o = within(
-        quick,
+    refused_quickly(
         &["study", "--out", &out("seeds"), "--seeds", "1000000000"].map(String::from),
-    );
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("1000000000 seed(s) make 1.08e11 scenarios")
-            && err.contains("of memory")
-            && err.contains("use --seeds"),
-        "{err}"
+        &[
+            "1000000000 seed(s) make 1.08e11 scenarios",
+            "of memory",
+            "use --seeds",
+        ],
     );
     // A tenth of a nanosecond step: ≈ 10¹² steps, far beyond the default 24 h.
-    let o = within(quick, &study(&out("dt"), &["--dt", "1e-10"]));
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("integration steps") && err.contains("--max-hours"),
-        "{err}"
+    refused_quickly(
+        &study(&out("dt"), &["--dt", "1e-10"]),
+        &["integration steps", "--max-hours"],
     );
     // A speed so low that a record never ends.
-    let o = within(quick, &study(&out("slow"), &["--speeds", "1e-300"]));
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("at 1e-300 km/h") && err.contains("2^53"),
-        "{err}"
+    refused_quickly(
+        &study(&out("slow"), &["--speeds", "1e-300"]),
+        &["at 1e-300 km/h", "2^53"],
     );
     // A hundred thousand threads for two scenarios: never more threads than scenarios.
     let o = within(quick, &study(&out("threads"), &["--threads", "100000"]));
@@ -131,30 +150,9 @@ fn work_beyond_memory_or_time_is_refused_before_it_starts() {
         "--threads must be at least 1",
     );
     // simulate: a 200-hour record at a microsecond step, 58 TB of CSV.
-    let o = within(
-        quick,
-        &[
-            "simulate",
-            "--model",
-            "quarter_car",
-            "--road",
-            "A",
-            "--speed",
-            "0.01",
-            "--dt",
-            "1e-6",
-            "--out",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .chain([out("run.csv")])
-        .collect::<Vec<_>>(),
-    );
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(
-        err.contains("≈ 58 TB of disk, but") && err.contains("--every N"),
-        "{err}"
+    refused_quickly(
+        &simulate("0.01", &out("run.csv"), &["--dt", "1e-6"]),
+        &["≈ 58 TB of disk, but", "--every N"],
     );
 }
 
@@ -172,17 +170,10 @@ fn an_output_path_of_the_wrong_kind_is_named_with_a_fix() {
     );
     let dir = d.to_str().unwrap();
     fails_with(
-        &[
-            "simulate",
-            "--model",
-            "quarter_car",
-            "--road",
-            "A",
-            "--speed",
-            "60",
-            "--out",
-            dir,
-        ],
+        &simulate("60", dir, &[])
+            .iter()
+            .map(String::as_str)
+            .collect::<Vec<_>>(),
         1,
         &format!("--out {dir} is a directory: give the name of the CSV file to write"),
     );
@@ -259,27 +250,13 @@ fn the_transient_advice_is_a_value_the_command_accepts() {
     // An undamped quarter car: the advice used to be `--transient inf` (refused) or a
     // transient of 4.6 million years.
     let d = scratch("transient");
-    let out = d.join("undamped");
-    let o = run(&[
-        "study",
-        "--out",
-        out.to_str().unwrap(),
-        "--models",
-        "quarter_car",
-        "--roads",
-        "A",
-        "--speeds",
-        "60",
-        "--length",
-        "200",
-        "--no-plots",
-        "--no-progress",
-        "--set",
-        "cs=0",
-        "--set",
-        "ct=0",
-    ]
-    .map(String::from));
+    let args = |out: &std::path::Path, extra: &[&str]| -> Vec<String> {
+        common::study_args(out, &[&QUARTER[..], &["--length", "200"], extra].concat())
+    };
+    let o = run(&args(
+        &d.join("undamped"),
+        &["--set", "cs=0", "--set", "ct=0"],
+    ));
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
     assert!(
@@ -289,30 +266,7 @@ fn the_transient_advice_is_a_value_the_command_accepts() {
         "{err}"
     );
     // A lightly damped one: the advised transient, taken as advised, silences the warning.
-    let args = |out: &std::path::Path, extra: &[&str]| -> Vec<String> {
-        [
-            "study",
-            "--out",
-            out.to_str().unwrap(),
-            "--models",
-            "quarter_car",
-            "--roads",
-            "A",
-            "--speeds",
-            "60",
-            "--length",
-            "200",
-            "--no-plots",
-            "--no-progress",
-            "--set",
-            "cs=3",
-        ]
-        .iter()
-        .chain(extra)
-        .map(|s| s.to_string())
-        .collect()
-    };
-    let o = run(&args(&d.join("light"), &[]));
+    let o = run(&args(&d.join("light"), &["--set", "cs=3"]));
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
     let advised = err
@@ -320,7 +274,10 @@ fn the_transient_advice_is_a_value_the_command_accepts() {
         .nth(1)
         .and_then(|s| s.split_whitespace().next())
         .unwrap_or_else(|| panic!("no advice in `{err}`"));
-    let o = run(&args(&d.join("advised"), &["--transient", advised]));
+    let o = run(&args(
+        &d.join("advised"),
+        &["--set", "cs=3", "--transient", advised],
+    ));
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
     assert!(!err.contains("warning: the transient"), "{err}");
@@ -383,11 +340,8 @@ fn setting_errors_name_the_flag_and_no_unrelated_speed() {
         );
     }
     // A bench that would run for days is refused before it starts.
-    let o = within(
-        Duration::from_secs(20),
+    refused_quickly(
         &["bench", "--model", "quarter_car", "--steps", "100000000000"].map(String::from),
+        &["use --steps 50331648 or fewer"],
     );
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(1), "{err}");
-    assert!(err.contains("use --steps 50331648 or fewer"), "{err}");
 }

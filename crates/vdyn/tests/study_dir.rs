@@ -9,32 +9,12 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Duration;
 
-use common::{bin, lines, scratch, spawn, stderr, study_args, wait_for};
+use common::{bin, lines, scratch, spawn, stderr, study_args, wait_for, QUARTER, SLOW};
 
 const TABLES: [&str; 3] = ["dlc.csv", "delta_dlc.csv", "report.md"];
 
-/// A study of 24 scenarios that runs for a few seconds on one thread.
-const SLOW: [&str; 13] = [
-    "--roads",
-    "A,B,C,D",
-    "--speeds",
-    "20,30,40",
-    "--length",
-    "1000",
-    "--transient",
-    "5",
-    "--threads",
-    "1",
-    "--no-plots",
-    "--no-progress",
-    "--seed",
-];
-
 fn slow(out: &Path, extra: &[&str]) -> Vec<String> {
-    let mut a: Vec<&str> = SLOW.to_vec();
-    a.push("1");
-    a.extend(extra);
-    study_args(out, &a)
+    study_args(out, &[&SLOW[..], &["--threads", "1"], extra].concat())
 }
 
 fn run(args: &[String]) -> std::process::Output {
@@ -105,26 +85,11 @@ fn read_tables(d: &Path) -> Vec<Vec<u8>> {
         .collect()
 }
 
-/// The smallest study: the quarter car on road A at 60 km/h (≈ 30 ms a run).
+/// The quarter car over `length` m.
 fn smallest(out: &Path, length: &str) -> Vec<String> {
     study_args(
         out,
-        &[
-            "--models",
-            "quarter_car",
-            "--roads",
-            "A",
-            "--speeds",
-            "60",
-            "--length",
-            length,
-            "--transient",
-            "5",
-            "--threads",
-            "1",
-            "--no-plots",
-            "--no-progress",
-        ],
+        &[&QUARTER[..], &["--length", length, "--transient", "5"]].concat(),
     )
 }
 

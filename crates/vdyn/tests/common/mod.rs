@@ -68,6 +68,37 @@ pub fn wait_for(limit: Duration, mut cond: impl FnMut() -> bool) -> bool {
     cond()
 }
 
+/// A study of 24 scenarios (both semi-trailers, roads A–D, 20–40 km/h, 1 km) that runs for a
+/// few seconds: long enough to be interrupted or found busy.
+pub const SLOW: [&str; 11] = [
+    "--roads",
+    "A,B,C,D",
+    "--speeds",
+    "20,30,40",
+    "--length",
+    "1000",
+    "--transient",
+    "5",
+    "--no-plots",
+    "--no-progress",
+    "--seed=1",
+];
+
+/// The smallest study: the quarter car on road A at 60 km/h (with `--length 200`, ≈ 30 ms a
+/// run).
+pub const QUARTER: [&str; 10] = [
+    "--models",
+    "quarter_car",
+    "--roads",
+    "A",
+    "--speeds",
+    "60",
+    "--no-plots",
+    "--no-progress",
+    "--threads",
+    "1",
+];
+
 /// `study` arguments into `out`: `extra` then `--out out`.
 pub fn study_args(out: &Path, extra: &[&str]) -> Vec<String> {
     std::iter::once("study")
