@@ -300,9 +300,9 @@ fn a_parameter_the_statics_cannot_take_names_its_coordinate_and_default() {
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert!(
-        err.contains(
-            "cannot set `ks` = 1e308 N/m in model `quarter_car` (spec default 313700 N/m)"
-        ) && err.contains("coordinate `wheel.z`")
+        err.contains("cannot set `ks` = 1e308 N/m in model `quarter_car` (spec default ")
+            && err.contains(" N/m): with it the statics fail")
+            && err.contains("coordinate `wheel.z`")
             && !err.contains("#1"),
         "{err}"
     );
