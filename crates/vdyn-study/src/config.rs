@@ -10,6 +10,8 @@ use crate::params::{check_overrides, Override};
 use crate::simulate::{Integrator, RunawayLimit, SimSettings};
 use crate::values::{no_duplicates, positive};
 
+/// Version of vdyn, recorded in every `study.json`.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The paper's leaf-spring vehicle (the ΔDLC reference).
 pub const LEAF_MODEL: &str = "tractor_semitrailer_leaf";
 /// The paper's air-spring vehicle.
@@ -124,7 +126,7 @@ impl Default for StudyConfig {
             leaf_model: LEAF_MODEL.into(),
             air_model: AIR_MODEL.into(),
             compare_axles: ["4", "5", "6"].map(String::from).to_vec(),
-            version: crate::VERSION.into(),
+            version: VERSION.into(),
         }
     }
 }

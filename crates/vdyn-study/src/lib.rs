@@ -60,7 +60,7 @@ mod verdict;
 
 pub use config::{
     parse_road, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
-    DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL,
+    DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL, VERSION,
 };
 pub use delta::{delta_rows, dlc_rows, uncertainty_method, DeltaRow, DlcRow};
 pub use dir::{StudyDir, JOURNAL_FILE, STUDY_FILE};
@@ -91,6 +91,3 @@ pub use trace::{axle_force_trace, static_outputs, AxleTrace};
 pub use verdict::{
     divergence, run_and_classify, step_label, Divergence, REFINEMENTS, SMOOTH_CROSSING,
 };
-
-/// Version of vdyn, recorded in every `study.json`.
-pub const VERSION: &str = env!("CARGO_PKG_VERSION");

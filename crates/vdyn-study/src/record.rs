@@ -62,7 +62,7 @@ impl JournalLine {
 }
 
 /// One line of the journal as stored: the fingerprint of the configuration that computed it
-/// ([`crate::StudyConfig::fingerprint`]) and the line. A line whose fingerprint is not the
+/// (`StudyConfig::fingerprint`) and the line. A line whose fingerprint is not the
 /// study's own (copied from another study, or written before fingerprints existed) is never
 /// used.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
