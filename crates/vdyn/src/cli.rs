@@ -82,6 +82,18 @@ pub struct SimOpts {
     pub max_hours: f64,
 }
 
+/// A whole number, also written in scientific notation (`1e9`), with a message that says
+/// what is expected.
+pub fn whole<T: TryFrom<u64>>(s: &str) -> Result<T, String> {
+    let t = s.trim();
+    let n = t.parse::<u64>().ok().or_else(|| {
+        let x: f64 = t.parse().ok()?;
+        (x.fract() == 0.0 && (0.0..=u64::MAX as f64).contains(&x)).then_some(x as u64)
+    });
+    let n = n.ok_or_else(|| format!("expected a whole number ≥ 0 (e.g. 20 or 1e6), got `{s}`"))?;
+    T::try_from(n).map_err(|_| format!("{n} is too large for this setting"))
+}
+
 /// Default of `--max-hours`.
 pub const MAX_HOURS: f64 = 24.0;
 
@@ -132,13 +144,13 @@ pub struct StudyArgs {
     )]
     pub speeds: Vec<f64>,
     /// Number of road seeds (realisations per class).
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = whole::<u64>)]
     pub seeds: u64,
     /// First road seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = whole::<u64>)]
     pub seed: u64,
     /// Batches per record for the batch-means standard error.
-    #[arg(long, default_value_t = vdyn_dlc::DEFAULT_BATCHES)]
+    #[arg(long, default_value_t = vdyn_dlc::DEFAULT_BATCHES, value_parser = whole::<usize>)]
     pub batches: usize,
     /// Reference (leaf) model of ΔDLC.
     #[arg(long, default_value = vdyn_study::LEAF_MODEL)]
@@ -150,13 +162,13 @@ pub struct StudyArgs {
     #[arg(long, value_delimiter = ',', default_value = "4,5,6")]
     pub axles: Vec<String>,
     /// Worker threads (default: one per CPU; never more than the scenarios to compute).
-    #[arg(long)]
+    #[arg(long, value_parser = whole::<usize>)]
     pub threads: Option<usize>,
     /// Discard previous results in the output directory.
     #[arg(long)]
     pub fresh: bool,
     /// Compute at most this many new scenarios, then write the tables (resume later).
-    #[arg(long)]
+    #[arg(long, value_parser = whole::<usize>)]
     pub limit: Option<usize>,
     /// Skip the plots.
     #[arg(long)]
@@ -185,13 +197,13 @@ pub struct SimulateArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub speed: f64,
     /// Road seed.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = whole::<u64>)]
     pub seed: u64,
     /// Output CSV file.
     #[arg(long, default_value = "run.csv")]
     pub out: PathBuf,
     /// Write every N-th step only.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = 1, value_parser = whole::<u64>)]
     pub every: u64,
     /// Road and record settings.
     #[command(flatten)]
@@ -253,10 +265,10 @@ pub struct BenchArgs {
     #[arg(long)]
     pub model: Option<String>,
     /// `derivatives` calls to time per model.
-    #[arg(long, default_value_t = 1_000_000)]
+    #[arg(long, default_value_t = 1_000_000, value_parser = whole::<u64>)]
     pub calls: u64,
     /// RK4 steps of a road run to time per model.
-    #[arg(long, default_value_t = 100_000)]
+    #[arg(long, default_value_t = 100_000, value_parser = whole::<u64>)]
     pub steps: u64,
     /// Refuse to start a bench estimated to take longer than this, hours.
     #[arg(long, default_value_t = MAX_HOURS, allow_negative_numbers = true)]

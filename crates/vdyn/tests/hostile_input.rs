@@ -119,9 +119,10 @@ fn work_beyond_memory_or_time_is_refused_before_it_starts() {
     let base = scratch("bounds");
     let out = |n: &str| base.join(n).to_str().unwrap().to_string();
     let quick = Duration::from_secs(20);
-    // A billion seeds: today it allocates until the kernel kills it.
+    // A billion seeds, as the issue typed them: today `1e9` is refused by the parser and
+    // 1000000000 allocates until the kernel kills the process.
     refused_quickly(
-        &["study", "--out", &out("seeds"), "--seeds", "1000000000"].map(String::from),
+        &["study", "--out", &out("seeds"), "--seeds", "1e9"].map(String::from),
         &[
             "1000000000 seed(s) make 1.08e11 scenarios",
             "of memory",
@@ -141,6 +142,11 @@ fn work_beyond_memory_or_time_is_refused_before_it_starts() {
     // A hundred thousand threads for two scenarios: never more threads than scenarios.
     let o = within(quick, &study(&out("threads"), &["--threads", "100000"]));
     assert!(o.status.success(), "{}", stderr(&o));
+    fails_with(
+        &["study", "--seeds", "2.5"],
+        2,
+        "expected a whole number ≥ 0 (e.g. 20 or 1e6), got `2.5`",
+    );
     fails_with(
         &study(&out("t0"), &["--threads", "0"])
             .iter()
