@@ -1,12 +1,17 @@
 //! The study configuration: what to simulate and how. Stored as `study.json`.
 
 use serde::{Deserialize, Serialize};
-use vdyn_road::{RoadClass, RoadSpec, TrackModel};
+use vdyn_road::{RoadClass, RoadError, RoadSpec, TrackModel};
 
 use crate::error::ConfigError;
-use crate::params::check_overrides;
+use crate::models::{check_model, model_axles};
+use crate::num::{sig, Num};
+use crate::params::{check_overrides, Override};
 use crate::simulate::{Integrator, RunawayLimit, SimSettings};
+use crate::values::{no_duplicates, positive};
 
+/// Version of vdyn, recorded in every `study.json`.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The paper's leaf-spring vehicle (the ΔDLC reference).
 pub const LEAF_MODEL: &str = "tractor_semitrailer_leaf";
 /// The paper's air-spring vehicle.
@@ -24,15 +29,6 @@ pub const DEFAULT_RAMP_S: f64 = 2.0;
 /// Default discarded transient (s): at least 6 decay times `1/(ζω)` of the slowest mode of
 /// either semi-trailer variant (trailer roll: 4.8 s leaf, 4.5 s air).
 pub const DEFAULT_TRANSIENT_S: f64 = 30.0;
-/// Default runaway bound on a length coordinate's distance from equilibrium (m). Coordinates
-/// are absolute, and on the roughest roads the whole vehicle follows long road undulations by
-/// decimetres, so the bound is wide: it catches a vehicle thrown off the road, not a rough ride.
-pub const DEFAULT_RUNAWAY: f64 = 5.0;
-/// Default runaway bound on an angle coordinate's distance from equilibrium (rad): the
-/// kinematics use `sin` of body angles and treat the tire contact as vertical, a reading that
-/// holds to about 4 % at 0.5 rad and not beyond.
-pub const DEFAULT_RUNAWAY_ANGLE: f64 = 0.5;
-
 /// How the right wheel path relates to the left one.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "snake_case")]
@@ -57,34 +53,6 @@ impl Tracks {
             Tracks::Independent => TrackModel::Independent,
             Tracks::Isotropic { track_width_m } => TrackModel::Isotropic { track_width_m },
         }
-    }
-}
-
-/// A parameter override `name = value`, applied to every model that has the parameter.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Override {
-    /// Parameter name, as in the specs.
-    pub name: String,
-    /// New value, in the spec's unit.
-    pub value: f64,
-}
-
-impl std::str::FromStr for Override {
-    type Err = ConfigError;
-
-    /// Parses `name=value`.
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        let bad = || ConfigError::BadOverride(s.to_string());
-        let (name, value) = s.split_once('=').ok_or_else(bad)?;
-        let name = name.trim();
-        let value: f64 = value.trim().parse().map_err(|_| bad())?;
-        if name.is_empty() || !value.is_finite() {
-            return Err(bad());
-        }
-        Ok(Override {
-            name: name.to_string(),
-            value,
-        })
     }
 }
 
@@ -158,7 +126,7 @@ impl Default for StudyConfig {
             leaf_model: LEAF_MODEL.into(),
             air_model: AIR_MODEL.into(),
             compare_axles: ["4", "5", "6"].map(String::from).to_vec(),
-            version: crate::VERSION.into(),
+            version: VERSION.into(),
         }
     }
 }
@@ -167,51 +135,6 @@ impl Default for StudyConfig {
 pub fn parse_road(s: &str) -> Result<RoadClass, ConfigError> {
     s.parse()
         .map_err(|_| ConfigError::UnknownRoad(s.to_string()))
-}
-
-/// Check that a model name is compiled in.
-pub fn check_model(name: &str) -> Result<(), ConfigError> {
-    if vdyn_kernels::MODEL_NAMES.contains(&name) {
-        Ok(())
-    } else {
-        Err(ConfigError::UnknownModel {
-            name: name.to_string(),
-            known: vdyn_kernels::MODEL_NAMES.join(", "),
-        })
-    }
-}
-
-/// `Ok(v)` when `v` is finite and positive.
-pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, ConfigError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(ConfigError::NotPositive { what, value })
-    }
-}
-
-/// `Ok(v)` when `v` is finite and not negative.
-pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64, ConfigError> {
-    if value.is_finite() && value >= 0.0 {
-        Ok(value)
-    } else {
-        Err(ConfigError::Negative { what, value })
-    }
-}
-
-fn no_duplicates<T: PartialEq + std::fmt::Display>(
-    what: &'static str,
-    items: &[T],
-) -> Result<(), ConfigError> {
-    for (i, a) in items.iter().enumerate() {
-        if items[..i].contains(a) {
-            return Err(ConfigError::Duplicate {
-                what,
-                value: a.to_string(),
-            });
-        }
-    }
-    Ok(())
 }
 
 impl StudyConfig {
@@ -235,34 +158,55 @@ impl StudyConfig {
             return Err(ConfigError::Empty("speeds"));
         }
         for &v in &self.speeds_kmh {
-            positive("speed (km/h)", v)?;
+            positive("speed (--speeds, km/h)", v)?;
         }
         no_duplicates("speed", &self.speeds_kmh)?;
         if self.seeds.is_empty() {
             return Err(ConfigError::Empty("seeds"));
         }
         no_duplicates("seed", &self.seeds)?;
-        positive("road length (m)", self.length_m)?;
+        positive("road length (--length, m)", self.length_m)?;
         if let Tracks::Isotropic { track_width_m } = self.tracks {
-            positive("track width (m)", track_width_m)?;
+            positive("track width (--track-width, m)", track_width_m)?;
         }
         // The road generator checks the band, spacing and length against each other.
-        self.road_spec(RoadClass::A, self.seeds[0]).sampling()?;
+        self.road_spec(RoadClass::A, self.seeds[0])
+            .sampling()
+            .map_err(|e| match e {
+                RoadError::TooManySamples { samples } => ConfigError::Inconsistent(format!(
+                    "a {} m road sampled every {} m or finer needs {} profile samples per track, more than the limit {} (2^24, {} MB per track): use --length {} or shorter",
+                    Num(self.length_m),
+                    Num(self.dx_m),
+                    Num(sig(samples, 3)),
+                    vdyn_road::MAX_SAMPLES,
+                    vdyn_road::MAX_SAMPLES * 16 / 1_000_000,
+                    Num((vdyn_road::MAX_SAMPLES as f64 * self.dx_m).floor())
+                )),
+                e => e.into(),
+            })?;
         if self.batches < 2 {
             return Err(ConfigError::Inconsistent(format!(
                 "at least 2 batches are needed for a standard error, got {}",
                 self.batches
             )));
         }
-        self.runaway_limit.validate()?;
+        // The timing settings before the speeds, so that their errors name no speed.
+        self.settings(self.speeds_kmh[0]).validate_timing()?;
         if self.ramp_s > self.transient_s {
             return Err(ConfigError::Inconsistent(format!(
-                "the road fade-in ({} s) must end within the discarded transient ({} s)",
-                self.ramp_s, self.transient_s
+                "the road fade-in (--ramp {} s) must end within the discarded transient (--transient {} s)",
+                Num(self.ramp_s),
+                Num(self.transient_s)
             )));
         }
         for &v in &self.speeds_kmh {
-            self.sim_settings(v)?.validate()?;
+            self.sim_settings(v).map_err(|e| {
+                ConfigError::Inconsistent(format!(
+                    "at {} km/h (a record drives the {} m road once): {e}",
+                    Num(v),
+                    Num(self.length_m)
+                ))
+            })?;
             let n = self.record_steps(v);
             if n < 2 * self.batches as u64 {
                 return Err(ConfigError::Inconsistent(format!(
@@ -276,7 +220,7 @@ impl StudyConfig {
         if self.has_pair() {
             for a in &self.compare_axles {
                 for m in [&self.leaf_model, &self.air_model] {
-                    if !crate::scenario::model_axles(m)?.iter().any(|x| x == a) {
+                    if !model_axles(m)?.iter().any(|x| x == a) {
                         return Err(ConfigError::Inconsistent(format!(
                             "model `{m}` has no axle `{a}` to compare"
                         )));
@@ -319,16 +263,31 @@ impl StudyConfig {
 
     /// Simulation settings of one scenario at `speed_kmh`.
     pub fn sim_settings(&self, speed_kmh: f64) -> Result<SimSettings, ConfigError> {
-        let s = SimSettings {
+        let s = self.settings(speed_kmh);
+        s.validate()?;
+        Ok(s)
+    }
+
+    /// Simulation settings at `speed_kmh`, unchecked.
+    fn settings(&self, speed_kmh: f64) -> SimSettings {
+        SimSettings {
             dt: self.dt_s,
             integrator: self.integrator,
             ramp_s: self.ramp_s,
             transient_s: self.transient_s,
             record_s: self.record_s(speed_kmh),
             runaway_limit: self.runaway_limit,
-        };
-        s.validate()?;
-        Ok(s)
+        }
+    }
+
+    /// The configuration's fingerprint: FNV-1a (64 bit) of its JSON form, as 16 hex digits.
+    /// Every journal line carries it, so a line of another configuration is recognised.
+    pub fn fingerprint(&self) -> String {
+        let text = serde_json::to_string(self).unwrap_or_default();
+        let hash = text.bytes().fold(0xcbf2_9ce4_8422_2325_u64, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+        });
+        format!("{hash:016x}")
     }
 
     /// The first setting in which `other` differs from `self`: `(name, self's value,

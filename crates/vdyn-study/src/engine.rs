@@ -1,31 +1,33 @@
 //! The study engine: every missing scenario in parallel, each written to the journal as
 //! soon as it is done, so an interrupted study resumes where it stopped.
 //!
-//! Files in the study directory: `study.json` (the configuration; resuming with a different
-//! one is an error) and `scenarios.jsonl` (one line per finished or failed scenario, in
-//! completion order). Results are always re-read from the journal and put in the canonical
-//! scenario order, so they are bit-identical whatever the thread count or interruption
-//! history: each scenario is computed by one thread alone, from its key and the
-//! configuration only.
+//! Files in the study directory ([`StudyDir`], held exclusively for the run): `study.json`
+//! (the configuration; resuming with a different one is an error) and `scenarios.jsonl`
+//! (one line per finished or failed scenario, in completion order, each with the
+//! configuration's fingerprint: lines of another configuration are ignored and counted).
+//! Results are always re-read from the journal and put in the canonical scenario order, so
+//! they are bit-identical whatever the thread count or interruption history: each scenario
+//! is computed by one thread alone, from its key and the configuration only.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 use rayon::prelude::*;
 
+use crate::budget::{self, Estimate};
 use crate::config::StudyConfig;
-use crate::error::{SimError, StudyError};
-use crate::journal::{self, Journal};
+use crate::dir::StudyDir;
+use crate::error::StudyError;
+use crate::journal::{self, Journal, Loaded};
+use crate::key::ScenarioKey;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
-use crate::scenario::{run_scenario, scenarios, ScenarioKey};
-use crate::simulate::Integrator;
+use crate::scenario::scenarios;
+use crate::stability::check_rk4_steps;
+use crate::verdict::run_and_classify;
 
-/// Name of the configuration file in a study directory.
-pub const STUDY_FILE: &str = "study.json";
-/// Name of the journal in a study directory.
-pub const JOURNAL_FILE: &str = "scenarios.jsonl";
+pub use crate::dir::{JOURNAL_FILE, STUDY_FILE};
 
 /// How to run a study.
 #[derive(Debug, Default)]
@@ -38,10 +40,14 @@ pub struct RunOptions<'a> {
     pub limit: Option<usize>,
     /// Set to stop starting new scenarios (running ones finish and are written).
     pub cancel: Option<&'a AtomicBool>,
+    /// Refuse to start when the estimated wall time is longer, s (`None`: no limit).
+    pub max_wall_s: Option<f64>,
 }
 
 /// Observer of a running study (called from worker threads).
 pub trait Progress: Sync {
+    /// Before the work starts: the estimated cost of the scenarios to compute.
+    fn estimated(&self, _estimate: &Estimate) {}
     /// Before the work starts: scenarios in total, and how many are already done.
     fn start(&self, _total: usize, _done: usize) {}
     /// A scenario finished (`error` is `None` on success).
@@ -71,6 +77,9 @@ pub struct Outcome {
     pub reused: usize,
     /// Journal lines that were ignored (unreadable, or an unterminated last line).
     pub ignored_lines: usize,
+    /// Journal lines of another configuration (another fingerprint, or none), ignored:
+    /// their scenarios were computed from this configuration.
+    pub foreign_lines: usize,
 }
 
 impl Outcome {
@@ -80,73 +89,74 @@ impl Outcome {
     }
 }
 
-/// Write `study.json`, or check that the stored one equals `config`.
-fn prepare_dir(dir: &Path, config: &StudyConfig, fresh: bool) -> Result<(), StudyError> {
-    std::fs::create_dir_all(dir).map_err(|e| StudyError::io(dir, e))?;
-    let study = dir.join(STUDY_FILE);
-    let journal = dir.join(JOURNAL_FILE);
-    if fresh {
-        for f in [&study, &journal] {
-            match std::fs::remove_file(f) {
-                Ok(()) => {}
-                Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
-                Err(e) => return Err(StudyError::io(f, e)),
-            }
-        }
-    }
-    match std::fs::read_to_string(&study) {
-        Ok(text) => {
-            let stored: StudyConfig =
-                serde_json::from_str(&text).map_err(|e| StudyError::BadStudyFile {
-                    path: study.clone(),
-                    reason: e.to_string(),
-                })?;
-            if let Some((setting, stored, requested)) = stored.first_difference(config) {
-                return Err(StudyError::Mismatch {
-                    dir: dir.to_path_buf(),
-                    setting,
-                    stored,
-                    requested,
-                });
-            }
-            Ok(())
-        }
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-            if journal.exists() {
-                // A journal without its configuration cannot be trusted.
-                std::fs::remove_file(&journal).map_err(|e| StudyError::io(&journal, e))?;
-            }
-            let text = serde_json::to_string_pretty(config)
-                .map_err(|e| StudyError::io(&study, std::io::Error::other(e)))?;
-            std::fs::write(&study, text + "\n").map_err(|e| StudyError::io(&study, e))
-        }
-        Err(e) => Err(StudyError::io(&study, e)),
+/// Whether `dir` holds a study, and if so, that it is the study `config`.
+fn stored_study(dir: &StudyDir, config: &StudyConfig) -> Result<bool, StudyError> {
+    let path = dir.file(STUDY_FILE);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(text) => text,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+        Err(e) => return Err(StudyError::io(&path, e)),
+    };
+    let stored: StudyConfig =
+        serde_json::from_str(&text).map_err(|e| StudyError::BadStudyFile {
+            path: path.clone(),
+            reason: e.to_string(),
+        })?;
+    match stored.first_difference(config) {
+        Some((setting, stored, requested)) => Err(StudyError::Mismatch {
+            dir: dir.path().to_path_buf(),
+            setting,
+            stored,
+            requested,
+        }),
+        None => Ok(true),
     }
 }
 
+/// Start the study `config` in `dir` from nothing: the journal goes first (a journal
+/// without its configuration is never read), then `study.json` is replaced atomically.
+fn start_over(dir: &StudyDir, config: &StudyConfig) -> Result<(), StudyError> {
+    dir.remove(JOURNAL_FILE)?;
+    let text = serde_json::to_string_pretty(config)
+        .map_err(|e| StudyError::io(dir.file(STUDY_FILE), std::io::Error::other(e)))?;
+    dir.write(STUDY_FILE, (text + "\n").as_bytes())?;
+    Ok(())
+}
+
 /// The journal's lines by scenario id (first line wins).
-fn load_done(path: &Path) -> Result<(HashMap<String, JournalLine>, usize), StudyError> {
-    let loaded = journal::read(path)?;
-    let ignored = loaded.unreadable + usize::from(loaded.truncated_tail);
+fn by_id(loaded: Loaded) -> HashMap<String, JournalLine> {
     let mut done = HashMap::new();
     for l in loaded.lines {
         done.entry(l.key().id()).or_insert(l);
     }
-    Ok((done, ignored))
+    done
 }
 
-/// Run (or resume) the study `config` in `dir`.
+/// Run (or resume) the study `config` in `dir`. Nothing in `dir` changes before the
+/// configuration is validated (the RK4 step against every model's stability limit
+/// included), compared with the stored one, and the work it asks for is estimated and
+/// found to fit in memory and in `opts.max_wall_s` ([`budget`]).
 pub fn run(
-    dir: &Path,
+    dir: &StudyDir,
     config: &StudyConfig,
     opts: &RunOptions<'_>,
     progress: &dyn Progress,
 ) -> Result<Outcome, StudyError> {
     let mut config = config.clone();
     config.validate()?;
-    prepare_dir(dir, &config, opts.fresh)?;
-    let journal_path = dir.join(JOURNAL_FILE);
-    let (done, ignored_lines) = load_done(&journal_path)?;
+    check_rk4_steps(&config)?;
+    let fingerprint = config.fingerprint();
+    let journal_path = dir.file(JOURNAL_FILE);
+    let resumable = !opts.fresh && stored_study(dir, &config)?;
+    let loaded = if resumable {
+        journal::read(&journal_path, &fingerprint)?
+    } else {
+        Loaded::default()
+    };
+    let ignored_lines = loaded.unreadable + usize::from(loaded.truncated_tail);
+    let foreign_lines = loaded.foreign;
+    let (complete_len, truncated_tail) = (loaded.complete_len, loaded.truncated_tail);
+    let done = by_id(loaded);
     let all = scenarios(&config);
     let mut missing: Vec<&ScenarioKey> =
         all.iter().filter(|k| !done.contains_key(&k.id())).collect();
@@ -154,8 +164,17 @@ pub fn run(
     if let Some(n) = opts.limit {
         missing.truncate(n);
     }
+    let threads = opts.threads.unwrap_or_else(rayon::current_num_threads);
+    let estimate = budget::study_estimate(&config, &missing, threads)?;
+    budget::check(&estimate, Some(dir.path()), opts.max_wall_s)?;
+    progress.estimated(&estimate);
+    if !resumable {
+        start_over(dir, &config)?;
+    } else if truncated_tail {
+        journal::cut_tail(&journal_path, complete_len)?;
+    }
     progress.start(reused + missing.len(), reused);
-    let journal = Journal::open(&journal_path)?;
+    let journal = Journal::open(&journal_path, &fingerprint)?;
     let write_error: Mutex<Option<StudyError>> = Mutex::new(None);
     let stop = AtomicBool::new(false);
     let computed = AtomicUsize::new(0);
@@ -165,10 +184,7 @@ pub fn run(
             if cancelled || stop.load(Ordering::SeqCst) {
                 return;
             }
-            let line = match run_scenario(&config, key) {
-                Ok(r) => JournalLine::Done(r),
-                Err(e) => failure_record(&config, key, &e.source),
-            };
+            let line = run_and_classify(&config, key);
             if let Err(e) = journal.append(&line) {
                 stop.store(true, Ordering::SeqCst);
                 let mut slot = write_error
@@ -186,11 +202,12 @@ pub fn run(
         });
     };
     match opts.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
+        // No more threads than scenarios: the results do not depend on the count.
+        Some(_) => rayon::ThreadPoolBuilder::new()
+            .num_threads(estimate.threads)
             .build()
             .map_err(|e| StudyError::ThreadPool {
-                threads: n,
+                threads: estimate.threads,
                 reason: e.to_string(),
             })?
             .install(work),
@@ -205,7 +222,7 @@ pub fn run(
     }
     // Re-read everything from the journal: the results do not depend on which run
     // computed them.
-    let (done, _) = load_done(&journal_path)?;
+    let done = by_id(journal::read(&journal_path, &fingerprint)?);
     let mut records = Vec::new();
     let mut failures = Vec::new();
     let mut still_missing = Vec::new();
@@ -217,7 +234,7 @@ pub fn run(
         }
     }
     Ok(Outcome {
-        dir: dir.to_path_buf(),
+        dir: dir.path().to_path_buf(),
         config,
         records,
         failures,
@@ -225,52 +242,6 @@ pub fn run(
         computed: computed.into_inner(),
         reused,
         ignored_lines,
+        foreign_lines,
     })
-}
-
-/// The journal line of a failed scenario. A run that passed a runaway bound is repeated with a
-/// four times finer RK4 step (or DP45 tolerances a hundred times tighter). If that run leaves
-/// the bounds too, the vehicle really left the model's range: a result of the scenario, not a
-/// failure. If it stays in range (near a bound the rough-road dynamics are sensitive), its
-/// record is the scenario's result, marked as refined. Any other outcome is a failure.
-fn failure_record(config: &StudyConfig, key: &ScenarioKey, error: &SimError) -> JournalLine {
-    let failed = |error: String, out_of_range| {
-        JournalLine::Failed(FailureRecord {
-            key: key.clone(),
-            error,
-            out_of_range,
-        })
-    };
-    if !matches!(error, SimError::Runaway { .. }) {
-        return failed(error.to_string(), false);
-    }
-    let mut finer = config.clone();
-    finer.integrator = match config.integrator {
-        Integrator::Rk4 => {
-            finer.dt_s = config.dt_s / 4.0;
-            Integrator::Rk4
-        }
-        Integrator::Dp45 { rtol, atol } => Integrator::Dp45 {
-            rtol: rtol / 100.0,
-            atol: atol / 100.0,
-        },
-    };
-    match run_scenario(&finer, key) {
-        Ok(mut record) => {
-            record.refined = Some(format!(
-                "{error}; recomputed with a finer step ({}), which stays in range",
-                step_label(&finer)
-            ));
-            JournalLine::Done(record)
-        }
-        Err(e) if matches!(*e.source, SimError::Runaway { .. }) => failed(error.to_string(), true),
-        Err(e) => failed(format!("{error}; with a finer step: {}", e.source), false),
-    }
-}
-
-fn step_label(c: &StudyConfig) -> String {
-    match c.integrator {
-        Integrator::Rk4 => format!("RK4, dt = {} ms", c.dt_s * 1e3),
-        Integrator::Dp45 { rtol, .. } => format!("DP45, rtol = {rtol:e}"),
-    }
 }

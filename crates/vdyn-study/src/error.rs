@@ -4,7 +4,9 @@ use std::path::PathBuf;
 
 use thiserror::Error;
 
-use crate::ScenarioKey;
+use crate::holder::Holder;
+use crate::key::ScenarioKey;
+use crate::num::Num;
 
 /// An invalid study or simulation setting. Every message names the setting.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -29,17 +31,46 @@ pub enum ConfigError {
         models: String,
     },
     /// A parameter override that a model refused.
-    #[error("cannot set `{name}` = {value} in model `{model}`: {reason}")]
+    #[error("cannot set `{name}` = {value} in model `{model}` (spec default {default}): {reason}")]
     BadParam {
         /// Model name.
         model: String,
         /// Parameter name.
         name: String,
-        /// Requested value.
-        value: f64,
+        /// Requested value, with the spec's unit.
+        value: String,
+        /// The spec default, with its unit.
+        default: String,
         /// Why the model refused it.
         reason: String,
     },
+    /// An RK4 step beyond the stability limit of the linearised model.
+    #[error(
+        "RK4 with dt = {} s is unstable for model `{model}`: its fastest mode ({mode}) needs dt ≤ {} s (RK4's stability limit |1 + z + z²/2 + z³/6 + z⁴/24| ≤ 1, z = λ·dt, at the static equilibrium){}. Use --dt {} or smaller{hint}",
+        Num(*dt),
+        Num(*max_step_s),
+        if *unstable_modes > 1 { format!("; {unstable_modes} modes are unstable at this step") } else { String::new() },
+        Num(*suggested_s)
+    )]
+    UnstableStep {
+        /// Model name.
+        model: String,
+        /// The step asked for, s.
+        dt: f64,
+        /// The largest stable step, s.
+        max_step_s: f64,
+        /// The mode that sets it: dominant coordinates, frequency, damping.
+        mode: String,
+        /// How many modes the step integrates unstably.
+        unstable_modes: usize,
+        /// A round step with a margin below the limit, s.
+        suggested_s: f64,
+        /// What else to check (suspicious overrides, the limit with the spec defaults).
+        hint: String,
+    },
+    /// The run needs more memory or time than it may use (the message gives the estimate).
+    #[error("{0}")]
+    OverBudget(String),
     /// A `name=value` override that does not parse.
     #[error("bad parameter override `{0}`: expected name=value with a finite number")]
     BadOverride(String),
@@ -168,6 +199,40 @@ pub enum StudyError {
         path: PathBuf,
         /// The system error.
         source: std::io::Error,
+    },
+    /// A file could not be replaced; the previous version, if any, is unchanged.
+    #[error(
+        "cannot write {}: {source}; the previous version of the file, if any, is unchanged (free space or fix the permissions, then run the same command again: finished scenarios are kept)",
+        path.display()
+    )]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The system error.
+        source: std::io::Error,
+    },
+    /// Another run holds the study directory.
+    #[error(
+        "the study directory {} is in use by another vdyn run ({}); a second run into it, --fresh included, is refused. Wait for that run to end{}, or use another output directory",
+        dir.display(),
+        holder.as_ref().map_or_else(|| "it has not written its details yet".to_string(), ToString::to_string),
+        holder.as_ref().map_or_else(String::new, |h| format!(" or stop it (kill {})", h.pid))
+    )]
+    Busy {
+        /// The study directory.
+        dir: PathBuf,
+        /// Who holds it, when it could be read.
+        holder: Option<Holder>,
+    },
+    /// The study directory's path names an existing file.
+    #[error(
+        "the study directory {} is an existing file, not a directory: give a directory path (created if missing), e.g. {}",
+        path.display(),
+        path.with_extension("study").display()
+    )]
+    NotADirectory {
+        /// The path.
+        path: PathBuf,
     },
     /// The output directory holds a study with a different configuration.
     #[error(

@@ -10,30 +10,42 @@
 //! - [`AxleMeter`]: per axle, the sum of its wheels' tire forces into
 //!   [`vdyn_dlc::BatchStats`] against the static axle load: DLC = std(F)/F_static with a
 //!   batch-means standard error, and the lift-off fraction.
+//! - [`StudyDir`]: the study directory, held exclusively by one run (a second run is
+//!   refused, naming the holder), every file in it replaced atomically.
 //! - [`engine::run`]: the missing scenarios in parallel (rayon), each appended to
-//!   `scenarios.jsonl` when done, so an interrupted study resumes; results re-read from the
-//!   journal in canonical order, bit-identical whatever the thread count.
+//!   `scenarios.jsonl` with the configuration's fingerprint when done, so an interrupted
+//!   study resumes; results re-read from the journal in canonical order, bit-identical
+//!   whatever the thread count.
 //! - [`delta_rows`] (paired ΔDLC, Eq. 24), [`dlc_rows`], [`write_tables`]: `dlc.csv`,
 //!   `delta_dlc.csv`, `report.md`.
 //!
 //! ```no_run
-//! use vdyn_study::{engine, write_tables, StudyConfig};
+//! use vdyn_study::{engine, write_tables, StudyConfig, StudyDir};
 //!
 //! let config = StudyConfig::default();
-//! let outcome = engine::run("out".as_ref(), &config, &Default::default(), &engine::Quiet)?;
-//! let tables = write_tables(&outcome)?;
+//! let dir = StudyDir::open("out")?;
+//! let outcome = engine::run(&dir, &config, &Default::default(), &engine::Quiet)?;
+//! let tables = write_tables(&dir, &outcome)?;
 //! # Ok::<(), vdyn_study::StudyError>(())
 //! ```
 #![warn(missing_docs)]
 
+pub mod atomic;
+pub mod budget;
 mod config;
 pub mod csv;
 mod delta;
+mod dir;
 pub mod engine;
 mod error;
+mod holder;
 pub mod journal;
+mod key;
+mod lock;
 mod meter;
 mod modal;
+mod models;
+mod num;
 mod output;
 mod params;
 mod record;
@@ -41,24 +53,41 @@ pub mod report;
 mod scenario;
 mod simulate;
 mod source;
+mod stability;
 mod trace;
+mod values;
+mod verdict;
 
 pub use config::{
-    check_model, parse_road, Override, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN,
-    DEFAULT_DT_S, DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_RUNAWAY, DEFAULT_RUNAWAY_ANGLE,
-    DEFAULT_TRANSIENT_S, LEAF_MODEL,
+    parse_road, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
+    DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL, VERSION,
 };
 pub use delta::{delta_rows, dlc_rows, uncertainty_method, DeltaRow, DlcRow};
+pub use dir::{StudyDir, JOURNAL_FILE, STUDY_FILE};
 pub use error::{ConfigError, ScenarioError, SimError, StudyError};
+pub use holder::Holder;
+pub use key::ScenarioKey;
+pub use lock::LOCK_FILE;
 pub use meter::{AxleMeter, AxleResult};
 pub use modal::{slowest_decay, Decay};
+pub use models::{check_model, model_axles};
+pub use num::{sig, Num};
 pub use output::{write_tables, Tables, MIN_TRANSIENT_DECAYS};
-pub use params::{build_params, check_overrides, has_param};
+pub use params::{
+    build_params, check_overrides, has_param, unusual_override, unusual_overrides, Override,
+};
 pub use record::{FailureRecord, JournalLine, ScenarioRecord};
-pub use scenario::{model_axles, road_input, run_scenario, run_with, scenarios, ScenarioKey};
-pub use simulate::{ramp, simulate, Integrator, Recorder, RunStats, RunawayLimit, SimSettings};
+pub use scenario::{road_input, run_scenario, run_with, scenarios};
+pub use simulate::{
+    ramp, simulate, Integrator, Recorder, RunStats, RunawayLimit, SimSettings, DEFAULT_RUNAWAY,
+    DEFAULT_RUNAWAY_ANGLE,
+};
 pub use source::{model_offsets, CosineBump, RoadSource, Sinusoid};
+pub use stability::{
+    check_rk4_step, check_rk4_steps, rk4_amplification, rk4_limit, rk4_max_step, round_step_below,
+    StepLimit,
+};
 pub use trace::{axle_force_trace, static_outputs, AxleTrace};
-
-/// Version of vdyn, recorded in every `study.json`.
-pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+pub use verdict::{
+    divergence, run_and_classify, step_label, Divergence, REFINEMENTS, SMOOTH_CROSSING,
+};

@@ -1,9 +1,40 @@
 //! Parameter overrides: `--set name=value`, applied to every model that has the parameter.
 
-use vdyn_model::Model;
+use serde::{Deserialize, Serialize};
+use vdyn_model::statics::StaticsError;
+use vdyn_model::{Model, ParamError};
 
-use crate::config::{check_model, Override};
 use crate::error::ConfigError;
+use crate::models::check_model;
+use crate::num::{sig, Num};
+
+/// A parameter override `name = value`, applied to every model that has the parameter.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Override {
+    /// Parameter name, as in the specs.
+    pub name: String,
+    /// New value, in the spec's unit.
+    pub value: f64,
+}
+
+impl std::str::FromStr for Override {
+    type Err = ConfigError;
+
+    /// Parses `name=value`.
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        let bad = || ConfigError::BadOverride(s.to_string());
+        let (name, value) = s.split_once('=').ok_or_else(bad)?;
+        let name = name.trim();
+        let value: f64 = value.trim().parse().map_err(|_| bad())?;
+        if name.is_empty() || !value.is_finite() {
+            return Err(bad());
+        }
+        Ok(Override {
+            name: name.to_string(),
+            value,
+        })
+    }
+}
 
 /// The default parameters of `M` with every override that `M` has applied, in order.
 /// Overrides of parameters `M` does not have are skipped (another model of the study has
@@ -15,12 +46,62 @@ pub fn build_params<M: Model>(overrides: &[Override]) -> Result<M::Params, Confi
             M::set_param(&mut p, &o.name, o.value).map_err(|e| ConfigError::BadParam {
                 model: M::NAME.to_string(),
                 name: o.name.clone(),
-                value: o.value,
-                reason: e.to_string(),
+                value: format!("{} {}", Num(o.value), unit::<M>(&o.name)),
+                default: M::get_param(&M::default_params(), &o.name)
+                    .map(|d| format!("{} {}", Num(d), unit::<M>(&o.name)))
+                    .unwrap_or_default(),
+                reason: refusal::<M>(&e),
             })?;
         }
     }
     Ok(p)
+}
+
+/// The spec's unit of parameter `name` of `M` (empty when it has none).
+fn unit<M: Model>(name: &str) -> &'static str {
+    M::param_info()
+        .iter()
+        .find(|i| i.name == name)
+        .map_or("", |i| i.unit)
+}
+
+/// Why `M` refused a value, with coordinates named rather than numbered.
+fn refusal<M: Model>(e: &ParamError) -> String {
+    match e {
+        ParamError::Statics(StaticsError::Singular { coordinate }) => format!(
+            "with it the statics fail: the stiffness matrix is singular where the elimination reached coordinate `{}` (with this value some coordinate has no usable stiffness path to the ground: a zero rate, or a rate so far from the others that they vanish beside it)",
+            M::coordinate_names().get(*coordinate).copied().unwrap_or("?")
+        ),
+        ParamError::Statics(StaticsError::NotFinite) => {
+            "with it the statics fail: the static forces overflow (they are not finite)".into()
+        }
+        ParamError::Statics(s) => format!("with it the statics fail: {s}"),
+        e => e.to_string(),
+    }
+}
+
+/// How far an override is from the spec default when it is suspicious (at least 100 times
+/// larger or smaller, or of the other sign): `` `mA_t` = 0.75 kg is 0.001 × its spec default
+/// 750 kg``. A unit slip (tonnes for kilograms, kN for N) shows this way.
+pub fn unusual_override<M: Model>(o: &Override) -> Option<String> {
+    let default = M::get_param(&M::default_params(), &o.name)?;
+    let ratio = o.value / default;
+    if default == 0.0 || !ratio.is_finite() || (0.01..=100.0).contains(&ratio) {
+        return None;
+    }
+    let unit = unit::<M>(&o.name);
+    Some(format!(
+        "`{}` = {} {unit} is {} × its spec default {} {unit}",
+        o.name,
+        Num(o.value),
+        Num(sig(ratio, 3)),
+        Num(default)
+    ))
+}
+
+/// [`unusual_override`] of every override `M` has.
+pub fn unusual_overrides<M: Model>(overrides: &[Override]) -> Vec<String> {
+    overrides.iter().filter_map(unusual_override::<M>).collect()
 }
 
 /// True when model `M` has a parameter called `name`.

@@ -2,8 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::key::ScenarioKey;
 use crate::meter::AxleResult;
-use crate::scenario::ScenarioKey;
 
 /// The results of one finished scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -59,4 +59,18 @@ impl JournalLine {
             JournalLine::Failed(f) => &f.key,
         }
     }
+}
+
+/// One line of the journal as stored: the fingerprint of the configuration that computed it
+/// (`StudyConfig::fingerprint`) and the line. A line whose fingerprint is not the
+/// study's own (copied from another study, or written before fingerprints existed) is never
+/// used.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JournalEntry {
+    /// Fingerprint of the configuration that computed the line.
+    #[serde(default)]
+    pub config: Option<String>,
+    /// The line.
+    #[serde(flatten)]
+    pub line: JournalLine,
 }

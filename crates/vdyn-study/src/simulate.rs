@@ -14,9 +14,22 @@ use serde::{Deserialize, Serialize};
 use vdyn_integrate::{DormandPrince45, IntegrateError, Options, Rk4};
 use vdyn_model::{Model, Vector};
 
-use crate::config::{non_negative, positive};
 use crate::error::{ConfigError, SimError};
+use crate::num::Num;
 use crate::source::RoadSource;
+use crate::values::{non_negative, positive};
+
+/// Default runaway bound on a length coordinate's distance from equilibrium (m). Coordinates
+/// are absolute, and on the roughest roads the whole vehicle follows long road undulations by
+/// decimetres, so the bound is wide: it catches a vehicle thrown off the road, not a rough ride.
+pub const DEFAULT_RUNAWAY: f64 = 5.0;
+/// Default runaway bound on an angle coordinate's distance from equilibrium (rad): the
+/// kinematics use `sin` of body angles and treat the tire contact as vertical, a reading that
+/// holds to about 4 % at 0.5 rad and not beyond.
+pub const DEFAULT_RUNAWAY_ANGLE: f64 = 0.5;
+
+/// Most steps of one run: step times `k·dt` are exact up to 2^53.
+pub const MAX_STEPS: f64 = 9_007_199_254_740_992.0;
 
 /// The time integrator.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, Default)]
@@ -64,8 +77,8 @@ pub struct RunawayLimit {
 impl Default for RunawayLimit {
     fn default() -> Self {
         RunawayLimit {
-            length_m: crate::config::DEFAULT_RUNAWAY,
-            angle_rad: crate::config::DEFAULT_RUNAWAY_ANGLE,
+            length_m: DEFAULT_RUNAWAY,
+            angle_rad: DEFAULT_RUNAWAY_ANGLE,
         }
     }
 }
@@ -73,8 +86,8 @@ impl Default for RunawayLimit {
 impl RunawayLimit {
     /// Check that both bounds are positive.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("runaway bound (m)", self.length_m)?;
-        positive("runaway bound (rad)", self.angle_rad)?;
+        positive("runaway bound (--runaway, m)", self.length_m)?;
+        positive("runaway bound (--runaway-angle, rad)", self.angle_rad)?;
         Ok(())
     }
 
@@ -89,21 +102,46 @@ impl RunawayLimit {
 }
 
 impl SimSettings {
+    /// Check the settings that do not depend on the record: step, fade-in, transient,
+    /// runaway bounds, DP45 tolerances.
+    pub fn validate_timing(&self) -> Result<(), ConfigError> {
+        positive("time step (--dt, s)", self.dt)?;
+        non_negative("road fade-in (--ramp, s)", self.ramp_s)?;
+        non_negative("discarded transient (--transient, s)", self.transient_s)?;
+        self.runaway_limit.validate()?;
+        if let Integrator::Dp45 { rtol, atol } = self.integrator {
+            Options::with_tolerances(rtol, atol)
+                .validate()
+                .map_err(|e| {
+                    ConfigError::Inconsistent(format!(
+                        "DP45 tolerances --rtol {} --atol {}: {e} (both must be positive, e.g. --rtol 1e-6 --atol 1e-9)",
+                        Num(rtol),
+                        Num(atol)
+                    ))
+                })?;
+        }
+        Ok(())
+    }
+
     /// Check the settings.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        positive("time step dt (s)", self.dt)?;
-        non_negative("road fade-in time (s)", self.ramp_s)?;
-        non_negative("transient (s)", self.transient_s)?;
+        self.validate_timing()?;
         positive("recorded time (s)", self.record_s)?;
-        self.runaway_limit.validate()?;
-        if self.record_steps() == 0 {
+        let steps = (self.transient_s + self.record_s) / self.dt;
+        if steps > MAX_STEPS {
             return Err(ConfigError::Inconsistent(format!(
-                "the recorded time {} s is shorter than one step {} s",
-                self.record_s, self.dt
+                "{} s of transient and record at dt = {} s make {} steps, more than a run can count exactly (2^53 ≈ 9e15): use a larger step or a shorter run",
+                Num(self.transient_s),
+                Num(self.dt),
+                Num(steps)
             )));
         }
-        if let Integrator::Dp45 { rtol, atol } = self.integrator {
-            Options::with_tolerances(rtol, atol).validate()?;
+        if self.record_steps() == 0 {
+            return Err(ConfigError::Inconsistent(format!(
+                "the recorded time {} s is shorter than one step {} s: use a longer road or a smaller --dt",
+                Num(self.record_s),
+                Num(self.dt)
+            )));
         }
         Ok(())
     }

@@ -25,6 +25,22 @@ pub fn overrides(s: &SimOpts) -> Result<Vec<Override>, CliError> {
         .collect::<Result<Vec<Override>, _>>()?)
 }
 
+/// The wall-time limit of the flags, s.
+pub fn max_wall_s(s: &SimOpts) -> Result<f64, CliError> {
+    max_hours_s(s.max_hours)
+}
+
+/// `--max-hours` in seconds.
+pub fn max_hours_s(hours: f64) -> Result<f64, CliError> {
+    if hours.is_finite() && hours > 0.0 {
+        Ok(hours * 3600.0)
+    } else {
+        Err(CliError::Usage(format!(
+            "--max-hours must be a positive number of hours, got {hours}"
+        )))
+    }
+}
+
 /// Apply the integration flags to `c`.
 pub fn apply_sim(c: &mut StudyConfig, s: &SimOpts) -> Result<(), CliError> {
     c.dt_s = s.dt;

@@ -2,37 +2,13 @@
 //! parses; a tiny study writes every file without NaN; `simulate` and `bump` write their
 //! CSVs; a killed study resumes to the same files as a straight one.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-fn vdyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vdyn"))
-        .args(args)
-        .output()
-        .expect("run vdyn")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("vdyn-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn fails_with(args: &[&str], code: i32, needle: &str) {
-    let o = vdyn(args);
-    let err = stderr(&o);
-    assert_eq!(o.status.code(), Some(code), "vdyn {args:?}: {err}");
-    assert!(
-        err.contains(needle),
-        "vdyn {args:?}: `{err}` should contain `{needle}`"
-    );
-}
+use common::{fails_with, scratch, stderr, study_args, vdyn, SLOW};
 
 #[test]
 fn bad_input_is_named_and_exits_non_zero() {
@@ -54,12 +30,12 @@ fn bad_input_is_named_and_exits_non_zero() {
     fails_with(
         &["study", "--out", out, "--speeds", "-10"],
         1,
-        "speed (km/h) must be positive, got -10",
+        "speed (--speeds, km/h) must be positive, got -10",
     );
     fails_with(
         &["study", "--out", out, "--length", "0"],
         1,
-        "road length (m) must be positive, got 0",
+        "road length (--length, m) must be positive, got 0",
     );
     fails_with(
         &["study", "--out", out, "--set", "no_such=1"],
@@ -84,7 +60,7 @@ fn bad_input_is_named_and_exits_non_zero() {
             "-60",
         ],
         1,
-        "speed (km/h) must be positive, got -60",
+        "--speed must be positive, got -60 km/h",
     );
     fails_with(
         &[
@@ -112,7 +88,7 @@ fn bad_input_is_named_and_exits_non_zero() {
             "0",
         ],
         1,
-        "road length (m) must be positive, got 0",
+        "road length (--length, m) must be positive, got 0",
     );
     fails_with(
         &["bump", "--speeds", "10,-5"],
@@ -305,27 +281,8 @@ fn bump_runs_and_compares_with_measurements() {
 #[test]
 fn a_killed_study_resumes_to_the_same_files() {
     let base = scratch("kill");
-    let args = |out: &Path, threads: &str| -> Vec<String> {
-        [
-            "study",
-            "--roads",
-            "A,B,C,D",
-            "--speeds",
-            "20,30,40",
-            "--length",
-            "1000",
-            "--transient",
-            "5",
-            "--no-plots",
-            "--threads",
-            threads,
-            "--out",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .chain([out.to_str().unwrap().to_string()])
-        .collect()
-    };
+    let args =
+        |out: &Path, threads: &str| study_args(out, &[&SLOW[..], &["--threads", threads]].concat());
     let killed = base.join("killed");
     let mut child = Command::new(env!("CARGO_BIN_EXE_vdyn"))
         .args(args(&killed, "2"))
@@ -362,6 +319,11 @@ fn a_killed_study_resumes_to_the_same_files() {
     assert!(resumed.status.success(), "{}", stderr(&resumed));
     let msg = stderr(&resumed);
     assert!(msg.contains("from earlier runs"), "{msg}");
+    // The killed run could not release its lock: the rerun takes it over and says whose.
+    assert!(
+        msg.contains("took over the lock of a run that ended without releasing it (pid "),
+        "{msg}"
+    );
 
     let straight = base.join("straight");
     let o = Command::new(env!("CARGO_BIN_EXE_vdyn"))
