@@ -1,7 +1,7 @@
 //! Run-time choice of the lane type: the widest instruction set the CPU has.
 //!
 //! Code that runs in lanes implements [`LaneTask`]: one method generic over the lane type.
-//! [`run`] calls it with 8 lanes of AVX-512F, 4 lanes of AVX2 or the portable
+//! [`run`] calls it with 8 lanes of AVX-512F, 4 lanes of AVX2 or one lane of the portable
 //! [`Lanes`] reference, inside a `#[target_feature]` function so that the whole task
 //! (kernels are `#[inline(always)]`) is compiled for that instruction set. Every choice gives
 //! the same bits in every lane.
@@ -15,15 +15,14 @@ pub enum Isa {
     Avx512,
     /// 4 lanes, AVX2 and FMA.
     Avx2,
-    /// 4 lanes of portable code (no SIMD instructions required).
-    Portable,
-    /// 1 lane of portable code: the scalar reference.
+    /// 1 lane of portable code (no SIMD instructions required): the reference every lane
+    /// type equals, and the fallback on CPUs without AVX2.
     Single,
 }
 
 impl Isa {
     /// Every instruction set, widest first.
-    pub const ALL: [Isa; 4] = [Isa::Avx512, Isa::Avx2, Isa::Portable, Isa::Single];
+    pub const ALL: [Isa; 3] = [Isa::Avx512, Isa::Avx2, Isa::Single];
 
     /// The widest instruction set this CPU runs.
     pub fn best() -> Isa {
@@ -44,7 +43,7 @@ impl Isa {
             }
             #[cfg(not(target_arch = "x86_64"))]
             Isa::Avx512 | Isa::Avx2 => false,
-            Isa::Portable | Isa::Single => true,
+            Isa::Single => true,
         }
     }
 
@@ -52,17 +51,16 @@ impl Isa {
     pub fn lanes(self) -> usize {
         match self {
             Isa::Avx512 => 8,
-            Isa::Avx2 | Isa::Portable => 4,
+            Isa::Avx2 => 4,
             Isa::Single => 1,
         }
     }
 
-    /// Its name: `avx512`, `avx2`, `portable`, `single`.
+    /// Its name: `avx512`, `avx2`, `single`.
     pub fn name(self) -> &'static str {
         match self {
             Isa::Avx512 => "avx512",
             Isa::Avx2 => "avx2",
-            Isa::Portable => "portable",
             Isa::Single => "single",
         }
     }
@@ -94,8 +92,7 @@ pub fn run<T: LaneTask>(isa: Isa, task: T) -> T::Output {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the CPU supports AVX2 and FMA (checked above).
         Isa::Avx2 => unsafe { run_avx2(task) },
-        Isa::Single => task.run::<Lanes<1>>(),
-        _ => task.run::<Lanes<4>>(),
+        _ => task.run::<Lanes<1>>(),
     }
 }
 

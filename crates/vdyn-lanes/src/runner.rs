@@ -9,7 +9,8 @@
 //!
 //! One step of a lane from `t = k·dt`: a fused derivatives-and-outputs call at `(t, x)` (its
 //! outputs are those of the state reached by step `k`, shown to [`Job::observe`]), then the
-//! three further RK4 stages. After the step every component is checked in lanes against
+//! three further RK4 stages from one call site (the kernel is inlined twice per lane type,
+//! which keeps compile time and instruction cache small). After the step every component is checked in lanes against
 //! the job's limits; a lane past them, or not finite, ends with [`End::Left`].
 
 use core::ops::ControlFlow;
@@ -17,7 +18,6 @@ use core::ops::ControlFlow;
 use vdyn_model::{Array, LaneModel, Model, Real, Vector};
 
 use crate::dispatch::{run, Isa, LaneTask};
-use crate::rk4::{rk4_step, Stage};
 
 /// One run in a lane.
 pub trait Job<M: LaneModel> {
@@ -213,6 +213,7 @@ where
             };
             let t = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, Lane::t));
             let h = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.dt));
+            let half = R::from(0.5) * h;
             transpose_in::<M, R>(&st.u, &mut u);
             M::derivatives_outputs_in(t, &x, &u, v, &mut k1, &mut y);
 
@@ -268,19 +269,19 @@ where
                 }
             }
             transpose_in::<M, R>(&st.u, &mut u_end);
-            rk4_step(
-                |stage, ts, xs, dxs| {
-                    let us = match stage {
-                        Stage::Mid => &u_mid,
-                        Stage::End => &u_end,
-                    };
-                    M::derivatives_in(ts, xs, us, v, dxs)
-                },
-                t,
-                &mut x,
-                h,
-                &k1,
-            );
+            // RK4 from k1: one call site for the three further stages, so the kernel is
+            // inlined (and compiled for the instruction set) twice, not four times.
+            let h6 = h / R::from(6.0);
+            let mut next = x;
+            axpy(&mut next, h6, &k1);
+            let mut k = k1;
+            for (c, us, w) in [(half, &u_mid, 2.0), (half, &u_mid, 2.0), (h, &u_end, 1.0)] {
+                let mut stage_x = x;
+                axpy(&mut stage_x, c, &k);
+                M::derivatives_in(t + c, &stage_x, us, v, &mut k);
+                axpy(&mut next, h6 * R::from(w), &k);
+            }
+            x = next;
             for l in lanes.iter_mut().flatten() {
                 l.k += 1;
                 l.observed = false;
@@ -337,6 +338,14 @@ fn furthest<M: Model>(x: &M::State, reference: &M::State, limits: &M::State) -> 
         }
     }
     best
+}
+
+/// `y += a·x`, component by component (the operation order of `vdyn-integrate`'s RK4).
+#[inline(always)]
+fn axpy<R: Real, S: Array<R>>(y: &mut S, a: R, x: &S) {
+    for (y, &x) in y.as_mut().iter_mut().zip(x.as_ref()) {
+        *y = *y + a * x;
+    }
 }
 
 /// Lane inputs into vectors.
