@@ -14,7 +14,7 @@ use vdyn_spec::{
     Body, Diagnostic, ElementQty, ExprNode, Func, JointKind, PointDef, Pose, Ref, Span, Spec,
 };
 
-use crate::calculus::{partial, time_derivative};
+use crate::calculus::{partial, time_derivative, NotDifferentiable};
 use crate::ir::{Graph, Id, Leaf, Unary};
 use crate::laws::{self, LawInput, Mode};
 
@@ -138,17 +138,36 @@ pub struct System {
     pub hints: HashMap<Id, String>,
 }
 
+/// Stack of the thread assembly runs on: the lazily resolved kinematics recurse through the
+/// spec's expressions, as deep as `vdyn_spec::limits::MAX_KINEMATIC_DEPTH` allows.
+const ASSEMBLY_STACK_BYTES: usize = 256 << 20;
+
 /// Assemble the equations of motion of a validated spec.
 pub fn assemble(spec: &Spec) -> Result<System, Vec<Diagnostic>> {
-    let mut cx = Cx::new(spec);
-    cx.collect_coordinates();
-    let mut errors = Vec::new();
-    let sys = cx.build(&mut errors);
-    if errors.is_empty() {
-        Ok(sys)
-    } else {
-        Err(errors)
-    }
+    let run = || {
+        let mut cx = Cx::new(spec);
+        cx.collect_coordinates();
+        let mut errors = Vec::new();
+        let sys = cx.build(&mut errors);
+        if errors.is_empty() {
+            Ok(sys)
+        } else {
+            Err(errors)
+        }
+    };
+    std::thread::scope(|scope| {
+        let worker = std::thread::Builder::new()
+            .name("vdyn-assemble".into())
+            .stack_size(ASSEMBLY_STACK_BYTES)
+            .spawn_scoped(scope, run);
+        match worker {
+            Ok(handle) => handle
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+            // No thread to be had: assemble here, on the caller's stack.
+            Err(_) => run(),
+        }
+    })
 }
 
 /// Assembly context: lazily resolved kinematics with cycle detection.
@@ -169,8 +188,29 @@ struct Cx<'s> {
     hints: HashMap<Id, String>,
 }
 
-/// Cycle in the kinematics (a point or pose defined through itself).
-struct Cycle(Span);
+/// Why an expression could not be lowered.
+enum Fail {
+    /// A cycle in the kinematics (a point or pose defined through itself), at that entry.
+    Cycle(Span),
+    /// A `rate()`/`accel()` whose derivative is not available.
+    Derivative(NotDifferentiable),
+}
+
+impl Fail {
+    /// The diagnostic, at `at` unless the failure carries its own place.
+    fn diagnostic(self, at: Span, what: &str) -> Diagnostic {
+        match self {
+            Fail::Cycle(span) => Diagnostic::error(
+                span,
+                "kinematics defined through itself (a cycle of points, joints and poses)",
+            ),
+            Fail::Derivative(NotDifferentiable(why)) => Diagnostic::error(
+                at,
+                format!("{what}: cannot take the time derivative: {why}"),
+            ),
+        }
+    }
+}
 
 impl<'s> Cx<'s> {
     fn new(spec: &'s Spec) -> Self {
@@ -226,10 +266,10 @@ impl<'s> Cx<'s> {
         self.g.leaf(Leaf::Coord(k as u32))
     }
 
-    fn pose(&mut self, body: usize, pose: Pose) -> Result<Id, Cycle> {
+    fn pose(&mut self, body: usize, pose: Pose) -> Result<Id, Fail> {
         match self.poses.get(&(body, pose)) {
             Some(Some(id)) => return Ok(*id),
-            Some(None) => return Err(Cycle(self.spec.bodies[body].span)),
+            Some(None) => return Err(Fail::Cycle(self.spec.bodies[body].span)),
             None => {}
         }
         self.poses.insert((body, pose), None);
@@ -238,7 +278,7 @@ impl<'s> Cx<'s> {
         Ok(id)
     }
 
-    fn pose_uncached(&mut self, body: usize, pose: Pose) -> Result<Id, Cycle> {
+    fn pose_uncached(&mut self, body: usize, pose: Pose) -> Result<Id, Fail> {
         if let Some(&k) = self.dof.get(&(body, pose)) {
             return Ok(self.coord(k));
         }
@@ -317,7 +357,7 @@ impl<'s> Cx<'s> {
     }
 
     /// `x·sin(pitch) + y·sin(roll)` of a body.
-    fn on_body_offset(&mut self, body: usize, x: &ExprNode, y: &ExprNode) -> Result<Id, Cycle> {
+    fn on_body_offset(&mut self, body: usize, x: &ExprNode, y: &ExprNode) -> Result<Id, Fail> {
         let x = self.lower_params(x);
         let y = self.lower_params(y);
         let pitch = self.pose(body, Pose::Pitch)?;
@@ -329,10 +369,10 @@ impl<'s> Cx<'s> {
         Ok(self.g.add(a, b))
     }
 
-    fn point(&mut self, p: usize) -> Result<Id, Cycle> {
+    fn point(&mut self, p: usize) -> Result<Id, Fail> {
         match self.points.get(&p) {
             Some(Some(id)) => return Ok(*id),
-            Some(None) => return Err(Cycle(self.spec.points[p].span)),
+            Some(None) => return Err(Fail::Cycle(self.spec.points[p].span)),
             None => {}
         }
         self.points.insert(p, None);
@@ -371,7 +411,7 @@ impl<'s> Cx<'s> {
     }
 
     /// Lower an expression to IR. `rate()`/`accel()` use Vel/Acc leaves.
-    fn lower(&mut self, e: &ExprNode) -> Result<Id, Cycle> {
+    fn lower(&mut self, e: &ExprNode) -> Result<Id, Fail> {
         Ok(match e {
             ExprNode::Num(v) => self.g.constant(*v),
             ExprNode::Ref(r) => self.lower_ref(*r)?,
@@ -410,17 +450,17 @@ impl<'s> Cx<'s> {
                     Func::Sign => u(&mut self.g, Unary::Sign),
                     Func::Min => self.g.min(ids[0], ids[1]),
                     Func::Max => self.g.max(ids[0], ids[1]),
-                    Func::Rate => self.rate(ids[0], false),
+                    Func::Rate => self.rate(ids[0]).map_err(Fail::Derivative)?,
                     Func::Accel => {
-                        let r = self.rate(ids[0], false);
-                        self.rate(r, true)
+                        let r = self.rate(ids[0]).map_err(Fail::Derivative)?;
+                        self.rate(r).map_err(Fail::Derivative)?
                     }
                 }
             }
         })
     }
 
-    fn lower_ref(&mut self, r: Ref) -> Result<Id, Cycle> {
+    fn lower_ref(&mut self, r: Ref) -> Result<Id, Fail> {
         Ok(match r {
             Ref::Time => self.g.leaf(Leaf::Time),
             Ref::Param(i) => self.g.leaf(Leaf::Param(i as u32)),
@@ -428,38 +468,57 @@ impl<'s> Cx<'s> {
             Ref::Pose(b, pose) => self.pose(b, pose)?,
             Ref::HingeAngle(j) => self.coord(self.hinge[&j]),
             Ref::Road(r) => self.g.leaf(Leaf::Road(r as u32)),
-            Ref::Element(e, ElementQty::Force) => self.element_force[&e],
-            Ref::Element(e, ElementQty::Deflection) => self.element_deflection[&e],
+            // An element whose assembly failed has its error reported already.
+            Ref::Element(e, ElementQty::Force) => self
+                .element_force
+                .get(&e)
+                .copied()
+                .unwrap_or_else(|| self.g.constant(0.0)),
+            Ref::Element(e, ElementQty::Deflection) => self
+                .element_deflection
+                .get(&e)
+                .copied()
+                .unwrap_or_else(|| self.g.constant(0.0)),
             Ref::Element(e, ElementQty::Internal) => self.coord(self.internal[&e]),
         })
     }
 
-    /// Total time derivative. With `second`, velocity leaves advance to accelerations.
-    fn rate(&mut self, e: Id, second: bool) -> Id {
-        let r = time_derivative(&mut self.g, e, &|g, l| match l {
-            Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
-            Leaf::Vel(k) if second => Some(g.leaf(Leaf::Acc(k))),
-            Leaf::Road(r) => Some(g.leaf(Leaf::RoadRate(r))),
-            Leaf::Time => Some(g.constant(1.0)),
-            _ => None,
-        });
-        // The spec forbids what cannot be differentiated (varying exponents); a road rate's
-        // rate (road acceleration) is not an input: it is treated as zero.
-        r.unwrap_or_else(|_| self.g.constant(f64::NAN))
+    /// Total time derivative: coordinates advance to velocities, velocities to accelerations
+    /// (replaced by the solved ones in outputs), roads to their rates. A road's acceleration
+    /// and the accelerations' rates are not available: asking for them is an error.
+    fn rate(&mut self, e: Id) -> Result<Id, NotDifferentiable> {
+        let spec = self.spec;
+        let coords = &self.coords;
+        time_derivative(&mut self.g, e, &|g, l| {
+            match l {
+            Leaf::Coord(k) => Ok(Some(g.leaf(Leaf::Vel(k)))),
+            Leaf::Vel(k) => Ok(Some(g.leaf(Leaf::Acc(k)))),
+            Leaf::Road(r) => Ok(Some(g.leaf(Leaf::RoadRate(r)))),
+            Leaf::Time => Ok(Some(g.constant(1.0))),
+            Leaf::RoadRate(r) => Err(NotDifferentiable(format!(
+                "it needs the acceleration of road `{}`, which is not an input (only its height and rate are)",
+                spec.roads.get(r as usize).map_or("?", |r| r.name.as_str())
+            ))),
+            Leaf::Acc(k) => Err(NotDifferentiable(format!(
+                "it needs the rate of the acceleration of `{}` (a third derivative), which is not computed",
+                coords.get(k as usize).map_or("?", |c| c.name.as_str())
+            ))),
+            Leaf::Param(_) | Leaf::Ride(_) => Ok(None),
+        }
+        })
     }
 
     /// Generalized-force contributions `-f·∂gap/∂q_k` added into `q`.
-    fn add_virtual_work(&mut self, q: &mut [Id], gap: Id, f: Id) {
+    fn add_virtual_work(&mut self, q: &mut [Id], gap: Id, f: Id) -> Result<(), NotDifferentiable> {
         for (k, qk) in q.iter_mut().enumerate() {
-            let d = partial(&mut self.g, gap, Leaf::Coord(k as u32)).unwrap_or_else(|_| {
-                unreachable!("kinematic expressions are differentiable in the coordinates")
-            });
+            let d = partial(&mut self.g, gap, Leaf::Coord(k as u32))?;
             if self.g.as_const(d) == Some(0.0) {
                 continue;
             }
             let w = self.g.mul(f, d);
             *qk = self.g.sub(*qk, w);
         }
+        Ok(())
     }
 
     fn build(mut self, errors: &mut Vec<Diagnostic>) -> System {
@@ -473,18 +532,13 @@ impl<'s> Cx<'s> {
         let mut element_deflections = Vec::new();
         let mut wheels = Vec::new();
         let mut axles: Vec<String> = Vec::new();
-        // Inertias: (pose expression, inertia).
-        let mut inertias: Vec<(Id, Id)> = Vec::new();
+        // Inertias: (pose expression, the entry it comes from, inertia).
+        let mut inertias: Vec<(Id, Span, Id)> = Vec::new();
         let mut positive = Vec::new();
         let mut potential = zero;
 
-        let cycle = |errors: &mut Vec<Diagnostic>, Cycle(span): Cycle| {
-            errors.push(Diagnostic {
-                span: Some(span),
-                message: "kinematics defined through itself (a cycle of points, joints and poses)"
-                    .into(),
-                help: None,
-            });
+        let fail = |errors: &mut Vec<Diagnostic>, f: Fail, at: Span, what: &str| {
+            errors.push(f.diagnostic(at, what));
         };
 
         // Gravity and body inertias.
@@ -502,19 +556,23 @@ impl<'s> Cx<'s> {
                 m,
                 body.span,
             ));
+            let what = format!("body `{}`", body.name);
             let z = match self.pose(b, Pose::Z) {
                 Ok(z) => z,
-                Err(c) => {
-                    cycle(errors, c);
+                Err(f) => {
+                    fail(errors, f, body.span, &what);
                     continue;
                 }
             };
             let weight = self.g.mul(m, gravity);
             let pg = self.g.mul(weight, z);
             potential = self.g.add(potential, pg);
-            self.add_virtual_work(&mut forces, z, weight);
-            self.add_virtual_work(&mut static_forces, z, weight);
-            inertias.push((z, m));
+            for q in [&mut forces, &mut static_forces] {
+                if let Err(nd) = self.add_virtual_work(q, z, weight) {
+                    fail(errors, Fail::Derivative(nd), body.span, &what);
+                }
+            }
+            inertias.push((z, body.span, m));
             for (pose, inertia) in [(Pose::Pitch, pitch_inertia), (Pose::Roll, roll_inertia)] {
                 if let Some(i) = inertia {
                     let ival = self.lower_params(&i.node);
@@ -524,8 +582,8 @@ impl<'s> Cx<'s> {
                         body.span,
                     ));
                     match self.pose(b, pose) {
-                        Ok(p) => inertias.push((p, ival)),
-                        Err(c) => cycle(errors, c),
+                        Ok(p) => inertias.push((p, body.span, ival)),
+                        Err(f) => fail(errors, f, body.span, &what),
                     }
                 }
             }
@@ -533,18 +591,25 @@ impl<'s> Cx<'s> {
 
         // Elements.
         for (e, el) in spec.elements.iter().enumerate() {
-            let ends = (self.lower(&el.ends[0].node), self.lower(&el.ends[1].node));
-            let (a, b) = match ends {
-                (Ok(a), Ok(b)) => (a, b),
-                (Err(c), _) | (_, Err(c)) => {
-                    cycle(errors, c);
+            let what = format!("element `{}`", el.name);
+            let ends = self.lower(&el.ends[0].node).and_then(|a| {
+                let b = self.lower(&el.ends[1].node)?;
+                Ok((a, b))
+            });
+            let rate = ends.and_then(|(a, b)| {
+                let delta = self.g.sub(a, b);
+                let rate = self.rate(delta).map_err(Fail::Derivative)?;
+                Ok((delta, rate))
+            });
+            let (delta, rate) = match rate {
+                Ok(dr) => dr,
+                Err(f) => {
+                    fail(errors, f, el.span, &what);
                     element_forces.push(zero);
                     element_deflections.push(zero);
                     continue;
                 }
             };
-            let delta = self.g.sub(a, b);
-            let rate = self.rate(delta, false);
             let args: HashMap<String, Id> = el
                 .args
                 .iter()
@@ -586,14 +651,18 @@ impl<'s> Cx<'s> {
             };
             let stat = laws::build(&mut self.g, &el.law, &static_input, Mode::Static);
             potential = self.g.add(potential, dynamic.potential);
-            for (gap, f) in dynamic.work {
-                self.add_virtual_work(&mut forces, gap, f);
-            }
-            for (gap, f) in stat.work {
-                self.add_virtual_work(&mut static_forces, gap, f);
+            for (q, work) in [
+                (&mut forces, &dynamic.work),
+                (&mut static_forces, &stat.work),
+            ] {
+                for &(gap, f) in work {
+                    if let Err(nd) = self.add_virtual_work(q, gap, f) {
+                        fail(errors, Fail::Derivative(nd), el.span, &what);
+                    }
+                }
             }
             if let (Some(m), Some((w, _))) = (dynamic.internal_inertia, internal) {
-                inertias.push((w, m));
+                inertias.push((w, el.span, m));
             }
             self.hint(delta, format!("d_{}", el.name));
             self.hint(rate, format!("r_{}", el.name));
@@ -621,13 +690,17 @@ impl<'s> Cx<'s> {
         let mut kinetic = zero;
         let mut mass = vec![zero; n * n];
         let mut rhs = forces.clone();
-        for &(pose, inertia) in &inertias {
-            let jac: Vec<Id> = (0..n)
-                .map(|k| {
-                    partial(&mut self.g, pose, Leaf::Coord(k as u32))
-                        .unwrap_or_else(|_| unreachable!("poses are differentiable"))
-                })
+        for &(pose, span, inertia) in &inertias {
+            let jac: Result<Vec<Id>, _> = (0..n)
+                .map(|k| partial(&mut self.g, pose, Leaf::Coord(k as u32)))
                 .collect();
+            let jac = match jac {
+                Ok(jac) => jac,
+                Err(nd) => {
+                    fail(errors, Fail::Derivative(nd), span, "this entry's pose");
+                    continue;
+                }
+            };
             let nz: Vec<usize> = (0..n)
                 .filter(|&k| self.g.as_const(jac[k]) != Some(0.0))
                 .collect();
@@ -657,11 +730,19 @@ impl<'s> Cx<'s> {
             let ke = self.g.mul(inertia, p2);
             let ke = self.g.mul(half, ke);
             kinetic = self.g.add(kinetic, ke);
-            let gamma = time_derivative(&mut self.g, pdot, &|g, l| match l {
-                Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
-                _ => None,
-            })
-            .unwrap_or_else(|_| unreachable!("poses are differentiable"));
+            let gamma = time_derivative(&mut self.g, pdot, &|g, l| {
+                Ok(match l {
+                    Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
+                    _ => None,
+                })
+            });
+            let gamma = match gamma {
+                Ok(gamma) => gamma,
+                Err(nd) => {
+                    fail(errors, Fail::Derivative(nd), span, "this entry's pose");
+                    continue;
+                }
+            };
             if self.g.as_const(gamma) != Some(0.0) {
                 let ig = self.g.mul(inertia, gamma);
                 for &k in &nz {
@@ -708,7 +789,7 @@ impl<'s> Cx<'s> {
                     unit: out.unit.clone(),
                     value,
                 }),
-                Err(c) => cycle(errors, c),
+                Err(f) => fail(errors, f, out.expr.span, &format!("output `{}`", out.name)),
             }
         }
 

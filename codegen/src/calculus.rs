@@ -4,9 +4,9 @@ use std::collections::HashMap;
 
 use crate::ir::{Graph, Id, Leaf, Node, Unary};
 
-/// An expression that cannot be differentiated symbolically.
+/// An expression that cannot be differentiated symbolically, and why.
 #[derive(Clone, Debug, PartialEq, Eq)]
-pub struct NotDifferentiable(pub &'static str);
+pub struct NotDifferentiable(pub String);
 
 /// `∂e/∂leaf`, memoised per call.
 pub fn partial(g: &mut Graph, e: Id, leaf: Leaf) -> Result<Id, NotDifferentiable> {
@@ -14,20 +14,20 @@ pub fn partial(g: &mut Graph, e: Id, leaf: Leaf) -> Result<Id, NotDifferentiable
     forward(
         g,
         e,
-        &mut |g, l| (l == leaf).then(|| g.constant(1.0)),
+        &mut |g, l| Ok((l == leaf).then(|| g.constant(1.0))),
         &mut memo,
     )
 }
 
+/// The rate of a leaf: its node, `None` when constant in time, an error when not available.
+pub type LeafRate<'a> = dyn Fn(&mut Graph, Leaf) -> Result<Option<Id>, NotDifferentiable> + 'a;
+
 /// Total time derivative `de/dt` given the rate of each leaf that varies in time.
 ///
 /// `rate(leaf)` returns the node that is the leaf's time derivative (for a coordinate, its
-/// velocity), or `None` for a leaf constant in time (parameters, ride deflections).
-pub fn time_derivative(
-    g: &mut Graph,
-    e: Id,
-    rate: &dyn Fn(&mut Graph, Leaf) -> Option<Id>,
-) -> Result<Id, NotDifferentiable> {
+/// velocity), `None` for a leaf constant in time (parameters, ride deflections), or an error
+/// for a leaf whose rate is not available.
+pub fn time_derivative(g: &mut Graph, e: Id, rate: &LeafRate<'_>) -> Result<Id, NotDifferentiable> {
     // de/dt = Σ over time-varying leaves of (∂e/∂leaf)·rate(leaf): forward-mode
     // differentiation in which each leaf's tangent is its rate.
     let mut memo = HashMap::new();
@@ -35,69 +35,99 @@ pub fn time_derivative(
 }
 
 /// The tangent of each leaf (`None`: zero).
-type LeafTangent<'a> = dyn FnMut(&mut Graph, Leaf) -> Option<Id> + 'a;
+type LeafTangent<'a> = dyn FnMut(&mut Graph, Leaf) -> Result<Option<Id>, NotDifferentiable> + 'a;
 
 /// Forward-mode differentiation of `e` with the given leaf tangents.
+///
+/// Iterative (an explicit stack, children before parents, in the order a recursive walk would
+/// visit them), so a graph of any depth is safe; nodes are built in that same order.
 fn forward(
     g: &mut Graph,
     e: Id,
     leaf_tangent: &mut LeafTangent,
     memo: &mut HashMap<Id, Id>,
 ) -> Result<Id, NotDifferentiable> {
-    if let Some(&r) = memo.get(&e) {
-        return Ok(r);
-    }
     let zero = g.constant(0.0);
-    let r = match g.node(e) {
-        Node::Const(_) => zero,
-        Node::Leaf(l) => leaf_tangent(g, l).unwrap_or(zero),
-        Node::Add(a, b) => {
-            let da = forward(g, a, leaf_tangent, memo)?;
-            let db = forward(g, b, leaf_tangent, memo)?;
-            g.add(da, db)
+    let mut stack = vec![(e, false)];
+    while let Some((id, ready)) = stack.pop() {
+        if memo.contains_key(&id) {
+            continue;
         }
+        let node = g.node(id);
+        if !ready {
+            stack.push((id, true));
+            // Pushed last-first so that the first is differentiated first.
+            for c in differentiated_children(node).into_iter().rev().flatten() {
+                if !memo.contains_key(&c) {
+                    stack.push((c, false));
+                }
+            }
+            continue;
+        }
+        let r = tangent(g, id, node, zero, leaf_tangent, memo)?;
+        memo.insert(id, r);
+    }
+    Ok(memo[&e])
+}
+
+/// The children whose tangents a node's tangent needs, in the order they are differentiated
+/// (a power's exponent first, to reject a varying one; a choice's condition not at all).
+fn differentiated_children(node: Node) -> [Option<Id>; 2] {
+    match node {
+        Node::Const(_) | Node::Leaf(_) => [None, None],
+        Node::Neg(a) | Node::Powi(a, _) | Node::Unary(_, a) => [Some(a), None],
+        Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => [Some(a), Some(b)],
+        Node::Powf(a, b) => [Some(b), Some(a)],
+        Node::Select(_, _, t, e) => [Some(t), Some(e)],
+    }
+}
+
+/// The tangent of node `e` from its children's tangents (in `memo`).
+fn tangent(
+    g: &mut Graph,
+    e: Id,
+    node: Node,
+    zero: Id,
+    leaf_tangent: &mut LeafTangent,
+    memo: &HashMap<Id, Id>,
+) -> Result<Id, NotDifferentiable> {
+    let d = |x: Id| memo[&x];
+    Ok(match node {
+        Node::Const(_) => zero,
+        Node::Leaf(l) => leaf_tangent(g, l)?.unwrap_or(zero),
+        Node::Add(a, b) => g.add(d(a), d(b)),
         Node::Mul(a, b) => {
-            let da = forward(g, a, leaf_tangent, memo)?;
-            let db = forward(g, b, leaf_tangent, memo)?;
-            let t1 = g.mul(da, b);
-            let t2 = g.mul(a, db);
+            let t1 = g.mul(d(a), b);
+            let t2 = g.mul(a, d(b));
             g.add(t1, t2)
         }
-        Node::Neg(a) => {
-            let da = forward(g, a, leaf_tangent, memo)?;
-            g.neg(da)
-        }
+        Node::Neg(a) => g.neg(d(a)),
         Node::Div(a, b) => {
             // (a/b)' = a'/b - (a/b)·b'/b
-            let da = forward(g, a, leaf_tangent, memo)?;
-            let db = forward(g, b, leaf_tangent, memo)?;
-            let t1 = g.div(da, b);
-            let q = g.mul(e, db);
+            let t1 = g.div(d(a), b);
+            let q = g.mul(e, d(b));
             let t2 = g.div(q, b);
             g.sub(t1, t2)
         }
         Node::Powi(a, n) => {
-            let da = forward(g, a, leaf_tangent, memo)?;
             let nn = g.constant(n as f64);
             let p = g.powi(a, n - 1);
             let f = g.mul(nn, p);
-            g.mul(f, da)
+            g.mul(f, d(a))
         }
         Node::Powf(a, b) => {
-            let db = forward(g, b, leaf_tangent, memo)?;
-            if g.as_const(db) != Some(0.0) {
-                return Err(NotDifferentiable("a power whose exponent varies"));
+            if g.as_const(d(b)) != Some(0.0) {
+                return Err(NotDifferentiable("a power whose exponent varies".into()));
             }
             // (a^b)' = b·a^(b-1)·a', well defined at a = 0 for b > 1.
-            let da = forward(g, a, leaf_tangent, memo)?;
             let one = g.constant(1.0);
             let bm1 = g.sub(b, one);
             let p = g.powf(a, bm1);
             let f = g.mul(b, p);
-            g.mul(f, da)
+            g.mul(f, d(a))
         }
         Node::Unary(f, a) => {
-            let da = forward(g, a, leaf_tangent, memo)?;
+            let da = d(a);
             if g.as_const(da) == Some(0.0) {
                 zero
             } else {
@@ -105,14 +135,8 @@ fn forward(
                 g.mul(fp, da)
             }
         }
-        Node::Select(a, b, t, el) => {
-            let dt = forward(g, t, leaf_tangent, memo)?;
-            let de = forward(g, el, leaf_tangent, memo)?;
-            g.select_gt(a, b, dt, de)
-        }
-    };
-    memo.insert(e, r);
-    Ok(r)
+        Node::Select(a, b, t, el) => g.select_gt(a, b, d(t), d(el)),
+    })
 }
 
 /// `f'(a)` where `fa` is the node `f(a)`.
@@ -220,13 +244,35 @@ mod tests {
     }
 
     #[test]
+    fn deep_graphs_do_not_overflow_the_stack() {
+        // A chain 600 000 nodes deep, differentiated on a small thread.
+        let handle = std::thread::Builder::new()
+            .stack_size(256 << 10)
+            .spawn(|| {
+                let mut g = Graph::new();
+                let x = g.leaf(Leaf::Coord(0));
+                let mut e = x;
+                for _ in 0..300_000 {
+                    let s = g.sin(e);
+                    e = g.add(s, x);
+                }
+                let de = partial(&mut g, e, Leaf::Coord(0)).unwrap();
+                eval(&g, de, &|_| 0.0)
+            })
+            .unwrap();
+        assert!(handle.join().unwrap().is_finite());
+    }
+
+    #[test]
     fn time_derivative_uses_rates() {
         let mut g = Graph::new();
         let q = g.leaf(Leaf::Coord(0));
         let e = g.sin(q);
-        let de = time_derivative(&mut g, e, &|g, l| match l {
-            Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
-            _ => None,
+        let de = time_derivative(&mut g, e, &|g, l| {
+            Ok(match l {
+                Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
+                _ => None,
+            })
         })
         .unwrap();
         let v = eval(&g, de, &|l| match l {

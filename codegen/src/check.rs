@@ -4,7 +4,11 @@
 //! (the same residual and Jacobian the kernel will use), and rejects a spec whose stiffness
 //! matrix is singular (a coordinate with no stiffness path), whose mass matrix has a zero
 //! pivot (a coordinate with no inertia), or in which a wheel is not pressed onto the road at
-//! equilibrium. Each error names the coordinate or element and points at its spec entry.
+//! equilibrium. Each error names the coordinate or element and points at its spec entry; a
+//! numeric failure (an overflow, an ill-conditioned stiffness matrix) names the parameter
+//! behind it and points at its definition ([`diagnose`]).
+
+mod diagnose;
 
 use std::collections::HashMap;
 
@@ -75,28 +79,31 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
             .iter()
             .map(|&id| eval_memo(g, id, &leaf, &mut memo))
             .collect();
-        if r.iter().chain(jac.iter()).any(|v| !v.is_finite()) {
-            return Err(vec![Diagnostic {
-                span: None,
-                message: format!(
-                    "the static forces of model `{}` are not finite at the free configuration; check parameters that divide",
-                    spec.name
-                ),
-                help: None,
-            }]);
+        let bad = r.iter().chain(jac.iter()).position(|v| !v.is_finite());
+        if let Some(bad) = bad {
+            let (root, k) = if bad < n {
+                (prog.sys.static_residual[bad], bad)
+            } else {
+                (prog.static_jacobian[bad - n], (bad - n) / n.max(1))
+            };
+            let value = r
+                .iter()
+                .chain(jac.iter())
+                .nth(bad)
+                .copied()
+                .unwrap_or(f64::NAN);
+            let when = if iter == 1 {
+                "at the free configuration".to_string()
+            } else {
+                format!("after {} Newton steps", iter - 1)
+            };
+            return Err(vec![not_finite(
+                spec, prog, &params, &memo, root, k, value, &when,
+            )]);
         }
         if let Err(s) = vdyn_model::linalg::lu_solve_flat(&mut jac, &mut r) {
-            let c = &prog.sys.coords[s.column.min(n.saturating_sub(1))];
-            return Err(vec![Diagnostic {
-                span: Some(c.span),
-                message: format!(
-                    "coordinate `{}` has no stiffness path to the ground: the static stiffness matrix is singular",
-                    c.name
-                ),
-                help: Some(
-                    "connect it to the road through springs or tires, or remove the coordinate".into(),
-                ),
-            }]);
+            let column = s.column.min(n.saturating_sub(1));
+            return Err(vec![singular(spec, prog, &params, &leaf, &memo, column)]);
         }
         let mut step = 0.0_f64;
         let mut size = 0.0_f64;
@@ -111,13 +118,23 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
         }
     }
     if !converged {
+        let leaf = at(&q);
+        let mut memo = HashMap::new();
+        let r: Vec<f64> = prog
+            .sys
+            .static_residual
+            .iter()
+            .map(|&id| eval_memo(g, id, &leaf, &mut memo).abs())
+            .collect();
+        let worst = (0..n).max_by(|&a, &b| r[a].total_cmp(&r[b])).unwrap_or(0);
+        let c = &prog.sys.coords[worst];
         return Err(vec![Diagnostic {
-            span: None,
+            span: Some(c.span),
             message: format!(
-                "no static equilibrium found for model `{}` in 50 Newton steps",
-                spec.name
+                "no static equilibrium found for model `{}` in 50 Newton steps: the largest remaining force is {:e} on coordinate `{}`",
+                spec.name, r[worst], c.name
             ),
-            help: None,
+            help: Some("the statics are strongly nonlinear or have no solution: check the stiffnesses and travels of the elements on this coordinate".into()),
         }]);
     }
     let leaf = at(&q);
@@ -159,5 +176,99 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
         })
     } else {
         Err(errors)
+    }
+}
+
+/// The error for a static force (or its Jacobian, `root`, on coordinate `k`) that is not
+/// finite: located at the first parameter of the operation that overflows or divides by zero.
+#[allow(clippy::too_many_arguments)]
+fn not_finite(
+    spec: &Spec,
+    prog: &Program,
+    params: &[f64],
+    values: &HashMap<crate::ir::Id, f64>,
+    root: crate::ir::Id,
+    k: usize,
+    value: f64,
+    when: &str,
+) -> Diagnostic {
+    let c = &prog.sys.coords[k];
+    let culprits = diagnose::non_finite_origin(&prog.sys.graph, root, values);
+    let span = culprits
+        .first()
+        .and_then(|&i| spec.params.get(i as usize))
+        .map_or(c.span, |p| p.span);
+    let cause = if culprits.is_empty() {
+        String::new()
+    } else {
+        format!(
+            ": an operation on {} overflows or divides by zero",
+            diagnose::describe_params(spec, params, &culprits)
+        )
+    };
+    Diagnostic {
+        span: Some(span),
+        message: format!(
+            "the static force on coordinate `{}` is {value} {when}{cause}",
+            c.name
+        ),
+        help: Some(
+            "check these values and their units: a value many orders of magnitude off makes the statics overflow".into(),
+        ),
+    }
+}
+
+/// The error for a singular static stiffness matrix whose elimination failed at `column`:
+/// either a coordinate with no stiffness path, or a stiffness lost in the rounding of a much
+/// larger one (double precision cannot resolve them), then located at the parameter that
+/// dominates the larger. `values` holds the Jacobian's nodes evaluated at `leaf`.
+fn singular(
+    spec: &Spec,
+    prog: &Program,
+    params: &[f64],
+    leaf: &dyn Fn(Leaf) -> f64,
+    values: &HashMap<crate::ir::Id, f64>,
+    column: usize,
+) -> Diagnostic {
+    let c = &prog.sys.coords[column];
+    let g = &prog.sys.graph;
+    if let Some(lost) = diagnose::absorbed(g, &prog.static_jacobian, values) {
+        let (small, big) = (lost.small_value.abs(), lost.big_value.abs());
+        let detail = format!(
+            "a stiffness of {small:e} is lost in the rounding of one of {big:e} ({:.0} orders of magnitude larger), so the static stiffness matrix is singular in double precision",
+            (big / small).log10()
+        );
+        let help = format!(
+            "coordinate `{}` cannot be solved for; check the value and unit",
+            c.name
+        );
+        if let Some((p, _)) = diagnose::dominant_param(g, lost.big, leaf, params) {
+            return Diagnostic {
+                span: Some(spec.params[p as usize].span),
+                message: format!(
+                    "parameter {} makes the statics ill-conditioned: {detail}",
+                    diagnose::describe_params(spec, params, &[p])
+                ),
+                help: Some(help),
+            };
+        }
+        return Diagnostic {
+            span: Some(c.span),
+            message: format!(
+                "the statics are ill-conditioned at coordinate `{}`: {detail}",
+                c.name
+            ),
+            help: Some(help),
+        };
+    }
+    Diagnostic {
+        span: Some(c.span),
+        message: format!(
+            "coordinate `{}` has no stiffness path to the ground: the static stiffness matrix is singular",
+            c.name
+        ),
+        help: Some(
+            "connect it to the road through springs or tires, or remove the coordinate".into(),
+        ),
     }
 }

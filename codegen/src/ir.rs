@@ -414,56 +414,42 @@ impl Graph {
 
     /// Replace leaves by other nodes everywhere below `root`, rebuilding (and re-simplifying)
     /// what changes.
+    ///
+    /// Iterative (children before parents, in the order a recursive walk would visit them), so
+    /// a graph of any depth is safe.
     pub fn substitute(&mut self, root: Id, map: &HashMap<Leaf, Id>) -> Id {
-        let mut memo = HashMap::new();
-        self.subst_rec(root, map, &mut memo)
-    }
-
-    fn subst_rec(&mut self, id: Id, map: &HashMap<Leaf, Id>, memo: &mut HashMap<Id, Id>) -> Id {
-        if let Some(&r) = memo.get(&id) {
-            return r;
+        let mut memo: HashMap<Id, Id> = HashMap::new();
+        let mut stack = vec![(root, false)];
+        while let Some((id, ready)) = stack.pop() {
+            if memo.contains_key(&id) {
+                continue;
+            }
+            if !ready {
+                stack.push((id, true));
+                let children: Vec<Id> = self.children(id).collect();
+                for c in children.into_iter().rev() {
+                    if !memo.contains_key(&c) {
+                        stack.push((c, false));
+                    }
+                }
+                continue;
+            }
+            let s = |x: Id| memo[&x];
+            let r = match self.node(id) {
+                Node::Const(_) => id,
+                Node::Leaf(l) => map.get(&l).copied().unwrap_or(id),
+                Node::Add(a, b) => self.add(s(a), s(b)),
+                Node::Mul(a, b) => self.mul(s(a), s(b)),
+                Node::Div(a, b) => self.div(s(a), s(b)),
+                Node::Powf(a, b) => self.powf(s(a), s(b)),
+                Node::Neg(a) => self.neg(s(a)),
+                Node::Powi(a, n) => self.powi(s(a), n),
+                Node::Unary(f, a) => self.unary(f, s(a)),
+                Node::Select(a, b, t, e) => self.select_gt(s(a), s(b), s(t), s(e)),
+            };
+            memo.insert(id, r);
         }
-        let r = match self.node(id) {
-            Node::Const(_) => id,
-            Node::Leaf(l) => map.get(&l).copied().unwrap_or(id),
-            Node::Add(a, b) => {
-                let (a, b) = (self.subst_rec(a, map, memo), self.subst_rec(b, map, memo));
-                self.add(a, b)
-            }
-            Node::Mul(a, b) => {
-                let (a, b) = (self.subst_rec(a, map, memo), self.subst_rec(b, map, memo));
-                self.mul(a, b)
-            }
-            Node::Div(a, b) => {
-                let (a, b) = (self.subst_rec(a, map, memo), self.subst_rec(b, map, memo));
-                self.div(a, b)
-            }
-            Node::Powf(a, b) => {
-                let (a, b) = (self.subst_rec(a, map, memo), self.subst_rec(b, map, memo));
-                self.powf(a, b)
-            }
-            Node::Neg(a) => {
-                let a = self.subst_rec(a, map, memo);
-                self.neg(a)
-            }
-            Node::Powi(a, n) => {
-                let a = self.subst_rec(a, map, memo);
-                self.powi(a, n)
-            }
-            Node::Unary(f, a) => {
-                let a = self.subst_rec(a, map, memo);
-                self.unary(f, a)
-            }
-            Node::Select(a, b, t, e) => {
-                let a = self.subst_rec(a, map, memo);
-                let b = self.subst_rec(b, map, memo);
-                let t = self.subst_rec(t, map, memo);
-                let e = self.subst_rec(e, map, memo);
-                self.select_gt(a, b, t, e)
-            }
-        };
-        memo.insert(id, r);
-        r
+        memo[&root]
     }
 }
 
@@ -512,6 +498,26 @@ mod tests {
         let pq = g.mul(p, q);
         assert!(g.deps(pp).params_only());
         assert!(!g.deps(pq).params_only());
+    }
+
+    #[test]
+    fn substitution_of_deep_graphs_is_iterative() {
+        let handle = std::thread::Builder::new()
+            .stack_size(256 << 10)
+            .spawn(|| {
+                let mut g = Graph::new();
+                let x = g.leaf(Leaf::Coord(0));
+                let mut e = x;
+                for _ in 0..300_000 {
+                    let s = g.sin(e);
+                    e = g.add(s, x);
+                }
+                let zero = g.constant(0.0);
+                let r = g.substitute(e, &HashMap::from([(Leaf::Coord(0), zero)]));
+                g.as_const(r)
+            })
+            .unwrap();
+        assert_eq!(handle.join().unwrap(), Some(0.0));
     }
 
     #[test]

@@ -67,11 +67,16 @@ impl Diagnostic {
         let mut gutter = 1;
         if let Some(span) = self.span.filter(|s| sources.file(s.file).is_some()) {
             let (line, col) = sources.line_col(span);
-            let line_text = sources.line_text(span.file, line);
+            let full_line = sources.line_text(span.file, line);
             gutter = line.to_string().len();
             let pad = " ".repeat(gutter);
             out.push_str(&format!("{pad}--> {}\n", sources.location(span)));
             out.push_str(&format!("{pad} |\n"));
+            let file = &sources.files[span.file.0 as usize];
+            let end = span.end.min(file.text.len()).max(span.start);
+            let spanned = file.text.get(span.start..end).unwrap_or("");
+            let on_line = spanned.split('\n').next().unwrap_or("");
+            let (line_text, col, carets) = excerpt(full_line, col, on_line.chars().count().max(1));
             out.push_str(&format!("{line} | {line_text}\n"));
             // Indent with the line's own tabs so the carets line up.
             let indent: String = line_text
@@ -79,11 +84,6 @@ impl Diagnostic {
                 .take(col - 1)
                 .map(|c| if c == '\t' { '\t' } else { ' ' })
                 .collect();
-            let file = &sources.files[span.file.0 as usize];
-            let end = span.end.min(file.text.len()).max(span.start);
-            let spanned = file.text.get(span.start..end).unwrap_or("");
-            let on_line = spanned.split('\n').next().unwrap_or("");
-            let carets = on_line.chars().count().max(1);
             out.push_str(&format!("{pad} | {indent}{}\n", "^".repeat(carets)));
         }
         if let Some(help) = &self.help {
@@ -91,6 +91,33 @@ impl Diagnostic {
         }
         out
     }
+}
+
+/// Characters of a source line shown around the caret; longer lines are cut with `...`.
+const EXCERPT_CHARS: usize = 100;
+
+/// The part of `line` shown for a caret at 1-based char column `col` spanning `carets`
+/// chars: the whole line when short, else a window around the caret. Returns the text, the
+/// caret's column in it and the number of carets.
+fn excerpt(line: &str, col: usize, carets: usize) -> (String, usize, usize) {
+    let chars = line.chars().count();
+    if chars <= EXCERPT_CHARS {
+        return (line.to_string(), col, carets);
+    }
+    let at = col - 1; // the caret's char index in the line
+    let start = at.saturating_sub(EXCERPT_CHARS / 2);
+    let end = (start + EXCERPT_CHARS).min(chars);
+    let carets = carets.min(end.saturating_sub(at)).max(1);
+    let mut text: String = line.chars().skip(start).take(end - start).collect();
+    let mut col = at - start + 1;
+    if start > 0 {
+        text.insert_str(0, "...");
+        col += 3;
+    }
+    if end < chars {
+        text.push_str("...");
+    }
+    (text, col, carets)
 }
 
 /// Every error found while loading (or generating from) a spec, with the files they point into.
@@ -211,6 +238,8 @@ impl SourceMap {
 #[derive(Default)]
 pub(crate) struct Ctxt {
     diags: Vec<Diagnostic>,
+    /// (span, message) of every diagnostic, to drop repeats in constant time.
+    seen: std::collections::HashSet<(Option<Span>, String)>,
 }
 
 impl Ctxt {
@@ -231,11 +260,7 @@ impl Ctxt {
     /// Records a diagnostic; an identical one (same span and message) is recorded only once,
     /// so that an error in a template entry is not repeated for each of its instances.
     pub fn push(&mut self, d: Diagnostic) {
-        if !self
-            .diags
-            .iter()
-            .any(|x| x.span == d.span && x.message == d.message)
-        {
+        if self.seen.insert((d.span, d.message.clone())) {
             self.diags.push(d);
         }
     }
@@ -320,6 +345,31 @@ mod tests {
             "error: bad mass\n  --> dir/x.toml:12:8\n   |\n12 | mass = \"-m2\"\n   |        ^^^^^\n   = help: make it positive\n"
         );
         assert_eq!(r.first_location().as_deref(), Some("dir/x.toml:12:8"));
+    }
+
+    #[test]
+    fn long_lines_are_cut_around_the_caret() {
+        let text = format!("x = \"{}bad{}\"\n", "a".repeat(500), "b".repeat(500));
+        let sources = map(&text);
+        let start = text.find("bad").unwrap();
+        let d = Diagnostic::error(
+            Span {
+                file: FileId(0),
+                start,
+                end: start + 3,
+            },
+            "bad",
+        );
+        let r = d.render(&sources);
+        let lines: Vec<&str> = r.lines().collect();
+        assert!(lines[3].len() < 120, "{r}");
+        let caret = lines[4].find('^').unwrap();
+        assert_eq!(&lines[3][caret..caret + 3], "bad", "{r}");
+        assert_eq!(lines[4].matches('^').count(), 3, "{r}");
+        assert!(
+            lines[3].starts_with("1 | ...") && lines[3].ends_with("..."),
+            "{r}"
+        );
     }
 
     #[test]

@@ -63,7 +63,11 @@ mod tests {
     use crate::expr::{parse, Name, NameError};
 
     fn ev(text: &str, values: &[f64]) -> f64 {
-        let node = parse(text, true, &mut |n: &Name| match n.base {
+        let rules = crate::expr::Rules {
+            derivatives: true,
+            differentiated: false,
+        };
+        let node = parse(text, rules, &mut |n: &Name| match n.base {
             "a" => Ok(Ref::Param(0)),
             "b" => Ok(Ref::Param(1)),
             "t" => Ok(Ref::Time),

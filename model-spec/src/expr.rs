@@ -14,8 +14,22 @@
 //!
 //! So `-a^2 = -(a^2)`, `a^b^c = a^(b^c)` and `a - b - c = (a - b) - c`. Names are resolved by a
 //! callback, so the parser knows nothing about the spec's namespaces.
+//!
+//! An expression has at most [`MAX_EXPR_OPERATORS`] operators and calls and nests at most
+//! [`MAX_EXPR_DEPTH`] levels, so every recursive walk of a tree is bounded.
 
 use crate::ast::{BinOp, ExprNode, Func, Ref};
+use crate::limits::{exceeded, MAX_EXPR_DEPTH, MAX_EXPR_OPERATORS};
+
+/// What an expression may contain, by where it is written.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Rules {
+    /// `rate()` and `accel()` are allowed (outputs).
+    pub derivatives: bool,
+    /// The generator differentiates the whole expression (point heights, element ends), so an
+    /// exponent must be constant. Arguments of `rate()`/`accel()` are differentiated anyway.
+    pub differentiated: bool,
+}
 
 /// A name as written in an expression, handed to the resolver.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -148,6 +162,16 @@ impl ExprNode {
         }
     }
 
+    /// Depth of the tree: 1 for a number or a name.
+    pub fn depth(&self) -> usize {
+        1 + match self {
+            ExprNode::Num(_) | ExprNode::Ref(_) => 0,
+            ExprNode::Neg(a) => a.depth(),
+            ExprNode::Bin(_, a, b) => a.depth().max(b.depth()),
+            ExprNode::Call(_, args) => args.iter().map(ExprNode::depth).max().unwrap_or(0),
+        }
+    }
+
     /// True when the tree calls `rate` or `accel`.
     pub fn uses_derivatives(&self) -> bool {
         match self {
@@ -163,11 +187,11 @@ impl ExprNode {
 
 /// Parses `text`, resolving every name through `resolve`.
 ///
-/// A syntax error stops the parse and is returned alone; name errors are all collected (the
-/// parse goes on past them). `rate()`/`accel()` are accepted only when `allow_derivatives`.
+/// A syntax error (or a limit) stops the parse and is returned alone; name errors are all
+/// collected (the parse goes on past them). `rules` says what the place allows.
 pub fn parse(
     text: &str,
-    allow_derivatives: bool,
+    rules: Rules,
     resolve: &mut dyn FnMut(&Name) -> Result<Ref, NameError>,
 ) -> Result<ExprNode, Vec<ExprError>> {
     let tokens = lex(text).map_err(|e| vec![e])?;
@@ -175,9 +199,12 @@ pub fn parse(
         text,
         tokens,
         pos: 0,
-        allow_derivatives,
+        rules,
         resolve,
         errors: Vec::new(),
+        depth: 0,
+        operators: 0,
+        in_derivative: 0,
     };
     let node = p.sum().map_err(|e| vec![e])?;
     let t = p.peek();
@@ -333,12 +360,63 @@ struct Parser<'t, 'r> {
     text: &'t str,
     tokens: Vec<Token>,
     pos: usize,
-    allow_derivatives: bool,
+    rules: Rules,
     resolve: &'r mut dyn FnMut(&Name) -> Result<Ref, NameError>,
     errors: Vec<ExprError>,
+    /// Current nesting depth.
+    depth: usize,
+    /// Operators and calls so far.
+    operators: usize,
+    /// Number of enclosing `rate()`/`accel()` calls.
+    in_derivative: usize,
 }
 
 impl Parser<'_, '_> {
+    /// Runs `f` one nesting level deeper; `at` is the token that opens the level.
+    fn nested<T>(
+        &mut self,
+        at: Token,
+        f: impl FnOnce(&mut Self) -> Result<T, ExprError>,
+    ) -> Result<T, ExprError> {
+        if self.depth >= MAX_EXPR_DEPTH {
+            let mut e = err(
+                at.start,
+                at.end.max(at.start + 1),
+                format!(
+                    "expression nests too deeply: {}",
+                    exceeded(
+                        "levels of parentheses, signs, powers and calls",
+                        MAX_EXPR_DEPTH
+                    )
+                ),
+            );
+            e.help = Some("split it with derived parameters or points".into());
+            return Err(e);
+        }
+        self.depth += 1;
+        let r = f(self);
+        self.depth -= 1;
+        r
+    }
+
+    /// Counts one operator or call at `at`.
+    fn operator(&mut self, at: Token) -> Result<(), ExprError> {
+        self.operators += 1;
+        if self.operators > MAX_EXPR_OPERATORS {
+            let mut e = err(
+                at.start,
+                at.end,
+                format!(
+                    "expression is too long: {}",
+                    exceeded("operators and calls", MAX_EXPR_OPERATORS)
+                ),
+            );
+            e.help = Some("split it with derived parameters or points".into());
+            return Err(e);
+        }
+        Ok(())
+    }
+
     fn peek(&self) -> Token {
         self.tokens[self.pos]
     }
@@ -370,7 +448,8 @@ impl Parser<'_, '_> {
     fn sum(&mut self) -> Result<ExprNode, ExprError> {
         let mut lhs = self.product()?;
         while let Tok::Op(c @ (b'+' | b'-')) = self.peek().tok {
-            self.bump();
+            let t = self.bump();
+            self.operator(t)?;
             let rhs = self.product()?;
             let op = if c == b'+' { BinOp::Add } else { BinOp::Sub };
             lhs = ExprNode::Bin(op, Box::new(lhs), Box::new(rhs));
@@ -381,7 +460,8 @@ impl Parser<'_, '_> {
     fn product(&mut self) -> Result<ExprNode, ExprError> {
         let mut lhs = self.unary()?;
         while let Tok::Op(c @ (b'*' | b'/')) = self.peek().tok {
-            self.bump();
+            let t = self.bump();
+            self.operator(t)?;
             let rhs = self.unary()?;
             let op = if c == b'*' { BinOp::Mul } else { BinOp::Div };
             lhs = ExprNode::Bin(op, Box::new(lhs), Box::new(rhs));
@@ -391,8 +471,10 @@ impl Parser<'_, '_> {
 
     fn unary(&mut self) -> Result<ExprNode, ExprError> {
         if self.peek().tok == Tok::Op(b'-') {
-            self.bump();
-            return Ok(ExprNode::Neg(Box::new(self.unary()?)));
+            let t = self.bump();
+            self.operator(t)?;
+            let inner = self.nested(t, Self::unary)?;
+            return Ok(ExprNode::Neg(Box::new(inner)));
         }
         self.power()
     }
@@ -400,8 +482,11 @@ impl Parser<'_, '_> {
     fn power(&mut self) -> Result<ExprNode, ExprError> {
         let base = self.primary()?;
         if self.peek().tok == Tok::Op(b'^') {
-            self.bump();
-            let exp = self.exponent()?;
+            let t = self.bump();
+            self.operator(t)?;
+            let start = self.peek().start;
+            let exp = self.nested(t, Self::exponent)?;
+            self.check_exponent(&exp, start)?;
             return Ok(ExprNode::Bin(BinOp::Pow, Box::new(base), Box::new(exp)));
         }
         Ok(base)
@@ -409,10 +494,35 @@ impl Parser<'_, '_> {
 
     fn exponent(&mut self) -> Result<ExprNode, ExprError> {
         if self.peek().tok == Tok::Op(b'-') {
-            self.bump();
-            return Ok(ExprNode::Neg(Box::new(self.exponent()?)));
+            let t = self.bump();
+            self.operator(t)?;
+            let inner = self.nested(t, Self::exponent)?;
+            return Ok(ExprNode::Neg(Box::new(inner)));
         }
         self.power()
+    }
+
+    /// Where the generator differentiates, an exponent must be constant: the derivative of
+    /// `a^b` it forms, `b·a^(b-1)·a'`, holds only for a constant `b`.
+    fn check_exponent(&self, exp: &ExprNode, start: usize) -> Result<(), ExprError> {
+        let differentiated = self.rules.differentiated || self.in_derivative > 0;
+        let mut varies = false;
+        exp.for_each_ref(&mut |r| varies |= !matches!(r, Ref::Param(_)));
+        if !(differentiated && varies) {
+            return Ok(());
+        }
+        let end = self.tokens[self.pos.saturating_sub(1)].end.max(start);
+        let text = &self.text[start..end];
+        let mut e = err(
+            start,
+            end,
+            format!("the exponent `{text}` varies in time, and a varying exponent cannot be differentiated"),
+        );
+        e.help = Some(
+            "point heights, element ends and the arguments of rate()/accel() are differentiated: make the exponent constant (parameters only), or write `b^x` as `exp(x*ln(b))`"
+                .into(),
+        );
+        Err(e)
     }
 
     fn primary(&mut self) -> Result<ExprNode, ExprError> {
@@ -420,7 +530,7 @@ impl Parser<'_, '_> {
         match t.tok {
             Tok::Num(v) => Ok(ExprNode::Num(v)),
             Tok::LParen => {
-                let inner = self.sum()?;
+                let inner = self.nested(t, Self::sum)?;
                 let close = self.peek();
                 if close.tok != Tok::RParen {
                     return Err(self.unexpected(close, "`)`"));
@@ -484,7 +594,7 @@ impl Parser<'_, '_> {
                 return Err(e);
             }
         };
-        if func.is_derivative() && !self.allow_derivatives {
+        if func.is_derivative() && !self.rules.derivatives {
             let mut e = err(
                 name_tok.start,
                 name_tok.end,
@@ -493,12 +603,20 @@ impl Parser<'_, '_> {
             e.help = Some("time derivatives are computed by the generator for outputs".into());
             return Err(e);
         }
+        self.operator(name_tok)?;
         self.bump(); // `(`
-        let mut args = vec![self.sum()?];
-        while self.peek().tok == Tok::Comma {
-            self.bump();
-            args.push(self.sum()?);
-        }
+        let derivative = usize::from(func.is_derivative());
+        self.in_derivative += derivative;
+        let args = self.nested(name_tok, |p| {
+            let mut args = vec![p.sum()?];
+            while p.peek().tok == Tok::Comma {
+                p.bump();
+                args.push(p.sum()?);
+            }
+            Ok(args)
+        });
+        self.in_derivative -= derivative;
+        let args = args?;
         let close = self.peek();
         if close.tok != Tok::RParen {
             return Err(self.unexpected(close, "`,` or `)`"));
@@ -526,16 +644,20 @@ mod tests {
 
     /// Resolves `a`..`e` to params 0..4, `body.pitch` to a pose, and nothing else.
     fn p(text: &str) -> Result<ExprNode, Vec<ExprError>> {
-        parse(text, false, &mut |n: &Name| match (n.base, n.field) {
-            (b, None) if b.len() == 1 && ("a"..="e").contains(&b) => {
-                Ok(Ref::Param((b.as_bytes()[0] - b'a') as usize))
-            }
-            ("body", Some("pitch")) => Ok(Ref::Pose(0, crate::ast::Pose::Pitch)),
-            _ => Err(NameError {
-                message: format!("unknown name `{}`", n.base),
-                help: None,
-            }),
-        })
+        parse(
+            text,
+            Rules::default(),
+            &mut |n: &Name| match (n.base, n.field) {
+                (b, None) if b.len() == 1 && ("a"..="e").contains(&b) => {
+                    Ok(Ref::Param((b.as_bytes()[0] - b'a') as usize))
+                }
+                ("body", Some("pitch")) => Ok(Ref::Pose(0, crate::ast::Pose::Pitch)),
+                _ => Err(NameError {
+                    message: format!("unknown name `{}`", n.base),
+                    help: None,
+                }),
+            },
+        )
     }
 
     /// Renders a tree fully parenthesised.
@@ -668,7 +790,15 @@ mod tests {
 
     #[test]
     fn derivatives_in_outputs() {
-        let n = parse("accel(t)", true, &mut |_| Ok(Ref::Time)).unwrap();
+        let n = parse(
+            "accel(t)",
+            Rules {
+                derivatives: true,
+                differentiated: false,
+            },
+            &mut |_| Ok(Ref::Time),
+        )
+        .unwrap();
         assert!(n.uses_derivatives());
         assert_eq!(n.refs(), vec![Ref::Time]);
     }

@@ -4,13 +4,22 @@
 //! first; `[sets]` and `[params]` of the including file replace same-named entries of the files
 //! it includes. Two files included side by side may not both define a set or parameter unless
 //! the including file overrides it. Only the top file's `[model]` gives name, doc and gravity.
+//!
+//! Files are read through [`crate::files::read_spec_file`] (regular files below the size
+//! limit); an include must resolve, symbolic links followed, inside the top spec's directory
+//! tree unless [`crate::LoadOptions::includes_outside_spec_dir`] allows more; a spec reads at
+//! most [`MAX_FILES`] files. Every look-up is a hash look-up, so merging is linear in size.
 
+use std::collections::{HashMap, HashSet};
 use std::path::{Component, Path, PathBuf};
 
 use crate::ast::{FileId, SourceMap, Span};
 use crate::diag::{Ctxt, Diagnostic};
+use crate::files::read_spec_file;
+use crate::limits::{exceeded, MAX_FILES};
 use crate::parse::{split_file, ModelHeader, RawFile, Section};
 use crate::tree::{parse_toml, Key, Node, Table};
+use crate::LoadOptions;
 
 /// All files merged into one.
 #[derive(Debug)]
@@ -29,6 +38,7 @@ pub(crate) struct Top<'a> {
     pub base_dir: Option<&'a Path>,
     pub display: &'a str,
     pub text: String,
+    pub options: &'a LoadOptions,
 }
 
 struct Loaded {
@@ -43,7 +53,9 @@ struct Loader<'c> {
     /// Canonical paths of the files being loaded (for cycles).
     stack: Vec<PathBuf>,
     /// Canonical paths of all files loaded, with the include that loaded them.
-    seen: Vec<(PathBuf, Option<Span>, FileId)>,
+    seen: HashMap<PathBuf, (Option<Span>, FileId)>,
+    /// The directory includes must stay in (canonical), unless the options allow any.
+    root: Option<PathBuf>,
     syntax_errors: bool,
 }
 
@@ -55,12 +67,22 @@ pub(crate) fn load_all(cx: &mut Ctxt, top: Top) -> (SourceMap, Option<Merged>) {
         sources: SourceMap::default(),
         files: Vec::new(),
         stack: Vec::new(),
-        seen: Vec::new(),
+        seen: HashMap::new(),
+        root: top
+            .base_dir
+            .filter(|_| !top.options.includes_outside_spec_dir)
+            .map(|d| {
+                canonical(if d.as_os_str().is_empty() {
+                    Path::new(".")
+                } else {
+                    d
+                })
+            }),
         syntax_errors: false,
     };
     let canon = top.path.map(canonical);
     if let Some(c) = &canon {
-        l.seen.push((c.clone(), None, FileId(0)));
+        l.seen.insert(c.clone(), (None, FileId(0)));
     }
     let path = top
         .path
@@ -136,6 +158,16 @@ impl Loader<'_> {
                     .unwrap_or(Path::new(""))
                     .join(&inc.text),
             );
+            if self.sources.files.len() >= MAX_FILES {
+                self.cx.error(
+                    inc.span,
+                    format!(
+                        "cannot include `{shown}`: {}",
+                        exceeded("files in one spec", MAX_FILES)
+                    ),
+                );
+                continue;
+            }
             let c = canonical(&disk);
             if let Some(pos) = self.stack.iter().position(|p| *p == c) {
                 let chain: Vec<String> = self.stack[pos..]
@@ -147,7 +179,7 @@ impl Loader<'_> {
                     .error(inc.span, format!("include cycle: {}", chain.join(" -> ")));
                 continue;
             }
-            if let Some((_, first, _)) = self.seen.iter().find(|(p, _, _)| *p == c) {
+            if let Some((first, _)) = self.seen.get(&c) {
                 let help = first
                     .map(|s| format!("it is already included at {}", self.sources.location(s)));
                 self.cx.error_help(
@@ -157,7 +189,22 @@ impl Loader<'_> {
                 );
                 continue;
             }
-            let text = match std::fs::read_to_string(&disk) {
+            if let Some(root) = self
+                .root
+                .as_ref()
+                .filter(|r| disk.exists() && !c.starts_with(r))
+            {
+                self.cx.error_help(
+                    inc.span,
+                    format!(
+                        "cannot include `{shown}`: it is outside the spec's directory `{}`",
+                        root.display()
+                    ),
+                    Some("includes name files in the top spec's directory or below; a build script may allow more with `Builder::allow_includes_outside_spec_dir`".into()),
+                );
+                continue;
+            }
+            let text = match read_spec_file(&disk) {
                 Ok(t) => t,
                 Err(e) => {
                     self.cx.error(
@@ -168,7 +215,7 @@ impl Loader<'_> {
                 }
             };
             let next = FileId(self.sources.files.len() as u32);
-            self.seen.push((c.clone(), Some(inc.span), next));
+            self.seen.insert(c.clone(), (Some(inc.span), next));
             let child_dir = disk.parent().map(Path::to_path_buf);
             children.push(self.load(disk, child_dir, shown, text, Some(c)));
         }
@@ -181,9 +228,8 @@ impl Loader<'_> {
 
     fn display_of(&self, canon: &Path) -> String {
         self.seen
-            .iter()
-            .find(|(p, _, _)| p == canon)
-            .and_then(|(_, _, id)| self.sources.file(*id))
+            .get(canon)
+            .and_then(|(_, id)| self.sources.file(*id))
             .map_or_else(|| canon.display().to_string(), |f| f.display.clone())
     }
 
@@ -191,37 +237,44 @@ impl Loader<'_> {
         let Some(file) = self.files[id.0 as usize].take() else {
             return (Vec::new(), Vec::new(), Vec::new());
         };
-        let (mut sets, mut params, mut entries) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut sets, mut params, mut entries) = (Keyed::default(), Keyed::default(), Vec::new());
+        let own_sets: HashSet<&str> = file.raw.sets.iter().map(|(k, _)| k.name.as_str()).collect();
+        let own_params: HashSet<&str> = file
+            .raw
+            .params
+            .iter()
+            .map(|(k, _)| k.name.as_str())
+            .collect();
         for &child in &file.children {
             let (s, p, e) = self.merge(child);
-            self.combine(&mut sets, s, &file.raw.sets, "set", id);
-            self.combine(&mut params, p, &file.raw.params, "parameter", id);
+            self.combine(&mut sets, s, &own_sets, "set", id);
+            self.combine(&mut params, p, &own_params, "parameter", id);
             entries.extend(e);
         }
         for (k, v) in file.raw.sets.iter().cloned() {
-            replace_or_push(&mut sets, k, v);
+            sets.replace_or_push(k, v);
         }
         for (k, v) in file.raw.params.iter().cloned() {
-            replace_or_push(&mut params, k, v);
+            params.replace_or_push(k, v);
         }
         entries.extend(file.raw.entries.iter().cloned());
         self.files[id.0 as usize] = Some(file);
-        (sets, params, entries)
+        (sets.items, params.items, entries)
     }
 
     /// Adds an included file's sets or params; a name defined by two included files is an
     /// error unless the including file (`own`) overrides it.
     fn combine(
         &mut self,
-        acc: &mut Vec<(Key, Node)>,
+        acc: &mut Keyed,
         add: Vec<(Key, Node)>,
-        own: &[(Key, Node)],
+        own: &HashSet<&str>,
         what: &str,
         includer: FileId,
     ) {
         for (k, v) in add {
-            if let Some((first, _)) = acc.iter().find(|(a, _)| a.name == k.name) {
-                if !own.iter().any(|(o, _)| o.name == k.name) {
+            if let Some((first, _)) = acc.get(&k.name) {
+                if !own.contains(k.name.as_str()) {
                     let d = Diagnostic::error(
                         k.span,
                         format!("{what} `{}` is defined by two included files", k.name),
@@ -235,15 +288,31 @@ impl Loader<'_> {
                 }
                 continue;
             }
-            acc.push((k, v));
+            acc.replace_or_push(k, v);
         }
     }
 }
 
-fn replace_or_push(acc: &mut Vec<(Key, Node)>, k: Key, v: Node) {
-    match acc.iter_mut().find(|(a, _)| a.name == k.name) {
-        Some(slot) => *slot = (k, v),
-        None => acc.push((k, v)),
+/// Named entries in order, with a hash index by name.
+#[derive(Default)]
+struct Keyed {
+    items: Vec<(Key, Node)>,
+    index: HashMap<String, usize>,
+}
+
+impl Keyed {
+    fn get(&self, name: &str) -> Option<&(Key, Node)> {
+        self.index.get(name).map(|&i| &self.items[i])
+    }
+
+    fn replace_or_push(&mut self, k: Key, v: Node) {
+        match self.index.get(&k.name) {
+            Some(&i) => self.items[i] = (k, v),
+            None => {
+                self.index.insert(k.name.clone(), self.items.len());
+                self.items.push((k, v));
+            }
+        }
     }
 }
 

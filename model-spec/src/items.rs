@@ -5,6 +5,7 @@ use crate::ast::{Pose, Provenance, SourceMap, Span, Track};
 use crate::diag::Ctxt;
 use crate::include::Merged;
 use crate::laws::{self, EndsSyntax, LawSchema};
+use crate::limits::{exceeded, MAX_PARAMS};
 use crate::parse::{as_str, get, header_span, str_list, unknown_key, written, Section};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
@@ -272,7 +273,10 @@ pub(crate) fn read(
         elements: Vec::new(),
         outputs: Vec::new(),
     };
-    for (key, node) in &m.params {
+    if let Some((key, _)) = m.params.get(MAX_PARAMS) {
+        r.cx.error(key.span, exceeded("parameters", MAX_PARAMS));
+    }
+    for (key, node) in m.params.iter().take(MAX_PARAMS) {
         if let Some(p) = read_param(&mut r, key, node) {
             spec.params.push(p);
         }

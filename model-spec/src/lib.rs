@@ -18,6 +18,9 @@ pub mod eval;
 pub mod expr;
 pub mod laws;
 
+pub mod files;
+pub mod limits;
+
 mod include;
 mod items;
 mod parse;
@@ -34,17 +37,31 @@ pub use diag::{Diagnostic, Report};
 
 use diag::Ctxt;
 
-/// Loads a spec file and everything it includes.
+/// How a spec may reach other files. The default is the secure one.
+#[derive(Clone, Debug, Default)]
+pub struct LoadOptions {
+    /// Allow includes that resolve (symbolic links followed) outside the top spec's directory
+    /// tree. Off by default: a spec names files in its own directory or below.
+    pub includes_outside_spec_dir: bool,
+}
+
+/// Loads a spec file and everything it includes, with the default [`LoadOptions`].
 ///
 /// The file's display name (in messages) is `path` as given.
 pub fn load(path: &Path) -> Result<Spec, Report> {
+    load_with(path, &LoadOptions::default())
+}
+
+/// [`load`] with explicit options.
+pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Spec, Report> {
     let display = include::normalize(path);
-    match std::fs::read_to_string(path) {
+    match files::read_spec_file(path) {
         Ok(text) => run(include::Top {
             path: Some(path),
             base_dir: path.parent(),
             display: &display,
             text,
+            options,
         }),
         Err(e) => Err(Report::from_diagnostic(
             SourceMap::default(),
@@ -54,13 +71,30 @@ pub fn load(path: &Path) -> Result<Spec, Report> {
 }
 
 /// Loads a spec from a string; `display_name` names it in messages. Includes are resolved
-/// relative to `base_dir` (an include without one is an error).
+/// relative to `base_dir` (an include without one is an error) and must stay inside it.
 pub fn load_str(display_name: &str, text: &str, base_dir: Option<&Path>) -> Result<Spec, Report> {
+    load_str_with(display_name, text, base_dir, &LoadOptions::default())
+}
+
+/// [`load_str`] with explicit options.
+pub fn load_str_with(
+    display_name: &str,
+    text: &str,
+    base_dir: Option<&Path>,
+    options: &LoadOptions,
+) -> Result<Spec, Report> {
+    if let Err(e) = files::check_text_size(text) {
+        return Err(Report::from_diagnostic(
+            SourceMap::default(),
+            Diagnostic::unlocated(format!("cannot read spec `{display_name}`: {e}")),
+        ));
+    }
     run(include::Top {
         path: None,
         base_dir,
         display: display_name,
         text: text.to_string(),
+        options,
     })
 }
 

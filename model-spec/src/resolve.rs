@@ -2,13 +2,19 @@
 //! and elements (outputs have their own), orders the parameters topologically, parses every
 //! expression with names resolved to [`Ref`]s, and rejects cyclic point definitions.
 
-use std::collections::HashMap;
+use std::cell::Cell;
+use std::collections::{HashMap, HashSet};
 
 use crate::ast::*;
 use crate::diag::{did_you_mean, Ctxt};
 use crate::expr::{self, Name, NameError};
 use crate::items::*;
+use crate::limits::{exceeded, MAX_KINEMATIC_DEPTH};
 use crate::tree::SStr;
+
+/// "did you mean" suggestions are searched for this many unknown names at most, so that a
+/// spec with thousands of unknown names stays linear.
+const MAX_SUGGESTIONS: usize = 100;
 
 /// Where an expression is, which decides the names it may use.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -70,6 +76,8 @@ struct Names {
     joint_kinds: Vec<&'static str>,
     /// (law name, has internal coordinate) by element index.
     element_laws: Vec<(&'static str, bool)>,
+    /// Suggestions searched so far (see [`MAX_SUGGESTIONS`]).
+    suggestions: Cell<usize>,
 }
 
 /// Resolves everything; `None` after any error.
@@ -79,6 +87,7 @@ pub(crate) fn resolve(cx: &mut Ctxt, sources: &SourceMap, raw: &RawSpec) -> Opti
         map: HashMap::new(),
         joint_kinds: Vec::new(),
         element_laws: Vec::new(),
+        suggestions: Cell::new(0),
     };
 
     for (i, p) in raw.params.iter().enumerate() {
@@ -157,7 +166,11 @@ pub(crate) fn resolve(cx: &mut Ctxt, sources: &SourceMap, raw: &RawSpec) -> Opti
         });
     }
 
-    check_point_cycles(cx, raw, &points, &joints);
+    // On names that did not resolve (index 0 stands in) the structure is not the spec's: a
+    // cycle found there would be a follow-on error.
+    if cx.count() == errors {
+        check_kinematics(cx, raw, &points, &joints);
+    }
     if cx.count() != errors {
         return None;
     }
@@ -209,40 +222,28 @@ fn order_params(cx: &mut Ctxt, names: &Names, raw: &RawSpec) -> (Vec<Param>, Vec
         .collect();
 
     let n = parsed.len();
-    let mut state = vec![0u8; n]; // 0 new, 1 on the stack, 2 done
-    let mut order = Vec::with_capacity(n);
-    let mut reported: Vec<Vec<usize>> = Vec::new();
-    for root in 0..n {
-        visit(
-            root,
-            &deps,
-            &mut state,
-            &mut Vec::new(),
-            &mut order,
-            &mut |cycle: &[usize]| {
-                let mut key = cycle.to_vec();
-                key.sort_unstable();
-                if reported.contains(&key) {
-                    return;
-                }
-                reported.push(key);
-                let first = cycle[0];
-                let path: Vec<&str> = cycle
-                    .iter()
-                    .chain([&first])
-                    .map(|&i| parsed[i].name.as_str())
-                    .collect();
-                let span = match &parsed[first].value {
-                    ParamValue::Derived(e) => e.span,
-                    ParamValue::Value(_) => parsed[first].span,
-                };
-                cx.error(
-                    span,
-                    format!("parameters form a cycle: {}", path.join(" -> ")),
-                );
-            },
+    let mut reported: HashSet<Vec<usize>> = HashSet::new();
+    let order = topological_order(&deps, &mut |cycle: &[usize]| {
+        let mut key = cycle.to_vec();
+        key.sort_unstable();
+        if !reported.insert(key) {
+            return;
+        }
+        let first = cycle[0];
+        let path: Vec<&str> = cycle
+            .iter()
+            .chain([&first])
+            .map(|&i| parsed[i].name.as_str())
+            .collect();
+        let span = match &parsed[first].value {
+            ParamValue::Derived(e) => e.span,
+            ParamValue::Value(_) => parsed[first].span,
+        };
+        cx.error(
+            span,
+            format!("parameters form a cycle: {}", path.join(" -> ")),
         );
-    }
+    });
     let mut pos = vec![0; n];
     for (final_idx, &spec_idx) in order.iter().enumerate() {
         pos[spec_idx] = final_idx;
@@ -263,34 +264,51 @@ fn order_params(cx: &mut Ctxt, names: &Names, raw: &RawSpec) -> (Vec<Param>, Vec
     (params, order)
 }
 
-/// Depth-first post-order visit; calls `on_cycle` with the members of each cycle met.
-fn visit(
-    v: usize,
-    deps: &[Vec<usize>],
-    state: &mut [u8],
-    stack: &mut Vec<usize>,
-    order: &mut Vec<usize>,
-    on_cycle: &mut dyn FnMut(&[usize]),
-) {
-    match state[v] {
-        2 => return,
-        1 => {
-            let at = stack.iter().position(|&s| s == v).unwrap_or(0);
-            on_cycle(&stack[at..]);
-            return;
+/// Depth-first post-order of every node (roots in index order, each node after its
+/// dependencies); calls `on_cycle` with the members of each cycle met. Iterative: a chain of
+/// dependencies may be as long as the spec.
+fn topological_order(deps: &[Vec<usize>], on_cycle: &mut dyn FnMut(&[usize])) -> Vec<usize> {
+    const NEW: usize = usize::MAX;
+    const DONE: usize = usize::MAX - 1;
+    let n = deps.len();
+    // NEW, DONE, or the node's position on the stack.
+    let mut state = vec![NEW; n];
+    let mut order = Vec::with_capacity(n);
+    // (node, index of its next dependency)
+    let mut stack: Vec<(usize, usize)> = Vec::new();
+    let mut path: Vec<usize> = Vec::new();
+    for root in 0..n {
+        if state[root] != NEW {
+            continue;
         }
-        _ => {}
-    }
-    state[v] = 1;
-    stack.push(v);
-    for &d in &deps[v] {
-        if d < deps.len() {
-            visit(d, deps, state, stack, order, on_cycle);
+        state[root] = 0;
+        stack.push((root, 0));
+        path.push(root);
+        while let Some((v, next)) = stack.last_mut() {
+            let v = *v;
+            match deps[v].get(*next) {
+                Some(&d) => {
+                    *next += 1;
+                    match state.get(d).copied() {
+                        Some(NEW) => {
+                            state[d] = stack.len();
+                            stack.push((d, 0));
+                            path.push(d);
+                        }
+                        Some(DONE) | None => {}
+                        Some(at) => on_cycle(&path[at..]),
+                    }
+                }
+                None => {
+                    state[v] = DONE;
+                    order.push(v);
+                    stack.pop();
+                    path.pop();
+                }
+            }
         }
     }
-    stack.pop();
-    state[v] = 2;
-    order.push(v);
+    order
 }
 
 impl Names {
@@ -321,6 +339,16 @@ impl Names {
             .insert(name.to_string(), Entity { kind, index, span });
     }
 
+    /// "did you mean" among `candidates`, while the budget lasts.
+    fn suggest<'a>(&self, name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<String> {
+        let used = self.suggestions.get();
+        if used >= MAX_SUGGESTIONS {
+            return None;
+        }
+        self.suggestions.set(used + 1);
+        did_you_mean(name, sorted(candidates))
+    }
+
     /// A name that must denote an item of `kind` (a body, a point, ...).
     fn item(&self, cx: &mut Ctxt, s: &SStr, kind: Kind, role: &str) -> Option<usize> {
         match self.map.get(&s.text) {
@@ -343,7 +371,7 @@ impl Names {
                     .iter()
                     .filter(|(_, e)| e.kind == kind)
                     .map(|(n, _)| n.as_str());
-                let help = did_you_mean(&s.text, sorted(cands));
+                let help = self.suggest(&s.text, cands);
                 cx.error_help(
                     s.span,
                     format!("unknown {} `{}`", kind.noun(), s.text),
@@ -355,9 +383,11 @@ impl Names {
     }
 
     fn expr(&self, cx: &mut Ctxt, s: &SStr, ctx: Ctx) -> Expr {
-        let res = expr::parse(&s.text, ctx == Ctx::Output, &mut |n: &Name| {
-            self.lookup(n, ctx)
-        });
+        let rules = expr::Rules {
+            derivatives: ctx == Ctx::Output,
+            differentiated: ctx == Ctx::Kinematic,
+        };
+        let res = expr::parse(&s.text, rules, &mut |n: &Name| self.lookup(n, ctx));
         let node = match res {
             Ok(node) => node,
             Err(errs) => {
@@ -399,7 +429,7 @@ impl Names {
             };
             return fail(
                 format!("unknown {what} `{}`", n.base),
-                did_you_mean(n.base, sorted(cands)),
+                self.suggest(n.base, cands),
             );
         };
         if !e.kind.allowed(ctx) {
@@ -645,107 +675,149 @@ fn sorted<'a>(it: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
 }
 
 /// Rejects points whose height depends on itself, directly or through the joints that position
-/// the bodies they are on.
-fn check_point_cycles(cx: &mut Ctxt, raw: &RawSpec, points: &[Point], joints: &[Joint]) {
-    // The points each body's pose depends on (through the joint positioning it).
-    let mut body_points: Vec<Vec<usize>> = vec![Vec::new(); raw.bodies.len()];
-    let mut hinge_parent: Vec<Option<usize>> = vec![None; raw.bodies.len()];
+/// the bodies they are on, and kinematics nested deeper than [`MAX_KINEMATIC_DEPTH`].
+///
+/// The graph has a node per point and one per body: a point depends on the points its height
+/// uses and on the body it is on (or whose pose it uses); a body on the points of the joint that
+/// positions it and on a hinge's parent body. So it has as many edges as references.
+fn check_kinematics(cx: &mut Ctxt, raw: &RawSpec, points: &[Point], joints: &[Joint]) {
+    let np = points.len();
+    let body_node = |b: usize| np + b;
+    let mut deps: Vec<Vec<usize>> = vec![Vec::new(); np + raw.bodies.len()];
     // A joint point on the very body the joint positions is reported by validation instead.
     let on = |p: usize| match &points[p].def {
         PointDef::OnBody { body, .. } => Some(*body),
         PointDef::Expr(_) => None,
     };
-    let mut push = |b: usize, p: usize| {
-        if on(p) != Some(b) {
-            if let Some(slot) = body_points.get_mut(b) {
-                slot.push(p);
-            }
+    let body_dep = |deps: &mut Vec<Vec<usize>>, b: usize, p: usize| {
+        if on(p) != Some(b) && b < raw.bodies.len() {
+            deps[body_node(b)].push(p);
         }
     };
     for j in joints {
         match &j.kind {
-            JointKind::Pin { parent, child, .. } => push(*child, *parent),
+            JointKind::Pin { parent, child, .. } => body_dep(&mut deps, *child, *parent),
             JointKind::Beam {
                 body, front, rear, ..
             } => {
-                push(*body, *front);
-                push(*body, *rear);
+                body_dep(&mut deps, *body, *front);
+                body_dep(&mut deps, *body, *rear);
             }
             JointKind::Hinge {
                 body,
                 parent,
                 pivot,
             } => {
-                push(*body, *pivot);
-                if let Some(slot) = hinge_parent.get_mut(*body) {
-                    *slot = Some(*parent);
+                body_dep(&mut deps, *body, *pivot);
+                if *body < raw.bodies.len() && *parent < raw.bodies.len() && body != parent {
+                    deps[body_node(*body)].push(body_node(*parent));
                 }
             }
         }
     }
-    let pose_deps = |b: usize| -> Vec<usize> {
-        let mut out = Vec::new();
-        let mut cur = Some(b);
-        let mut seen = Vec::new();
-        while let Some(b) = cur.filter(|b| *b < body_points.len() && !seen.contains(b)) {
-            seen.push(b);
-            out.extend(&body_points[b]);
-            cur = hinge_parent[b];
-        }
-        out
-    };
-    let deps: Vec<Vec<usize>> = points
-        .iter()
-        .map(|p| {
-            let mut d = Vec::new();
-            let add_refs = |e: &Expr, d: &mut Vec<usize>| {
-                for r in e.node.refs() {
-                    match r {
-                        Ref::Point(i) => d.push(i),
-                        Ref::Pose(b, _) => d.extend(pose_deps(b)),
-                        _ => {}
-                    }
+    // Own nesting of each node: its expressions' depth.
+    let mut own = vec![1; deps.len()];
+    for (i, p) in points.iter().enumerate() {
+        let mut add_refs = |e: &Expr, d: &mut Vec<usize>| {
+            own[i] += e.node.depth();
+            e.node.for_each_ref(&mut |r| match r {
+                Ref::Point(q) => d.push(q),
+                Ref::Pose(b, _) if b < raw.bodies.len() => d.push(body_node(b)),
+                _ => {}
+            });
+        };
+        let mut d = Vec::new();
+        match &p.def {
+            PointDef::OnBody { body, plus, .. } => {
+                if *body < raw.bodies.len() {
+                    d.push(body_node(*body));
                 }
-            };
-            match &p.def {
-                PointDef::OnBody { body, plus, .. } => {
-                    d.extend(pose_deps(*body));
-                    if let Some(e) = plus {
-                        add_refs(e, &mut d);
-                    }
+                if let Some(e) = plus {
+                    add_refs(e, &mut d);
                 }
-                PointDef::Expr(e) => add_refs(e, &mut d),
             }
-            d
-        })
-        .collect();
-    let mut state = vec![0u8; points.len()];
-    let mut reported: Vec<Vec<usize>> = Vec::new();
-    for root in 0..points.len() {
-        visit(
-            root,
-            &deps,
-            &mut state,
-            &mut Vec::new(),
-            &mut Vec::new(),
-            &mut |cycle: &[usize]| {
-                let mut key = cycle.to_vec();
-                key.sort_unstable();
-                if reported.contains(&key) {
-                    return;
+            PointDef::Expr(e) => add_refs(e, &mut d),
+        }
+        deps[i] = d;
+    }
+    let name = |i: usize| {
+        if i < np {
+            points[i].name.as_str()
+        } else {
+            raw.bodies[i - np].name.text.as_str()
+        }
+    };
+    let mut reported: HashSet<Vec<usize>> = HashSet::new();
+    let mut cycles = false;
+    let order = topological_order(&deps, &mut |cycle: &[usize]| {
+        cycles = true;
+        let mut key = cycle.to_vec();
+        key.sort_unstable();
+        if !reported.insert(key) {
+            return;
+        }
+        // Name the cycle from its first point (a cycle of hinges has none: name the body).
+        let start = cycle.iter().position(|&i| i < np).unwrap_or(0);
+        let path: Vec<String> = cycle[start..]
+            .iter()
+            .chain(&cycle[..start])
+            .chain([&cycle[start]])
+            .map(|&i| {
+                if i < np {
+                    name(i).to_string()
+                } else {
+                    format!("body {}", name(i))
                 }
-                reported.push(key);
-                let path: Vec<&str> = cycle
-                    .iter()
-                    .chain([&cycle[0]])
-                    .map(|&i| points[i].name.as_str())
-                    .collect();
-                cx.error_help(
-                raw.points[cycle[0]].name.span,
-                format!("point `{}` depends on itself: {}", points[cycle[0]].name, path.join(" -> ")),
+            })
+            .collect();
+        let first = cycle[start];
+        if first < np {
+            cx.error_help(
+                raw.points[first].name.span,
+                format!("point `{}` depends on itself: {}", name(first), path.join(" -> ")),
                 Some("a point's height may use other points (and the joints that position its body) only without cycles".into()),
             );
-            },
-        );
+        } else {
+            cx.error_help(
+                raw.bodies[first - np].name.span,
+                format!("body `{}` is positioned through itself: {}", name(first), path.join(" -> ")),
+                Some("a hinge's parent may not be positioned, directly or not, by the body it carries".into()),
+            );
+        }
+    });
+    if cycles {
+        return;
+    }
+    // Nesting depth through the dependencies (each node after its dependencies); only the
+    // first node past the limit on each chain is reported.
+    let mut depth = vec![0usize; deps.len()];
+    for &v in &order {
+        let below = deps[v].iter().map(|&d| depth[d]).max().unwrap_or(0);
+        if below > MAX_KINEMATIC_DEPTH {
+            depth[v] = below;
+            continue;
+        }
+        depth[v] = below + own[v];
+        if depth[v] > MAX_KINEMATIC_DEPTH {
+            let (span, what) = if v < np {
+                (
+                    raw.points[v].name.span,
+                    format!("the height of point `{}`", name(v)),
+                )
+            } else {
+                (
+                    raw.bodies[v - np].name.span,
+                    format!("the pose of body `{}`", name(v)),
+                )
+            };
+            cx.error_help(
+                span,
+                format!(
+                    "{what} nests too deeply through the points and joints it uses: {}",
+                    exceeded("levels", MAX_KINEMATIC_DEPTH)
+                ),
+                Some("shorten the chain of points defined through other points".into()),
+            );
+        }
     }
 }

@@ -1,10 +1,15 @@
 //! Stage 4: template expansion. An entry with `for = ["a", "b"]` stands for one entry per row of
 //! the cartesian product of sets `a` and `b` (the first set outermost); in every string value of
 //! the entry, `{key}` is replaced by the row's value of `key`.
+//!
+//! Expansion is bounded before it happens: each kind of entry has a limit
+//! ([`crate::limits::section_limit`]), set values are short ([`MAX_SET_VALUE_BYTES`]) and all
+//! substituted text together is at most [`MAX_EXPANDED_BYTES`].
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, BTreeSet};
 
 use crate::diag::{did_you_mean, Ctxt};
+use crate::limits::{exceeded, section_limit, MAX_EXPANDED_BYTES, MAX_SET_VALUE_BYTES};
 use crate::parse::{get, str_list, Section};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
@@ -15,12 +20,25 @@ pub(crate) struct Set {
     pub rows: Vec<BTreeMap<String, String>>,
 }
 
+/// The sets read from `[sets]`, and the names of those with errors (already reported; an
+/// entry that uses one is dropped without a follow-on error).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Sets {
+    pub good: BTreeMap<String, Set>,
+    pub broken: BTreeSet<String>,
+}
+
 /// Reads the merged `[sets]` table.
-pub(crate) fn read_sets(cx: &mut Ctxt, sets: &[(Key, Node)]) -> BTreeMap<String, Set> {
-    let mut out = BTreeMap::new();
+pub(crate) fn read_sets(cx: &mut Ctxt, sets: &[(Key, Node)]) -> Sets {
+    let mut out = Sets::default();
     for (key, node) in sets {
-        if let Some(set) = read_set(cx, key, node) {
-            out.insert(key.name.clone(), set);
+        match read_set(cx, key, node) {
+            Some(set) => {
+                out.good.insert(key.name.clone(), set);
+            }
+            None => {
+                out.broken.insert(key.name.clone());
+            }
         }
     }
     out
@@ -78,6 +96,16 @@ fn read_set(cx: &mut Ctxt, key: &Key, node: &Node) -> Option<Set> {
                     continue;
                 }
             };
+            if text.len() > MAX_SET_VALUE_BYTES {
+                cx.error(
+                    v.span,
+                    format!(
+                        "set value is too long: {}",
+                        exceeded("bytes", MAX_SET_VALUE_BYTES)
+                    ),
+                );
+                continue;
+            }
             map.insert(k.name.clone(), text);
         }
         if i == 0 {
@@ -113,58 +141,109 @@ fn is_placeholder_key(k: &str) -> bool {
 }
 
 /// Expands every entry; entries with errors in their `for` or placeholders are dropped (after
-/// reporting).
+/// reporting), as are entries past a limit.
 pub(crate) fn expand(
     cx: &mut Ctxt,
-    sets: &BTreeMap<String, Set>,
+    sets: &Sets,
     entries: Vec<(Section, Table)>,
 ) -> Vec<(Section, Table)> {
     let mut out = Vec::new();
+    let mut counts = [0usize; Section::ALL.len()];
+    let mut budget = MAX_EXPANDED_BYTES;
     for (section, table) in entries {
         let errors = cx.count();
-        let used = match get(&table, "for") {
+        let for_entry = get(&table, "for");
+        let used = match for_entry {
             Some((key, node)) => for_sets(cx, sets, key, node),
             None => Some(Vec::new()),
         };
-        let has_for = get(&table, "for").is_some();
+        let Some(used) = used else {
+            // The `for` is wrong: its placeholders cannot be checked against it.
+            continue;
+        };
+        let has_for = for_entry.is_some();
         let keys: Vec<&str> = used
             .iter()
-            .flatten()
-            .flat_map(|s| sets[s.as_str()].keys.iter().map(String::as_str))
+            .flat_map(|s| sets.good[s.as_str()].keys.iter().map(String::as_str))
             .collect();
         for (k, v) in &table.entries {
             if k.name != "for" {
                 check_placeholders(cx, v, has_for, &keys);
             }
         }
-        let Some(used) = used.filter(|_| cx.count() == errors) else {
+        if cx.count() != errors {
             continue;
-        };
+        }
+        let chosen: Vec<&Set> = used.iter().map(|s| &sets.good[s.as_str()]).collect();
+        let instances = chosen
+            .iter()
+            .try_fold(1usize, |n, s| n.checked_mul(s.rows.len()))
+            .unwrap_or(usize::MAX);
+        let slot = &mut counts[section as usize];
+        let limit = section_limit(section);
+        if instances > limit - *slot {
+            let at = for_entry.map_or(table.span, |(k, _)| k.span);
+            cx.error_help(
+                at,
+                format!(
+                    "too many [[{}]] entries: {}",
+                    section.key(),
+                    exceeded(&format!("[[{}]] entries", section.key()), limit)
+                ),
+                Some(if has_for {
+                    format!(
+                        "this entry expands to {instances} entries, after {} before it",
+                        *slot
+                    )
+                } else {
+                    "split the model, or use fewer entries".to_string()
+                }),
+            );
+            // One error per kind: later entries of it would only repeat it.
+            *slot = limit;
+            continue;
+        }
+        *slot += instances;
         let mut body = table.clone();
         body.entries.retain(|(k, _)| k.name != "for");
         if !has_for {
             out.push((section, body));
             continue;
         }
-        for row in product(&used.iter().map(|s| &sets[s.as_str()]).collect::<Vec<_>>()) {
-            out.push((section, subst_table(&body, &row)));
+        for row in product(&chosen) {
+            match subst_table(&body, &row, &mut budget) {
+                Some(t) => out.push((section, t)),
+                None => {
+                    let at = for_entry.map_or(table.span, |(k, _)| k.span);
+                    cx.error(
+                        at,
+                        format!(
+                            "template expansion produces too much text: {}",
+                            exceeded("MiB in all", MAX_EXPANDED_BYTES >> 20)
+                        ),
+                    );
+                    return out;
+                }
+            }
         }
     }
     out
 }
 
 /// The sets named by a `for` value; `None` after an error.
-fn for_sets(
-    cx: &mut Ctxt,
-    sets: &BTreeMap<String, Set>,
-    key: &Key,
-    node: &Node,
-) -> Option<Vec<String>> {
+fn for_sets(cx: &mut Ctxt, sets: &Sets, key: &Key, node: &Node) -> Option<Vec<String>> {
     let list = str_list(cx, key, node)?;
     let mut names: Vec<String> = Vec::new();
     let mut owner: BTreeMap<String, String> = BTreeMap::new();
     let mut ok = true;
+    let broken = &sets.broken;
+    let sets = &sets.good;
     for s in &list {
+        if broken.contains(&s.text) {
+            // Its error is reported where the set is defined.
+            ok = false;
+            continue;
+        }
         let Some(set) = sets.get(&s.text) else {
             let help = did_you_mean(&s.text, sets.keys().map(String::as_str)).or_else(|| {
                 Some(format!(
@@ -280,25 +359,35 @@ fn product(sets: &[&Set]) -> Vec<BTreeMap<String, String>> {
     rows
 }
 
-fn subst_table(t: &Table, row: &BTreeMap<String, String>) -> Table {
-    Table {
-        entries: t
-            .entries
-            .iter()
-            .map(|(k, v)| (k.clone(), subst_node(v, row)))
-            .collect(),
-        span: t.span,
+/// The table with the row substituted, or `None` when the text budget runs out.
+fn subst_table(t: &Table, row: &BTreeMap<String, String>, budget: &mut usize) -> Option<Table> {
+    let mut entries = Vec::with_capacity(t.entries.len());
+    for (k, v) in &t.entries {
+        entries.push((k.clone(), subst_node(v, row, budget)?));
     }
+    Some(Table {
+        entries,
+        span: t.span,
+    })
 }
 
-fn subst_node(n: &Node, row: &BTreeMap<String, String>) -> Node {
+fn subst_node(n: &Node, row: &BTreeMap<String, String>, budget: &mut usize) -> Option<Node> {
     let val = match &n.val {
-        Val::Str(s) => Val::Str(subst_str(s, row)),
-        Val::Array(items) => Val::Array(items.iter().map(|i| subst_node(i, row)).collect()),
-        Val::Table(t) => Val::Table(subst_table(t, row)),
+        Val::Str(s) => {
+            let s = subst_str(s, row);
+            *budget = budget.checked_sub(s.text.len())?;
+            Val::Str(s)
+        }
+        Val::Array(items) => Val::Array(
+            items
+                .iter()
+                .map(|i| subst_node(i, row, budget))
+                .collect::<Option<_>>()?,
+        ),
+        Val::Table(t) => Val::Table(subst_table(t, row, budget)?),
         v => v.clone(),
     };
-    Node { val, span: n.span }
+    Some(Node { val, span: n.span })
 }
 
 /// Substitutes placeholders; a changed string no longer maps verbatim to the source.

@@ -5,9 +5,11 @@ use crate::ast::*;
 use crate::diag::Ctxt;
 use crate::eval::eval;
 use crate::items::RawSpec;
+use crate::limits::{exceeded, MAX_COORDINATES};
 
 /// Runs every check, recording all failures.
 pub(crate) fn validate(cx: &mut Ctxt, raw: &RawSpec, spec: &Spec) {
+    check_coordinate_count(cx, spec);
     let values = spec.param_values();
     check_params(cx, spec, &values);
     if cx.has_errors() {
@@ -27,6 +29,33 @@ pub(crate) fn validate(cx: &mut Ctxt, raw: &RawSpec, spec: &Spec) {
     check_bodies(cx, raw, spec, &values);
     check_joints(cx, raw, spec, &values);
     check_finite(cx, spec, &values);
+}
+
+/// At most [`MAX_COORDINATES`]: reported at the entry that adds the first one past it.
+fn check_coordinate_count(cx: &mut Ctxt, spec: &Spec) {
+    let dofs = spec.bodies.iter().map(|b| (b.dofs.len(), b.span));
+    let hinges = spec
+        .joints
+        .iter()
+        .filter(|j| matches!(j.kind, JointKind::Hinge { .. }))
+        .map(|j| (1, j.span));
+    let internal = spec
+        .elements
+        .iter()
+        .filter(|e| crate::laws::law(&e.law).is_some_and(|l| l.internal))
+        .map(|e| (1, e.span));
+    let mut total = 0;
+    for (n, span) in dofs.chain(hinges).chain(internal) {
+        total += n;
+        if total > MAX_COORDINATES {
+            cx.error_help(
+                span,
+                format!("the model has too many coordinates: {}", exceeded("coordinates", MAX_COORDINATES)),
+                Some("the coordinates are the bodies' dofs, one per hinge joint and one per air spring; the generator's work grows with their square".into()),
+            );
+            return;
+        }
+    }
 }
 
 fn check_params(cx: &mut Ctxt, spec: &Spec, values: &[f64]) {

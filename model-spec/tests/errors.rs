@@ -827,7 +827,7 @@ fn point_cycles() {
     assert_error(
         &text,
         "bad.toml:18:8",
-        "point `pa` depends on itself: pa -> pb -> pa",
+        "point `pa` depends on itself: pa -> pb -> body b -> pa",
     );
 }
 
