@@ -9,18 +9,23 @@
 //! // src/lib.rs
 //! // pub mod quarter_car { include!(concat!(env!("OUT_DIR"), "/quarter_car.rs")); }
 //! ```
-//! Each spec and every file it includes is reported with `cargo:rerun-if-changed`.
+//! Each spec and every file it includes is reported with `cargo:rerun-if-changed`. A spec may
+//! include files in its own directory or below; [`Builder::allow_includes_outside_spec_dir`]
+//! lifts that.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::{generate_file, Generated};
+use vdyn_spec::LoadOptions;
+
+use crate::{generate, Generated};
 
 /// Compiles a set of spec files.
 #[derive(Default)]
 pub struct Builder {
     specs: Vec<PathBuf>,
     out_dir: Option<PathBuf>,
+    load: LoadOptions,
 }
 
 /// Why a build failed: every spec's report, rendered.
@@ -59,6 +64,13 @@ impl Builder {
         Ok(self)
     }
 
+    /// Let specs include files outside their own directory tree (refused by default, so that
+    /// a spec cannot make the build read arbitrary files).
+    pub fn allow_includes_outside_spec_dir(mut self) -> Self {
+        self.load.includes_outside_spec_dir = true;
+        self
+    }
+
     /// Where to write (default: `$OUT_DIR`).
     pub fn out_dir(mut self, dir: impl AsRef<Path>) -> Self {
         self.out_dir = Some(dir.as_ref().to_path_buf());
@@ -77,7 +89,7 @@ impl Builder {
         let mut errors = String::new();
         for spec in &self.specs {
             println!("cargo:rerun-if-changed={}", spec.display());
-            match generate_file(spec) {
+            match vdyn_spec::load_with(spec, &self.load).and_then(|s| generate(&s)) {
                 Ok(g) => {
                     for s in &g.sources {
                         println!("cargo:rerun-if-changed={}", s.display());

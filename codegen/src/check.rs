@@ -236,7 +236,7 @@ fn singular(
         let (small, big) = (lost.small_value.abs(), lost.big_value.abs());
         let detail = format!(
             "a stiffness of {small:e} is lost in the rounding of one of {big:e} ({:.0} orders of magnitude larger), so the static stiffness matrix is singular in double precision",
-            (big / small).log10()
+            big.log10() - small.log10()
         );
         let help = format!(
             "coordinate `{}` cannot be solved for; check the value and unit",

@@ -63,10 +63,38 @@ pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Spec, Report> {
             text,
             options,
         }),
-        Err(e) => Err(Report::from_diagnostic(
-            SourceMap::default(),
-            Diagnostic::unlocated(format!("cannot read spec `{display}`: {e}")),
-        )),
+        Err(e) => {
+            let message = format!("cannot read spec `{display}`: {e}");
+            let mut sources = SourceMap::default();
+            let d = match e {
+                // Point at the offending byte, or where the file passes the limit.
+                files::ReadError::TooLarge { text } => {
+                    let offset = text.len();
+                    let file = sources.add(path.to_path_buf(), display, text);
+                    Diagnostic::error(
+                        Span {
+                            file,
+                            start: offset,
+                            end: offset,
+                        },
+                        message,
+                    )
+                }
+                files::ReadError::NotUtf8 { offset, text } => {
+                    let file = sources.add(path.to_path_buf(), display, text);
+                    Diagnostic::error(
+                        Span {
+                            file,
+                            start: offset,
+                            end: offset + 1,
+                        },
+                        message,
+                    )
+                }
+                files::ReadError::Unreadable(_) => Diagnostic::unlocated(message),
+            };
+            Err(Report::from_diagnostic(sources, d))
+        }
     }
 }
 

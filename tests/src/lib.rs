@@ -1,1 +1,6 @@
-//! Integration tests live in tests/tests.
+//! Support for the workspace-level tests (which live in `tests/tests`): a generator of random
+//! specs ([`specgen`]) and the runner that states what every spec must end in ([`pipeline`]),
+//! shared by the never-panics test and the fuzz targets in `fuzz/`.
+
+pub mod pipeline;
+pub mod specgen;

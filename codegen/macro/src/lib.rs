@@ -8,6 +8,9 @@
 //! `vdyn-model`, which the generated code calls for its math and its `Model` trait). A spec
 //! error becomes a compile error that names the spec file, line and column. Every file the
 //! spec reads is `include_str!`-ed, so Cargo rebuilds when a spec changes.
+//!
+//! The generator runs on a thread of its own with a large stack, and a panic in it becomes a
+//! compile error too: whatever the spec, rustc itself never crashes.
 
 use std::path::{Path, PathBuf};
 
@@ -22,7 +25,7 @@ pub fn model(input: TokenStream) -> TokenStream {
     let written = lit.value();
     let base = source_dir();
     let path = base.join(&written);
-    let text = match std::fs::read_to_string(&path) {
+    let text = match vdyn_spec::files::read_spec_file(&path) {
         Ok(t) => t,
         Err(e) => {
             let msg = format!("cannot read spec `{written}`: {e}");
@@ -33,15 +36,30 @@ pub fn model(input: TokenStream) -> TokenStream {
         .parent()
         .map(Path::to_path_buf)
         .unwrap_or_else(|| base.clone());
-    let result = vdyn_spec::load_str(&written, &text, Some(&dir))
-        .and_then(|spec| vdyn_codegen::generate(&spec));
+    // The module travels back as text: `proc_macro2` tokens are not `Send`, and only this
+    // thread may build the compiler's own.
+    let result = on_generator_thread(|| {
+        vdyn_spec::load_str(&written, &text, Some(&dir))
+            .and_then(|spec| vdyn_codegen::generate(&spec))
+            .map(|g| (g.module().to_string(), g.sources))
+    });
     match result {
-        Ok(generated) => {
-            let module = generated.module();
+        Err(internal) => {
+            let msg = format!("vdyn's generator failed on `{written}` (a bug; please report it with the spec): {internal}");
+            syn::Error::new(lit.span(), msg).to_compile_error().into()
+        }
+        Ok(Ok((module, sources))) => {
+            let module: proc_macro2::TokenStream = match module.parse() {
+                Ok(m) => m,
+                Err(e) => {
+                    let msg = format!("vdyn's generator produced tokens that do not parse (a bug; please report it with the spec): {e}");
+                    return syn::Error::new(lit.span(), msg).to_compile_error().into();
+                }
+            };
             // Every file read (the spec first, then its includes) is `include_str!`-ed so that
             // Cargo rebuilds when any of them changes.
             let files: Vec<PathBuf> = std::iter::once(path.clone())
-                .chain(generated.sources.iter().skip(1).map(|p| {
+                .chain(sources.iter().skip(1).map(|p| {
                     if p.is_absolute() {
                         p.clone()
                     } else {
@@ -62,7 +80,7 @@ pub fn model(input: TokenStream) -> TokenStream {
             )
             .into()
         }
-        Err(report) => {
+        Ok(Err(report)) => {
             // rustc prints its own `error: ` before the message.
             let msg = report.to_string();
             let msg = msg.trim_end();
@@ -70,6 +88,27 @@ pub fn model(input: TokenStream) -> TokenStream {
             syn::Error::new(lit.span(), msg).to_compile_error().into()
         }
     }
+}
+
+/// Stack of the generator's thread.
+const GENERATOR_STACK_BYTES: usize = 512 << 20;
+
+/// Runs `f` on a thread with a large stack; a panic comes back as its message.
+fn on_generator_thread<T: Send>(f: impl FnOnce() -> T + Send) -> Result<T, String> {
+    std::thread::scope(|scope| {
+        let handle = std::thread::Builder::new()
+            .name("vdyn-generator".into())
+            .stack_size(GENERATOR_STACK_BYTES)
+            .spawn_scoped(scope, f)
+            .map_err(|e| format!("cannot start the generator's thread: {e}"))?;
+        handle.join().map_err(|panic| {
+            panic
+                .downcast_ref::<&str>()
+                .map(|s| s.to_string())
+                .or_else(|| panic.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "it panicked".into())
+        })
+    })
 }
 
 /// Directory of the source file that invoked the macro (like `include_str!`), falling back to

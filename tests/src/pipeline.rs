@@ -1,0 +1,76 @@
+//! Runs a spec through the generator's stages up to the build-time checks and states what
+//! every spec input must end in: a model that passed the checks, or located diagnostics.
+
+use std::path::Path;
+
+use vdyn_spec::{Diagnostic, Report, SourceMap};
+
+/// How a spec ended.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Outcome {
+    /// Loaded, assembled, lowered and checked.
+    Generated,
+    /// Rejected by a stage with these (located) diagnostics.
+    Rejected {
+        /// `spec`, `assemble` or `check`.
+        stage: &'static str,
+        /// The first diagnostic's message.
+        first: String,
+    },
+}
+
+/// Loads the spec file at `path` and runs `assemble → program::lower → check`.
+///
+/// `Err` when the outcome breaks the contract: a diagnostic without a location in a file of
+/// the report, or no diagnostic at all.
+pub fn run(path: &Path) -> Result<Outcome, String> {
+    let spec = match vdyn_spec::load(path) {
+        Ok(spec) => spec,
+        Err(report) => return rejected("spec", &report),
+    };
+    let sys = match vdyn_codegen::assemble::assemble(&spec) {
+        Ok(sys) => sys,
+        Err(d) => return rejected("assemble", &Report::new(spec.sources.clone(), d)),
+    };
+    let prog = vdyn_codegen::program::lower(sys);
+    match vdyn_codegen::check::check(&spec, &prog) {
+        Ok(_) => Ok(Outcome::Generated),
+        Err(d) => rejected("check", &Report::new(spec.sources.clone(), d)),
+    }
+}
+
+fn rejected(stage: &'static str, report: &Report) -> Result<Outcome, String> {
+    let rendered = report.to_string();
+    let Some(first) = report.diagnostics.first() else {
+        return Err(format!("stage `{stage}` failed without a diagnostic"));
+    };
+    for d in &report.diagnostics {
+        if !located(d, &report.sources) {
+            return Err(format!(
+                "stage `{stage}` gave an unlocated diagnostic:\n{}",
+                d.render(&report.sources)
+            ));
+        }
+    }
+    if !rendered.contains("--> ") {
+        return Err(format!(
+            "the report does not render a location:\n{rendered}"
+        ));
+    }
+    Ok(Outcome::Rejected {
+        stage,
+        first: first.message.clone(),
+    })
+}
+
+/// True when the diagnostic points into a file of the report, inside its text.
+fn located(d: &Diagnostic, sources: &SourceMap) -> bool {
+    d.span.is_some_and(|s| {
+        sources
+            .file(s.file)
+            .is_some_and(|f| s.start <= s.end && s.end <= f.text.len().max(s.start))
+            && sources
+                .file(s.file)
+                .is_some_and(|f| s.start <= f.text.len())
+    })
+}
