@@ -957,3 +957,226 @@ fn outputs() {
         "missing field `unit` in output `o`",
     );
 }
+
+// ---- no follow-on errors ------------------------------------------------------------------
+
+#[test]
+fn a_broken_set_is_reported_once_not_at_every_entry_using_it() {
+    let r = report(&with(
+        TEMPLATED,
+        "{ s = \"R\", sign = -1 }",
+        "{ s = \"R\" }",
+    ));
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    assert_report(
+        &r,
+        "bad.toml:5:35",
+        "row 2 of set `side` has different keys from its first row",
+    );
+}
+
+#[test]
+fn a_bad_for_does_not_report_its_placeholders() {
+    let r = report(&with(TEMPLATED, "for = [\"side\"]", "for = [\"sid\"]"));
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    assert_report(&r, "bad.toml:16:8", "unknown set `sid`");
+}
+
+#[test]
+fn an_unknown_reference_does_not_make_a_cycle_up() {
+    // `pb` is on an unknown body; standing in for it, body 0 (`a`) would make the pin's parent
+    // depend on the child: a spurious cycle.
+    let text = with(
+        &with(
+            JOINTS,
+            "name = \"pa\"\nbody = \"a\"\nx = \"1\"",
+            "name = \"pa\"\nz = \"pb\"",
+        ),
+        "body = \"b\"\nx = \"2\"",
+        "body = \"bb\"\nx = \"2\"",
+    );
+    let r = report(&text);
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    assert_report(&r, "bad.toml:22:8", "unknown body `bb`");
+}
+
+// ---- limits -------------------------------------------------------------------------------
+
+#[test]
+fn ten_thousand_nested_parentheses_end_in_the_depth_limit() {
+    let deep = format!("{}m{}", "(".repeat(10_000), ")".repeat(10_000));
+    let text = with(BASE, "mass = \"m\"", &format!("mass = \"{deep}\""));
+    let r = report(&text);
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    assert_report(
+        &r,
+        "bad.toml:10:73",
+        "expression nests too deeply: more than 64 levels of parentheses, signs, powers and calls (the limit of vdyn-spec)",
+    );
+    // The rendering shows the line around the caret, not all 20 000 characters of it.
+    assert!(r.to_string().len() < 1000, "{r}");
+    for deep in [
+        format!("{}m", "-".repeat(100)),
+        format!("{}m", "2^".repeat(100)),
+        format!("{}m{}", "sin(".repeat(100), ")".repeat(100)),
+    ] {
+        let r = report(&with(BASE, "mass = \"m\"", &format!("mass = \"{deep}\"")));
+        assert!(
+            r.diagnostics[0]
+                .message
+                .starts_with("expression nests too deeply"),
+            "{r}"
+        );
+    }
+}
+
+#[test]
+fn a_sixty_thousand_term_sum_ends_in_the_operator_limit() {
+    let long = vec!["m"; 60_000].join(" + ");
+    let text = with(BASE, "mass = \"m\"", &format!("mass = \"{long}\""));
+    let r = report(&text);
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    // The 1001st operator: after 1001 terms of `m + `.
+    let col = 9 + 1000 * 4 + 2;
+    assert_report(
+        &r,
+        &format!("bad.toml:10:{col}"),
+        "expression is too long: more than 1000 operators and calls (the limit of vdyn-spec)",
+    );
+    // At the limit it loads.
+    let ok = vec!["m"; 1001].join(" + ");
+    vdyn_spec::load_str(
+        "ok.toml",
+        &with(BASE, "mass = \"m\"", &format!("mass = \"{ok}\"")),
+        None,
+    )
+    .unwrap_or_else(|r| panic!("{r}"));
+}
+
+#[test]
+fn a_hundred_thousand_template_instances_end_in_the_entry_limit() {
+    let rows: Vec<String> = (0..317).map(|i| format!("{{ i = \"{i}\" }}")).collect();
+    let more: Vec<String> = (0..317).map(|i| format!("{{ j = \"{i}\" }}")).collect();
+    let text = format!(
+        "{}[sets]\na = [{}]\nb = [{}]\n[[point]]\nfor = [\"a\", \"b\"]\nname = \"p_{{i}}_{{j}}\"\nbody = \"car\"\n",
+        BASE.replace("[params]", "[params]"),
+        rows.join(", "),
+        more.join(", ")
+    );
+    let r = report(&text);
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    let rendered = assert_report(
+        &r,
+        "bad.toml:30:1",
+        "too many [[point]] entries: more than 4096 [[point]] entries (the limit of vdyn-spec)",
+    );
+    assert!(
+        rendered.contains("this entry expands to 100489 entries, after 1 before it"),
+        "{rendered}"
+    );
+}
+
+#[test]
+fn more_bodies_or_coordinates_than_the_limits() {
+    let body = |i: usize| format!("[[body]]\nname = \"b{i}\"\nmass = \"m\"\ndofs = [\"z\"]\n");
+    let many: String = (0..256).map(body).collect();
+    let r = report(&format!("{BASE}{many}"));
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    // BASE has one body: the 256th added is one too many.
+    assert_report(
+        &r,
+        &format!("bad.toml:{}:1", BASE.lines().count() + 255 * 4 + 1),
+        "too many [[body]] entries: more than 256 [[body]] entries (the limit of vdyn-spec)",
+    );
+    // 86 bodies with three coordinates each: 258 coordinates.
+    let body3 = |i: usize| {
+        format!("[[body]]\nname = \"b{i}\"\nmass = \"m\"\npitch_inertia = \"m\"\nroll_inertia = \"m\"\ndofs = [\"z\", \"pitch\", \"roll\"]\n")
+    };
+    let many: String = (0..86).map(body3).collect();
+    let r = report(&format!("{BASE}{many}"));
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    let line = BASE.lines().count() + 85 * 6 + 1;
+    let rendered = assert_report(
+        &r,
+        &format!("bad.toml:{line}:1"),
+        "the model has too many coordinates: more than 256 coordinates (the limit of vdyn-spec)",
+    );
+    assert!(rendered.contains("grows with their square"), "{rendered}");
+}
+
+#[test]
+fn long_set_values_and_kinematic_chains_have_limits() {
+    let long = "x".repeat(2000);
+    let text = TEMPLATED.replace("sign = \"1\"", &format!("sign = \"{long}\""));
+    let r = report(&text);
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    assert_report(
+        &r,
+        "bad.toml:5:28",
+        "set value is too long: more than 1024 bytes (the limit of vdyn-spec)",
+    );
+    // A chain of 4000 points each six levels deeper than the one before.
+    let chain: String = (1..4000)
+        .map(|i| {
+            format!(
+                "[[point]]\nname = \"c{i}\"\nz = \"c{} + 1*(1 + 1*(1 + 1))\"\n",
+                i - 1
+            )
+        })
+        .collect();
+    let text = format!("{BASE}[[point]]\nname = \"c0\"\nz = \"0\"\n{chain}");
+    let r = report(&text);
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    assert!(
+        r.diagnostics[0].message.ends_with(
+            "nests too deeply through the points and joints it uses: more than 20000 levels (the limit of vdyn-spec)"
+        ),
+        "{r}"
+    );
+}
+
+#[test]
+fn a_chain_of_parameters_as_long_as_the_limit_loads() {
+    // Ordering and cycle detection are iterative: 10 000 parameters each derived from the
+    // previous one, listed last first.
+    let mut params = String::new();
+    for i in (1..9990).rev() {
+        params.push_str(&format!(
+            "c{i} = {{ expr = \"c{} + 1\", unit = \"\", note = \"chain\" }}\n",
+            i - 1
+        ));
+    }
+    params.push_str("c0 = { value = 0, unit = \"\", source = \"assumed\", note = \"start\" }\n");
+    let text = BASE.replace("[params]\n", &format!("[params]\n{params}"));
+    let handle = std::thread::Builder::new()
+        .stack_size(256 << 10)
+        .spawn(move || vdyn_spec::load_str("ok.toml", &text, None).map(|s| s.param_values()))
+        .unwrap();
+    let values = handle.join().unwrap().unwrap_or_else(|r| panic!("{r}"));
+    assert!(values.contains(&9989.0));
+}
+
+#[test]
+fn varying_exponents_are_refused_where_they_are_differentiated() {
+    let r = assert_error(
+        &with(
+            BASE,
+            "body = \"car\"",
+            "body = \"car\"\nplus = \"2 ^ car.z\"",
+        ),
+        "bad.toml:15:13",
+        "the exponent `car.z` varies in time, and a varying exponent cannot be differentiated",
+    );
+    assert!(r.contains("exp(x*ln(b))"), "{r}");
+    let out = "[[output]]\nname = \"o\"\nexpr = \"rate(2 ^ car.z) + 2 ^ car.z\"\nunit = \"\"\n";
+    let r = report(&format!("{BASE}{out}"));
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    assert_report(
+        &r,
+        "bad.toml:28:18",
+        "the exponent `car.z` varies in time, and a varying exponent cannot be differentiated",
+    );
+    // Outside rate() an output may use one; constant exponents are fine everywhere.
+    let ok = "[[output]]\nname = \"o\"\nexpr = \"2 ^ car.z + rate(car.z ^ (k/k))\"\nunit = \"\"\n";
+    vdyn_spec::load_str("ok.toml", &format!("{BASE}{ok}"), None).unwrap_or_else(|r| panic!("{r}"));
+}

@@ -264,3 +264,206 @@ fn data_spec_loads_from_a_relative_path() {
     let spec = load(Path::new("./tests/data/semitrailer.toml")).unwrap_or_else(|r| panic!("{r}"));
     assert_eq!(spec.sources.files[0].display, "tests/data/semitrailer.toml");
 }
+
+// ---- include rules: regular files, size, the spec's directory tree ------------------------
+
+#[cfg(unix)]
+#[test]
+fn an_include_naming_a_fifo_is_refused_without_blocking() {
+    let d = TempDir::new("fifo");
+    let fifo = d.0.join("pipe.toml");
+    let made = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("run mkfifo");
+    assert!(made.success());
+    let path = d.write("top.toml", &top("\"pipe.toml\""));
+    // On failure this would block forever in `open`; the check comes before it.
+    let r = load(&path).unwrap_err();
+    common::assert_report(
+        &r,
+        &format!("{}/top.toml:4:12", d.shown()),
+        &format!(
+            "cannot read included file `{}/pipe.toml`: it is not a regular file (a FIFO, socket or device); a spec file must be a regular file",
+            d.shown()
+        ),
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn a_device_is_outside_the_spec_dir_and_not_a_regular_file() {
+    let d = TempDir::new("devzero");
+    let path = d.write("top.toml", &top("\"/dev/zero\""));
+    let r = load(&path).unwrap_err();
+    let msg = &r.diagnostics[0].message;
+    assert!(
+        msg.starts_with("cannot include `/dev/zero`: it is outside the spec's directory"),
+        "{r}"
+    );
+    assert_eq!(
+        r.first_location(),
+        Some(format!("{}/top.toml:4:12", d.shown()))
+    );
+    // Allowed outside, it is still no regular file (and is not read to the end).
+    let anywhere = vdyn_spec::LoadOptions {
+        includes_outside_spec_dir: true,
+    };
+    let r = vdyn_spec::load_with(&path, &anywhere).unwrap_err();
+    assert_eq!(
+        r.diagnostics[0].message,
+        "cannot read included file `/dev/zero`: it is not a regular file (a FIFO, socket or device); a spec file must be a regular file",
+        "{r}"
+    );
+}
+
+#[test]
+fn includes_stay_inside_the_spec_dir_unless_allowed() {
+    let d = TempDir::new("outside");
+    d.write(
+        "shared.toml",
+        "[[body]]\nname = \"car\"\nmass = \"m\"\ndofs = [\"z\"]\n",
+    );
+    let path = d.write("spec/top.toml", &top("\"../shared.toml\""));
+    let r = load(&path).unwrap_err();
+    let rendered = common::assert_report(
+        &r,
+        &format!("{}/spec/top.toml:4:12", d.shown()),
+        &format!(
+            "cannot include `{}/shared.toml`: it is outside the spec's directory `{}`",
+            d.shown(),
+            fs::canonicalize(d.0.join("spec")).unwrap().display()
+        ),
+    );
+    assert!(
+        rendered.contains("allow_includes_outside_spec_dir"),
+        "{rendered}"
+    );
+    // A part in a subdirectory may include a sibling of its directory inside the tree.
+    d.write(
+        "spec/parts/a.toml",
+        "[model]\ninclude = [\"../common/b.toml\"]\n",
+    );
+    d.write(
+        "spec/common/b.toml",
+        "[[body]]\nname = \"car\"\nmass = \"m\"\ndofs = [\"z\"]\n",
+    );
+    let inside = d.write("spec/inside.toml", &top("\"parts/a.toml\""));
+    let spec = load(&inside).unwrap_or_else(|r| panic!("{r}"));
+    assert_eq!(spec.bodies.len(), 1);
+    // The option allows it.
+    let anywhere = vdyn_spec::LoadOptions {
+        includes_outside_spec_dir: true,
+    };
+    let spec = vdyn_spec::load_with(&path, &anywhere).unwrap_or_else(|r| panic!("{r}"));
+    assert_eq!(spec.bodies[0].name, "car");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_symbolic_link_out_of_the_spec_dir_is_refused() {
+    let d = TempDir::new("symlink");
+    d.write("secret.toml", "[params]\n");
+    d.write("spec/.keep", "");
+    std::os::unix::fs::symlink(d.0.join("secret.toml"), d.0.join("spec/link.toml")).unwrap();
+    let path = d.write("spec/top.toml", &top("\"link.toml\""));
+    let r = load(&path).unwrap_err();
+    assert!(
+        r.diagnostics[0]
+            .message
+            .contains("is outside the spec's directory"),
+        "{r}"
+    );
+}
+
+#[test]
+fn files_over_the_size_limit_are_refused_where_they_pass_it() {
+    let d = TempDir::new("big");
+    let limit = vdyn_spec::limits::MAX_FILE_BYTES as usize;
+    let big = format!("{}\n{}", top(""), "# padding\n".repeat(limit / 10 + 1));
+    let path = d.write("top.toml", &big);
+    let r = load(&path).unwrap_err();
+    let lines = limit / 10;
+    let rendered = common::assert_report(
+        &r,
+        &format!("{}/top.toml:{}:{}", d.shown(), big[..limit].matches('\n').count() + 1, 1 + limit - big[..limit].rfind('\n').unwrap() - 1),
+        &format!(
+            "cannot read spec `{}/top.toml`: it is larger than 1024 KiB, the limit for one spec file",
+            d.shown()
+        ),
+    );
+    assert!(lines > 0 && rendered.contains("--> "), "{rendered}");
+    d.write("part.toml", &"# padding\n".repeat(limit / 10 + 1));
+    let inc = d.write("inc.toml", &top("\"part.toml\""));
+    let r = load(&inc).unwrap_err();
+    common::assert_report(
+        &r,
+        &format!("{}/inc.toml:4:12", d.shown()),
+        &format!(
+            "cannot read included file `{}/part.toml`: it is larger than 1024 KiB, the limit for one spec file",
+            d.shown()
+        ),
+    );
+}
+
+#[test]
+fn a_top_file_that_is_not_utf8_is_located_at_the_bad_byte() {
+    let d = TempDir::new("utf8");
+    let path = d.0.join("top.toml");
+    let mut bytes = top("").into_bytes();
+    bytes.extend_from_slice(b"x = \"\xff\"\n");
+    fs::write(&path, bytes).unwrap();
+    let r = load(&path).unwrap_err();
+    common::assert_report(
+        &r,
+        &format!("{}/top.toml:8:6", d.shown()),
+        &format!(
+            "cannot read spec `{}/top.toml`: it is not UTF-8 text (invalid byte at line 8, column 6)",
+            d.shown()
+        ),
+    );
+}
+
+#[test]
+fn eighty_thousand_parameters_end_in_the_parameter_limit() {
+    // 80 000 parameters in eight includes of 10 000 (each below the file limit): merged in
+    // linear time, then refused at the first one past the limit.
+    let d = TempDir::new("params");
+    let mut includes = Vec::new();
+    for f in 0..8 {
+        let mut text = String::from("[params]\n");
+        for i in 0..10_000 {
+            text.push_str(&format!(
+                "p{f}_{i} = {{ value = 1.0, unit = \"\", source = \"assumed\", note = \"n\" }}\n"
+            ));
+        }
+        d.write(&format!("p{f}.toml"), &text);
+        includes.push(format!("\"p{f}.toml\""));
+    }
+    let path = d.write("top.toml", &top(&includes.join(", ")));
+    let r = load(&path).unwrap_err();
+    assert_eq!(r.diagnostics.len(), 1, "{r}");
+    common::assert_report(
+        &r,
+        &format!("{}/p1.toml:2:1", d.shown()),
+        "more than 10000 parameters (the limit of vdyn-spec)",
+    );
+}
+
+#[test]
+fn more_than_the_file_limit_of_includes() {
+    let d = TempDir::new("files");
+    let n = vdyn_spec::limits::MAX_FILES;
+    let includes: Vec<String> = (0..n).map(|i| format!("\"f{i}.toml\"")).collect();
+    for i in 0..n {
+        d.write(&format!("f{i}.toml"), "");
+    }
+    let path = d.write("top.toml", &top(&includes.join(", ")));
+    let r = load(&path).unwrap_err();
+    let msg = format!(
+        "cannot include `{}/f{}.toml`: more than 64 files in one spec (the limit of vdyn-spec)",
+        d.shown(),
+        n - 1
+    );
+    assert!(r.diagnostics.iter().any(|x| x.message == msg), "{r}");
+}
