@@ -56,6 +56,8 @@ struct Loader<'c> {
     seen: HashMap<PathBuf, (Option<Span>, FileId)>,
     /// The directory includes must stay in (canonical), unless the options allow any.
     root: Option<PathBuf>,
+    /// That directory as messages show it (relative like the top file's name).
+    root_shown: String,
     syntax_errors: bool,
 }
 
@@ -78,6 +80,10 @@ pub(crate) fn load_all(cx: &mut Ctxt, top: Top) -> (SourceMap, Option<Merged>) {
                     d
                 })
             }),
+        root_shown: match normalize(Path::new(top.display).parent().unwrap_or(Path::new(""))) {
+            s if s.is_empty() => ".".into(),
+            s => s,
+        },
         syntax_errors: false,
     };
     let canon = top.path.map(canonical);
@@ -189,16 +195,16 @@ impl Loader<'_> {
                 );
                 continue;
             }
-            if let Some(root) = self
+            if self
                 .root
                 .as_ref()
-                .filter(|r| disk.exists() && !c.starts_with(r))
+                .is_some_and(|r| disk.exists() && !c.starts_with(r))
             {
                 self.cx.error_help(
                     inc.span,
                     format!(
                         "cannot include `{shown}`: it is outside the spec's directory `{}`",
-                        root.display()
+                        self.root_shown
                     ),
                     Some("includes name files in the top spec's directory or below; a build script may allow more with `Builder::allow_includes_outside_spec_dir`".into()),
                 );

@@ -97,3 +97,148 @@ fn law_argument_out_of_bounds() {
         "argument `k` of element `tire` must be positive, got -200000",
     );
 }
+
+// ---- inputs that used to crash, hang or be silently wrong (issue 8) ----------------------
+
+#[test]
+fn varying_exponent_in_kinematics() {
+    // Used to panic in the generator.
+    assert_error(
+        "varying_exponent.toml",
+        "28:13",
+        "the exponent `sprung.z` varies in time, and a varying exponent cannot be differentiated",
+    );
+}
+
+#[test]
+fn rate_of_a_varying_exponent() {
+    // Used to generate `f64::NAN` for the output without a word.
+    assert_error(
+        "rate_varying_exponent.toml",
+        "54:18",
+        "the exponent `sprung.z` varies in time",
+    );
+}
+
+#[test]
+fn ten_thousand_nested_parentheses() {
+    // Used to overflow the stack (SIGABRT).
+    assert_error(
+        "deep_nesting.toml",
+        "17:73",
+        "expression nests too deeply: more than 64 levels",
+    );
+}
+
+#[test]
+fn a_hundred_thousand_template_elements() {
+    // Used to overflow the stack.
+    assert_error(
+        "many_elements.toml",
+        "57:1",
+        "too many [[element]] entries: more than 4096",
+    );
+}
+
+#[test]
+fn include_of_a_device() {
+    // Used to read /dev/zero until memory ran out.
+    assert_error(
+        "include_dev_zero.toml",
+        "7:12",
+        "cannot include `/dev/zero`: it is outside the spec's directory `tests/ui/specs`",
+    );
+}
+
+#[test]
+fn a_huge_spring_rate_names_the_parameter() {
+    // Used to say "coordinate `wheel.z` has no stiffness path to the ground".
+    assert_error(
+        "huge_rate.toml",
+        "12:1",
+        "parameter `ks` = 1e308 N/m makes the statics ill-conditioned: a stiffness of 2e5 is lost in the rounding of one of 1e308",
+    );
+}
+
+#[test]
+fn the_acceleration_of_a_road_is_not_an_input() {
+    // Used to be taken as zero.
+    assert_error(
+        "road_acceleration.toml",
+        "54:8",
+        "output `tire_jerk`: cannot take the time derivative: it needs the acceleration of road `road`, which is not an input",
+    );
+}
+
+#[test]
+fn overflowing_static_forces_name_the_parameters() {
+    // Used to be an unlocated "check parameters that divide".
+    assert_error(
+        "overflow.toml",
+        "9:1",
+        "the static force on coordinate `sprung.z` is -inf at the free configuration: an operation on `g` = 1e308 m/s^2, `ms` = 4e2 kg overflows or divides by zero",
+    );
+}
+
+/// A temporary copy of the base fixture with `mass = "ms"` replaced by `mass = "<expr>"`.
+fn with_sprung_mass(name: &str, expr: &str) -> std::path::PathBuf {
+    let base = std::fs::read_to_string("tests/ui/specs/base.toml").unwrap();
+    let text = base.replacen("mass = \"ms\"", &format!("mass = \"{expr}\""), 1);
+    let dir = std::env::temp_dir().join(format!("vdyn-bad-specs-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_sixty_thousand_term_sum() {
+    // Used to overflow the stack.
+    let path = with_sprung_mass("long_sum.toml", &vec!["ms/60000"; 60_000].join(" + "));
+    let msg = match vdyn_codegen::generate_file(&path) {
+        Ok(_) => panic!("a 60 000-term sum generated"),
+        Err(report) => report.to_string(),
+    };
+    assert!(
+        msg.contains("expression is too long: more than 1000 operators and calls")
+            && msg.contains("long_sum.toml:16:5511"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn rate_of_a_rate_is_the_acceleration() {
+    // `rate()` of an expression with velocities used to drop their rates: rate(rate(x)) was 0.
+    let base = std::fs::read_to_string("tests/ui/specs/base.toml").unwrap();
+    let outputs = "\n[[output]]\nname = \"a1\"\nexpr = \"accel(top - hub)\"\nunit = \"\"\n\n[[output]]\nname = \"a2\"\nexpr = \"rate(rate(top - hub))\"\nunit = \"\"\n\n[[output]]\nname = \"a3\"\nexpr = \"rate(spring.deflection)\"\nunit = \"\"\n\n[[output]]\nname = \"a4\"\nexpr = \"-rate(top) + rate(hub)\"\nunit = \"\"\n";
+    let spec = vdyn_spec::load_str("rates.toml", &format!("{base}{outputs}"), None)
+        .unwrap_or_else(|r| panic!("{r}"));
+    let sys = vdyn_codegen::assemble::assemble(&spec).unwrap_or_else(|_| panic!("assembles"));
+    let prog = vdyn_codegen::program::lower(sys);
+    let params = spec.param_values();
+    let leaf = |l: vdyn_codegen::ir::Leaf| match l {
+        vdyn_codegen::ir::Leaf::Param(i) => params[i as usize],
+        vdyn_codegen::ir::Leaf::Coord(k) => [-0.21, -0.02][k as usize],
+        vdyn_codegen::ir::Leaf::Vel(k) => [0.3, -1.1][k as usize],
+        vdyn_codegen::ir::Leaf::Road(_) => 0.01,
+        vdyn_codegen::ir::Leaf::RoadRate(_) => 0.2,
+        _ => 0.0,
+    };
+    let value = |name: &str| {
+        let i = prog
+            .sys
+            .outputs
+            .iter()
+            .position(|o| o.name == name)
+            .unwrap();
+        vdyn_codegen::eval::eval(&prog.sys.graph, prog.outputs[i], &leaf)
+    };
+    let (a1, a2) = (value("a1"), value("a2"));
+    assert!(
+        a1.abs() > 1.0 && (a1 - a2).abs() <= 1e-12 * a1.abs(),
+        "{a1} vs {a2}"
+    );
+    // The deflection is hub - top: its rate is the rate difference.
+    assert_eq!(value("a3"), value("a4"));
+    assert_eq!(value("a3"), -1.1 - 0.3);
+}

@@ -94,8 +94,13 @@ pub fn model(input: TokenStream) -> TokenStream {
 const GENERATOR_STACK_BYTES: usize = 512 << 20;
 
 /// Runs `f` on a thread with a large stack; a panic comes back as its message.
+///
+/// Off the macro's own thread the compiler's token API is not available, so `proc_macro2`
+/// is switched to its fallback for the duration (the switch is global; the macro's thread
+/// only waits meanwhile) and back afterwards.
 fn on_generator_thread<T: Send>(f: impl FnOnce() -> T + Send) -> Result<T, String> {
-    std::thread::scope(|scope| {
+    proc_macro2::fallback::force();
+    let result = std::thread::scope(|scope| {
         let handle = std::thread::Builder::new()
             .name("vdyn-generator".into())
             .stack_size(GENERATOR_STACK_BYTES)
@@ -108,7 +113,9 @@ fn on_generator_thread<T: Send>(f: impl FnOnce() -> T + Send) -> Result<T, Strin
                 .or_else(|| panic.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "it panicked".into())
         })
-    })
+    });
+    proc_macro2::fallback::unforce();
+    result
 }
 
 /// Directory of the source file that invoked the macro (like `include_str!`), falling back to

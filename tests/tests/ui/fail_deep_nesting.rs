@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/deep_nesting.toml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/huge_rate.toml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/include_dev_zero.toml");
+
+fn main() {}

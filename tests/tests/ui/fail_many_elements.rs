@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/many_elements.toml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/overflow.toml");
+
+fn main() {}

@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/rate_varying_exponent.toml");
+
+fn main() {}

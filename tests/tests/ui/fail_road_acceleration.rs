@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/road_acceleration.toml");
+
+fn main() {}

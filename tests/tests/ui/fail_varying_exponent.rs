@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/varying_exponent.toml");
+
+fn main() {}
