@@ -37,6 +37,9 @@ pub struct SourceFile {
 pub struct SourceMap {
     /// Files by [`FileId`] index.
     pub files: Vec<SourceFile>,
+    /// Byte offsets of the line starts of each file added with [`SourceMap::add`], so that a
+    /// location costs a binary search, not a scan of the file.
+    pub(crate) line_starts: Vec<Vec<usize>>,
 }
 
 /// Where a parameter's value comes from (the spec's `source` tag); shared with the kernels.

@@ -188,6 +188,12 @@ impl std::error::Error for Report {}
 impl SourceMap {
     /// Adds a file and returns its id.
     pub fn add(&mut self, path: PathBuf, display: String, text: String) -> FileId {
+        // Files pushed to `files` directly have no index: keep the two aligned.
+        self.line_starts.resize(self.files.len(), Vec::new());
+        let starts = std::iter::once(0)
+            .chain(text.match_indices('\n').map(|(i, _)| i + 1))
+            .collect();
+        self.line_starts.push(starts);
         self.files.push(SourceFile {
             path,
             display,
@@ -210,10 +216,18 @@ impl SourceMap {
         while !file.text.is_char_boundary(start) {
             start -= 1;
         }
-        let before = &file.text[..start];
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let col = before[line_start..].chars().count() + 1;
+        let (line, line_start) = match self.line_starts.get(span.file.0 as usize) {
+            Some(starts) if !starts.is_empty() => {
+                let line = starts.partition_point(|&s| s <= start);
+                (line, starts[line - 1])
+            }
+            _ => {
+                let before = &file.text[..start];
+                let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+                (before.matches('\n').count() + 1, line_start)
+            }
+        };
+        let col = file.text[line_start..start].chars().count() + 1;
         (line, col)
     }
 
@@ -228,9 +242,17 @@ impl SourceMap {
 
     /// The text of 1-based line `line` of a file, without its line break.
     pub fn line_text(&self, file: FileId, line: usize) -> &str {
-        self.file(file)
-            .and_then(|f| f.text.split('\n').nth(line - 1))
-            .map_or("", |l| l.strip_suffix('\r').unwrap_or(l))
+        let Some(f) = self.file(file) else {
+            return "";
+        };
+        let text = match self.line_starts.get(file.0 as usize) {
+            Some(starts) if line >= 1 && line <= starts.len() => {
+                let end = starts.get(line).map_or(f.text.len(), |&e| e - 1);
+                f.text.get(starts[line - 1]..end)
+            }
+            _ => f.text.split('\n').nth(line.saturating_sub(1)),
+        };
+        text.map_or("", |l| l.strip_suffix('\r').unwrap_or(l))
     }
 }
 

@@ -1059,7 +1059,7 @@ fn a_hundred_thousand_template_instances_end_in_the_entry_limit() {
     let more: Vec<String> = (0..317).map(|i| format!("{{ j = \"{i}\" }}")).collect();
     let text = format!(
         "{}[sets]\na = [{}]\nb = [{}]\n[[point]]\nfor = [\"a\", \"b\"]\nname = \"p_{{i}}_{{j}}\"\nbody = \"car\"\n",
-        BASE.replace("[params]", "[params]"),
+        BASE,
         rows.join(", "),
         more.join(", ")
     );

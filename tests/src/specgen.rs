@@ -403,7 +403,7 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
         }
     }
     if rng.gen_bool(0.25) {
-        trailer(rng, &mut d, &mut n, pitch);
+        trailer(rng, &mut d, &mut n);
     }
     if !templated && wheels >= 2 && rng.gen_bool(0.2) {
         // A walking beam between the first two hubs.
@@ -511,7 +511,7 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
 }
 
 /// A semi-trailer pinned to the body's rear, on one axle.
-fn trailer(rng: &mut impl Rng, d: &mut Doc, n: &mut Names, body_pitches: bool) {
+fn trailer(rng: &mut impl Rng, d: &mut Doc, n: &mut Names) {
     d.params.push((
         "m_trailer".into(),
         param(rng.gen_range(1000.0..20000.0f64).round(), "kg"),
@@ -524,11 +524,7 @@ fn trailer(rng: &mut impl Rng, d: &mut Doc, n: &mut Names, body_pitches: bool) {
         "point",
         &[("name", q("kingpin")), ("body", q("body")), ("x", q("1.0"))],
     ));
-    let dofs = if body_pitches {
-        "[\"pitch\"]"
-    } else {
-        "[\"pitch\"]"
-    };
+    let dofs = "[\"pitch\"]";
     d.entries.push(entry(
         "body",
         &[
@@ -1237,6 +1233,35 @@ fn mutate(
             format!("structure #{v}")
         }
         Mutation::BadName => {
+            if rng.gen_bool(0.4) {
+                // A parameter whose name is valid in a spec but may collide in generated code.
+                let name = [
+                    "_",
+                    "cache",
+                    "ride",
+                    "equilibrium",
+                    "iterations",
+                    "p",
+                    "q",
+                    "x",
+                    "u",
+                    "y",
+                    "m",
+                    "Params",
+                    "N_COORD",
+                    "__",
+                ]
+                .choose(rng)
+                .copied()
+                .unwrap_or("_");
+                doc.params.push((name.into(), param(1.0, "")));
+                if let Some(e) = doc.entries.iter_mut().find(|e| e.section == "body") {
+                    if let Some(f) = e.fields.iter_mut().find(|(k, _)| k == "mass") {
+                        f.1 = q(&format!("{} * {name}", f.1.trim_matches('"')));
+                    }
+                }
+                return format!("parameter named {name:?}");
+            }
             let bad = ["fn", "t", "1x", "a-b", "", "_", "self", "ünï", "loop"]
                 .choose(rng)
                 .copied()
