@@ -37,10 +37,8 @@ pub fn time_derivative(g: &mut Graph, e: Id, rate: &LeafRate<'_>) -> Result<Id, 
 /// The tangent of each leaf (`None`: zero).
 type LeafTangent<'a> = dyn FnMut(&mut Graph, Leaf) -> Result<Option<Id>, NotDifferentiable> + 'a;
 
-/// Forward-mode differentiation of `e` with the given leaf tangents.
-///
-/// Iterative (an explicit stack, children before parents, in the order a recursive walk would
-/// visit them), so a graph of any depth is safe; nodes are built in that same order.
+/// Forward-mode differentiation of `e` with the given leaf tangents, iterative
+/// ([`Graph::post_order`]), so a graph of any depth is safe.
 fn forward(
     g: &mut Graph,
     e: Id,
@@ -48,37 +46,20 @@ fn forward(
     memo: &mut HashMap<Id, Id>,
 ) -> Result<Id, NotDifferentiable> {
     let zero = g.constant(0.0);
-    let mut stack = vec![(e, false)];
-    while let Some((id, ready)) = stack.pop() {
-        if memo.contains_key(&id) {
-            continue;
-        }
-        let node = g.node(id);
-        if !ready {
-            stack.push((id, true));
-            // Pushed last-first so that the first is differentiated first.
-            for c in differentiated_children(node).into_iter().rev().flatten() {
-                if !memo.contains_key(&c) {
-                    stack.push((c, false));
-                }
-            }
-            continue;
-        }
-        let r = tangent(g, id, node, zero, leaf_tangent, memo)?;
-        memo.insert(id, r);
-    }
-    Ok(memo[&e])
+    g.post_order(e, memo, differentiated_children, |g, id, node, memo| {
+        tangent(g, id, node, zero, leaf_tangent, memo)
+    })
 }
 
 /// The children whose tangents a node's tangent needs, in the order they are differentiated
 /// (a power's exponent first, to reject a varying one; a choice's condition not at all).
-fn differentiated_children(node: Node) -> [Option<Id>; 2] {
+fn differentiated_children(node: Node) -> [Option<Id>; 4] {
     match node {
-        Node::Const(_) | Node::Leaf(_) => [None, None],
-        Node::Neg(a) | Node::Powi(a, _) | Node::Unary(_, a) => [Some(a), None],
-        Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => [Some(a), Some(b)],
-        Node::Powf(a, b) => [Some(b), Some(a)],
-        Node::Select(_, _, t, e) => [Some(t), Some(e)],
+        Node::Const(_) | Node::Leaf(_) => [None; 4],
+        Node::Neg(a) | Node::Powi(a, _) | Node::Unary(_, a) => [Some(a), None, None, None],
+        Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) => [Some(a), Some(b), None, None],
+        Node::Powf(a, b) => [Some(b), Some(a), None, None],
+        Node::Select(_, _, t, e) => [Some(t), Some(e), None, None],
     }
 }
 
@@ -250,12 +231,7 @@ mod tests {
             .stack_size(256 << 10)
             .spawn(|| {
                 let mut g = Graph::new();
-                let x = g.leaf(Leaf::Coord(0));
-                let mut e = x;
-                for _ in 0..300_000 {
-                    let s = g.sin(e);
-                    e = g.add(s, x);
-                }
+                let e = crate::ir::deep_chain(&mut g, 300_000);
                 let de = partial(&mut g, e, Leaf::Coord(0)).unwrap();
                 eval(&g, de, &|_| 0.0)
             })

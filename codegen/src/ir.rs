@@ -401,15 +401,40 @@ impl Graph {
 
     /// The children of a node.
     pub fn children(&self, id: Id) -> impl Iterator<Item = Id> {
-        let (a, b, c, d) = match self.node(id) {
-            Node::Const(_) | Node::Leaf(_) => (None, None, None, None),
-            Node::Neg(a) | Node::Powi(a, _) | Node::Unary(_, a) => (Some(a), None, None, None),
-            Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => {
-                (Some(a), Some(b), None, None)
+        node_children(self.node(id)).into_iter().flatten()
+    }
+
+    /// Computes a value for `root` from values of nodes below it, children first: `f(g, id,
+    /// node, memo)` runs once for each node not yet in `memo`, after every node `visit(node)`
+    /// names (in that order, as a recursive walk would), and its result is stored in `memo`.
+    /// Iterative (an explicit stack), so a graph of any depth is safe.
+    pub fn post_order<T: Copy, E>(
+        &mut self,
+        root: Id,
+        memo: &mut HashMap<Id, T>,
+        visit: impl Fn(Node) -> [Option<Id>; 4],
+        mut f: impl FnMut(&mut Graph, Id, Node, &HashMap<Id, T>) -> Result<T, E>,
+    ) -> Result<T, E> {
+        let mut stack = vec![(root, false)];
+        while let Some((id, ready)) = stack.pop() {
+            if memo.contains_key(&id) {
+                continue;
             }
-            Node::Select(a, b, t, e) => (Some(a), Some(b), Some(t), Some(e)),
-        };
-        [a, b, c, d].into_iter().flatten()
+            let node = self.node(id);
+            if !ready {
+                stack.push((id, true));
+                // Pushed last-first so that the first is visited first.
+                for c in visit(node).into_iter().rev().flatten() {
+                    if !memo.contains_key(&c) {
+                        stack.push((c, false));
+                    }
+                }
+                continue;
+            }
+            let value = f(self, id, node, memo)?;
+            memo.insert(id, value);
+        }
+        Ok(memo[&root])
     }
 
     /// Replace leaves by other nodes everywhere below `root`, rebuilding (and re-simplifying)
@@ -419,38 +444,50 @@ impl Graph {
     /// a graph of any depth is safe.
     pub fn substitute(&mut self, root: Id, map: &HashMap<Leaf, Id>) -> Id {
         let mut memo: HashMap<Id, Id> = HashMap::new();
-        let mut stack = vec![(root, false)];
-        while let Some((id, ready)) = stack.pop() {
-            if memo.contains_key(&id) {
-                continue;
-            }
-            if !ready {
-                stack.push((id, true));
-                let children: Vec<Id> = self.children(id).collect();
-                for c in children.into_iter().rev() {
-                    if !memo.contains_key(&c) {
-                        stack.push((c, false));
-                    }
-                }
-                continue;
-            }
+        let rebuilt = self.post_order(root, &mut memo, node_children, |g, id, node, memo| {
             let s = |x: Id| memo[&x];
-            let r = match self.node(id) {
+            Ok::<_, std::convert::Infallible>(match node {
                 Node::Const(_) => id,
                 Node::Leaf(l) => map.get(&l).copied().unwrap_or(id),
-                Node::Add(a, b) => self.add(s(a), s(b)),
-                Node::Mul(a, b) => self.mul(s(a), s(b)),
-                Node::Div(a, b) => self.div(s(a), s(b)),
-                Node::Powf(a, b) => self.powf(s(a), s(b)),
-                Node::Neg(a) => self.neg(s(a)),
-                Node::Powi(a, n) => self.powi(s(a), n),
-                Node::Unary(f, a) => self.unary(f, s(a)),
-                Node::Select(a, b, t, e) => self.select_gt(s(a), s(b), s(t), s(e)),
-            };
-            memo.insert(id, r);
+                Node::Add(a, b) => g.add(s(a), s(b)),
+                Node::Mul(a, b) => g.mul(s(a), s(b)),
+                Node::Div(a, b) => g.div(s(a), s(b)),
+                Node::Powf(a, b) => g.powf(s(a), s(b)),
+                Node::Neg(a) => g.neg(s(a)),
+                Node::Powi(a, n) => g.powi(s(a), n),
+                Node::Unary(f, a) => g.unary(f, s(a)),
+                Node::Select(a, b, t, e) => g.select_gt(s(a), s(b), s(t), s(e)),
+            })
+        });
+        match rebuilt {
+            Ok(id) => id,
+            Err(never) => match never {},
         }
-        memo[&root]
     }
+}
+
+/// The operands of a node, in order.
+pub fn node_children(node: Node) -> [Option<Id>; 4] {
+    match node {
+        Node::Const(_) | Node::Leaf(_) => [None; 4],
+        Node::Neg(a) | Node::Powi(a, _) | Node::Unary(_, a) => [Some(a), None, None, None],
+        Node::Add(a, b) | Node::Mul(a, b) | Node::Div(a, b) | Node::Powf(a, b) => {
+            [Some(a), Some(b), None, None]
+        }
+        Node::Select(a, b, t, e) => [Some(a), Some(b), Some(t), Some(e)],
+    }
+}
+
+/// A chain `n` levels deep, `e = sin(e) + x`, for the tests of deep graphs.
+#[cfg(test)]
+pub(crate) fn deep_chain(g: &mut Graph, n: usize) -> Id {
+    let x = g.leaf(Leaf::Coord(0));
+    let mut e = x;
+    for _ in 0..n {
+        let s = g.sin(e);
+        e = g.add(s, x);
+    }
+    e
 }
 
 #[cfg(test)]
@@ -506,12 +543,7 @@ mod tests {
             .stack_size(256 << 10)
             .spawn(|| {
                 let mut g = Graph::new();
-                let x = g.leaf(Leaf::Coord(0));
-                let mut e = x;
-                for _ in 0..300_000 {
-                    let s = g.sin(e);
-                    e = g.add(s, x);
-                }
+                let e = deep_chain(&mut g, 300_000);
                 let zero = g.constant(0.0);
                 let r = g.substitute(e, &HashMap::from([(Leaf::Coord(0), zero)]));
                 g.as_const(r)

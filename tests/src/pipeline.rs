@@ -24,7 +24,16 @@ pub enum Outcome {
 /// `Err` when the outcome breaks the contract: a diagnostic without a location in a file of
 /// the report, or no diagnostic at all.
 pub fn run(path: &Path) -> Result<Outcome, String> {
-    let spec = match vdyn_spec::load(path) {
+    stages(vdyn_spec::load(path))
+}
+
+/// [`run`] on a spec given as text (named `display`, includes relative to `base_dir`).
+pub fn run_text(display: &str, text: &str, base_dir: &Path) -> Result<Outcome, String> {
+    stages(vdyn_spec::load_str(display, text, Some(base_dir)))
+}
+
+fn stages(loaded: Result<vdyn_spec::Spec, Report>) -> Result<Outcome, String> {
+    let spec = match loaded {
         Ok(spec) => spec,
         Err(report) => return rejected("spec", &report),
     };

@@ -227,180 +227,73 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
             .collect();
         d.sets
             .push(("wheel".into(), format!("[{}]", rows.join(", "))));
-        let f = || ("for", "[\"wheel\"]".to_string());
-        d.entries.push(entry(
-            "body",
-            &[
-                f(),
-                ("name", q("wheel_{i}")),
-                ("mass", q("m_wheel")),
-                ("dofs", "[\"z\"]".into()),
-            ],
-        ));
-        d.entries.push(entry(
-            "point",
-            &[f(), ("name", q("hub_{i}")), ("body", q("wheel_{i}"))],
-        ));
-        d.entries.push(entry(
-            "point",
-            &[
-                f(),
-                ("name", q("frame_{i}")),
-                ("body", q("body")),
-                ("x", q("{x}")),
-                ("y", q("{y}")),
-            ],
-        ));
-        d.entries.push(entry(
-            "road",
-            &[
-                f(),
-                ("name", q("road_{i}")),
-                ("track", q("{track}")),
-                ("offset", q("{x} + 2")),
-            ],
-        ));
-        d.entries.push(entry(
-            "element",
-            &[
-                f(),
-                ("name", q("tire_{i}")),
-                ("law", q("tire")),
-                ("wheel", q("hub_{i}")),
-                ("road", q("road_{i}")),
-                ("axle", q("{i}")),
-                ("k", q("k_t")),
-            ],
-        ));
-        d.entries.push(entry(
-            "element",
-            &[
-                f(),
-                ("name", q("spring_{i}")),
-                ("law", q("spring")),
-                ("between", "[\"hub_{i}\", \"frame_{i}\"]".into()),
-                ("k", q("k_s")),
-            ],
-        ));
-        for i in 0..wheels {
-            n.bodies.push(format!("wheel_{i}"));
-            n.points.push(format!("hub_{i}"));
-            n.points.push(format!("frame_{i}"));
-            n.roads.push(format!("road_{i}"));
-            n.elements.push(format!("tire_{i}"));
-            n.elements.push(format!("spring_{i}"));
+        for mut e in station("{i}", "{x}", "{y}", "{track}", "{x} + 2") {
+            e.fields.insert(0, ("for".into(), "[\"wheel\"]".into()));
+            d.entries.push(e);
         }
     } else {
         for i in 0..wheels {
-            let (w, hub, frame, road) = (
-                format!("wheel_{i}"),
-                format!("hub_{i}"),
-                format!("frame_{i}"),
-                format!("road_{i}"),
-            );
-            d.entries.push(entry(
-                "body",
-                &[
-                    ("name", q(&w)),
-                    ("mass", q("m_wheel")),
-                    ("dofs", "[\"z\"]".into()),
-                ],
-            ));
-            d.entries
-                .push(entry("point", &[("name", q(&hub)), ("body", q(&w))]));
-            d.entries.push(entry(
-                "point",
-                &[
-                    ("name", q(&frame)),
-                    ("body", q("body")),
-                    ("x", q(&xs[i].to_string())),
-                    ("y", q(&ys[i].to_string())),
-                ],
-            ));
             let track = if ys[i] > 0.0 { "left" } else { "right" };
-            d.entries.push(entry(
-                "road",
-                &[
-                    ("name", q(&road)),
-                    ("track", q(track)),
-                    ("offset", q(&format!("{}", xs[i] + 2.0))),
-                ],
-            ));
-            let mut tire = vec![
-                ("name", q(&format!("tire_{i}"))),
-                ("law", q("tire")),
-                ("wheel", q(&hub)),
-                ("road", q(&road)),
-                ("axle", q(&i.to_string())),
-                (
-                    "k",
-                    q(if n.params.contains(&"k_t2".to_string()) {
-                        "k_t2"
-                    } else {
-                        "k_t"
-                    }),
-                ),
-            ];
-            if rng.gen_bool(0.5) {
-                tire.push(("c", q("c_s/10")));
+            let (x, y, offset) = (
+                xs[i].to_string(),
+                ys[i].to_string(),
+                (xs[i] + 2.0).to_string(),
+            );
+            let mut entries = station(&i.to_string(), &x, &y, track, &offset);
+            // Vary the tire and the suspension.
+            let tire = &mut entries[4].fields;
+            if n.params.iter().any(|p| p == "k_t2") {
+                tire.retain(|(k, _)| k != "k");
+                tire.push(("k".into(), q("k_t2")));
             }
-            d.entries.push(entry("element", &tire));
-            let between = format!("[{}, {}]", q(&hub), q(&frame));
+            if rng.gen_bool(0.5) {
+                tire.push(("c".into(), q("c_s/10")));
+            }
+            let spring = &mut entries[5].fields;
             match rng.gen_range(0..3) {
-                0 => d.entries.push(entry(
-                    "element",
-                    &[
-                        ("name", q(&format!("spring_{i}"))),
-                        ("law", q("spring")),
-                        ("between", between.clone()),
-                        ("k", q("k_s")),
-                        ("stop_compression", q("0.08")),
-                        ("stop_rebound", q("0.1")),
-                        ("k_stop", q("10*k_s")),
-                    ],
-                )),
-                1 => d.entries.push(entry(
-                    "element",
-                    &[
-                        ("name", q(&format!("spring_{i}"))),
-                        ("law", q("air_spring")),
-                        ("between", between.clone()),
-                        ("c_ez", q("k_s/2")),
-                        ("c_vz", q("k_s/2")),
-                        ("mass", q("0.5")),
-                        ("k_zb", q("1000")),
-                        ("beta", q("1.5")),
-                        ("preload", q("0")),
-                    ],
-                )),
-                _ => d.entries.push(entry(
-                    "element",
-                    &[
-                        ("name", q(&format!("spring_{i}"))),
-                        ("law", q("spring")),
-                        ("between", between.clone()),
-                        ("k", q("k_s")),
-                    ],
-                )),
+                0 => spring.extend([
+                    ("stop_compression".into(), q("0.08")),
+                    ("stop_rebound".into(), q("0.1")),
+                    ("k_stop".into(), q("10*k_s")),
+                ]),
+                1 => {
+                    spring.retain(|(k, _)| k != "k" && k != "law");
+                    spring.extend(
+                        [
+                            ("law", "air_spring"),
+                            ("c_ez", "k_s/2"),
+                            ("c_vz", "k_s/2"),
+                            ("mass", "0.5"),
+                            ("k_zb", "1000"),
+                            ("beta", "1.5"),
+                            ("preload", "0"),
+                        ]
+                        .map(|(k, v)| (k.to_string(), q(v))),
+                    );
+                }
+                _ => {}
             }
             if rng.gen_bool(0.6) {
-                d.entries.push(entry(
+                entries.push(entry(
                     "element",
                     &[
                         ("name", q(&format!("damper_{i}"))),
                         ("law", q("damper")),
-                        ("between", between),
+                        ("between", format!("[\"hub_{i}\", \"frame_{i}\"]")),
                         ("c", q("c_s")),
                     ],
                 ));
                 n.elements.push(format!("damper_{i}"));
             }
-            n.bodies.push(w);
-            n.points.extend([hub, frame]);
-            n.roads.push(road);
-            n.elements
-                .extend([format!("tire_{i}"), format!("spring_{i}")]);
+            d.entries.extend(entries);
         }
+    }
+    for i in 0..wheels {
+        n.bodies.push(format!("wheel_{i}"));
+        n.points.extend([format!("hub_{i}"), format!("frame_{i}")]);
+        n.roads.push(format!("road_{i}"));
+        n.elements
+            .extend([format!("tire_{i}"), format!("spring_{i}")]);
     }
     if rng.gen_bool(0.25) {
         trailer(rng, &mut d, &mut n);
@@ -508,6 +401,65 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
         ));
     }
     (d, n)
+}
+
+/// One wheel station `i` (placeholders or values): the wheel body, its hub, the frame point
+/// above it at (`x`, `y`), its road, the tire and a linear spring, in that order.
+fn station(i: &str, x: &str, y: &str, track: &str, offset: &str) -> Vec<Entry> {
+    let (wheel, hub, frame, road) = (
+        format!("wheel_{i}"),
+        format!("hub_{i}"),
+        format!("frame_{i}"),
+        format!("road_{i}"),
+    );
+    vec![
+        entry(
+            "body",
+            &[
+                ("name", q(&wheel)),
+                ("mass", q("m_wheel")),
+                ("dofs", "[\"z\"]".into()),
+            ],
+        ),
+        entry("point", &[("name", q(&hub)), ("body", q(&wheel))]),
+        entry(
+            "point",
+            &[
+                ("name", q(&frame)),
+                ("body", q("body")),
+                ("x", q(x)),
+                ("y", q(y)),
+            ],
+        ),
+        entry(
+            "road",
+            &[
+                ("name", q(&road)),
+                ("track", q(track)),
+                ("offset", q(offset)),
+            ],
+        ),
+        entry(
+            "element",
+            &[
+                ("name", q(&format!("tire_{i}"))),
+                ("law", q("tire")),
+                ("wheel", q(&hub)),
+                ("road", q(&road)),
+                ("axle", q(i)),
+                ("k", q("k_t")),
+            ],
+        ),
+        entry(
+            "element",
+            &[
+                ("name", q(&format!("spring_{i}"))),
+                ("law", q("spring")),
+                ("between", format!("[{}, {}]", q(&hub), q(&frame))),
+                ("k", q("k_s")),
+            ],
+        ),
+    ]
 }
 
 /// A semi-trailer pinned to the body's rear, on one axle.
@@ -1068,10 +1020,20 @@ fn mutate(
                     &[("name", q("vexp")), ("expr", q(e)), ("unit", q("1"))],
                 ));
             } else {
-                doc.entries.push(entry(
-                    "point",
-                    &[("name", q("vexp")), ("body", q("body")), ("plus", q(e))],
-                ));
+                // On a point a spring uses (so that it is differentiated), else a new one.
+                let frame = doc.entries.iter_mut().find(|x| {
+                    x.section == "point"
+                        && x.fields
+                            .iter()
+                            .any(|(k, v)| k == "name" && v.starts_with("\"frame_"))
+                });
+                match frame {
+                    Some(p) if rng.gen_bool(0.7) => p.fields.push(("plus".into(), q(e))),
+                    _ => doc.entries.push(entry(
+                        "point",
+                        &[("name", q("vexp")), ("body", q("body")), ("plus", q(e))],
+                    )),
+                }
             }
             e.to_string()
         }
