@@ -242,3 +242,23 @@ fn rate_of_a_rate_is_the_acceleration() {
     assert_eq!(value("a3"), value("a4"));
     assert_eq!(value("a3"), -1.1 - 0.3);
 }
+
+#[test]
+fn a_three_thousand_term_sum() {
+    // 2 000 terms used to overflow a test thread's stack.
+    assert_error(
+        "long_sum.toml",
+        "17:5011",
+        "expression is too long: more than 1000 operators and calls",
+    );
+}
+
+#[test]
+fn a_file_that_is_not_utf8_is_located() {
+    // Used to be "stream did not contain valid UTF-8", without a location.
+    assert_error(
+        "not_utf8.toml",
+        "1:83",
+        "it is not UTF-8 text (invalid byte at line 1, column 83)",
+    );
+}

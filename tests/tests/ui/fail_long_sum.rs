@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/long_sum.toml");
+
+fn main() {}

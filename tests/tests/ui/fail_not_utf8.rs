@@ -1,0 +1,3 @@
+vdyn_macro::model!("specs/not_utf8.toml");
+
+fn main() {}
