@@ -984,20 +984,38 @@ fn a_bad_for_does_not_report_its_placeholders() {
 
 #[test]
 fn an_unknown_reference_does_not_make_a_cycle_up() {
-    // `pb` is on an unknown body; standing in for it, body 0 (`a`) would make the pin's parent
-    // depend on the child: a spurious cycle.
-    let text = with(
-        &with(
-            JOINTS,
-            "name = \"pa\"\nbody = \"a\"\nx = \"1\"",
-            "name = \"pa\"\nz = \"pb\"",
-        ),
-        "body = \"b\"\nx = \"2\"",
-        "body = \"bb\"\nx = \"2\"",
-    );
-    let r = report(&text);
+    // `r` is on an unknown body. Standing in for it, body 0 (`c`, which the pin positions from
+    // `pp`, which uses `r`) would make a cycle that is not in the spec.
+    let text = r#"[model]
+name = "q"
+gravity = "g"
+[params]
+g = { value = 9.81, unit = "m/s^2", source = "typical", note = "standard gravity" }
+m = { value = 250, unit = "kg", source = "paper", note = "Table 1" }
+[[body]]
+name = "c"
+mass = "m"
+pitch_inertia = "m"
+dofs = ["pitch"]
+[[body]]
+name = "p"
+mass = "m"
+dofs = ["z"]
+[[point]]
+name = "pp"
+z = "r + p.z"
+[[point]]
+name = "r"
+body = "nobody"
+[[joint]]
+name = "pin"
+kind = "pin"
+parent = "pp"
+child = "c"
+"#;
+    let r = report(text);
     assert_eq!(r.diagnostics.len(), 1, "{r}");
-    assert_report(&r, "bad.toml:22:8", "unknown body `bb`");
+    assert_report(&r, "bad.toml:21:8", "unknown body `nobody`");
 }
 
 // ---- limits -------------------------------------------------------------------------------
