@@ -93,29 +93,41 @@ pub fn model(input: TokenStream) -> TokenStream {
 /// Stack of the generator's thread.
 const GENERATOR_STACK_BYTES: usize = 512 << 20;
 
-/// Runs `f` on a thread with a large stack; a panic comes back as its message.
+/// Runs `f` on a thread with a large stack (on this one if no thread can be had); a panic
+/// comes back as its message.
 ///
 /// Off the macro's own thread the compiler's token API is not available, so `proc_macro2`
 /// is switched to its fallback for the duration (the switch is global; the macro's thread
 /// only waits meanwhile) and back afterwards.
 fn on_generator_thread<T: Send>(f: impl FnOnce() -> T + Send) -> Result<T, String> {
+    let message = |panic: Box<dyn std::any::Any + Send>| {
+        panic
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| panic.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "it panicked".into())
+    };
+    // The closure is handed over through a slot, so that it is still here if no thread starts.
+    let slot = std::sync::Mutex::new(Some(f));
+    let take = || slot.lock().ok().and_then(|mut f| f.take());
     proc_macro2::fallback::force();
-    let result = std::thread::scope(|scope| {
-        let handle = std::thread::Builder::new()
+    let spawned = std::thread::scope(|scope| {
+        let worker = std::thread::Builder::new()
             .name("vdyn-generator".into())
             .stack_size(GENERATOR_STACK_BYTES)
-            .spawn_scoped(scope, f)
-            .map_err(|e| format!("cannot start the generator's thread: {e}"))?;
-        handle.join().map_err(|panic| {
-            panic
-                .downcast_ref::<&str>()
-                .map(|s| s.to_string())
-                .or_else(|| panic.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "it panicked".into())
-        })
+            .spawn_scoped(scope, || take().map(|f| f()));
+        worker.map(|handle| handle.join().map_err(message))
     });
     proc_macro2::fallback::unforce();
-    result
+    match spawned {
+        Ok(Ok(Some(value))) => Ok(value),
+        Ok(Ok(None)) => Err("the generator's thread found no work".into()),
+        Ok(Err(panic)) => Err(panic),
+        Err(_) => match take() {
+            Some(f) => std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(message),
+            None => Err("the generator could not be started".into()),
+        },
+    }
 }
 
 /// Directory of the source file that invoked the macro (like `include_str!`), falling back to
