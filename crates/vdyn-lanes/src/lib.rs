@@ -12,6 +12,7 @@
 pub mod dispatch;
 mod rk4;
 pub mod runner;
+pub mod timing;
 #[cfg(target_arch = "x86_64")]
 mod x86;
 

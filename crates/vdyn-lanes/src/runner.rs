@@ -10,8 +10,9 @@
 //! One step of a lane from `t = k·dt`: a fused derivatives-and-outputs call at `(t, x)` (its
 //! outputs are those of the state reached by step `k`, shown to [`Job::observe`]), then the
 //! three further RK4 stages from one call site (the kernel is inlined twice per lane type,
-//! which keeps compile time and instruction cache small). After the step every component is checked in lanes against
-//! the job's limits; a lane past them, or not finite, ends with [`End::Left`].
+//! which keeps compile time and instruction cache small). After the step every component is
+//! checked in lanes against the job's limits; a lane past them, or not finite, ends with
+//! [`End::Left`].
 
 use core::ops::ControlFlow;
 
@@ -48,6 +49,9 @@ pub trait Job<M: LaneModel> {
         u: &M::Input,
         y: &M::Output,
     ) -> ControlFlow<()>;
+    /// The state after step `k`, which is past the limits: the run ends with [`End::Left`]
+    /// next.
+    fn left(&mut self, _k: u64, _x: &M::State) {}
 }
 
 /// How a run ended.
@@ -60,6 +64,8 @@ pub enum End {
         /// The step.
         k: u64,
     },
+    /// The run was stopped from outside before it ended (see [`run_jobs`]).
+    Aborted,
     /// After step `k` a component was past its limit or not finite.
     Left {
         /// The step.
@@ -72,9 +78,15 @@ pub enum End {
 }
 
 /// Run every job of `jobs` in the lanes of `isa` (or the widest available), handing each to
-/// `finish` with how it ended, in the order they end.
-pub fn run_jobs<M, J>(isa: Isa, jobs: impl Iterator<Item = J>, finish: impl FnMut(J, End))
-where
+/// `finish` with how it ended, in the order they end. `abort` is asked every
+/// [`ABORT_POLL`] steps: once it says yes, every running job ends with [`End::Aborted`] and
+/// no further job is taken.
+pub fn run_jobs<M, J>(
+    isa: Isa,
+    jobs: impl Iterator<Item = J>,
+    finish: impl FnMut(J, End),
+    abort: &dyn Fn() -> bool,
+) where
     M: LaneModel,
     J: Job<M>,
 {
@@ -83,14 +95,19 @@ where
         Runner {
             jobs,
             finish,
+            abort,
             model: core::marker::PhantomData::<fn() -> M>,
         },
     );
 }
 
-struct Runner<M, I, F> {
+/// Steps between two questions to `abort`.
+pub const ABORT_POLL: u64 = 1024;
+
+struct Runner<'a, M, I, F> {
     jobs: I,
     finish: F,
+    abort: &'a dyn Fn() -> bool,
     model: core::marker::PhantomData<fn() -> M>,
 }
 
@@ -120,7 +137,7 @@ struct Staging<M: Model> {
     column: Vec<f64>,
 }
 
-impl<M, J, I, F> LaneTask for Runner<M, I, F>
+impl<M, J, I, F> LaneTask for Runner<'_, M, I, F>
 where
     M: LaneModel,
     J: Job<M>,
@@ -152,6 +169,7 @@ where
         let mut ratios = vec![0.0; n];
         // A lane ended since the data was gathered.
         let mut dirty = true;
+        let mut polled = 0;
         loop {
             // Idle lanes take new jobs; then every lane's data is gathered again.
             let mut fresh = vec![false; 0];
@@ -256,6 +274,19 @@ where
                 continue;
             }
 
+            polled += 1;
+            if polled >= ABORT_POLL {
+                polled = 0;
+                if (self.abort)() {
+                    for slot in lanes.iter_mut() {
+                        if let Some(l) = slot.take() {
+                            (self.finish)(l.job, End::Aborted);
+                        }
+                    }
+                    return;
+                }
+            }
+
             // The inputs of the midpoint and the end of the step, then the step.
             for (i, slot) in lanes.iter_mut().enumerate() {
                 if let Some(l) = slot {
@@ -300,9 +331,10 @@ where
                 scatter::<R>(x.as_ref(), &mut st.x, &mut st.column);
                 for (i, slot) in lanes.iter_mut().enumerate() {
                     if slot.is_some() && past(i) {
-                        if let Some(l) = slot.take() {
+                        if let Some(mut l) = slot.take() {
                             let (ratio, component) =
                                 furthest::<M>(&st.x[i], l.job.reference(), l.job.limits());
+                            l.job.left(l.k, &st.x[i]);
                             (self.finish)(
                                 l.job,
                                 End::Left {

@@ -108,15 +108,20 @@ impl Job<M> for Sine {
 /// Every job's `(id, end, sum, observed, last state)`, sorted by id.
 fn results(isa: Isa, jobs: Vec<Sine>) -> Vec<(usize, End, u64, u64, Vec<u64>)> {
     let mut out = Vec::new();
-    run_jobs::<M, _>(isa, jobs.into_iter(), |j, end| {
-        out.push((
-            j.id,
-            end,
-            j.sum.to_bits(),
-            j.observed,
-            j.last.iter().map(|v| v.to_bits()).collect(),
-        ));
-    });
+    run_jobs::<M, _>(
+        isa,
+        jobs.into_iter(),
+        |j, end| {
+            out.push((
+                j.id,
+                end,
+                j.sum.to_bits(),
+                j.observed,
+                j.last.iter().map(|v| v.to_bits()).collect(),
+            ))
+        },
+        &|| false,
+    );
     out.sort_by_key(|r| r.0);
     out
 }
@@ -142,10 +147,15 @@ fn results_do_not_depend_on_instruction_set_company_or_order() {
 fn lanes_equal_a_scalar_rk4_run_to_rounding() {
     let jobs: Vec<Sine> = (0..6).map(Sine::new).collect();
     let mut lane_results = Vec::new();
-    run_jobs::<M, _>(Isa::best(), jobs.clone().into_iter(), |j, end| {
-        assert_eq!(end, End::Done);
-        lane_results.push(j);
-    });
+    run_jobs::<M, _>(
+        Isa::best(),
+        jobs.clone().into_iter(),
+        |j, end| {
+            assert_eq!(end, End::Done);
+            lane_results.push(j);
+        },
+        &|| false,
+    );
     lane_results.sort_by_key(|j| j.id);
     for (job, lane) in jobs.iter().zip(&lane_results) {
         let mut x = job.params.equilibrium();
@@ -243,8 +253,34 @@ fn the_step_loop_does_not_allocate() {
         let mut job = Sine::new(1);
         job.steps = steps;
         let before = vdyn_alloc_count::thread_allocations();
-        run_jobs::<M, _>(Isa::best(), std::iter::once(job), |_, _| {});
+        run_jobs::<M, _>(Isa::best(), std::iter::once(job), |_, _| {}, &|| false);
         vdyn_alloc_count::thread_allocations() - before
     };
     assert_eq!(count(200_000), count(1_000));
+}
+
+#[test]
+fn an_abort_ends_every_running_job_and_starts_no_more() {
+    let jobs: Vec<Sine> = (0..20)
+        .map(|i| {
+            let mut j = Sine::new(i);
+            j.steps = 100_000;
+            j
+        })
+        .collect();
+    let asked = std::cell::Cell::new(0);
+    let mut ends = Vec::new();
+    run_jobs::<M, _>(
+        Isa::best(),
+        jobs.into_iter(),
+        |j, end| ends.push((j.id, end)),
+        &|| {
+            asked.set(asked.get() + 1);
+            asked.get() > 2
+        },
+    );
+    let lanes = Isa::best().lanes();
+    assert_eq!(ends.len(), lanes, "only the running jobs end");
+    assert!(ends.iter().all(|(_, e)| *e == End::Aborted));
+    assert_eq!(asked.get(), 3);
 }

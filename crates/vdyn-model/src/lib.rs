@@ -167,6 +167,9 @@ pub trait Model: Send + Sync + 'static {
     const N_ROAD: usize;
     /// Number of named outputs.
     const N_OUTPUT: usize;
+    /// Operations per [`Model::derivatives`] call after common-subexpression elimination
+    /// and hoisting (0 when not known, e.g. for a hand-written model).
+    const OPS: usize = 0;
 
     /// The state vector `[q, q̇]`.
     type State: Vector;

@@ -18,6 +18,9 @@ pub struct RoadInput {
     speed: f64,
     offsets: Vec<f64>,
     tracks: Vec<Track>,
+    /// Per channel, the first channel that reads the same profile at the same offset (its
+    /// own index if none): identical tracks are evaluated once per axle.
+    same_as: Vec<usize>,
 }
 
 impl RoadInput {
@@ -39,11 +42,23 @@ impl RoadInput {
         for &o in &offsets {
             finite("offsets", o)?;
         }
+        let identical = road.left == road.right;
+        let same_as = (0..offsets.len())
+            .map(|i| {
+                (0..i)
+                    .find(|&j| {
+                        offsets[j].to_bits() == offsets[i].to_bits()
+                            && (tracks[j] == tracks[i] || identical)
+                    })
+                    .unwrap_or(i)
+            })
+            .collect();
         Ok(RoadInput {
             road,
             speed,
             offsets,
             tracks,
+            same_as,
         })
     }
 
@@ -99,19 +114,20 @@ impl RoadInput {
         }
         let (heights, rates) = u.split_at_mut(n);
         let x_front = self.speed * t;
-        for (((h, r), &off), &track) in heights
-            .iter_mut()
-            .zip(rates.iter_mut())
-            .zip(&self.offsets)
-            .zip(&self.tracks)
-        {
+        for (i, (&off, &track)) in self.offsets.iter().zip(&self.tracks).enumerate() {
+            let j = self.same_as[i];
+            if j < i {
+                heights[i] = heights[j];
+                rates[i] = rates[j];
+                continue;
+            }
             let profile = match track {
                 Track::Left => &self.road.left,
                 Track::Right => &self.road.right,
             };
             let (hx, sx) = profile.eval(x_front - off);
-            *h = hx;
-            *r = self.speed * sx;
+            heights[i] = hx;
+            rates[i] = self.speed * sx;
         }
     }
 }

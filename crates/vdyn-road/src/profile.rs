@@ -106,11 +106,17 @@ impl Profile {
     pub fn eval(&self, x: f64) -> (f64, f64) {
         let n = self.samples.len();
         let u = (x - self.x0) * self.inv_dx;
-        let kf = u.floor();
-        let s = u - kf;
-        // Integer wrap (cheaper than a float remainder); `as` saturates and maps NaN to 0,
-        // and then `s` is NaN, so the result is NaN.
-        let k = (kf as i64).rem_euclid(n as i64) as usize;
+        // floor(u) without a libm call: truncate, then one down for a negative fraction
+        // (`as` saturates and maps NaN to 0; then `s` is NaN, and so is the result).
+        let t = u as i64;
+        let kf = t - i64::from((t as f64) > u);
+        let s = u - kf as f64;
+        // Wrap into one period: a comparison on the hot path, the division only outside.
+        let k = if kf >= 0 && (kf as usize) < n {
+            kf as usize
+        } else {
+            kf.rem_euclid(n as i64) as usize
+        };
         let k1 = if k + 1 == n { 0 } else { k + 1 };
         let ([h0, d0], [h1, d1]) = match (self.samples.get(k), self.samples.get(k1)) {
             (Some(a), Some(b)) => (*a, *b),

@@ -24,8 +24,10 @@ use crate::journal::{self, Journal, Loaded};
 use crate::key::ScenarioKey;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
 use crate::scenario::scenarios;
+use crate::simulate::Integrator;
 use crate::stability::check_rk4_steps;
-use crate::verdict::run_and_classify;
+use crate::verdict::{classify_first, run_and_classify};
+use vdyn_lanes::Isa;
 
 pub use crate::dir::{JOURNAL_FILE, STUDY_FILE};
 
@@ -42,6 +44,9 @@ pub struct RunOptions<'a> {
     pub cancel: Option<&'a AtomicBool>,
     /// Refuse to start when the estimated wall time is longer, s (`None`: no limit).
     pub max_wall_s: Option<f64>,
+    /// The SIMD lanes RK4 scenarios run in (`None`: the widest this CPU has). Every choice
+    /// gives the same numbers.
+    pub isa: Option<Isa>,
 }
 
 /// Observer of a running study (called from worker threads).
@@ -178,28 +183,38 @@ pub fn run(
     let write_error: Mutex<Option<StudyError>> = Mutex::new(None);
     let stop = AtomicBool::new(false);
     let computed = AtomicUsize::new(0);
+    // One scenario's journal line is written at once; a write failure stops the work.
+    let emit = |key: &ScenarioKey, line: JournalLine| {
+        if let Err(e) = journal.append(&line) {
+            stop.store(true, Ordering::SeqCst);
+            let mut slot = write_error
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            slot.get_or_insert(e);
+            return;
+        }
+        computed.fetch_add(1, Ordering::SeqCst);
+        let err = match &line {
+            JournalLine::Failed(f) => Some(f.error.as_str()),
+            JournalLine::Done(_) => None,
+        };
+        progress.finished(key, err);
+    };
+    let go_on = || {
+        let cancelled = opts.cancel.is_some_and(|c| c.load(Ordering::SeqCst));
+        !cancelled && !stop.load(Ordering::SeqCst)
+    };
+    let isa = opts.isa.unwrap_or_else(Isa::best);
     let work = || {
-        missing.par_iter().with_max_len(1).for_each(|key| {
-            let cancelled = opts.cancel.is_some_and(|c| c.load(Ordering::SeqCst));
-            if cancelled || stop.load(Ordering::SeqCst) {
-                return;
-            }
-            let line = run_and_classify(&config, key);
-            if let Err(e) = journal.append(&line) {
-                stop.store(true, Ordering::SeqCst);
-                let mut slot = write_error
-                    .lock()
-                    .unwrap_or_else(std::sync::PoisonError::into_inner);
-                slot.get_or_insert(e);
-                return;
-            }
-            computed.fetch_add(1, Ordering::SeqCst);
-            let err = match &line {
-                JournalLine::Failed(f) => Some(f.error.as_str()),
-                JournalLine::Done(_) => None,
-            };
-            progress.finished(key, err);
-        });
+        if config.integrator == Integrator::Rk4 {
+            lanes_by_model(&config, &missing, estimate.threads, isa, &go_on, &emit);
+        } else {
+            missing.par_iter().with_max_len(1).for_each(|key| {
+                if go_on() {
+                    emit(key, run_and_classify(&config, key));
+                }
+            });
+        }
     };
     match opts.threads {
         // No more threads than scenarios: the results do not depend on the count.
@@ -244,4 +259,53 @@ pub fn run(
         ignored_lines,
         foreign_lines,
     })
+}
+
+/// Every scenario of `missing` in SIMD lanes: `threads` workers take scenarios from one
+/// shared queue per model (models in their canonical order), each integrating as many at
+/// once as its lanes hold; a lane that finishes takes the next scenario. Every scenario's
+/// numbers are those it has alone (see `vdyn-lanes`), so neither the thread count nor the
+/// company of a scenario changes the results.
+fn lanes_by_model(
+    config: &StudyConfig,
+    missing: &[&ScenarioKey],
+    threads: usize,
+    isa: Isa,
+    go_on: &(dyn Fn() -> bool + Sync),
+    emit: &(dyn Fn(&ScenarioKey, JournalLine) + Sync),
+) {
+    let mut models: Vec<&str> = Vec::new();
+    for k in missing {
+        if !models.contains(&k.model.as_str()) {
+            models.push(k.model.as_str());
+        }
+    }
+    let queues: Vec<(&str, Vec<&ScenarioKey>, AtomicUsize)> = models
+        .iter()
+        .map(|&m| {
+            let keys = missing.iter().copied().filter(|k| k.model == m).collect();
+            (m, keys, AtomicUsize::new(0))
+        })
+        .collect();
+    rayon::scope(|s| {
+        for _ in 0..threads.max(1) {
+            s.spawn(|_| {
+                for (model, keys, next) in &queues {
+                    let take = std::iter::from_fn(|| {
+                        if !go_on() {
+                            return None;
+                        }
+                        keys.get(next.fetch_add(1, Ordering::SeqCst)).copied()
+                    });
+                    let mut done = |key: &ScenarioKey, first| {
+                        emit(key, classify_first(config, key, first));
+                    };
+                    // The validation refused unknown models: every name here dispatches.
+                    let _ = vdyn_kernels::with_model!(*model, |M| {
+                        crate::batch::run_in_lanes::<M>(config, take, isa, &mut done, &|| !go_on())
+                    });
+                }
+            });
+        }
+    });
 }

@@ -31,6 +31,7 @@
 #![warn(missing_docs)]
 
 pub mod atomic;
+mod batch;
 pub mod budget;
 mod config;
 pub mod csv;
@@ -58,6 +59,7 @@ mod trace;
 mod values;
 mod verdict;
 
+pub use batch::{road_input, run_in_lanes};
 pub use config::{
     parse_road, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
     DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL, VERSION,
@@ -77,7 +79,7 @@ pub use params::{
     build_params, check_overrides, has_param, unusual_override, unusual_overrides, Override,
 };
 pub use record::{FailureRecord, JournalLine, ScenarioRecord};
-pub use scenario::{road_input, run_scenario, run_with, scenarios};
+pub use scenario::{run_scenario, run_scenario_on, run_with, scenarios};
 pub use simulate::{
     ramp, simulate, Integrator, Recorder, RunStats, RunawayLimit, SimSettings, DEFAULT_RUNAWAY,
     DEFAULT_RUNAWAY_ANGLE,
@@ -88,6 +90,7 @@ pub use stability::{
     StepLimit,
 };
 pub use trace::{axle_force_trace, static_outputs, AxleTrace};
+pub use vdyn_lanes::Isa;
 pub use verdict::{
     divergence, run_and_classify, step_label, Divergence, REFINEMENTS, SMOOTH_CROSSING,
 };

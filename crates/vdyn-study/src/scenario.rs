@@ -1,10 +1,11 @@
 //! One scenario of a study: a model on one road realisation at one speed.
 
+use vdyn_lanes::Isa;
 use vdyn_model::Model;
-use vdyn_road::RoadInput;
 
-use crate::config::{parse_road, StudyConfig};
-use crate::error::{ConfigError, ScenarioError, SimError};
+use crate::batch::{self, road_input};
+use crate::config::StudyConfig;
+use crate::error::{ScenarioError, SimError};
 use crate::key::ScenarioKey;
 use crate::meter::{AxleMeter, AxleResult};
 use crate::models::check_model;
@@ -34,17 +35,6 @@ pub fn scenarios(c: &StudyConfig) -> Vec<ScenarioKey> {
     out
 }
 
-/// The ISO road of scenario `key` as an input of `M`.
-pub fn road_input<M: Model>(
-    c: &StudyConfig,
-    key: &ScenarioKey,
-    p: &M::Params,
-) -> Result<RoadInput, ConfigError> {
-    let class = parse_road(&key.road)?;
-    let road = c.road_spec(class, key.seed).generate()?;
-    Ok(RoadInput::for_model::<M>(road, key.speed_kmh / 3.6, p)?)
-}
-
 /// Run scenario `key` of configuration `c` with any recorder (the recorded window is the
 /// configured record after the transient). An RK4 step beyond the stability limit of the
 /// linearised model is refused before integrating.
@@ -69,10 +59,26 @@ fn run_typed<M: Model>(c: &StudyConfig, key: &ScenarioKey) -> Result<Vec<AxleRes
     meter.results()
 }
 
-/// Simulate one scenario and measure the DLC of every axle.
+/// Simulate one scenario and measure the DLC of every axle. RK4 runs in a lane of the
+/// widest SIMD instruction set (the same numbers as in any batch of a study); DP45 runs
+/// scalar.
 pub fn run_scenario(c: &StudyConfig, key: &ScenarioKey) -> Result<ScenarioRecord, ScenarioError> {
+    run_scenario_on(c, key, Isa::best())
+}
+
+/// [`run_scenario`] with the lanes of `isa` (every choice gives the same numbers).
+pub fn run_scenario_on(
+    c: &StudyConfig,
+    key: &ScenarioKey,
+    isa: Isa,
+) -> Result<ScenarioRecord, ScenarioError> {
     let fail = |source| ScenarioError::new(key.clone(), source);
     check_model(&key.model).map_err(|e| fail(e.into()))?;
+    if c.integrator == Integrator::Rk4 {
+        return vdyn_kernels::with_model!(key.model.as_str(), |M| batch::run_one::<M>(c, key, isa))
+            .unwrap_or(Err(SimError::NoEquilibrium))
+            .map_err(fail);
+    }
     let axles = vdyn_kernels::with_model!(key.model.as_str(), |M| run_typed::<M>(c, key))
         .unwrap_or(Err(SimError::NoEquilibrium))
         .map_err(fail)?;

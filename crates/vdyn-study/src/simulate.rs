@@ -92,7 +92,7 @@ impl RunawayLimit {
     }
 
     /// The bound for a coordinate of unit `unit` (`m` or `rad`).
-    fn for_unit(&self, unit: &str) -> f64 {
+    pub(crate) fn for_unit(&self, unit: &str) -> f64 {
         if unit == "rad" {
             self.angle_rad
         } else {
@@ -202,18 +202,28 @@ impl<M: Model, R: RoadSource + ?Sized> Drive<'_, M, R> {
     fn input(&mut self, t: f64) -> &M::Input {
         if t.to_bits() != self.t.to_bits() {
             self.t = t;
-            let u = self.u.as_mut();
-            self.road.fill(t, u);
-            let (r, rdot) = ramp(t, self.ramp_s);
-            if r != 1.0 {
-                let (h, hd) = u.split_at_mut(M::N_ROAD);
-                for (h, hd) in h.iter_mut().zip(hd.iter_mut()) {
-                    *hd = r * *hd + rdot * *h;
-                    *h *= r;
-                }
-            }
+            road_input_at::<M>(self.road, self.ramp_s, t, self.u.as_mut());
         }
         &self.u
+    }
+}
+
+/// The input of `M` at `t`: the road's heights and rates, faded in over `ramp_s`.
+#[inline]
+pub(crate) fn road_input_at<M: Model>(
+    road: &(impl RoadSource + ?Sized),
+    ramp_s: f64,
+    t: f64,
+    u: &mut [f64],
+) {
+    road.fill(t, u);
+    let (r, rdot) = ramp(t, ramp_s);
+    if r != 1.0 {
+        let (h, hd) = u.split_at_mut(M::N_ROAD);
+        for (h, hd) in h.iter_mut().zip(hd.iter_mut()) {
+            *hd = r * *hd + rdot * *h;
+            *h *= r;
+        }
     }
 }
 
@@ -241,8 +251,15 @@ fn check<M: Model>(
     Err(state_error::<M>(t, x, x_eq, limit))
 }
 
+/// Why the state `x` at `t` fails the check: the first non-finite component, or the
+/// coordinate furthest beyond its bound relative to the bound.
 #[cold]
-fn state_error<M: Model>(t: f64, x: &[f64], x_eq: &[f64], limit: RunawayLimit) -> SimError {
+pub(crate) fn state_error<M: Model>(
+    t: f64,
+    x: &[f64],
+    x_eq: &[f64],
+    limit: RunawayLimit,
+) -> SimError {
     let names = M::coordinate_names();
     let units = M::coordinate_units();
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {

@@ -3,12 +3,12 @@
 
 use vdyn_model::{Model, Vector};
 
+use crate::batch::road_input;
 use crate::config::StudyConfig;
 use crate::error::{ConfigError, ScenarioError, SimError};
 use crate::key::ScenarioKey;
 use crate::models::check_model;
 use crate::params::build_params;
-use crate::scenario::road_input;
 use crate::simulate::{simulate, Recorder};
 
 /// The static outputs of `M`: the outputs at the equilibrium on a flat road.

@@ -118,6 +118,20 @@ pub fn run_and_classify(c: &StudyConfig, key: &ScenarioKey) -> JournalLine {
     classify(c, key, |cfg| run_scenario(cfg, key).map_err(|e| *e.source))
 }
 
+/// Classify scenario `key` of `c` from the result of its first run, re-running a diverged
+/// run with finer steps ([`run_scenario`]).
+pub(crate) fn classify_first(
+    c: &StudyConfig,
+    key: &ScenarioKey,
+    first: Result<ScenarioRecord, SimError>,
+) -> JournalLine {
+    let mut first = Some(first);
+    classify(c, key, |cfg| match first.take() {
+        Some(r) => r,
+        None => run_scenario(cfg, key).map_err(|e| *e.source),
+    })
+}
+
 /// [`run_and_classify`] with any way `run` of running the scenario under a configuration.
 fn classify(
     c: &StudyConfig,

@@ -93,6 +93,33 @@ impl Progress for CancelAfter<'_> {
     }
 }
 
+/// Every lane width gives the same files: 8 lanes of AVX-512, 4 of AVX2 and one portable
+/// lane (whichever this CPU has), with one and two threads, so neither the batch a scenario
+/// shares nor how many scenarios run at once changes a number.
+#[test]
+fn every_lane_width_and_thread_count_gives_identical_files() {
+    let c = tiny();
+    let reference = scratch("lanes-single");
+    let one = RunOptions {
+        threads: Some(1),
+        isa: Some(vdyn_study::Isa::Single),
+        ..RunOptions::default()
+    };
+    assert!(run_and_write(&reference, &c, &one).complete());
+    for isa in vdyn_study::Isa::ALL.into_iter().filter(|i| i.available()) {
+        for threads in [1, 2] {
+            let d = scratch(&format!("lanes-{}-{threads}", isa.name()));
+            let o = RunOptions {
+                threads: Some(threads),
+                isa: Some(isa),
+                ..RunOptions::default()
+            };
+            assert!(run_and_write(&d, &c, &o).complete());
+            assert_same_files(&reference, &d);
+        }
+    }
+}
+
 #[test]
 fn interrupted_then_resumed_equals_straight() {
     let c = tiny();

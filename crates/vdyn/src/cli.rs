@@ -32,6 +32,28 @@ pub enum Command {
 }
 
 /// Road track model choice.
+/// The SIMD lanes RK4 scenarios run in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum LanesArg {
+    /// 8 lanes of AVX-512F.
+    Avx512,
+    /// 4 lanes of AVX2 and FMA.
+    Avx2,
+    /// One lane of portable code.
+    Single,
+}
+
+impl LanesArg {
+    /// The instruction set.
+    pub fn isa(self) -> vdyn_study::Isa {
+        match self {
+            LanesArg::Avx512 => vdyn_study::Isa::Avx512,
+            LanesArg::Avx2 => vdyn_study::Isa::Avx2,
+            LanesArg::Single => vdyn_study::Isa::Single,
+        }
+    }
+}
+
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum TracksArg {
     /// The same profile under both wheel paths.
@@ -164,6 +186,10 @@ pub struct StudyArgs {
     /// Worker threads (default: one per CPU; never more than the scenarios to compute).
     #[arg(long, value_parser = whole::<usize>)]
     pub threads: Option<usize>,
+    /// SIMD lanes of the RK4 scenarios (default: the widest this CPU has; one not available
+    /// falls back to it). Every choice gives the same numbers.
+    #[arg(long, value_enum)]
+    pub lanes: Option<LanesArg>,
     /// Discard previous results in the output directory.
     #[arg(long)]
     pub fresh: bool,
@@ -267,9 +293,15 @@ pub struct BenchArgs {
     /// `derivatives` calls to time per model.
     #[arg(long, default_value_t = 1_000_000, value_parser = whole::<u64>)]
     pub calls: u64,
-    /// RK4 steps of a road run to time per model.
+    /// RK4 steps of a road run to time per model (per scenario in the batched loop).
     #[arg(long, default_value_t = 100_000, value_parser = whole::<u64>)]
     pub steps: u64,
+    /// Runs of every measurement (the median and the spread are reported).
+    #[arg(long, default_value_t = 5, value_parser = whole::<usize>)]
+    pub repeats: usize,
+    /// Print a JSON array, one object per model.
+    #[arg(long)]
+    pub json: bool,
     /// Refuse to start a bench estimated to take longer than this, hours.
     #[arg(long, default_value_t = MAX_HOURS, allow_negative_numbers = true)]
     pub max_hours: f64,

@@ -16,6 +16,7 @@ pub fn items() -> TokenStream {
             const N_STATE: usize = N_STATE;
             const N_ROAD: usize = N_ROAD;
             const N_OUTPUT: usize = N_OUTPUT;
+            const OPS: usize = OPS_PER_CALL;
             type State = State;
             type Input = Input;
             type Output = Output;

@@ -1,27 +1,65 @@
-//! `vdyn bench`: measured (never asserted) cost of the kernels: ns per `derivatives` call,
-//! RK4 steps per second on the bare model, and steps per second of the study's loop (ISO
-//! road C at 60 km/h with fade-in, outputs and DLC statistics every step).
+//! `vdyn bench`: measured (never asserted) cost of the kernels, each figure the median of
+//! `--repeats` runs with their spread (smallest and largest):
+//! - ns per scalar `derivatives` call, and per lane of a call in the widest SIMD lanes;
+//! - RK4 steps per second of the bare scalar model (zero input);
+//! - steps per second of the study's inner loop (ISO road C at 60 km/h, fade-in off,
+//!   outputs and DLC statistics every step), scalar and batched in lanes (one scenario per
+//!   lane, different road seeds), and the simulated seconds per wall second per core.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use vdyn_integrate::Rk4;
-use vdyn_model::{Model, Vector};
+use vdyn_lanes::Isa;
+use vdyn_model::{LaneModel, Model, Vector};
 use vdyn_study::{budget, check_model, sig, AxleMeter, Num, ScenarioKey, StudyConfig};
 
 use crate::cli::BenchArgs;
 use crate::error::CliError;
 use crate::settings::max_hours_s;
 
-struct Row {
-    name: &'static str,
-    ns_per_call: f64,
-    rk4_steps_per_s: f64,
-    study_steps_per_s: f64,
+/// A median with its spread.
+#[derive(Clone, Copy, Debug)]
+struct Spread {
+    median: f64,
+    min: f64,
+    max: f64,
 }
 
-/// The study-loop configuration of a bench of `steps` steps: road C at 60 km/h, long
-/// enough for the steps.
+impl Spread {
+    fn of(mut v: Vec<f64>) -> Spread {
+        v.sort_by(f64::total_cmp);
+        Spread {
+            median: v[v.len() / 2],
+            min: v[0],
+            max: v[v.len() - 1],
+        }
+    }
+
+    fn json(&self) -> String {
+        format!(
+            "{{\"median\": {}, \"min\": {}, \"max\": {}}}",
+            self.median, self.min, self.max
+        )
+    }
+}
+
+struct Row {
+    name: &'static str,
+    states: usize,
+    ops: usize,
+    lanes: usize,
+    isa: &'static str,
+    ns_per_call: Spread,
+    ns_per_lane_call: Spread,
+    rk4_steps_per_s: Spread,
+    study_steps_per_s: Spread,
+    study_steps_per_s_batched: Spread,
+    dt: f64,
+}
+
+/// The study-loop configuration of a bench of `steps` steps per scenario: road C at
+/// 60 km/h, long enough for the steps.
 fn loop_config<M: Model>(steps: u64) -> StudyConfig {
     StudyConfig {
         models: vec![M::NAME.into()],
@@ -34,9 +72,13 @@ fn loop_config<M: Model>(steps: u64) -> StudyConfig {
     }
 }
 
-/// Refuse a bench whose settings are invalid or that would run longer than `max_wall_s`:
-/// `2·steps + calls/4` RK4 steps at the measured cost of one.
-fn check_bench<M: Model>(calls: u64, steps: u64, max_wall_s: f64) -> Result<(), CliError> {
+/// Refuse a bench whose settings are invalid or that would run longer than `max_wall_s`.
+fn check_bench<M: Model>(
+    calls: u64,
+    steps: u64,
+    repeats: usize,
+    max_wall_s: f64,
+) -> Result<(), CliError> {
     let mut c = loop_config::<M>(steps);
     let longest = vdyn_road::MAX_SAMPLES as f64 * c.dx_m;
     if c.length_m > longest {
@@ -50,11 +92,14 @@ fn check_bench<M: Model>(calls: u64, steps: u64, max_wall_s: f64) -> Result<(), 
     c.validate()?;
     let p = M::default_params();
     let one = budget::run_estimate::<M>(&p, &c.sim_settings(60.0)?, 0.0, 0.0);
-    let work = 2.0 * steps as f64 + calls as f64 / 4.0;
+    // Per repeat: the calls (a quarter step each, scalar and in lanes), the bare RK4 run,
+    // the scalar loop and the batched loop (at most 8 lanes, taken as 2 scalar steps each).
+    let work =
+        repeats as f64 * (2.0 * calls as f64 / 4.0 + 2.0 * steps as f64 + 16.0 * steps as f64);
     let wall_s = work * one.step_s;
     if wall_s > max_wall_s {
         return Err(CliError::Usage(format!(
-            "--calls {calls} --steps {steps} for `{}` would take ≈ {} ({} µs per step), beyond --max-hours {}: use fewer",
+            "--calls {calls} --steps {steps} --repeats {repeats} for `{}` would take ≈ {} ({} µs per step), beyond --max-hours {}: use fewer",
             M::NAME,
             budget::duration(wall_s),
             Num(sig(one.step_s * 1e6, 2)),
@@ -64,51 +109,106 @@ fn check_bench<M: Model>(calls: u64, steps: u64, max_wall_s: f64) -> Result<(), 
     Ok(())
 }
 
-fn bench<M: Model>(calls: u64, steps: u64) -> Result<Row, CliError> {
-    let p = M::default_params();
-    let x0 = M::equilibrium(&p);
+fn scalar_calls<M: Model>(p: &M::Params, calls: u64) -> f64 {
+    let x0 = M::equilibrium(p);
     let u = M::Input::zeros();
     let mut dx = M::State::zeros();
     let mut x = x0;
     let t0 = Instant::now();
     for k in 0..calls {
         x.as_mut()[0] = x0.as_ref()[0] + (k & 7) as f64 * 1e-9;
-        M::derivatives(0.0, black_box(&x), &u, &p, &mut dx);
+        M::derivatives(0.0, black_box(&x), &u, p, &mut dx);
         black_box(&dx);
     }
-    let ns_per_call = t0.elapsed().as_secs_f64() * 1e9 / calls.max(1) as f64;
+    t0.elapsed().as_secs_f64() * 1e9 / calls.max(1) as f64
+}
 
+fn rk4_steps<M: Model>(p: &M::Params, steps: u64) -> f64 {
+    let u = M::Input::zeros();
     let mut rk = Rk4::new();
-    let mut x = x0;
+    let mut x = M::equilibrium(p);
     let t0 = Instant::now();
     for k in 0..steps {
         rk.step(
-            |t, x, dx| M::derivatives(t, x, &u, &p, dx),
+            |t, x, dx| M::derivatives(t, x, &u, p, dx),
             k as f64 * 1e-3,
             &mut x,
             1e-3,
         );
     }
     black_box(&x);
-    let rk4_steps_per_s = steps as f64 / t0.elapsed().as_secs_f64();
+    steps as f64 / t0.elapsed().as_secs_f64()
+}
 
-    let c = loop_config::<M>(steps);
-    let key = ScenarioKey {
+fn key<M: Model>(seed: u64) -> ScenarioKey {
+    ScenarioKey {
         model: M::NAME.into(),
         road: "C".into(),
         speed_kmh: 60.0,
-        seed: 1,
-    };
-    let fail = |source| vdyn_study::ScenarioError::new(key.clone(), source);
-    let mut meter = AxleMeter::new::<M>(&p, c.record_steps(60.0), 20).map_err(fail)?;
+        seed,
+    }
+}
+
+/// Steps per second of the scalar study loop.
+fn study_loop<M: Model>(c: &StudyConfig, p: &M::Params) -> Result<f64, CliError> {
+    let k = key::<M>(1);
+    let fail = |source| vdyn_study::ScenarioError::new(k.clone(), source);
+    let mut meter = AxleMeter::new::<M>(p, c.record_steps(60.0), 20).map_err(fail)?;
     let t0 = Instant::now();
-    let st = vdyn_study::run_with::<M, _>(&c, &key, &p, &mut meter).map_err(fail)?;
-    let study_steps_per_s = st.steps as f64 / t0.elapsed().as_secs_f64();
+    let st = vdyn_study::run_with::<M, _>(c, &k, p, &mut meter).map_err(fail)?;
+    Ok(st.steps as f64 / t0.elapsed().as_secs_f64())
+}
+
+/// Steps per second of the study loop in lanes: one scenario per lane (road seeds 1..=L).
+fn batched_loop<M: LaneModel>(c: &StudyConfig, isa: Isa) -> Result<f64, CliError> {
+    let keys: Vec<ScenarioKey> = (1..=isa.lanes() as u64).map(key::<M>).collect();
+    let mut first_error = None;
+    let t0 = Instant::now();
+    vdyn_study::run_in_lanes::<M>(
+        c,
+        keys.iter(),
+        isa,
+        &mut |k, r| {
+            if let Err(e) = r {
+                first_error.get_or_insert(vdyn_study::ScenarioError::new(k.clone(), e));
+            }
+        },
+        &|| false,
+    );
+    let wall = t0.elapsed().as_secs_f64();
+    if let Some(e) = first_error {
+        return Err(e.into());
+    }
+    let steps = c.record_steps(60.0) as f64 * keys.len() as f64;
+    Ok(steps / wall)
+}
+
+fn bench<M: LaneModel>(calls: u64, steps: u64, repeats: usize) -> Result<Row, CliError> {
+    let p = M::default_params();
+    let c = loop_config::<M>(steps);
+    let isa = Isa::best();
+    let mut rows: [Vec<f64>; 5] = Default::default();
+    for _ in 0..repeats {
+        rows[0].push(scalar_calls::<M>(&p, calls));
+        let lane_calls = (calls / isa.lanes() as u64).max(1);
+        rows[1].push(vdyn_lanes::timing::lane_call::<M>(isa, &p, lane_calls) * 1e9);
+        rows[2].push(rk4_steps::<M>(&p, steps));
+        rows[3].push(study_loop::<M>(&c, &p)?);
+        rows[4].push(batched_loop::<M>(&c, isa)?);
+    }
+    let [a, b, r, s, l] = rows;
     Ok(Row {
         name: M::NAME,
-        ns_per_call,
-        rk4_steps_per_s,
-        study_steps_per_s,
+        states: M::N_STATE,
+        ops: M::OPS,
+        lanes: isa.lanes(),
+        isa: isa.name(),
+        ns_per_call: Spread::of(a),
+        ns_per_lane_call: Spread::of(b),
+        rk4_steps_per_s: Spread::of(r),
+        study_steps_per_s: Spread::of(s),
+        study_steps_per_s_batched: Spread::of(l),
+        dt: c.dt_s,
     })
 }
 
@@ -121,30 +221,95 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
         }
         None => vdyn_kernels::MODEL_NAMES.to_vec(),
     };
-    if a.calls == 0 || a.steps == 0 {
+    if a.calls == 0 || a.steps == 0 || a.repeats == 0 {
         return Err(CliError::Usage(
-            "--calls and --steps must be at least 1".into(),
+            "--calls, --steps and --repeats must be at least 1".into(),
         ));
     }
     let max_wall_s = max_hours_s(a.max_hours)?;
     for &n in &names {
-        vdyn_kernels::with_model!(n, |M| check_bench::<M>(a.calls, a.steps, max_wall_s))
-            .unwrap_or(Ok(()))?;
+        vdyn_kernels::with_model!(n, |M| check_bench::<M>(
+            a.calls, a.steps, a.repeats, max_wall_s
+        ))
+        .unwrap_or(Ok(()))?;
     }
-    println!(
-        "{:<32} {:>14} {:>16} {:>18}",
-        "model", "ns/derivatives", "RK4 steps/s", "study loop steps/s"
-    );
+    let mut rows = Vec::new();
     for n in names {
-        let r = vdyn_kernels::with_model!(n, |M| bench::<M>(a.calls, a.steps))
+        let r = vdyn_kernels::with_model!(n, |M| bench::<M>(a.calls, a.steps, a.repeats))
             .ok_or_else(|| CliError::Usage(format!("unknown model `{n}`")))??;
+        if !a.json {
+            print_row(&r, rows.is_empty(), a.repeats);
+        }
+        rows.push(r);
+    }
+    if a.json {
+        let objects: Vec<String> = rows.iter().map(json).collect();
+        println!("[\n{}\n]", objects.join(",\n"));
+    } else {
         println!(
-            "{:<32} {:>14.1} {:>16.0} {:>18.0}",
-            r.name, r.ns_per_call, r.rk4_steps_per_s, r.study_steps_per_s
+            "(median of {} runs, [smallest–largest]; 1 RK4 step = 4 calls; the study loop adds the road, outputs and statistics; per lane: the time of one call in {} lanes of {}, divided by the lanes)",
+            a.repeats,
+            rows.first().map_or(0, |r| r.lanes),
+            rows.first().map_or("", |r| r.isa)
         );
     }
-    println!(
-        "(1 RK4 step = 4 derivatives calls; the study loop adds the road, outputs and statistics)"
-    );
     Ok(())
+}
+
+fn print_row(r: &Row, header: bool, _repeats: usize) {
+    if header {
+        println!(
+            "{:<30} {:>6} {:>5} {:>18} {:>18} {:>22} {:>22} {:>22}",
+            "model",
+            "states",
+            "ops",
+            "ns/call",
+            "ns/lane call",
+            "RK4 steps/s",
+            "study steps/s",
+            "study steps/s lanes"
+        );
+    }
+    let s = |x: &Spread, d: usize| format!("{:.d$} [{:.d$}–{:.d$}]", x.median, x.min, x.max, d = d);
+    let m = |x: &Spread| {
+        format!(
+            "{:.2}M [{:.2}–{:.2}]",
+            x.median / 1e6,
+            x.min / 1e6,
+            x.max / 1e6
+        )
+    };
+    println!(
+        "{:<30} {:>6} {:>5} {:>18} {:>18} {:>22} {:>22} {:>22}",
+        r.name,
+        r.states,
+        r.ops,
+        s(&r.ns_per_call, 1),
+        s(&r.ns_per_lane_call, 1),
+        m(&r.rk4_steps_per_s),
+        m(&r.study_steps_per_s),
+        m(&r.study_steps_per_s_batched)
+    );
+}
+
+fn json(r: &Row) -> String {
+    format!(
+        "  {{\"model\": \"{}\", \"states\": {}, \"ops\": {}, \"isa\": \"{}\", \"lanes\": {}, \"ns_per_call\": {}, \"ns_per_lane_call\": {}, \"rk4_steps_per_s\": {}, \"study_steps_per_s\": {}, \"study_steps_per_s_batched\": {}, \"sim_s_per_wall_s_per_core\": {}, \"spread\": {{\"ns_per_call\": {}, \"ns_per_lane_call\": {}, \"rk4_steps_per_s\": {}, \"study_steps_per_s\": {}, \"study_steps_per_s_batched\": {}}}}}",
+        r.name,
+        r.states,
+        r.ops,
+        r.isa,
+        r.lanes,
+        r.ns_per_call.median,
+        r.ns_per_lane_call.median,
+        r.rk4_steps_per_s.median,
+        r.study_steps_per_s.median,
+        r.study_steps_per_s_batched.median,
+        r.study_steps_per_s_batched.median * r.dt,
+        r.ns_per_call.json(),
+        r.ns_per_lane_call.json(),
+        r.rk4_steps_per_s.json(),
+        r.study_steps_per_s.json(),
+        r.study_steps_per_s_batched.json()
+    )
 }

@@ -5,7 +5,7 @@ use std::time::Instant;
 use vdyn_study::engine::{self, RunOptions};
 use vdyn_study::{budget, write_tables, StudyConfig, StudyDir};
 
-use crate::cli::StudyArgs;
+use crate::cli::{LanesArg, StudyArgs};
 use crate::error::CliError;
 use crate::progress::Bar;
 use crate::settings::{apply_road, apply_sim, max_wall_s};
@@ -60,6 +60,7 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
         limit: a.limit,
         cancel: None,
         max_wall_s: Some(max_wall_s(&a.sim)?),
+        isa: a.lanes.map(LanesArg::isa),
     };
     let dir = StudyDir::open(&a.out)?;
     if let Some(h) = dir.took_over() {

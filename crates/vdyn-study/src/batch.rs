@@ -1,0 +1,217 @@
+//! Scenarios in SIMD lanes: every RK4 scenario of a study runs through the lane runner of
+//! `vdyn-lanes`, alone ([`run_one`]) or many at once ([`run_in_lanes`]), with the same numbers
+//! either way: a lane's arithmetic never mixes with another's, and every lane type gives
+//! the bits of the one-lane reference. DP45 runs stay scalar ([`crate::simulate()`]).
+//!
+//! A scenario is a lane [`Job`]: its parameters, the static equilibrium as start and as the
+//! reference of the runaway bounds (coordinates by unit, rates only finite), its road faded
+//! in, the transient steps unobserved, then every recorded step into its [`AxleMeter`].
+
+use std::ops::ControlFlow;
+
+use vdyn_lanes::{run_jobs, End, Isa, Job};
+use vdyn_model::{LaneModel, Model};
+use vdyn_road::RoadInput;
+
+use crate::config::{parse_road, StudyConfig};
+use crate::error::{ConfigError, SimError};
+use crate::key::ScenarioKey;
+use crate::meter::AxleMeter;
+use crate::params::build_params;
+use crate::record::ScenarioRecord;
+use crate::simulate::{road_input_at, state_error, Recorder, RunawayLimit};
+use crate::stability::check_rk4_step;
+
+/// The ISO road of scenario `key` as an input of `M`.
+pub fn road_input<M: Model>(
+    c: &StudyConfig,
+    key: &ScenarioKey,
+    p: &M::Params,
+) -> Result<RoadInput, ConfigError> {
+    let class = parse_road(&key.road)?;
+    let road = c.road_spec(class, key.seed).generate()?;
+    Ok(RoadInput::for_model::<M>(road, key.speed_kmh / 3.6, p)?)
+}
+
+/// One RK4 scenario as a lane job.
+pub(crate) struct ScenarioJob<'k, M: LaneModel> {
+    key: &'k ScenarioKey,
+    params: M::Params,
+    road: RoadInput,
+    ramp_s: f64,
+    dt: f64,
+    transient: u64,
+    steps: u64,
+    start: M::State,
+    limits: M::State,
+    runaway: RunawayLimit,
+    meter: AxleMeter,
+    /// The state past the runaway bounds, when the run left them.
+    left: Option<M::State>,
+}
+
+impl<'k, M: LaneModel> ScenarioJob<'k, M> {
+    /// Prepare scenario `key` of `c`: parameters with the overrides, the stability check of
+    /// the step, the road, the meter.
+    pub(crate) fn new(c: &StudyConfig, key: &'k ScenarioKey) -> Result<Self, SimError> {
+        let params = build_params::<M>(&c.overrides)?;
+        check_rk4_step::<M>(&params, &c.overrides, c.dt_s)?;
+        let s = c.sim_settings(key.speed_kmh)?;
+        let road = road_input::<M>(c, key, &params)?;
+        if road.channels() != M::N_ROAD {
+            return Err(SimError::Channels {
+                road: road.channels(),
+                model: M::N_ROAD,
+            });
+        }
+        let start = M::equilibrium(&params);
+        if start.as_ref().iter().any(|v| !v.is_finite()) {
+            return Err(SimError::NoEquilibrium);
+        }
+        let mut limits = start;
+        let units = M::coordinate_units();
+        for (i, l) in limits.as_mut().iter_mut().enumerate() {
+            *l = match units.get(i) {
+                Some(u) => s.runaway_limit.for_unit(u),
+                None => f64::INFINITY,
+            };
+        }
+        let (transient, record) = (s.transient_steps(), s.record_steps());
+        let meter = AxleMeter::new::<M>(&params, record, c.batches)?;
+        Ok(ScenarioJob {
+            key,
+            params,
+            road,
+            ramp_s: s.ramp_s,
+            dt: s.dt,
+            transient,
+            steps: transient + record,
+            start,
+            limits,
+            runaway: s.runaway_limit,
+            meter,
+            left: None,
+        })
+    }
+
+    /// The scenario's record, or why it has none; `None` when it was aborted (it stays to
+    /// be computed).
+    fn finish(self, end: End, samples: u64) -> Option<Result<ScenarioRecord, SimError>> {
+        Some(match end {
+            End::Aborted => return None,
+            End::Done | End::Stopped { .. } => self.meter.results().map(|axles| ScenarioRecord {
+                key: self.key.clone(),
+                samples,
+                axles,
+                refined: None,
+            }),
+            End::Left { k, .. } => {
+                // Named like the scalar check names it.
+                let x = self.left.unwrap_or(self.start);
+                Err(state_error::<M>(
+                    k as f64 * self.dt,
+                    x.as_ref(),
+                    self.start.as_ref(),
+                    self.runaway,
+                ))
+            }
+        })
+    }
+}
+
+impl<M: LaneModel> Job<M> for ScenarioJob<'_, M> {
+    fn values(&self) -> &M::Values<f64> {
+        M::values(&self.params)
+    }
+    fn start(&self) -> M::State {
+        self.start
+    }
+    fn dt(&self) -> f64 {
+        self.dt
+    }
+    fn steps(&self) -> u64 {
+        self.steps
+    }
+    fn observe_from(&self) -> u64 {
+        self.transient + 1
+    }
+    fn reference(&self) -> &M::State {
+        &self.start
+    }
+    fn limits(&self) -> &M::State {
+        &self.limits
+    }
+    #[inline]
+    fn input(&mut self, t: f64, u: &mut M::Input) {
+        road_input_at::<M>(&self.road, self.ramp_s, t, u.as_mut());
+    }
+    #[inline]
+    fn observe(
+        &mut self,
+        _k: u64,
+        t: f64,
+        x: &M::State,
+        u: &M::Input,
+        y: &M::Output,
+    ) -> ControlFlow<()> {
+        Recorder::<M>::record(&mut self.meter, t, x, u, y);
+        ControlFlow::Continue(())
+    }
+    fn left(&mut self, _k: u64, x: &M::State) {
+        self.left = Some(*x);
+    }
+}
+
+/// The record of scenario `key` of `c` from one RK4 run in a lane, or why it has none.
+pub(crate) fn run_one<M: LaneModel>(
+    c: &StudyConfig,
+    key: &ScenarioKey,
+    isa: Isa,
+) -> Result<ScenarioRecord, SimError> {
+    let mut out = None;
+    run_in_lanes::<M>(
+        c,
+        std::iter::once(key),
+        isa,
+        &mut |_, r| out = Some(r),
+        &|| false,
+    );
+    out.unwrap_or(Err(SimError::NoEquilibrium))
+}
+
+/// Run the scenarios `keys` (all of model `M`) of `c` in lanes, handing each record (or
+/// error) to `done` as it ends. Keys are taken from the iterator as lanes free up, so the
+/// iterator may be shared with other threads and stop early. A diverged scenario's error is
+/// handed on as it is (the study engine classifies it, re-running with finer steps). Once
+/// `abort` says yes (it is asked every few thousand steps), the running scenarios are
+/// dropped unfinished: nothing is handed on for them.
+pub fn run_in_lanes<'k, M: LaneModel>(
+    c: &StudyConfig,
+    keys: impl Iterator<Item = &'k ScenarioKey>,
+    isa: Isa,
+    done: &mut dyn FnMut(&'k ScenarioKey, Result<ScenarioRecord, SimError>),
+    abort: &dyn Fn() -> bool,
+) {
+    let samples = |key: &ScenarioKey| c.record_steps(key.speed_kmh);
+    // Scenarios that cannot start are reported at once; the rest become jobs.
+    let done = std::cell::RefCell::new(done);
+    let jobs = keys.filter_map(|key| match ScenarioJob::<M>::new(c, key) {
+        Ok(job) => Some(job),
+        Err(e) => {
+            (done.borrow_mut())(key, Err(e));
+            None
+        }
+    });
+    run_jobs::<M, _>(
+        isa,
+        jobs,
+        |job, end| {
+            let key = job.key;
+            let n = samples(key);
+            if let Some(r) = job.finish(end, n) {
+                (done.borrow_mut())(key, r);
+            }
+        },
+        abort,
+    );
+}
