@@ -9,6 +9,7 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
+use crate::backend::infix::{self, Call, Fusable, Op, Spelling};
 use crate::ir::Leaf;
 use crate::kernel::names::sanitize;
 use crate::kernel::schedule::leaf_local;
@@ -69,17 +70,17 @@ pub struct Printer<'a> {
     scalar: Scalar,
 }
 
-impl<'a> Printer<'a> {
-    /// A printer for `block` of a model with `layout`.
-    pub fn new(layout: &'a Layout, block: &'a Block, scalar: Scalar) -> Self {
-        Printer {
-            layout,
-            block,
-            scalar,
+impl Spelling for Printer<'_> {
+    type Out = TokenStream;
+
+    fn constant(&self, v: f64) -> TokenStream {
+        let f = float(v);
+        match self.scalar {
+            Scalar::Generic => quote!(R::from(#f)),
+            Scalar::F64 => f,
         }
     }
 
-    /// How a leaf is spelled inside a function body.
     fn leaf(&self, l: Leaf) -> TokenStream {
         if let Some(n) = self.block.leaf_name(l) {
             let n = name(n);
@@ -104,15 +105,82 @@ impl<'a> Printer<'a> {
         }
     }
 
-    fn constant(&self, v: f64) -> TokenStream {
-        let f = float(v);
+    fn var(&self, i: usize) -> TokenStream {
+        let v = name(&self.block.vars[i].name);
+        quote!(#v)
+    }
+
+    fn cache(&self, k: usize) -> TokenStream {
+        let n = name(&self.layout.cache[k].ident);
+        quote!(p.#n)
+    }
+
+    fn infix(&self, op: Op, operands: Vec<TokenStream>) -> TokenStream {
+        let op: TokenStream = op
+            .symbol()
+            .parse()
+            .unwrap_or_else(|e| unreachable!("operators are tokens: {e}"));
+        let mut it = operands.into_iter();
+        let first = it.next().unwrap_or_default();
+        let rest = it.map(|x| quote!(#op #x));
+        quote!((#first #(#rest)*))
+    }
+
+    fn neg(&self, a: TokenStream) -> TokenStream {
+        quote!((-#a))
+    }
+
+    fn call(&self, f: Call, args: Vec<TokenStream>) -> TokenStream {
+        let (f, args) = match f {
+            Call::Unary(u) => (u.name(), args),
+            Call::Powf => ("powf", args),
+            Call::Powi(n) => {
+                let n = Literal::i32_unsuffixed(n);
+                ("powi", args.into_iter().chain([quote!(#n)]).collect())
+            }
+        };
+        self.named_call(f, &args)
+    }
+
+    fn select_gt(
+        &self,
+        a: TokenStream,
+        b: TokenStream,
+        t: TokenStream,
+        e: TokenStream,
+    ) -> TokenStream {
         match self.scalar {
-            Scalar::Generic => quote!(R::from(#f)),
-            Scalar::F64 => f,
+            Scalar::Generic => quote!(R::select_gt(#a, #b, #t, #e)),
+            Scalar::F64 => quote!(::vdyn_model::math::select(#a > #b, #t, #e)),
         }
     }
 
-    fn call(&self, f: &str, args: &[TokenStream]) -> TokenStream {
+    fn fused(
+        &self,
+        kind: Fusable,
+        a: &TokenStream,
+        b: &TokenStream,
+        c: &TokenStream,
+    ) -> Option<TokenStream> {
+        (self.scalar == Scalar::Generic).then(|| match kind {
+            Fusable::MulAdd => quote!(R::mul_add(#a, #b, #c)),
+            Fusable::MulSub => quote!(R::mul_sub(#a, #b, #c)),
+            Fusable::NegMulAdd => quote!(R::neg_mul_add(#a, #b, #c)),
+        })
+    }
+}
+
+impl<'a> Printer<'a> {
+    /// A printer for `block` of a model with `layout`.
+    pub fn new(layout: &'a Layout, block: &'a Block, scalar: Scalar) -> Self {
+        Printer {
+            layout,
+            block,
+            scalar,
+        }
+    }
+
+    fn named_call(&self, f: &str, args: &[TokenStream]) -> TokenStream {
         let f = format_ident!("{}", f);
         match self.scalar {
             Scalar::Generic => quote!(R::#f(#(#args),*)),
@@ -122,72 +190,7 @@ impl<'a> Printer<'a> {
 
     /// An expression.
     pub fn expr(&self, e: &Expr) -> TokenStream {
-        let x = |e: &Expr| self.expr(e);
-        match e {
-            Expr::Const(v) => self.constant(*v),
-            Expr::Leaf(l) => self.leaf(*l),
-            Expr::Var(i) => {
-                let v = name(&self.block.vars[*i].name);
-                quote!(#v)
-            }
-            Expr::Cache(s) => {
-                let n = name(&self.layout.cache[*s].ident);
-                quote!(p.#n)
-            }
-            Expr::Add(a, b) => {
-                let (a, b) = (x(a), x(b));
-                quote!((#a + #b))
-            }
-            Expr::Sub(a, b) => {
-                let (a, b) = (x(a), x(b));
-                quote!((#a - #b))
-            }
-            Expr::Mul(a, b) => {
-                let (a, b) = (x(a), x(b));
-                quote!((#a * #b))
-            }
-            Expr::Div(a, b) => {
-                let (a, b) = (x(a), x(b));
-                quote!((#a / #b))
-            }
-            Expr::Neg(a) => {
-                let a = x(a);
-                quote!((-#a))
-            }
-            Expr::Powi(a, n) => {
-                let a = x(a);
-                match n {
-                    2 => quote!((#a * #a)),
-                    3 => quote!((#a * #a * #a)),
-                    _ => {
-                        let n = Literal::i32_unsuffixed(*n);
-                        self.call("powi", &[a, quote!(#n)])
-                    }
-                }
-            }
-            Expr::Powf(a, b) => self.call("powf", &[x(a), x(b)]),
-            Expr::Call(f, a) => self.call(f.name(), &[x(a)]),
-            Expr::MulAdd(v) | Expr::MulSub(v) | Expr::NegMulAdd(v) => {
-                let [a, b, c] = &**v;
-                let (a, b, c) = (x(a), x(b), x(c));
-                match (self.scalar, e) {
-                    (Scalar::Generic, Expr::MulAdd(_)) => quote!(R::mul_add(#a, #b, #c)),
-                    (Scalar::Generic, Expr::MulSub(_)) => quote!(R::mul_sub(#a, #b, #c)),
-                    (Scalar::Generic, _) => quote!(R::neg_mul_add(#a, #b, #c)),
-                    (Scalar::F64, Expr::MulAdd(_)) => quote!(((#a * #b) + #c)),
-                    (Scalar::F64, Expr::MulSub(_)) => quote!(((#a * #b) - #c)),
-                    (Scalar::F64, _) => quote!((#c - (#a * #b))),
-                }
-            }
-            Expr::Select(v) => {
-                let [a, b, t, e] = &**v;
-                let (a, b, t, e) = (x(a), x(b), x(t), x(e));
-                match self.scalar {
-                    Scalar::Generic => quote!(R::select_gt(#a, #b, #t, #e)),
-                    Scalar::F64 => quote!(::vdyn_model::math::select(#a > #b, #t, #e)),
-                }
-            }
-        }
+        infix::spell(self, e)
     }
 
     /// The block's statements.
@@ -203,7 +206,7 @@ impl<'a> Printer<'a> {
                 }
                 Stmt::SinCos { sin, cos, arg } => {
                     let (s, c) = (name(&b.vars[*sin].name), name(&b.vars[*cos].name));
-                    let call = self.call("sin_cos", &[self.expr(arg)]);
+                    let call = self.named_call("sin_cos", &[self.expr(arg)]);
                     quote!(let (#s, #c) = #call;)
                 }
             })
@@ -217,41 +220,15 @@ impl<'a> Printer<'a> {
 
     /// `let` bindings of the leaves the block reads from the function's arguments.
     pub fn bindings(&self, reads: Reads) -> Vec<TokenStream> {
-        let (n, n_road) = (self.layout.n_coord(), self.layout.n_road());
-        self.block
-            .leaf_vars
-            .iter()
-            .filter_map(|v| {
-                let src = match (v.leaf, reads) {
-                    (Leaf::Coord(k), Reads::Dynamic) => {
-                        let k = index(k as usize);
-                        quote!(x[#k])
-                    }
-                    (Leaf::Vel(k), Reads::Dynamic) => {
-                        let k = index(n + k as usize);
-                        quote!(x[#k])
-                    }
-                    (Leaf::Coord(k), Reads::Static) => {
-                        let k = index(k as usize);
-                        quote!(q[#k])
-                    }
-                    (Leaf::Road(r), Reads::Dynamic) => {
-                        let r = index(r as usize);
-                        quote!(u[#r])
-                    }
-                    (Leaf::RoadRate(r), Reads::Dynamic) => {
-                        let r = index(n_road + r as usize);
-                        quote!(u[#r])
-                    }
-                    _ => return None,
-                };
-                let local = name(&v.name);
-                Some(quote!(let #local = #src;))
+        infix::bindings(self.layout, self.block, reads)
+            .into_iter()
+            .map(|b| {
+                let (local, arg, k) = (name(b.local), name(b.arg.name()), index(b.index));
+                quote!(let #local = #arg[#k];)
             })
             .collect()
     }
 }
-
 /// The parts of a scheduled block, printed.
 pub struct Printed {
     /// Leaf bindings.

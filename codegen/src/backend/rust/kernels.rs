@@ -7,6 +7,7 @@ use proc_macro2::{Ident, Span, TokenStream};
 use quote::quote;
 
 use super::expr::{index, print, Printed, Scalar};
+use crate::backend::infix::{dest, Dest};
 use crate::kernel::{FnKind, Function, KernelDesc};
 
 /// Every kernel function.
@@ -23,28 +24,24 @@ fn ident(s: &str) -> Ident {
     Ident::new(s, Span::call_site())
 }
 
-/// Row-major matrix destination `name[k][l]` of result `i`.
-fn matrix(name: &str, n: usize, i: usize) -> TokenStream {
-    let (k, l, name) = (index(i / n), index(i % n), ident(name));
-    quote!(#name[#k][#l])
-}
-
-/// Vector destination `name[k]`.
-fn vector(name: &str, k: usize) -> TokenStream {
-    let (k, name) = (index(k), ident(name));
-    quote!(#name[#k])
-}
-
-fn assigns<'a>(
-    results: impl IntoIterator<Item = &'a TokenStream>,
-    dest: impl Fn(usize) -> TokenStream,
-) -> Vec<TokenStream> {
+/// `dest = result;` for every result of a function of `kind`.
+fn assigns(kind: FnKind, n: usize, results: &[TokenStream]) -> Vec<TokenStream> {
     results
-        .into_iter()
+        .iter()
         .enumerate()
-        .map(|(k, e)| {
-            let to = dest(k);
-            quote!(#to = #e;)
+        .filter_map(|(k, e)| {
+            let to = match dest(kind, n, k) {
+                Dest::Vector(name, i) => {
+                    let (name, i) = (ident(name), index(i));
+                    quote!(#name[#i])
+                }
+                Dest::Matrix(name, i, j) => {
+                    let (name, i, j) = (ident(name), index(i), index(j));
+                    quote!(#name[#i][#j])
+                }
+                Dest::Return | Dest::Check(_) => return None,
+            };
+            Some(quote!(#to = #e;))
         })
         .collect()
 }
@@ -71,7 +68,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
     match f.kind {
         FnKind::Derivatives => {
             let rates = rate_copies(n);
-            let acc = assigns(&results, |k| vector("dx", n + k));
+            let acc = assigns(f.kind, n, &results);
             quote! {
                 /// State derivative `dx = f(t, x, u)`: straight-line code, no heap, no panics.
                 #[inline(always)]
@@ -83,7 +80,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             }
         }
         FnKind::Outputs => {
-            let outs = assigns(&results, |k| vector("y", k));
+            let outs = assigns(f.kind, n, &results);
             quote! {
                 /// The named outputs ([`OUTPUTS`]) at a state.
                 #[inline(always)]
@@ -95,8 +92,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
         }
         FnKind::DerivativesOutputs => {
             let rates = rate_copies(n);
-            let acc = assigns(&results[..n], |k| vector("dx", n + k));
-            let outs = assigns(&results[n..], |k| vector("y", k));
+            let acc = assigns(f.kind, n, &results);
             quote! {
                 /// [`derivatives`] and [`outputs`] in one call, every common subexpression
                 /// computed once.
@@ -112,12 +108,11 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
                     #body
                     #(#rates)*
                     #(#acc)*
-                    #(#outs)*
                 }
             }
         }
         FnKind::StaticResidual => {
-            let outs = assigns(&results, |k| vector("r", k));
+            let outs = assigns(f.kind, n, &results);
             quote! {
                 /// Static generalized forces at coordinates `q` (rates and road zero; unilateral
                 /// contacts bilateral, travel stops off). Zero at the static equilibrium.
@@ -128,7 +123,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             }
         }
         FnKind::StaticJacobian => {
-            let outs = assigns(&results, |i| matrix("j", n, i));
+            let outs = assigns(f.kind, n, &results);
             quote! {
                 /// Jacobian `∂r/∂q` of [`static_residual`].
                 pub fn static_jacobian<R: Real>(q: &Coords<R>, p: &Values<R>, j: &mut [[R; N_COORD]; N_COORD]) {
@@ -138,7 +133,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             }
         }
         FnKind::MassMatrix => {
-            let outs = assigns(&results, |i| matrix("mass", n, i));
+            let outs = assigns(f.kind, n, &results);
             quote! {
                 /// The mass matrix `M(q)` of the equations `M·q̈ = Q(q, q̇, u)`.
                 pub fn mass_matrix<R: Real>(q: &Coords<R>, p: &Values<R>, mass: &mut [[R; N_COORD]; N_COORD]) {
@@ -159,7 +154,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             }
         }
         FnKind::RideDeflections => {
-            let outs = assigns(&results, |k| vector("out", k));
+            let outs = assigns(f.kind, n, &results);
             quote! {
                 /// Deflections at `q` of the elements in [`RIDE_ELEMENTS`].
                 pub fn ride_deflections<R: Real>(q: &Coords<R>, p: &Values<R>, out: &mut [R; N_RIDE]) {
@@ -169,7 +164,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             }
         }
         FnKind::RoadOffsets => {
-            let outs = assigns(&results, |k| vector("out", k));
+            let outs = assigns(f.kind, n, &results);
             quote! {
                 /// Distance (m) of each road channel's contact behind the front axle's.
                 pub fn road_offsets<R: Real>(p: &Values<R>, out: &mut [R; N_ROAD]) {
