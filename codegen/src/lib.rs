@@ -23,6 +23,7 @@ pub mod builder;
 pub mod calculus;
 pub mod check;
 pub mod eval;
+pub mod export;
 pub mod ir;
 pub mod kernel;
 pub mod laws;

@@ -1,1 +1,3 @@
-//! Integration tests live in tests/tests.
+//! Integration tests live in tests/tests; this library holds what several of them share.
+
+pub mod embed;

@@ -4,6 +4,7 @@
 //! programs); it decides spelling, never what is computed. Every backend passes the same
 //! behaviour tests against the same description.
 
+pub mod c;
 pub mod infix;
 pub mod rust;
 
