@@ -1,19 +1,64 @@
-//! Print the kernel module generated from a spec: `vdyn-gen SPEC.toml [--stats | --ir]`.
+//! Print or export the kernel generated from a spec:
+//! `vdyn-gen SPEC.toml [--stats | --ir | --emit rust|c|fmu --out PATH]`.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
 
+use vdyn_codegen::export::{self, fmu, ExportError};
+
+const USAGE: &str = "usage: vdyn-gen SPEC.toml [--stats | --ir | --emit rust|c|fmu [--out PATH]]
+
+Prints the Rust kernel module generated from SPEC.toml (formatted).
+--stats        prints coordinate names and operation counts instead.
+--ir           prints the kernel description: layout, mass-matrix sparsity, cache slots and
+               every function's schedule.
+--emit rust    the Rust module (to --out FILE, or standard output).
+--emit c       NAME.h and NAME.c into the directory --out DIR (default: .).
+--emit fmu     an FMI 2.0 FMU (Model Exchange and Co-Simulation) to --out FILE.fmu (default:
+               NAME.fmu), compiled with $CC (default: cc).
+A spec that fails to generate prints its located errors and writes nothing.";
+
+/// What to produce.
+enum Mode {
+    Rust,
+    Stats,
+    Ir,
+    C,
+    Fmu,
+}
+
 fn main() -> ExitCode {
     let mut args = std::env::args().skip(1);
     let mut spec: Option<PathBuf> = None;
-    let mut stats = false;
-    let mut ir = false;
-    for a in args.by_ref() {
+    let mut out: Option<PathBuf> = None;
+    let mut mode = Mode::Rust;
+    while let Some(a) = args.next() {
         match a.as_str() {
-            "--stats" => stats = true,
-            "--ir" => ir = true,
+            "--stats" => mode = Mode::Stats,
+            "--ir" => mode = Mode::Ir,
+            "--emit" => {
+                mode = match args.next().as_deref() {
+                    Some("rust") => Mode::Rust,
+                    Some("c") => Mode::C,
+                    Some("fmu") => Mode::Fmu,
+                    other => {
+                        eprintln!(
+                            "error: --emit takes rust, c or fmu, got {}",
+                            other.map_or("nothing".into(), |s| format!("`{s}`"))
+                        );
+                        return ExitCode::from(2);
+                    }
+                }
+            }
+            "--out" => match args.next() {
+                Some(p) => out = Some(PathBuf::from(p)),
+                None => {
+                    eprintln!("error: --out needs a path");
+                    return ExitCode::from(2);
+                }
+            },
             "-h" | "--help" => {
-                println!("usage: vdyn-gen SPEC.toml [--stats | --ir]\n\nPrints the Rust kernel module generated from SPEC.toml (formatted).\n--stats prints coordinate names and operation counts instead.\n--ir prints the kernel description: layout, mass-matrix sparsity, cache slots and\n     every function's schedule.");
+                println!("{USAGE}");
                 return ExitCode::SUCCESS;
             }
             s if s.starts_with('-') => {
@@ -24,23 +69,29 @@ fn main() -> ExitCode {
         }
     }
     let Some(spec) = spec else {
-        eprintln!("error: no spec file given (usage: vdyn-gen SPEC.toml [--stats | --ir])");
+        eprintln!("error: no spec file given\n\n{USAGE}");
         return ExitCode::from(2);
     };
-    if ir {
-        return match vdyn_codegen::describe_file(&spec) {
-            Ok(d) => {
-                print!("{}", vdyn_codegen::kernel::dump::dump(&d));
-                ExitCode::SUCCESS
+    match run(&spec, mode, out) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprint!("{e}");
+            if !matches!(e, ExportError::Spec(_)) {
+                eprintln!();
             }
-            Err(report) => {
-                eprint!("{report}");
-                ExitCode::FAILURE
-            }
-        };
+            ExitCode::FAILURE
+        }
     }
-    match vdyn_codegen::generate_file(&spec) {
-        Ok(g) if stats => {
+}
+
+fn run(spec: &std::path::Path, mode: Mode, out: Option<PathBuf>) -> Result<(), ExportError> {
+    match mode {
+        Mode::Ir => {
+            let d = export::describe(spec)?;
+            print!("{}", vdyn_codegen::kernel::dump::dump(&d));
+        }
+        Mode::Stats => {
+            let g = vdyn_codegen::generate_file(spec).map_err(ExportError::Spec)?;
             let s = &g.stats;
             println!(
                 "model {}: {} coordinates, {} states",
@@ -54,15 +105,28 @@ fn main() -> ExitCode {
                 "outputs: {} ops per call; IR nodes {}",
                 s.outputs_kernel_ops, s.graph_nodes
             );
-            ExitCode::SUCCESS
         }
-        Ok(g) => {
-            print!("{}", g.pretty());
-            ExitCode::SUCCESS
+        Mode::Rust => {
+            let g = vdyn_codegen::generate_file(spec).map_err(ExportError::Spec)?;
+            match out {
+                Some(path) => export::atomic::write(&path, g.pretty().as_bytes())
+                    .map_err(|e| ExportError::io(&path, e))?,
+                None => print!("{}", g.pretty()),
+            }
         }
-        Err(report) => {
-            eprint!("{report}");
-            ExitCode::FAILURE
+        Mode::C => {
+            let d = export::describe(spec)?;
+            let dir = out.unwrap_or_else(|| PathBuf::from("."));
+            for p in export::write_c(&d, &dir)? {
+                eprintln!("wrote {}", p.display());
+            }
+        }
+        Mode::Fmu => {
+            let d = export::describe(spec)?;
+            let path = out.unwrap_or_else(|| PathBuf::from(format!("{}.fmu", d.layout.name)));
+            let built = fmu::write(&d, &path, &fmu::Options::from_env())?;
+            eprintln!("wrote {} ({} bytes)", path.display(), built.bytes);
         }
     }
+    Ok(())
 }

@@ -2,6 +2,7 @@
 //! when the spec fails to generate.
 
 pub mod atomic;
+pub mod fmu;
 
 use std::fmt;
 use std::path::{Path, PathBuf};
