@@ -12,8 +12,12 @@ fn main() {
     };
     let models = match builder.compile() {
         Ok(m) => m,
-        // The report names each spec file, line and column.
-        Err(e) => panic!("\n{e}"),
+        // The located diagnostics (spec file, line, column), exactly as vdyn-gen prints them;
+        // Cargo shows a failed build script's standard error.
+        Err(e) => {
+            eprint!("{e}");
+            std::process::exit(1);
+        }
     };
     let mut index = String::new();
     let mut names = Vec::new();
@@ -25,7 +29,7 @@ fn main() {
         );
         writeln!(
             index,
-            "#[doc = {doc:?}]\n#[allow(non_snake_case, unused_variables, unused_parens, clippy::all, clippy::pedantic)]\npub mod {name} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\")); }}\n",
+            "#[doc = {doc:?}]\npub mod {name} {{ include!(concat!(env!(\"OUT_DIR\"), \"/{name}.rs\")); }}\n",
             name = g.name
         )
         .expect("write to a String");

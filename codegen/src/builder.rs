@@ -1,15 +1,17 @@
 //! The `build.rs` front: compile spec files into `OUT_DIR`, one module file each.
 //!
 //! ```no_run
-//! // build.rs
-//! vdyn_codegen::Builder::new()
-//!     .spec("specs/quarter_car.toml")
-//!     .compile()
-//!     .unwrap_or_else(|e| panic!("{e}"));
+//! // build.rs, in `fn main`:
+//! if let Err(e) = vdyn_codegen::Builder::new().spec("specs/quarter_car.toml").compile() {
+//!     eprint!("{e}"); // the located diagnostics, as vdyn-gen prints them
+//!     std::process::exit(1);
+//! }
 //! // src/lib.rs
 //! // pub mod quarter_car { include!(concat!(env!("OUT_DIR"), "/quarter_car.rs")); }
 //! ```
-//! Each spec and every file it includes is reported with `cargo:rerun-if-changed`.
+//! Each spec and every file it includes is reported with `cargo:rerun-if-changed`. A
+//! [`BuildError`] displays (and debug-prints, so `.unwrap()` and `main() -> Result` show the
+//! same) every spec's located diagnostics exactly as `vdyn-gen` prints them.
 
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -23,11 +25,18 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
 }
 
-/// Why a build failed: every spec's report, rendered.
-#[derive(Debug)]
+/// Why a build failed: every spec's report, rendered as `vdyn-gen` renders it.
 pub struct BuildError(pub String);
 
 impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// The same text as [`fmt::Display`], not an escaped string: `unwrap()` on a failed build
+/// shows the located diagnostics.
+impl fmt::Debug for BuildError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(&self.0)
     }

@@ -67,7 +67,6 @@ impl Generated {
         let doc = self.module_doc();
         quote! {
             #[doc = #doc]
-            #[allow(non_snake_case, unused_variables, unused_parens, clippy::all, clippy::pedantic)]
             pub mod #name {
                 #items
             }

@@ -41,8 +41,9 @@ pub fn model(input: TokenStream) -> TokenStream {
             // Every file read (the spec first, then its includes) is `include_str!`-ed so that
             // Cargo rebuilds when any of them changes.
             let files: Vec<PathBuf> = std::iter::once(path.clone())
+                // Includes are reported as the loader opened them (already under `dir`).
                 .chain(generated.sources.iter().skip(1).map(|p| {
-                    if p.is_absolute() {
+                    if p.is_absolute() || p.exists() {
                         p.clone()
                     } else {
                         dir.join(p)

@@ -74,11 +74,12 @@ fn main() -> ExitCode {
     };
     match run(&spec, mode, out) {
         Ok(()) => ExitCode::SUCCESS,
+        Err(ExportError::Spec(report)) => {
+            eprint!("{report}");
+            ExitCode::FAILURE
+        }
         Err(e) => {
-            eprint!("{e}");
-            if !matches!(e, ExportError::Spec(_)) {
-                eprintln!();
-            }
+            eprintln!("error: {e}");
             ExitCode::FAILURE
         }
     }

@@ -13,7 +13,8 @@ use crate::backend::c::{CSource, C};
 use crate::backend::Backend;
 use crate::kernel::KernelDesc;
 
-/// Why an export failed.
+/// Why an export failed. `Spec` displays the spec's located diagnostics (each line starting
+/// `error:`); the others display one message without that prefix.
 #[derive(Debug)]
 pub enum ExportError {
     /// The spec does not generate: its located errors.
@@ -40,11 +41,11 @@ impl fmt::Display for ExportError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             ExportError::Spec(r) => write!(f, "{r}"),
-            ExportError::Io { path, source } => write!(f, "error: {}: {source}", path.display()),
+            ExportError::Io { path, source } => write!(f, "{}: {source}", path.display()),
             ExportError::Compiler { compiler, message } => {
-                write!(f, "error: C compiler `{compiler}`: {message}")
+                write!(f, "C compiler `{compiler}`: {message}")
             }
-            ExportError::Model(m) => write!(f, "error: {m}"),
+            ExportError::Model(m) => write!(f, "{m}"),
         }
     }
 }

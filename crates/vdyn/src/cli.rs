@@ -29,6 +29,8 @@ pub enum Command {
     Models(ModelsArgs),
     /// Measure ns per `derivatives` call and RK4 steps per second.
     Bench(BenchArgs),
+    /// A model as C source or an FMI 2.0 FMU (Model Exchange and Co-Simulation).
+    Export(crate::cmd::export::ExportArgs),
 }
 
 /// Road track model choice.

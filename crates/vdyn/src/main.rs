@@ -35,6 +35,7 @@ fn main() -> ExitCode {
         Command::Bump(a) => cmd::bump::run(a).map(|()| ExitStatus::Success),
         Command::Models(a) => cmd::models::run(a.json).map(|()| ExitStatus::Success),
         Command::Bench(a) => cmd::bench::run(a).map(|()| ExitStatus::Success),
+        Command::Export(a) => cmd::export::run(a).map(|()| ExitStatus::Success),
     };
     match result {
         Ok(ExitStatus::Success) => ExitCode::SUCCESS,

@@ -33,12 +33,43 @@ impl Backend for Rust {
         let params = params::items(d);
         let kernels = kernels::items(d);
         let model = model::items();
-        quote! {
+        allow_on_items(quote! {
             #consts
             #values
             #params
             #kernels
             #model
-        }
+        })
     }
+}
+
+/// The lints generated code does not follow, allowed on every generated item so that the
+/// module needs no `#[allow]` where it is embedded: names from the spec (`CL_t`, `z_wheel_1L`),
+/// fully parenthesised expressions, arguments a function does not read, the parts of the
+/// module a user does not call, and clippy's style and pedantic advice on machine-written
+/// arithmetic.
+pub const ALLOWED_LINTS: &str = "non_snake_case, unused_parens, unused_variables, dead_code, \
+     clippy::all, clippy::pedantic, clippy::nursery";
+
+/// `#[allow(ALLOWED_LINTS)]` on every top-level item.
+fn allow_on_items(items: TokenStream) -> TokenStream {
+    let mut file: syn::File =
+        syn::parse2(items).unwrap_or_else(|e| unreachable!("generated code always parses: {e}"));
+    let lints: TokenStream = ALLOWED_LINTS
+        .parse()
+        .unwrap_or_else(|e| unreachable!("lint names are tokens: {e}"));
+    let attr: syn::Attribute = syn::parse_quote!(#[allow(#lints)]);
+    for item in &mut file.items {
+        let attrs = match item {
+            syn::Item::Const(i) => &mut i.attrs,
+            syn::Item::Fn(i) => &mut i.attrs,
+            syn::Item::Impl(i) => &mut i.attrs,
+            syn::Item::Struct(i) => &mut i.attrs,
+            syn::Item::Type(i) => &mut i.attrs,
+            syn::Item::Use(i) => &mut i.attrs,
+            _ => continue,
+        };
+        attrs.insert(0, attr.clone());
+    }
+    file.items.iter().map(|i| quote!(#i)).collect()
 }

@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod bump;
+pub mod export;
 pub mod models;
 pub mod simulate;
 pub mod study;

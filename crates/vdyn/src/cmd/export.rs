@@ -1,0 +1,112 @@
+//! `vdyn export`: a compiled-in model as C source (`NAME.h`, `NAME.c`) or as an FMI 2.0 FMU
+//! (Model Exchange and Co-Simulation), generated from the model's shipped spec.
+//!
+//! The spec is read from the source tree this binary was built from (`model-spec/specs/`)
+//! and must still describe the compiled-in model; a spec that fails to generate prints its
+//! located errors and nothing is written. Files are written atomically.
+
+use std::path::{Path, PathBuf};
+
+use clap::{Args, ValueEnum};
+use vdyn_codegen::export::{self, fmu, ExportError};
+use vdyn_codegen::kernel::KernelDesc;
+use vdyn_model::Model;
+
+use crate::error::CliError;
+
+/// Where the shipped specs are.
+const SPEC_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../model-spec/specs");
+
+/// What to export.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Lang {
+    /// `NAME.h` and `NAME.c`: self-contained C99.
+    C,
+    /// An FMI 2.0 FMU (Model Exchange and Co-Simulation), compiled with $CC (default cc).
+    Fmu,
+}
+
+/// `vdyn export`.
+#[derive(Debug, Args)]
+pub struct ExportArgs {
+    /// Model name (see `vdyn models`).
+    #[arg(long)]
+    pub model: String,
+    /// Export format.
+    #[arg(long, value_enum)]
+    pub lang: Lang,
+    /// Output: a directory for C (default .), the FMU file for fmu (default MODEL.fmu).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// Names that must agree between the spec on disk and the compiled-in model.
+fn signature<M: Model>() -> (Vec<String>, Vec<String>) {
+    let own = |v: &[&str]| v.iter().map(|s| s.to_string()).collect();
+    (own(M::coordinate_names()), own(M::output_names()))
+}
+
+fn describe(model: &str) -> Result<KernelDesc, CliError> {
+    let compiled = vdyn_kernels::with_model!(model, |M| signature::<M>()).ok_or_else(|| {
+        CliError::Usage(format!(
+            "unknown model `{model}` (compiled in: {})",
+            vdyn_kernels::MODEL_NAMES.join(", ")
+        ))
+    })?;
+    let spec = Path::new(SPEC_DIR).join(format!("{model}.toml"));
+    let d = export::describe(&spec).map_err(|e| failed(model, e))?;
+    let on_disk = (
+        d.layout.coords.iter().map(|c| c.name.clone()).collect(),
+        d.layout.outputs.iter().map(|o| o.name.clone()).collect(),
+    );
+    if on_disk != compiled {
+        return Err(CliError::Usage(format!(
+            "{} no longer describes the compiled-in model `{model}` (its coordinates or outputs \
+             changed): rebuild vdyn",
+            spec.display()
+        )));
+    }
+    Ok(d)
+}
+
+/// An export error as a command error; a spec's located errors are printed first.
+fn failed(model: &str, e: ExportError) -> CliError {
+    match e {
+        ExportError::Spec(report) => {
+            eprint!("{report}");
+            CliError::Usage(format!(
+                "the spec of `{model}` does not generate (errors above); nothing written"
+            ))
+        }
+        ExportError::Io { path, source } => CliError::io(path, source),
+        other => CliError::Usage(other.to_string()),
+    }
+}
+
+/// Run `vdyn export`.
+pub fn run(a: &ExportArgs) -> Result<(), CliError> {
+    let d = describe(&a.model)?;
+    match a.lang {
+        Lang::C => {
+            let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("."));
+            for p in export::write_c(&d, &dir).map_err(|e| failed(&a.model, e))? {
+                eprintln!("wrote {}", p.display());
+            }
+        }
+        Lang::Fmu => {
+            let path = a
+                .out
+                .clone()
+                .unwrap_or_else(|| PathBuf::from(format!("{}.fmu", a.model)));
+            let built = fmu::write(&d, &path, &fmu::Options::from_env())
+                .map_err(|e| failed(&a.model, e))?;
+            eprintln!(
+                "wrote {} ({} bytes; Model Exchange and Co-Simulation, GUID {})",
+                path.display(),
+                built.bytes,
+                built.guid
+            );
+        }
+    }
+    Ok(())
+}

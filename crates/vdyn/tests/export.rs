@@ -1,0 +1,293 @@
+//! `vdyn export` end to end: the FMUs of the quarter car and the air vehicle pass FMPy's
+//! validation; the air vehicle's FMU, simulated by FMPy (Model Exchange with FMPy's own
+//! solver, and Co-Simulation) on the road of a `vdyn simulate` run, gives that run's tire
+//! forces within 0.1 % of their standard deviation; a spec that fails to generate writes
+//! nothing.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use vdyn_model::Model;
+use vdyn_study::{build_params, ramp, road_input, ScenarioKey, StudyConfig, AIR_MODEL};
+use vdyn_tests::embed::{fmpy_python, workspace};
+
+/// A `vdyn simulate` run: road class C with a 1 s fade-in and a 2 s transient.
+struct Scenario {
+    name: &'static str,
+    speed_kmh: f64,
+    /// Road length = distance recorded, m.
+    length_m: f64,
+    /// The road's wavenumber band, cycles/m.
+    band: (f64, f64),
+    /// The FMI interfaces checked on it.
+    kinds: &'static [&'static str],
+}
+
+/// The study's road (class C, its band 0.011-2.83 cycles/m) at 90 km/h: content up to 71 Hz.
+/// Model Exchange only: a Co-Simulation FMU sees its inputs at communication points only,
+/// and at a 1 ms step it extrapolates this road's rates too far (4.6 % of the tire-force
+/// standard deviation measured).
+const STUDY_ROAD: Scenario = Scenario {
+    name: "study_road",
+    speed_kmh: 90.0,
+    length_m: 100.0,
+    band: (0.011, 2.83),
+    kinds: &["ModelExchange"],
+};
+
+/// A long-wave road (0.05-0.5 cycles/m) at 36 km/h: content up to 5 Hz, which a 1 ms
+/// communication step resolves.
+const LONG_WAVE_ROAD: Scenario = Scenario {
+    name: "long_wave_road",
+    speed_kmh: 36.0,
+    length_m: 40.0,
+    band: (0.05, 0.5),
+    kinds: &["ModelExchange", "CoSimulation"],
+};
+
+const ROAD: &str = "C";
+const RAMP_S: f64 = 1.0;
+const TRANSIENT_S: f64 = 2.0;
+/// The step of `vdyn simulate` (RK4), the FMU's Co-Simulation step and the recording interval.
+const DT: f64 = 1e-3;
+/// The spacing of the road table fed to FMPy.
+const TABLE_DT: f64 = 2.5e-4;
+
+fn vdyn() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_vdyn"))
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn ok(cmd: &mut Command) -> String {
+    let out = cmd.output().unwrap_or_else(|e| panic!("{cmd:?}: {e}"));
+    assert!(
+        out.status.success(),
+        "{cmd:?} failed:\n{}{}",
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr)
+}
+
+fn export_fmu(model: &str, dir: &Path) -> PathBuf {
+    let path = dir.join(format!("{model}.fmu"));
+    ok(vdyn()
+        .args(["export", "--model", model, "--lang", "fmu", "--out"])
+        .arg(&path));
+    path
+}
+
+fn fmu_check() -> Command {
+    let mut c = Command::new(fmpy_python());
+    c.arg(workspace().join("tests/python/fmu_check.py"));
+    c
+}
+
+#[test]
+fn fmus_of_the_quarter_car_and_the_air_vehicle_validate() {
+    let dir = scratch("fmu_validate");
+    let fmus = ["quarter_car", AIR_MODEL].map(|m| export_fmu(m, &dir));
+    for f in &fmus {
+        let size = std::fs::metadata(f).unwrap().len();
+        eprintln!("{}: {size} bytes", f.display());
+    }
+    let out = ok(fmu_check().arg("validate").args(&fmus));
+    assert_eq!(out.matches(": valid").count(), 2, "{out}");
+}
+
+/// CSV rows as numbers (header skipped).
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap_or_default()
+        .split(',')
+        .map(String::from)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+/// The road table `time, h…, hd…` the model sees in `vdyn simulate`: the scenario's ISO road
+/// with the fade-in, every `TABLE_DT` up to `stop`.
+fn road_table<M: Model>(c: &StudyConfig, key: &ScenarioKey, stop: f64, path: &Path) {
+    let p = build_params::<M>(&[]).unwrap();
+    let road = road_input::<M>(c, key, &p).unwrap();
+    let names: Vec<String> = vdyn_codegen::export::describe(
+        &workspace().join(format!("model-spec/specs/{}.toml", M::NAME)),
+    )
+    .unwrap()
+    .layout
+    .roads
+    .iter()
+    .map(|r| r.ident.clone())
+    .collect();
+    let mut s = String::from("time");
+    for prefix in ["h_", "hd_"] {
+        for n in &names {
+            s.push_str(&format!(",{prefix}{n}"));
+        }
+    }
+    s.push('\n');
+    let nr = M::N_ROAD;
+    let mut u = vec![0.0; 2 * nr];
+    let steps = (stop / TABLE_DT).round() as usize;
+    for i in 0..=steps {
+        let t = i as f64 * TABLE_DT;
+        road.fill(t, &mut u);
+        let (r, rdot) = ramp(t, c.ramp_s);
+        for k in 0..nr {
+            u[nr + k] = r * u[nr + k] + rdot * u[k];
+            u[k] *= r;
+        }
+        s.push_str(&format!("{t:?}"));
+        for v in &u {
+            s.push_str(&format!(",{v:?}"));
+        }
+        s.push('\n');
+    }
+    std::fs::write(path, s).unwrap();
+}
+
+fn tire_outputs<M: Model>() -> Vec<String> {
+    M::wheels()
+        .iter()
+        .map(|w| M::output_names()[w.force_output].to_string())
+        .collect()
+}
+
+/// The largest difference of every tire force between the FMU (simulated by FMPy as `kind`)
+/// and `vdyn simulate`, relative to the force's standard deviation, worst first.
+fn agreement(sc: &Scenario, fmu: &Path, dir: &Path) -> Vec<(&'static str, f64)> {
+    type M = vdyn_kernels::tractor_semitrailer_air::Kernel;
+    let sim = dir.join(format!("{}_simulate.csv", sc.name));
+    let num = |v: f64| format!("{v}");
+    ok(vdyn()
+        .args(["simulate", "--model", AIR_MODEL, "--road", ROAD, "--speed"])
+        .arg(num(sc.speed_kmh))
+        .args([
+            "--length",
+            &num(sc.length_m),
+            "--transient",
+            &num(TRANSIENT_S),
+        ])
+        .args(["--ramp", &num(RAMP_S), "--dt", &num(DT)])
+        .args([
+            "--band-min",
+            &num(sc.band.0),
+            "--band-max",
+            &num(sc.band.1),
+            "--out",
+        ])
+        .arg(&sim));
+    let c = StudyConfig {
+        models: vec![AIR_MODEL.into()],
+        roads: vec![ROAD.into()],
+        speeds_kmh: vec![sc.speed_kmh],
+        length_m: sc.length_m,
+        transient_s: TRANSIENT_S,
+        ramp_s: RAMP_S,
+        dt_s: DT,
+        n_min: sc.band.0,
+        n_max: sc.band.1,
+        ..StudyConfig::default()
+    };
+    let key = ScenarioKey {
+        model: AIR_MODEL.into(),
+        road: ROAD.into(),
+        speed_kmh: sc.speed_kmh,
+        seed: 1,
+    };
+    let stop = TRANSIENT_S + sc.length_m / (sc.speed_kmh / 3.6);
+    let table = dir.join(format!("{}_road.csv", sc.name));
+    road_table::<M>(&c, &key, stop + 0.01, &table);
+    let tires = tire_outputs::<M>();
+    let (header, reference) = read_csv(&sim);
+    let mut worst_of = Vec::new();
+    for &kind in sc.kinds {
+        let out = dir.join(format!("{}_{kind}.csv", sc.name));
+        ok(fmu_check()
+            .args(["simulate"])
+            .arg(fmu)
+            .arg(kind)
+            .arg(&table)
+            .arg(&out)
+            .args([num(stop), num(DT)])
+            .args(&tires));
+        let (fmu_header, fmu_rows) = read_csv(&out);
+        let at = |t: f64| -> &Vec<f64> {
+            let i = (t / DT).round() as usize;
+            let row = &fmu_rows[i];
+            assert!(
+                (row[0] - t).abs() < 1e-9,
+                "{kind}: row {i} is at {} not {t}",
+                row[0]
+            );
+            row
+        };
+        // The FMU starts at the equilibrium with the road at zero: its first outputs are
+        // the static ones `vdyn simulate` subtracts.
+        let statics = at(0.0).clone();
+        let mut worst: f64 = 0.0;
+        for name in &tires {
+            let fmu_col = fmu_header
+                .iter()
+                .position(|h| h == name)
+                .unwrap_or_else(|| panic!("{kind}: no column {name}"));
+            let col = header
+                .iter()
+                .position(|h| *h == format!("{name}_dev"))
+                .unwrap_or_else(|| panic!("no column {name}_dev"));
+            let dev: Vec<f64> = reference.iter().map(|r| r[col]).collect();
+            let mean = dev.iter().sum::<f64>() / dev.len() as f64;
+            let sd =
+                (dev.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / dev.len() as f64).sqrt();
+            let max_diff = reference
+                .iter()
+                .map(|r| (at(r[0])[fmu_col] - statics[fmu_col] - r[col]).abs())
+                .fold(0.0, f64::max);
+            eprintln!(
+                "{} {kind} {name}: max |FMU - vdyn simulate| {max_diff:.3} N = {:.4} % of sd {sd:.1} N",
+                sc.name,
+                100.0 * max_diff / sd
+            );
+            worst = worst.max(max_diff / sd);
+        }
+        worst_of.push((kind, worst));
+    }
+    worst_of
+}
+
+#[test]
+fn air_vehicle_fmu_agrees_with_vdyn_simulate() {
+    let dir = scratch("fmu_simulate");
+    let fmu = export_fmu(AIR_MODEL, &dir);
+    for sc in [STUDY_ROAD, LONG_WAVE_ROAD] {
+        for (kind, worst) in agreement(&sc, &fmu, &dir) {
+            eprintln!(
+                "{} {kind}: worst tire force {:.4} % of its sd",
+                sc.name,
+                100.0 * worst
+            );
+            assert!(
+                worst < 1e-3,
+                "{} {kind}: worst tire force {:.4} % of its sd",
+                sc.name,
+                100.0 * worst
+            );
+        }
+    }
+}
