@@ -92,7 +92,8 @@ impl Builder {
                         println!("cargo:rerun-if-changed={}", s.display());
                     }
                     let path = out.join(format!("{}.rs", g.name));
-                    if let Err(e) = std::fs::write(&path, g.items_source()) {
+                    if let Err(e) = crate::export::atomic::write(&path, g.items_source().as_bytes())
+                    {
                         errors.push_str(&format!("cannot write {}: {e}\n", path.display()));
                     }
                     done.push(g);
