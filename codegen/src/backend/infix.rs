@@ -136,6 +136,38 @@ pub fn spell<S: Spelling>(s: &S, e: &Expr) -> S::Out {
     }
 }
 
+/// What a leaf of a block refers to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LeafRef<'a> {
+    /// A local (bound from the arguments, or named after one when unbound).
+    Local(&'a str),
+    /// Time `t`.
+    Time,
+    /// A field of the values struct (a parameter or a ride slot).
+    Field(&'a str),
+}
+
+/// What leaf `l` of `block` refers to; `unbound` names the local a leaf that should have
+/// been bound would read (coordinates, rates and road inputs are bound first).
+pub fn leaf_ref<'a>(
+    layout: &'a Layout,
+    block: &'a Block,
+    l: Leaf,
+    unbound: &'a str,
+) -> LeafRef<'a> {
+    if let Some(n) = block.leaf_name(l) {
+        return LeafRef::Local(n);
+    }
+    match l {
+        Leaf::Time => LeafRef::Time,
+        Leaf::Param(i) => LeafRef::Field(&layout.params[i as usize].ident),
+        Leaf::Ride(j) => LeafRef::Field(&layout.ride[j as usize].ident),
+        Leaf::Coord(_) | Leaf::Vel(_) | Leaf::Road(_) | Leaf::RoadRate(_) | Leaf::Acc(_) => {
+            LeafRef::Local(unbound)
+        }
+    }
+}
+
 /// An argument array a function reads its leaves from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Arg {

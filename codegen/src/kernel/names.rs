@@ -8,8 +8,8 @@
 
 use std::collections::HashSet;
 
-/// Keywords of Rust (strict, reserved and weak) and C99/C11, and names the generated code
-/// itself uses in the same scope.
+/// Keywords of Rust (strict, reserved and weak) and C99/C11, the object-like macros of
+/// `<math.h>`, and names the generated code itself uses in the same scope.
 const RESERVED: &[&str] = &[
     // Rust
     "as",
@@ -93,6 +93,33 @@ const RESERVED: &[&str] = &[
     "INFINITY",
     "errno",
     "main",
+    // Object-like macros of <math.h> (C99 and POSIX), which the C backend includes.
+    "HUGE_VAL",
+    "HUGE_VALF",
+    "HUGE_VALL",
+    "FP_NAN",
+    "FP_INFINITE",
+    "FP_ZERO",
+    "FP_SUBNORMAL",
+    "FP_NORMAL",
+    "FP_ILOGB0",
+    "FP_ILOGBNAN",
+    "MATH_ERRNO",
+    "MATH_ERREXCEPT",
+    "math_errhandling",
+    "M_E",
+    "M_LOG2E",
+    "M_LOG10E",
+    "M_LN2",
+    "M_LN10",
+    "M_PI",
+    "M_PI_2",
+    "M_PI_4",
+    "M_1_PI",
+    "M_2_PI",
+    "M_2_SQRTPI",
+    "M_SQRT2",
+    "M_SQRT1_2",
 ];
 
 /// A spec name as identifier text (`trailer.pitch` → `trailer_pitch`): ASCII letters,
@@ -170,6 +197,7 @@ mod tests {
         assert_eq!(ns.claim("4L"), "n_4L");
         assert_eq!(ns.claim("a.b"), "a_b");
         assert_eq!(ns.claim("a_b"), "a_b_2");
+        assert_eq!(ns.claim("M_PI"), "M_PI_");
         for s in ["n_", "type_", "int_", "n_4L", "ms_2"] {
             assert!(is_legal(s), "{s}");
         }

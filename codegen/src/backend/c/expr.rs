@@ -6,7 +6,7 @@
 //! `vdyn_model::math::powi`, `sign` as -1/0/+1 (0 for NaN), choices as `(a > b) ? t : e`,
 //! and the elementary functions from `<math.h>`.
 
-use crate::backend::infix::{self, Call, Fusable, Op, Spelling};
+use crate::backend::infix::{self, leaf_ref, Call, Fusable, LeafRef, Op, Spelling};
 use crate::ir::{Leaf, Unary};
 use crate::kernel::schedule::leaf_local;
 use crate::kernel::{Block, Layout, Reads, Stmt};
@@ -62,18 +62,11 @@ impl Spelling for Printer<'_> {
     }
 
     fn leaf(&self, l: Leaf) -> String {
-        if let Some(n) = self.block.leaf_name(l) {
-            return n.to_string();
-        }
-        let lay = self.layout;
-        match l {
-            Leaf::Time => "t".into(),
-            Leaf::Param(i) => self.access.field(&lay.params[i as usize].ident),
-            Leaf::Ride(j) => self.access.field(&lay.ride[j as usize].ident),
-            // Coordinates, rates and road inputs are bound to locals (`leaf_vars`) first.
-            Leaf::Coord(_) | Leaf::Vel(_) | Leaf::Road(_) | Leaf::RoadRate(_) | Leaf::Acc(_) => {
-                leaf_local(lay, l).unwrap_or_else(|| "unbound".into())
-            }
+        let unbound = leaf_local(self.layout, l).unwrap_or_else(|| "unbound".into());
+        match leaf_ref(self.layout, self.block, l, &unbound) {
+            LeafRef::Local(n) => n.to_string(),
+            LeafRef::Time => "t".into(),
+            LeafRef::Field(f) => self.access.field(f),
         }
     }
 

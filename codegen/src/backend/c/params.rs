@@ -68,41 +68,56 @@ fn derive(d: &KernelDesc, c: &Names) -> String {
     s
 }
 
-fn validate(d: &KernelDesc, c: &Names) -> String {
-    let lay = &d.layout;
-    let pr = Printer::new(lay, &d.params.bounds, c, Access::Values);
+/// A file-local parameter program over the values struct: its comment, return type and
+/// `const`ness, the block's body, then `tail` over the block's results.
+fn program(
+    c: &Names,
+    doc: &str,
+    signature: (&str, &str, &str),
+    pr: &Printer,
+    tail: impl FnOnce(Vec<String>) -> String,
+) -> String {
+    let (ret, name, constness) = signature;
     let mut s = format!(
-        "/* Masses, inertias and law arguments within their bounds: 0, or the code of the first\n   broken bound. */\nstatic int {}(const {} *v)\n{{\n    (void)v;\n",
-        c.helper("validate"),
+        "/* {doc} */\nstatic {ret} {}({constness}{} *v)\n{{\n    (void)v;\n",
+        c.helper(name),
         c.func("values")
     );
     s.push_str(&pr.body(Reads::Params, "    "));
-    for (k, (e, b)) in pr.results().iter().zip(&lay.bounds).enumerate() {
-        let op = if b.strict { ">" } else { ">=" };
-        s.push_str(&format!(
-            "    if (!({e} {op} 0.0)) return {}; /* {} */\n",
-            FIRST_CHECK_CODE + k,
-            super::text::comment(&b.message)
-        ));
-    }
-    s.push_str("    return 0;\n}\n\n");
+    s.push_str(&tail(pr.results()));
+    s.push_str("}\n\n");
     s
+}
+
+fn validate(d: &KernelDesc, c: &Names) -> String {
+    let lay = &d.layout;
+    let pr = Printer::new(lay, &d.params.bounds, c, Access::Values);
+    let doc = "Masses, inertias and law arguments within their bounds: 0, or the code of the first\n   broken bound.";
+    program(c, doc, ("int", "validate", "const "), &pr, |results| {
+        let mut s = String::new();
+        for (k, (e, b)) in results.iter().zip(&lay.bounds).enumerate() {
+            let op = if b.strict { ">" } else { ">=" };
+            s.push_str(&format!(
+                "    if (!({e} {op} 0.0)) return {}; /* {} */\n",
+                FIRST_CHECK_CODE + k,
+                super::text::comment(&b.message)
+            ));
+        }
+        s + "    return 0;\n"
+    })
 }
 
 fn fill_cache(d: &KernelDesc, c: &Names) -> String {
     let lay = &d.layout;
     let pr = Printer::new(lay, &d.params.cache, c, Access::Values);
-    let mut s = format!(
-        "/* The cache of parameter-only work the kernels read (it reads parameters only). */\nstatic void {}({} *v)\n{{\n    (void)v;\n",
-        c.helper("fill_cache"),
-        c.func("values")
-    );
-    s.push_str(&pr.body(Reads::Params, "    "));
-    for (e, slot) in pr.results().iter().zip(&lay.cache) {
-        s.push_str(&format!("    v->{} = {e};\n", slot.ident));
-    }
-    s.push_str("}\n\n");
-    s
+    let doc = "The cache of parameter-only work the kernels read (it reads parameters only).";
+    program(c, doc, ("void", "fill_cache", ""), &pr, |results| {
+        results
+            .iter()
+            .zip(&lay.cache)
+            .map(|(e, slot)| format!("    v->{} = {e};\n", slot.ident))
+            .collect()
+    })
 }
 
 fn refresh(d: &KernelDesc, c: &Names) -> String {

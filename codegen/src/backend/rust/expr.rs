@@ -9,7 +9,7 @@
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
 
-use crate::backend::infix::{self, Call, Fusable, Op, Spelling};
+use crate::backend::infix::{self, leaf_ref, Call, Fusable, LeafRef, Op, Spelling};
 use crate::ir::Leaf;
 use crate::kernel::names::sanitize;
 use crate::kernel::schedule::leaf_local;
@@ -82,25 +82,16 @@ impl Spelling for Printer<'_> {
     }
 
     fn leaf(&self, l: Leaf) -> TokenStream {
-        if let Some(n) = self.block.leaf_name(l) {
-            let n = name(n);
-            return quote!(#n);
-        }
-        let lay = self.layout;
-        match l {
-            Leaf::Time => quote!(t),
-            Leaf::Param(i) => {
-                let n = name(&lay.params[i as usize].ident);
-                quote!(p.#n)
-            }
-            Leaf::Ride(j) => {
-                let n = name(&lay.ride[j as usize].ident);
-                quote!(p.#n)
-            }
-            // Coordinates, rates and road inputs are bound to locals (`leaf_vars`) first.
-            Leaf::Coord(_) | Leaf::Vel(_) | Leaf::Road(_) | Leaf::RoadRate(_) | Leaf::Acc(_) => {
-                let n = name(&leaf_local(lay, l).unwrap_or_else(|| "unbound".into()));
+        let unbound = leaf_local(self.layout, l).unwrap_or_else(|| "unbound".into());
+        match leaf_ref(self.layout, self.block, l, &unbound) {
+            LeafRef::Local(n) => {
+                let n = name(n);
                 quote!(#n)
+            }
+            LeafRef::Time => quote!(t),
+            LeafRef::Field(f) => {
+                let n = name(f);
+                quote!(p.#n)
             }
         }
     }

@@ -113,25 +113,20 @@ impl Variables {
         s.start = Some(STEP_DEFAULT);
         vars.push(s);
         let inputs = vars.len();
-        for r in &lay.roads {
-            let mut v = var(
-                format!("h_{}", r.ident),
-                Kind::Input,
-                "m".into(),
-                format!("road height under channel {}", r.name),
-            );
-            v.start = Some(0.0);
-            vars.push(v);
-        }
-        for r in &lay.roads {
-            let mut v = var(
-                format!("hd_{}", r.ident),
-                Kind::Input,
-                "m/s".into(),
-                format!("rate of the road height under channel {}", r.name),
-            );
-            v.start = Some(0.0);
-            vars.push(v);
+        for (prefix, unit, what) in [
+            ("h_", "m", "road height"),
+            ("hd_", "m/s", "rate of the road height"),
+        ] {
+            for r in &lay.roads {
+                let mut v = var(
+                    format!("{prefix}{}", r.ident),
+                    Kind::Input,
+                    unit.into(),
+                    format!("{what} under channel {}", r.name),
+                );
+                v.start = Some(0.0);
+                vars.push(v);
+            }
         }
         let outputs = vars.len();
         for o in &lay.outputs {
