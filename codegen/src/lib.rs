@@ -23,6 +23,7 @@ pub mod builder;
 pub mod calculus;
 pub mod check;
 pub mod eval;
+pub mod export;
 pub mod ir;
 pub mod kernel;
 pub mod laws;
@@ -67,7 +68,6 @@ impl Generated {
         let doc = self.module_doc();
         quote! {
             #[doc = #doc]
-            #[allow(non_snake_case, unused_variables, unused_parens, clippy::all, clippy::pedantic)]
             pub mod #name {
                 #items
             }
