@@ -25,6 +25,14 @@ pub enum CliError {
         /// The system error.
         source: std::io::Error,
     },
+    /// An output file could not be written.
+    #[error("cannot write {}: {source}", path.display())]
+    Write {
+        /// The file.
+        path: PathBuf,
+        /// The system error.
+        source: std::io::Error,
+    },
     /// A plot could not be drawn.
     #[error("cannot draw {}: {message}", path.display())]
     Plot {

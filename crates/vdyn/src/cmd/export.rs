@@ -78,7 +78,7 @@ fn failed(model: &str, e: ExportError) -> CliError {
                 "the spec of `{model}` does not generate (errors above); nothing written"
             ))
         }
-        ExportError::Io { path, source } => CliError::io(path, source),
+        ExportError::Io { path, source } => CliError::Write { path, source },
         other => CliError::Usage(other.to_string()),
     }
 }
