@@ -49,6 +49,12 @@ pub trait Job<M: LaneModel> {
         u: &M::Input,
         y: &M::Output,
     ) -> ControlFlow<()>;
+    /// Whether [`Job::observe`] reads the state (when no lane's job does, the runner does not
+    /// copy states out of the lanes at every observed step; `observe` then sees the state of
+    /// the last copy).
+    fn observes_state(&self) -> bool {
+        true
+    }
     /// The state after step `k`, which is past the limits: the run ends with [`End::Left`]
     /// next.
     fn left(&mut self, _k: u64, _x: &M::State) {}
@@ -164,7 +170,9 @@ where
             M::InputOf::<R>::splat(zero),
         );
         let (mut k1, mut y) = (x, M::OutputOf::<R>::splat(zero));
-        let (mut reference, mut limit) = (x, x);
+        // Reciprocal limits: the check multiplies (an infinite limit gives 0, and a
+        // non-finite component still gives NaN).
+        let (mut reference, mut inv_limit) = (x, x);
         let mut values: Option<M::Values<R>> = None;
         let mut ratios = vec![0.0; n];
         // A lane ended since the data was gathered.
@@ -209,7 +217,7 @@ where
                 values = Some(M::gather::<R>(&vs));
                 for c in 0..M::N_STATE {
                     reference.as_mut()[c] = R::from_fn(|i| jobs[i].reference().as_ref()[c]);
-                    limit.as_mut()[c] = R::from_fn(|i| jobs[i].limits().as_ref()[c]);
+                    inv_limit.as_mut()[c] = R::from_fn(|i| 1.0 / jobs[i].limits().as_ref()[c]);
                     // Running lanes keep their state, new lanes take their start state.
                     x.as_ref()[c].store(&mut st.column);
                     for (i, &f) in fresh.iter().enumerate() {
@@ -242,7 +250,9 @@ where
                 .flatten()
                 .any(|l| !l.observed && (l.k >= l.observe_from || l.k >= l.steps))
             {
-                scatter::<R>(x.as_ref(), &mut st.x, &mut st.column);
+                if lanes.iter().flatten().any(|l| l.job.observes_state()) {
+                    scatter::<R>(x.as_ref(), &mut st.x, &mut st.column);
+                }
                 scatter::<R>(y.as_ref(), &mut st.y, &mut st.column);
                 for (i, slot) in lanes.iter_mut().enumerate() {
                     let Some(l) = slot else { continue };
@@ -321,7 +331,7 @@ where
             // Limits, in lanes: the largest |x - reference| / limit (NaN wins).
             let mut worst = zero;
             for c in 0..M::N_STATE {
-                let d = (x.as_ref()[c] - reference.as_ref()[c]).abs() / limit.as_ref()[c];
+                let d = (x.as_ref()[c] - reference.as_ref()[c]).abs() * inv_limit.as_ref()[c];
                 worst = R::select_gt(worst, d, worst, d);
             }
             worst.store(&mut ratios);

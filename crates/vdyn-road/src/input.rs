@@ -3,7 +3,7 @@
 use vdyn_model::{Model, Track};
 
 use crate::error::finite;
-use crate::{Road, RoadError};
+use crate::{Cursor, Profile, Road, RoadError};
 
 /// Road excitation of a vehicle driving at constant speed: fills a model input vector
 /// `[heights..., rates...]` at any time.
@@ -101,12 +101,38 @@ impl RoadInput {
         &self.offsets
     }
 
+    /// One [`Cursor`] per channel, for [`RoadInput::fill_with`].
+    pub fn cursors(&self) -> Vec<Cursor> {
+        vec![Cursor::default(); self.offsets.len()]
+    }
+
+    /// [`RoadInput::fill`] through one cursor per channel (from [`RoadInput::cursors`]): the
+    /// same values, cheaper for a run that advances in small time steps.
+    #[inline]
+    pub fn fill_with(&self, t: f64, u: &mut [f64], cursors: &mut [Cursor]) {
+        self.fill_by(t, u, |i, p, x| match cursors.get_mut(i) {
+            Some(c) => p.eval_with(c, x),
+            None => p.eval(x),
+        })
+    }
+
     /// Write `[h_0..h_{N-1}, ḣ_0..ḣ_{N-1}]` at time `t` into `u`. Allocation-free.
     ///
     /// `u` must have length `2·channels()`; otherwise every entry is set to NaN, which the
     /// integrators report as a non-finite state at the first step.
     #[inline]
     pub fn fill(&self, t: f64, u: &mut [f64]) {
+        self.fill_by(t, u, |_, p, x| p.eval(x))
+    }
+
+    /// The fill with `eval(channel, profile, x)` reading a profile.
+    #[inline(always)]
+    fn fill_by(
+        &self,
+        t: f64,
+        u: &mut [f64],
+        mut eval: impl FnMut(usize, &Profile, f64) -> (f64, f64),
+    ) {
         let n = self.offsets.len();
         if u.len() != 2 * n {
             u.fill(f64::NAN);
@@ -125,7 +151,7 @@ impl RoadInput {
                 Track::Left => &self.road.left,
                 Track::Right => &self.road.right,
             };
-            let (hx, sx) = profile.eval(x_front - off);
+            let (hx, sx) = eval(i, profile, x_front - off);
             heights[i] = hx;
             rates[i] = self.speed * sx;
         }

@@ -35,7 +35,7 @@ pub use coherence::{isotropic_coherence, x_k1};
 pub use error::RoadError;
 pub use generate::{Road, LEFT_STREAM, RIGHT_STREAM};
 pub use input::RoadInput;
-pub use profile::Profile;
+pub use profile::{Cursor, Profile};
 pub use spec::{
     RoadSpec, Sampling, TrackModel, DEFAULT_DX, DEFAULT_LENGTH_M, DEFAULT_N_MAX, DEFAULT_N_MIN,
     MAX_SAMPLES,

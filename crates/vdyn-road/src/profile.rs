@@ -104,34 +104,126 @@ impl Profile {
     /// Height and slope at `x` together (one lookup).
     #[inline]
     pub fn eval(&self, x: f64) -> (f64, f64) {
+        let (k, s) = self.locate(x);
+        self.cubic(k).at(s)
+    }
+
+    /// [`Profile::eval`] through a [`Cursor`] that keeps the cubic of the last interval read,
+    /// for a reader that walks along the profile (a wheel at constant speed): the same values,
+    /// at a fraction of the cost while it stays in one interval.
+    #[inline]
+    pub fn eval_with(&self, cursor: &mut Cursor, x: f64) -> (f64, f64) {
+        let (k, s) = self.locate(x);
+        if cursor.interval != k {
+            cursor.interval = k;
+            cursor.cubic = self.cubic(k);
+        }
+        cursor.cubic.at(s)
+    }
+
+    /// The interval of `x` (wrapped into one period) and the position in it, `s ∈ [0, 1)`.
+    #[inline]
+    fn locate(&self, x: f64) -> (usize, f64) {
         let n = self.samples.len();
         let u = (x - self.x0) * self.inv_dx;
         // floor(u) without a libm call: truncate, then one down for a negative fraction
-        // (`as` saturates and maps NaN to 0; then `s` is NaN, and so is the result).
+        // (`as` saturates and maps NaN to 0); a non-finite `x` reads NaN.
         let t = u as i64;
         let kf = t - i64::from((t as f64) > u);
-        let s = u - kf as f64;
+        let s = if u.is_finite() {
+            u - kf as f64
+        } else {
+            f64::NAN
+        };
         // Wrap into one period: a comparison on the hot path, the division only outside.
         let k = if kf >= 0 && (kf as usize) < n {
             kf as usize
         } else {
-            kf.rem_euclid(n as i64) as usize
+            kf.rem_euclid(n.max(1) as i64) as usize
         };
-        let k1 = if k + 1 == n { 0 } else { k + 1 };
+        (k, s)
+    }
+
+    /// The cubic Hermite segment of interval `k` in monomial form.
+    #[inline]
+    fn cubic(&self, k: usize) -> Cubic {
+        let n = self.samples.len();
+        let k1 = if k + 1 >= n { 0 } else { k + 1 };
         let ([h0, d0], [h1, d1]) = match (self.samples.get(k), self.samples.get(k1)) {
             (Some(a), Some(b)) => (*a, *b),
-            _ => return (f64::NAN, f64::NAN),
+            _ => return Cubic::NAN,
         };
         let (m0, m1) = (d0 * self.dx, d1 * self.dx);
-        let s2 = s * s;
-        let s3 = s2 * s;
-        let h = h0 * (2.0 * s3 - 3.0 * s2 + 1.0)
-            + m0 * (s3 - 2.0 * s2 + s)
-            + h1 * (3.0 * s2 - 2.0 * s3)
-            + m1 * (s3 - s2);
-        let dh = (h1 - h0) * 6.0 * (s - s2) * self.inv_dx
-            + d0 * (3.0 * s2 - 4.0 * s + 1.0)
-            + d1 * (3.0 * s2 - 2.0 * s);
-        (h, dh)
+        let c2 = 3.0 * (h1 - h0) - 2.0 * m0 - m1;
+        let c3 = 2.0 * (h0 - h1) + m0 + m1;
+        Cubic {
+            h: [h0, m0, c2, c3],
+            slope: [d0, 2.0 * c2 * self.inv_dx, 3.0 * c3 * self.inv_dx],
+        }
+    }
+}
+
+/// One interval's cubic: `h(s) = h₀ + s(h₁ + s(h₂ + s·h₃))` and its exact derivative in `x`,
+/// `dh/dx(s) = d₀ + s(d₁ + s·d₂)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Cubic {
+    h: [f64; 4],
+    slope: [f64; 3],
+}
+
+impl Cubic {
+    const NAN: Cubic = Cubic {
+        h: [f64::NAN; 4],
+        slope: [f64::NAN; 3],
+    };
+
+    #[inline]
+    fn at(&self, s: f64) -> (f64, f64) {
+        let [a, b, c, d] = self.h;
+        let [e, f, g] = self.slope;
+        (a + s * (b + s * (c + s * d)), e + s * (f + s * g))
+    }
+}
+
+/// The last interval a reader of a [`Profile`] visited, with its cubic (see
+/// [`Profile::eval_with`]).
+#[derive(Clone, Copy, Debug)]
+pub struct Cursor {
+    interval: usize,
+    cubic: Cubic,
+}
+
+impl Default for Cursor {
+    fn default() -> Self {
+        Cursor {
+            interval: usize::MAX,
+            cubic: Cubic::NAN,
+        }
+    }
+}
+
+#[cfg(test)]
+mod cursor_tests {
+    use super::*;
+
+    #[test]
+    fn a_cursor_gives_the_values_of_a_plain_look_up_walking_or_jumping() {
+        let n = 64;
+        let heights: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin() * 0.01).collect();
+        let slopes: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).cos() * 0.02).collect();
+        let p = match Profile::new(-1.0, 0.05, &heights, &slopes) {
+            Ok(p) => p,
+            Err(e) => panic!("{e}"),
+        };
+        let mut c = Cursor::default();
+        let mut x = -5.0;
+        while x < 8.0 {
+            assert_eq!(p.eval_with(&mut c, x), p.eval(x), "{x}");
+            x += 0.0137;
+        }
+        for x in [3.0, -200.0, 1e4, 0.0, 3.0, f64::NAN] {
+            let (a, b) = (p.eval_with(&mut c, x), p.eval(x));
+            assert!(a == b || (a.0.is_nan() && b.0.is_nan()), "{x}");
+        }
     }
 }

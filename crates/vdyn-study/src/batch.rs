@@ -11,7 +11,7 @@ use std::ops::ControlFlow;
 
 use vdyn_lanes::{run_jobs, End, Isa, Job};
 use vdyn_model::{LaneModel, Model};
-use vdyn_road::RoadInput;
+use vdyn_road::{Cursor, RoadInput};
 
 use crate::config::{parse_road, StudyConfig};
 use crate::error::{ConfigError, SimError};
@@ -19,7 +19,7 @@ use crate::key::ScenarioKey;
 use crate::meter::AxleMeter;
 use crate::params::build_params;
 use crate::record::ScenarioRecord;
-use crate::simulate::{road_input_at, state_error, Recorder, RunawayLimit};
+use crate::simulate::{fade_in, state_error, Recorder, RunawayLimit};
 use crate::stability::check_rk4_step;
 
 /// The ISO road of scenario `key` as an input of `M`.
@@ -38,6 +38,8 @@ pub(crate) struct ScenarioJob<'k, M: LaneModel> {
     key: &'k ScenarioKey,
     params: M::Params,
     road: RoadInput,
+    /// Where each road channel read last (the road is read in small time steps).
+    cursors: Vec<Cursor>,
     ramp_s: f64,
     dt: f64,
     transient: u64,
@@ -81,6 +83,7 @@ impl<'k, M: LaneModel> ScenarioJob<'k, M> {
         Ok(ScenarioJob {
             key,
             params,
+            cursors: road.cursors(),
             road,
             ramp_s: s.ramp_s,
             dt: s.dt,
@@ -143,7 +146,8 @@ impl<M: LaneModel> Job<M> for ScenarioJob<'_, M> {
     }
     #[inline]
     fn input(&mut self, t: f64, u: &mut M::Input) {
-        road_input_at::<M>(&self.road, self.ramp_s, t, u.as_mut());
+        self.road.fill_with(t, u.as_mut(), &mut self.cursors);
+        fade_in::<M>(self.ramp_s, t, u.as_mut());
     }
     #[inline]
     fn observe(
@@ -156,6 +160,9 @@ impl<M: LaneModel> Job<M> for ScenarioJob<'_, M> {
     ) -> ControlFlow<()> {
         Recorder::<M>::record(&mut self.meter, t, x, u, y);
         ControlFlow::Continue(())
+    }
+    fn observes_state(&self) -> bool {
+        false
     }
     fn left(&mut self, _k: u64, x: &M::State) {
         self.left = Some(*x);

@@ -217,6 +217,13 @@ pub(crate) fn road_input_at<M: Model>(
     u: &mut [f64],
 ) {
     road.fill(t, u);
+    fade_in::<M>(ramp_s, t, u);
+}
+
+/// Heights and rates `u` of `M` at `t` faded in over `ramp_s`: heights times `r(t)`,
+/// rates `r·ḣ + ṙ·h`.
+#[inline]
+pub(crate) fn fade_in<M: Model>(ramp_s: f64, t: f64, u: &mut [f64]) {
     let (r, rdot) = ramp(t, ramp_s);
     if r != 1.0 {
         let (h, hd) = u.split_at_mut(M::N_ROAD);
