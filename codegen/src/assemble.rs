@@ -10,8 +10,10 @@
 
 use std::collections::HashMap;
 
+use vdyn_spec::laws::Bound as ArgBound;
 use vdyn_spec::{
-    Body, Diagnostic, ElementQty, ExprNode, Func, JointKind, PointDef, Pose, Ref, Span, Spec,
+    Body, Diagnostic, ElementQty, ExprNode, Func, JointKind, MathFunc, PointDef, Pose, Ref, Span,
+    Spec,
 };
 
 use crate::calculus::{partial, time_derivative, NotDifferentiable};
@@ -23,7 +25,7 @@ use crate::laws::{self, LawInput, Mode};
 pub struct Coordinate {
     /// Name, e.g. `trailer.pitch`.
     pub name: String,
-    /// Unit: `m` (heave, internal displacement) or `rad` (pitch, roll, hinge angle).
+    /// Unit: `m` (heave, internal displacement) or `rad` (pitch, roll, a joint's angle).
     pub unit: &'static str,
     /// Where the spec declares it.
     pub span: Span,
@@ -177,7 +179,7 @@ struct Cx<'s> {
     coords: Vec<Coordinate>,
     /// Coordinate index of `(body, pose)` own dofs.
     dof: HashMap<(usize, Pose), usize>,
-    /// Coordinate index of each hinge joint's angle.
+    /// Coordinate index of the coordinate each joint creates (a hinge's angle).
     hinge: HashMap<usize, usize>,
     /// Coordinate index of each element's internal coordinate.
     internal: HashMap<usize, usize>,
@@ -241,17 +243,17 @@ impl<'s> Cx<'s> {
             }
         }
         for (j, joint) in self.spec.joints.iter().enumerate() {
-            if let JointKind::Hinge { .. } = joint.kind {
+            if let Some((field, unit)) = joint.kind.ty().schema().coordinate {
                 self.hinge.insert(j, self.coords.len());
                 self.coords.push(Coordinate {
-                    name: format!("{}.angle", joint.name),
-                    unit: "rad",
+                    name: format!("{}.{field}", joint.name),
+                    unit,
                     span: joint.span,
                 });
             }
         }
         for (e, el) in self.spec.elements.iter().enumerate() {
-            if vdyn_spec::laws::law(&el.law).is_some_and(|l| l.internal) {
+            if el.law.schema().internal {
                 self.internal.insert(e, self.coords.len());
                 self.coords.push(Coordinate {
                     name: format!("{}.internal", el.name),
@@ -435,21 +437,9 @@ impl<'s> Cx<'s> {
                 for a in args {
                     ids.push(self.lower(a)?);
                 }
-                let u = |g: &mut Graph, f: Unary| g.unary(f, ids[0]);
                 match f {
-                    Func::Sin => u(&mut self.g, Unary::Sin),
-                    Func::Cos => u(&mut self.g, Unary::Cos),
-                    Func::Tan => u(&mut self.g, Unary::Tan),
-                    Func::Asin => u(&mut self.g, Unary::Asin),
-                    Func::Acos => u(&mut self.g, Unary::Acos),
-                    Func::Atan => u(&mut self.g, Unary::Atan),
-                    Func::Sqrt => u(&mut self.g, Unary::Sqrt),
-                    Func::Exp => u(&mut self.g, Unary::Exp),
-                    Func::Ln => u(&mut self.g, Unary::Ln),
-                    Func::Abs => u(&mut self.g, Unary::Abs),
-                    Func::Sign => u(&mut self.g, Unary::Sign),
-                    Func::Min => self.g.min(ids[0], ids[1]),
-                    Func::Max => self.g.max(ids[0], ids[1]),
+                    Func::Math(MathFunc::Unary(u)) => self.g.unary(*u, ids[0]),
+                    Func::Math(MathFunc::Binary(b)) => b.expand(&mut self.g, ids[0], ids[1]),
                     Func::Rate => self.rate(ids[0]).map_err(Fail::Derivative)?,
                     Func::Accel => {
                         let r = self.rate(ids[0]).map_err(Fail::Derivative)?;
@@ -466,7 +456,7 @@ impl<'s> Cx<'s> {
             Ref::Param(i) => self.g.leaf(Leaf::Param(i as u32)),
             Ref::Point(p) => self.point(p)?,
             Ref::Pose(b, pose) => self.pose(b, pose)?,
-            Ref::HingeAngle(j) => self.coord(self.hinge[&j]),
+            Ref::JointCoord(j) => self.coord(self.hinge[&j]),
             Ref::Road(r) => self.g.leaf(Leaf::Road(r as u32)),
             // An element whose assembly failed has its error reported already.
             Ref::Element(e, ElementQty::Force) => self
@@ -610,20 +600,19 @@ impl<'s> Cx<'s> {
                     continue;
                 }
             };
-            let args: HashMap<String, Id> = el
-                .args
-                .iter()
-                .map(|(k, v)| (k.clone(), self.lower_params(&v.node)))
-                .collect();
-            if let Some(schema) = vdyn_spec::laws::law(&el.law) {
-                for (key, expr) in &el.args {
-                    let what = format!("argument `{key}` of element `{}`", el.name);
-                    let value = args[key];
-                    if schema.positive.contains(&key.as_str()) {
-                        positive.push(Bound::positive(what, value, expr.span));
-                    } else if schema.non_negative.contains(&key.as_str()) {
-                        positive.push(Bound::non_negative(what, value, expr.span));
+            let mut args: Vec<Option<Id>> = vec![None; el.law.schema().args.len()];
+            for (arg, expr) in &el.args {
+                let value = self.lower_params(&expr.node);
+                args[arg.index] = Some(value);
+                let what = format!("argument `{}` of element `{}`", arg.key(), el.name);
+                match arg.schema().bound {
+                    Some(ArgBound::Positive) => {
+                        positive.push(Bound::positive(what, value, expr.span))
                     }
+                    Some(ArgBound::NonNegative) => {
+                        positive.push(Bound::non_negative(what, value, expr.span))
+                    }
+                    None => {}
                 }
             }
             let internal = self.internal.get(&e).copied().map(|k| {
@@ -631,7 +620,7 @@ impl<'s> Cx<'s> {
                 let v = self.g.leaf(Leaf::Vel(k as u32));
                 (q, v)
             });
-            let ride_leaf = laws::needs_ride(&el.law, &args).then(|| {
+            let ride_leaf = laws::needs_ride(el.law, &args).then(|| {
                 let j = ride.len();
                 ride.push((el.name.clone(), delta));
                 self.g.leaf(Leaf::Ride(j as u32))
@@ -643,13 +632,13 @@ impl<'s> Cx<'s> {
                 internal,
                 ride: ride_leaf,
             };
-            let dynamic = laws::build(&mut self.g, &el.law, &input, Mode::Dynamic);
+            let dynamic = laws::build(&mut self.g, el.law, &input, Mode::Dynamic);
             let static_rate = zero;
             let static_input = LawInput {
                 rate: static_rate,
                 ..input
             };
-            let stat = laws::build(&mut self.g, &el.law, &static_input, Mode::Static);
+            let stat = laws::build(&mut self.g, el.law, &static_input, Mode::Static);
             potential = self.g.add(potential, dynamic.potential);
             for (q, work) in [
                 (&mut forces, &dynamic.work),

@@ -2,7 +2,7 @@
 
 use std::collections::HashMap;
 
-use crate::ir::{Graph, Id, Leaf, Node, Unary};
+use crate::ir::{Graph, Id, Leaf, Node};
 
 /// An expression that cannot be differentiated symbolically, and why.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -112,7 +112,7 @@ fn tangent(
             if g.as_const(da) == Some(0.0) {
                 zero
             } else {
-                let fp = unary_derivative(g, f, a, e);
+                let fp = f.derivative(g, a, e);
                 g.mul(fp, da)
             }
         }
@@ -120,51 +120,11 @@ fn tangent(
     })
 }
 
-/// `f'(a)` where `fa` is the node `f(a)`.
-fn unary_derivative(g: &mut Graph, f: Unary, a: Id, fa: Id) -> Id {
-    let one = g.constant(1.0);
-    match f {
-        Unary::Sin => g.cos(a),
-        Unary::Cos => {
-            let s = g.sin(a);
-            g.neg(s)
-        }
-        Unary::Tan => {
-            let t2 = g.powi(fa, 2);
-            g.add(one, t2)
-        }
-        Unary::Asin | Unary::Acos => {
-            let a2 = g.powi(a, 2);
-            let r = g.sub(one, a2);
-            let s = g.unary(Unary::Sqrt, r);
-            let inv = g.div(one, s);
-            if f == Unary::Asin {
-                inv
-            } else {
-                g.neg(inv)
-            }
-        }
-        Unary::Atan => {
-            let a2 = g.powi(a, 2);
-            let r = g.add(one, a2);
-            g.div(one, r)
-        }
-        Unary::Sqrt => {
-            let two = g.constant(2.0);
-            let den = g.mul(two, fa);
-            g.div(one, den)
-        }
-        Unary::Exp => fa,
-        Unary::Ln => g.div(one, a),
-        Unary::Abs => g.unary(Unary::Sign, a),
-        Unary::Sign => g.constant(0.0),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::eval::eval;
+    use crate::ir::Unary;
 
     fn fd_check(build: impl Fn(&mut Graph, Id) -> Id, x0: f64) {
         let mut g = Graph::new();

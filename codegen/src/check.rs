@@ -12,6 +12,7 @@ mod diagnose;
 
 use std::collections::HashMap;
 
+use vdyn_model::statics::{newton_in, StaticsError, MAX_ITERATIONS};
 use vdyn_spec::{Diagnostic, Spec};
 
 use crate::eval::eval_memo;
@@ -40,11 +41,7 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
                 _ => f64::NAN,
             });
             let ok = if b.strict { v > 0.0 } else { v >= 0.0 };
-            (!ok).then(|| Diagnostic {
-                span: Some(b.span),
-                message: format!("{}, got {v}", b.message()),
-                help: None,
-            })
+            (!ok).then(|| Diagnostic::error(b.span, format!("{}, got {v}", b.message())))
         })
         .collect();
     if !bounds.is_empty() {
@@ -61,82 +58,62 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
             _ => 0.0,
         }
     };
-    let mut q = vec![0.0; n];
-    let mut iterations = 0;
-    let mut converged = false;
-    for iter in 1..=50 {
-        iterations = iter;
-        let leaf = at(&q);
-        let mut memo = HashMap::new();
-        let mut r: Vec<f64> = prog
-            .sys
-            .static_residual
-            .iter()
-            .map(|&id| eval_memo(g, id, &leaf, &mut memo))
-            .collect();
-        let mut jac: Vec<f64> = prog
-            .static_jacobian
-            .iter()
-            .map(|&id| eval_memo(g, id, &leaf, &mut memo))
-            .collect();
-        let bad = r.iter().chain(jac.iter()).position(|v| !v.is_finite());
-        if let Some(bad) = bad {
-            let (root, k) = if bad < n {
-                (prog.sys.static_residual[bad], bad)
-            } else {
-                (prog.static_jacobian[bad - n], (bad - n) / n.max(1))
-            };
-            let value = r
-                .iter()
-                .chain(jac.iter())
-                .nth(bad)
-                .copied()
-                .unwrap_or(f64::NAN);
-            let when = if iter == 1 {
+    // The kernels' Newton iteration (`vdyn_model::statics`), on the IR.
+    let (mut q, mut r, mut jac) = (vec![0.0; n], vec![0.0; n], vec![0.0; n * n]);
+    let mut memo = HashMap::new();
+    let mut evaluations = 0;
+    let solved = newton_in(&mut q[..], &mut r[..], &mut jac[..], |q, r, j| {
+        evaluations += 1;
+        memo.clear();
+        let leaf = at(q);
+        for (v, &id) in r.iter_mut().zip(&prog.sys.static_residual) {
+            *v = eval_memo(g, id, &leaf, &mut memo);
+        }
+        for (v, &id) in j.iter_mut().zip(&prog.static_jacobian) {
+            *v = eval_memo(g, id, &leaf, &mut memo);
+        }
+    });
+    let iterations = match solved {
+        Ok(iterations) => iterations,
+        Err(StaticsError::NotFinite) => {
+            let when = if evaluations <= 1 {
                 "at the free configuration".to_string()
             } else {
-                format!("after {} Newton steps", iter - 1)
+                format!("after {} Newton steps", evaluations - 1)
+            };
+            let bad = r.iter().chain(jac.iter()).position(|v| !v.is_finite());
+            let (root, k, value) = match bad {
+                Some(bad) if bad < n => (prog.sys.static_residual[bad], bad, r[bad]),
+                Some(bad) => (
+                    prog.static_jacobian[bad - n],
+                    (bad - n) / n.max(1),
+                    jac[bad - n],
+                ),
+                None => (prog.sys.static_residual[0], 0, f64::NAN),
             };
             return Err(vec![not_finite(
                 spec, prog, &params, &memo, root, k, value, &when,
             )]);
         }
-        if let Err(s) = vdyn_model::linalg::lu_solve_flat(&mut jac, &mut r) {
-            let column = s.column.min(n.saturating_sub(1));
-            return Err(vec![singular(spec, prog, &params, &leaf, &memo, column)]);
+        Err(StaticsError::Singular { coordinate }) => {
+            let column = coordinate.min(n.saturating_sub(1));
+            return Err(vec![singular(spec, prog, &params, &at(&q), &memo, column)]);
         }
-        let mut step = 0.0_f64;
-        let mut size = 0.0_f64;
-        for k in 0..n {
-            q[k] -= r[k];
-            step = step.max(r[k].abs());
-            size = size.max(q[k].abs());
+        Err(StaticsError::NoConvergence { .. }) => {
+            let worst = (0..n)
+                .max_by(|&a, &b| r[a].abs().total_cmp(&r[b].abs()))
+                .unwrap_or(0);
+            let c = &prog.sys.coords[worst];
+            return Err(vec![Diagnostic::error(
+                c.span,
+                format!(
+                    "no static equilibrium found for model `{}` in {MAX_ITERATIONS} Newton steps: the largest remaining force is {:e} on coordinate `{}`",
+                    spec.name, r[worst].abs(), c.name
+                ),
+            )
+            .with_help("the statics are strongly nonlinear or have no solution: check the stiffnesses and travels of the elements on this coordinate")]);
         }
-        if step <= 1e-13 * (1.0 + size) {
-            converged = true;
-            break;
-        }
-    }
-    if !converged {
-        let leaf = at(&q);
-        let mut memo = HashMap::new();
-        let r: Vec<f64> = prog
-            .sys
-            .static_residual
-            .iter()
-            .map(|&id| eval_memo(g, id, &leaf, &mut memo).abs())
-            .collect();
-        let worst = (0..n).max_by(|&a, &b| r[a].total_cmp(&r[b])).unwrap_or(0);
-        let c = &prog.sys.coords[worst];
-        return Err(vec![Diagnostic {
-            span: Some(c.span),
-            message: format!(
-                "no static equilibrium found for model `{}` in 50 Newton steps: the largest remaining force is {:e} on coordinate `{}`",
-                spec.name, r[worst], c.name
-            ),
-            help: Some("the statics are strongly nonlinear or have no solution: check the stiffnesses and travels of the elements on this coordinate".into()),
-        }]);
-    }
+    };
     let leaf = at(&q);
     let mut memo = HashMap::new();
     let mut errors = Vec::new();
@@ -144,28 +121,30 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
         let v = eval_memo(g, d, &leaf, &mut memo);
         if v.is_nan() || v <= 0.0 || !v.is_finite() {
             let c = &prog.sys.coords[j];
-            errors.push(Diagnostic {
-                span: Some(c.span),
-                message: format!(
-                    "coordinate `{}` has no inertia: mass-matrix pivot {v:e} at equilibrium",
-                    c.name
-                ),
-                help: Some("give the body a mass or inertia for this coordinate".into()),
-            });
+            errors.push(
+                Diagnostic::error(
+                    c.span,
+                    format!(
+                        "coordinate `{}` has no inertia: mass-matrix pivot {v:e} at equilibrium",
+                        c.name
+                    ),
+                )
+                .with_help("give the body a mass or inertia for this coordinate"),
+            );
         }
     }
     for (e, el) in spec.elements.iter().enumerate() {
-        if el.law == "tire" {
+        if el.law.schema().contact {
             let delta = eval_memo(g, prog.sys.element_deflections[e], &leaf, &mut memo);
             if delta.is_nan() || delta <= 0.0 {
-                errors.push(Diagnostic {
-                    span: Some(el.span),
-                    message: format!(
-                        "wheel `{}` does not press on the road at static equilibrium (tire compression {delta:e} m)",
-                        el.name
+                errors.push(Diagnostic::error(
+                    el.span,
+                    format!(
+                        "wheel `{}` does not press on the road at static equilibrium ({} compression {delta:e} m)",
+                        el.name,
+                        el.law.name()
                     ),
-                    help: None,
-                });
+                ));
             }
         }
     }
@@ -206,16 +185,16 @@ fn not_finite(
             diagnose::describe_params(spec, params, &culprits)
         )
     };
-    Diagnostic {
-        span: Some(span),
-        message: format!(
+    Diagnostic::error(
+        span,
+        format!(
             "the static force on coordinate `{}` is {value} {when}{cause}",
             c.name
         ),
-        help: Some(
-            "check these values and their units: a value many orders of magnitude off makes the statics overflow".into(),
-        ),
-    }
+    )
+    .with_help(
+        "check these values and their units: a value many orders of magnitude off makes the statics overflow",
+    )
 }
 
 /// The error for a singular static stiffness matrix whose elimination failed at `column`:
@@ -243,32 +222,30 @@ fn singular(
             c.name
         );
         if let Some((p, _)) = diagnose::dominant_param(g, lost.big, leaf, params) {
-            return Diagnostic {
-                span: Some(spec.params[p as usize].span),
-                message: format!(
+            return Diagnostic::error(
+                spec.params[p as usize].span,
+                format!(
                     "parameter {} makes the statics ill-conditioned: {detail}",
                     diagnose::describe_params(spec, params, &[p])
                 ),
-                help: Some(help),
-            };
+            )
+            .with_help(help);
         }
-        return Diagnostic {
-            span: Some(c.span),
-            message: format!(
+        return Diagnostic::error(
+            c.span,
+            format!(
                 "the statics are ill-conditioned at coordinate `{}`: {detail}",
                 c.name
             ),
-            help: Some(help),
-        };
+        )
+        .with_help(help);
     }
-    Diagnostic {
-        span: Some(c.span),
-        message: format!(
+    Diagnostic::error(
+        c.span,
+        format!(
             "coordinate `{}` has no stiffness path to the ground: the static stiffness matrix is singular",
             c.name
         ),
-        help: Some(
-            "connect it to the road through springs or tires, or remove the coordinate".into(),
-        ),
-    }
+    )
+    .with_help("connect it to the road through springs or tires, or remove the coordinate")
 }

@@ -34,68 +34,9 @@ pub enum Leaf {
     Ride(u32),
 }
 
-/// Elementary functions of one argument.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Unary {
-    /// Sine.
-    Sin,
-    /// Cosine.
-    Cos,
-    /// Tangent.
-    Tan,
-    /// Arc sine.
-    Asin,
-    /// Arc cosine.
-    Acos,
-    /// Arc tangent.
-    Atan,
-    /// Square root.
-    Sqrt,
-    /// Exponential.
-    Exp,
-    /// Natural logarithm.
-    Ln,
-    /// Absolute value.
-    Abs,
-    /// Sign (-1, 0, 1).
-    Sign,
-}
-
-impl Unary {
-    /// The `vdyn_model::math` function name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Unary::Sin => "sin",
-            Unary::Cos => "cos",
-            Unary::Tan => "tan",
-            Unary::Asin => "asin",
-            Unary::Acos => "acos",
-            Unary::Atan => "atan",
-            Unary::Sqrt => "sqrt",
-            Unary::Exp => "exp",
-            Unary::Ln => "ln",
-            Unary::Abs => "abs",
-            Unary::Sign => "sign",
-        }
-    }
-
-    /// Numeric value.
-    pub fn apply(self, x: f64) -> f64 {
-        match self {
-            Unary::Sin => x.sin(),
-            Unary::Cos => x.cos(),
-            Unary::Tan => x.tan(),
-            Unary::Asin => x.asin(),
-            Unary::Acos => x.acos(),
-            Unary::Atan => x.atan(),
-            Unary::Sqrt => x.sqrt(),
-            Unary::Exp => x.exp(),
-            Unary::Ln => x.ln(),
-            Unary::Abs => x.abs(),
-            Unary::Sign => ((x > 0.0) as i32 - (x < 0.0) as i32) as f64,
-        }
-    }
-}
+/// Elementary functions of one argument: the one table of expression functions, shared with
+/// the spec and the runtime (`vdyn_model::func`).
+pub use vdyn_model::func::Unary;
 
 /// A node of the DAG.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -380,14 +321,14 @@ impl Graph {
         self.intern(Node::Select(a, b, t, e))
     }
 
-    /// `max(a, b)` as `select(a > b, a, b)`.
+    /// `max(a, b)`, as the function table defines it (a choice).
     pub fn max(&mut self, a: Id, b: Id) -> Id {
-        self.select_gt(a, b, a, b)
+        vdyn_model::func::Binary::Max.expand(self, a, b)
     }
 
-    /// `min(a, b)` as `select(b > a, a, b)`.
+    /// `min(a, b)`, as the function table defines it (a choice).
     pub fn min(&mut self, a: Id, b: Id) -> Id {
-        self.select_gt(b, a, a, b)
+        vdyn_model::func::Binary::Min.expand(self, a, b)
     }
 
     /// Sum of many terms (zero for none).
@@ -463,6 +404,38 @@ impl Graph {
             Ok(id) => id,
             Err(never) => match never {},
         }
+    }
+}
+
+/// The graph as an algebra: the function table writes derivatives and definitions in it.
+impl vdyn_model::func::Algebra for Graph {
+    type Value = Id;
+    fn constant(&mut self, v: f64) -> Id {
+        Graph::constant(self, v)
+    }
+    fn add(&mut self, a: Id, b: Id) -> Id {
+        Graph::add(self, a, b)
+    }
+    fn sub(&mut self, a: Id, b: Id) -> Id {
+        Graph::sub(self, a, b)
+    }
+    fn mul(&mut self, a: Id, b: Id) -> Id {
+        Graph::mul(self, a, b)
+    }
+    fn div(&mut self, a: Id, b: Id) -> Id {
+        Graph::div(self, a, b)
+    }
+    fn neg(&mut self, a: Id) -> Id {
+        Graph::neg(self, a)
+    }
+    fn powi(&mut self, a: Id, n: i32) -> Id {
+        Graph::powi(self, a, n)
+    }
+    fn unary(&mut self, f: Unary, a: Id) -> Id {
+        Graph::unary(self, f, a)
+    }
+    fn select_gt(&mut self, a: Id, b: Id, t: Id, e: Id) -> Id {
+        Graph::select_gt(self, a, b, t, e)
     }
 }
 

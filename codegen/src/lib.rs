@@ -58,6 +58,8 @@ pub struct Generated {
     pub coordinates: Vec<String>,
     /// Every file the spec was read from (for `cargo:rerun-if-changed`).
     pub sources: Vec<PathBuf>,
+    /// The spec's warnings (plausibility of values), rendered like errors; never a failure.
+    pub warnings: Report,
 }
 
 impl Generated {
@@ -107,6 +109,8 @@ pub struct Described {
     pub equilibrium: Vec<f64>,
     /// Every file the spec was read from.
     pub sources: Vec<PathBuf>,
+    /// The spec's warnings.
+    pub warnings: Report,
 }
 
 /// Assemble, lower, check and describe a parsed spec.
@@ -122,13 +126,19 @@ pub fn describe(spec: &Spec) -> Result<Described, Report> {
         desc: kernel::describe(spec, &prog),
         equilibrium: checked.equilibrium,
         sources: spec.sources.files.iter().map(|f| f.path.clone()).collect(),
+        warnings: Report::new(spec.sources.clone(), spec.warnings.clone()),
     })
 }
 
 /// Load a spec file and describe its kernel.
 pub fn describe_file(path: &Path) -> Result<kernel::KernelDesc, Report> {
+    describe_file_with_warnings(path).map(|d| d.desc)
+}
+
+/// Load a spec file and describe its kernel, keeping the spec's warnings.
+pub fn describe_file_with_warnings(path: &Path) -> Result<Described, Report> {
     let spec = vdyn_spec::load(path)?;
-    describe(&spec).map(|d| d.desc)
+    describe(&spec)
 }
 
 /// Generate the kernel of a parsed spec.
@@ -137,6 +147,7 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
         desc,
         equilibrium,
         sources,
+        warnings,
     } = describe(spec)?;
     let items = backend::rust::Rust.emit(&desc);
     let stats = desc.stats.clone();
@@ -148,6 +159,7 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
         equilibrium,
         coordinates: desc.layout.coords.iter().map(|c| c.name.clone()).collect(),
         sources,
+        warnings,
     })
 }
 

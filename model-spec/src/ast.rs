@@ -6,6 +6,9 @@
 
 use std::path::PathBuf;
 
+use crate::joints::JointType;
+use crate::laws::{Arg, Law};
+
 /// Index of a source file in a [`SourceMap`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct FileId(pub u32);
@@ -54,6 +57,8 @@ pub struct Param {
     pub value: ParamValue,
     /// Unit as written, e.g. `"N/m"`.
     pub unit: String,
+    /// Span of the unit string.
+    pub unit_span: Span,
     /// Provenance tag.
     pub provenance: Provenance,
     /// One-line source or justification.
@@ -82,6 +87,17 @@ pub struct Expr {
     pub span: Span,
 }
 
+impl Expr {
+    /// A number, standing at `span` (for defaults).
+    pub fn number(v: f64, span: Span) -> Expr {
+        Expr {
+            text: format!("{v}"),
+            node: ExprNode::Num(v),
+            span,
+        }
+    }
+}
+
 /// Binary operators.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BinOp {
@@ -97,40 +113,20 @@ pub enum BinOp {
     Pow,
 }
 
-/// Built-in functions of the expression language.
+/// A function call of the expression language: a math function of the one table
+/// ([`vdyn_model::func`]) or a time derivative.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Func {
-    /// `sin(x)`
-    Sin,
-    /// `cos(x)`
-    Cos,
-    /// `tan(x)`
-    Tan,
-    /// `asin(x)`
-    Asin,
-    /// `acos(x)`
-    Acos,
-    /// `atan(x)`
-    Atan,
-    /// `sqrt(x)`
-    Sqrt,
-    /// `exp(x)`
-    Exp,
-    /// `ln(x)`
-    Ln,
-    /// `abs(x)`
-    Abs,
-    /// `sign(x)`: -1, 0, 1
-    Sign,
-    /// `min(a, b)`
-    Min,
-    /// `max(a, b)`
-    Max,
+    /// `sin(x)`, `min(a, b)`, ...: see [`vdyn_model::func::Func`].
+    Math(MathFunc),
     /// `rate(x)`: total time derivative (outputs only)
     Rate,
     /// `accel(x)`: second total time derivative, using the accelerations (outputs only)
     Accel,
 }
+
+/// The math functions, shared with the generator and the runtime.
+pub use vdyn_model::func::{Binary, Func as MathFunc, Unary};
 
 /// Expression syntax tree.
 #[derive(Clone, Debug)]
@@ -158,8 +154,9 @@ pub enum Ref {
     Point(usize),
     /// A body pose component: `body.z`, `body.pitch`, `body.roll`.
     Pose(usize, Pose),
-    /// The angle coordinate a hinge joint creates: `joint.angle` (rad, relative to its parent body's pitch).
-    HingeAngle(usize),
+    /// The coordinate a joint creates (`joint.angle` of a hinge: rad, relative to its parent
+    /// body's pitch); see [`crate::joints::JointSchema::coordinate`].
+    JointCoord(usize),
     /// A quantity of an element: `element.force`, `element.deflection`, `element.internal`.
     Element(usize, ElementQty),
     /// A road channel's height: `road_name`.
@@ -180,11 +177,12 @@ pub enum Pose {
 /// A quantity of an element that outputs may read.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ElementQty {
-    /// The element's force (N), positive in compression; for a tire the total contact force.
+    /// The element's force (N, or N·m between angles: the unit `J/D` of the law schemas),
+    /// positive in compression; for a tire the total contact force.
     Force,
-    /// The element's deflection `δ` (m), positive in compression.
+    /// The element's deflection `δ` (the unit `D` of its ends), positive in compression.
     Deflection,
-    /// The element's internal coordinate (the air spring's air-mass displacement `w`, m).
+    /// The element's internal coordinate (the air spring's air-mass displacement `w`, `D`).
     Internal,
 }
 
@@ -285,6 +283,51 @@ pub enum JointKind {
     },
 }
 
+impl JointKind {
+    /// Its kind.
+    pub fn ty(&self) -> JointType {
+        match self {
+            JointKind::Pin { .. } => JointType::Pin,
+            JointKind::Beam { .. } => JointType::Beam,
+            JointKind::Hinge { .. } => JointType::Hinge,
+        }
+    }
+
+    /// The body it positions.
+    pub fn target(&self) -> usize {
+        match self {
+            JointKind::Pin { child, .. } => *child,
+            JointKind::Beam { body, .. } | JointKind::Hinge { body, .. } => *body,
+        }
+    }
+
+    /// The points it refers to, in schema order.
+    pub fn points(&self) -> Vec<usize> {
+        match self {
+            JointKind::Pin { parent, .. } => vec![*parent],
+            JointKind::Beam { front, rear, .. } => vec![*front, *rear],
+            JointKind::Hinge { pivot, .. } => vec![*pivot],
+        }
+    }
+
+    /// The bodies other than the target it refers to.
+    pub fn bodies(&self) -> Vec<usize> {
+        match self {
+            JointKind::Pin { .. } | JointKind::Beam { .. } => Vec::new(),
+            JointKind::Hinge { parent, .. } => vec![*parent],
+        }
+    }
+
+    /// Its parameter-only expressions, with their keys.
+    pub fn exprs(&self) -> Vec<(&'static str, &Expr)> {
+        match self {
+            JointKind::Pin { x, y, .. } => vec![("x", x), ("y", y)],
+            JointKind::Beam { length, .. } => vec![("length", length)],
+            JointKind::Hinge { .. } => Vec::new(),
+        }
+    }
+}
+
 /// Left or right road track; shared with the kernels.
 pub use vdyn_model::Track;
 
@@ -306,15 +349,15 @@ pub struct Road {
 pub struct Element {
     /// Name.
     pub name: String,
-    /// Law name, one of [`crate::laws::LAWS`].
-    pub law: String,
+    /// Its law.
+    pub law: Law,
     /// Span of the law string.
     pub law_span: Span,
     /// The two ends: deflection `δ = ends[0] - ends[1]` (compression positive when `ends[0]`
     /// is the lower body). For a tire: `[road height, wheel point]`.
     pub ends: [Expr; 2],
-    /// Law arguments by key (validated against the law's schema), in spec order.
-    pub args: Vec<(String, Expr)>,
+    /// Law arguments (validated against the law's schema), in spec order.
+    pub args: Vec<(Arg, Expr)>,
     /// For tires: the road channel index.
     pub road: Option<usize>,
     /// For tires: the axle name the wheel belongs to.
@@ -332,6 +375,8 @@ pub struct Output {
     pub expr: Expr,
     /// Unit as written.
     pub unit: String,
+    /// Span of the unit string.
+    pub unit_span: Span,
     /// Span of the entry.
     pub span: Span,
 }
@@ -361,4 +406,6 @@ pub struct Spec {
     pub gravity: usize,
     /// The files it came from.
     pub sources: SourceMap,
+    /// Warnings (plausibility of values): the spec is valid, but a value looks like a slip.
+    pub warnings: Vec<crate::Diagnostic>,
 }

@@ -18,9 +18,32 @@ use std::path::PathBuf;
 
 use crate::ast::{FileId, SourceFile, SourceMap, Span};
 
-/// One error, optionally located.
+/// How bad a diagnostic is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Severity {
+    /// The spec cannot be used.
+    #[default]
+    Error,
+    /// The spec is valid but something looks wrong (a value outside its typical range);
+    /// never fails a build.
+    Warning,
+}
+
+impl Severity {
+    /// `error` or `warning`, as rendered.
+    pub fn label(self) -> &'static str {
+        match self {
+            Severity::Error => "error",
+            Severity::Warning => "warning",
+        }
+    }
+}
+
+/// One error or warning, optionally located.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Diagnostic {
+    /// Error or warning.
+    pub severity: Severity,
     /// Where it is; `None` for errors that concern no particular text (e.g. an unreadable file).
     pub span: Option<Span>,
     /// What is wrong, one line.
@@ -33,19 +56,35 @@ impl Diagnostic {
     /// An error at `span`.
     pub fn error(span: Span, message: impl Into<String>) -> Self {
         Diagnostic {
+            severity: Severity::Error,
             span: Some(span),
             message: message.into(),
             help: None,
         }
     }
 
+    /// A warning at `span`.
+    pub fn warning(span: Span, message: impl Into<String>) -> Self {
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Diagnostic::error(span, message)
+        }
+    }
+
     /// An error that points at no text.
     pub fn unlocated(message: impl Into<String>) -> Self {
         Diagnostic {
+            severity: Severity::Error,
             span: None,
             message: message.into(),
             help: None,
         }
+    }
+
+    /// The same diagnostic with a help line, if `help` is some.
+    pub fn with_help_opt(mut self, help: Option<String>) -> Self {
+        self.help = help;
+        self
     }
 
     /// The same error with a help line.
@@ -63,7 +102,7 @@ impl Diagnostic {
 
     /// Renders this diagnostic alone (see the module docs for the format).
     pub fn render(&self, sources: &SourceMap) -> String {
-        let mut out = format!("error: {}\n", self.message);
+        let mut out = format!("{}: {}\n", self.severity.label(), self.message);
         let mut gutter = 1;
         if let Some(span) = self.span.filter(|s| sources.file(s.file).is_some()) {
             let (line, col) = sources.line_col(span);
@@ -120,7 +159,8 @@ fn excerpt(line: &str, col: usize, carets: usize) -> (String, usize, usize) {
     (text, col, carets)
 }
 
-/// Every error found while loading (or generating from) a spec, with the files they point into.
+/// Every error found while loading (or generating from) a spec, with the files they point into
+/// (and the warnings found up to the stage that failed).
 #[derive(Clone, Debug, Default)]
 pub struct Report {
     /// The files the spans point into.
@@ -158,6 +198,13 @@ impl Report {
     /// Adds a diagnostic.
     pub fn push(&mut self, diagnostic: Diagnostic) {
         self.diagnostics.push(diagnostic);
+    }
+
+    /// True when any diagnostic is an error.
+    pub fn has_errors(&self) -> bool {
+        self.diagnostics
+            .iter()
+            .any(|d| d.severity == Severity::Error)
     }
 
     /// True when there is no diagnostic.
@@ -256,12 +303,16 @@ impl SourceMap {
     }
 }
 
-/// Collects diagnostics across a stage (like `serde_derive`'s `Ctxt`).
+/// Collects diagnostics across a stage (like `serde_derive`'s `Ctxt`); warnings are kept
+/// apart, so that counting errors decides whether a stage failed.
 #[derive(Default)]
 pub(crate) struct Ctxt {
     diags: Vec<Diagnostic>,
+    warnings: Vec<Diagnostic>,
     /// (span, message) of every diagnostic, to drop repeats in constant time.
     seen: std::collections::HashSet<(Option<Span>, String)>,
+    /// Spans reported through [`Ctxt::once_per_span`].
+    spans: std::collections::HashSet<Span>,
 }
 
 impl Ctxt {
@@ -272,11 +323,37 @@ impl Ctxt {
 
     /// Records an error with a help line (none when `help` is `None`).
     pub fn error_help(&mut self, span: Span, message: impl Into<String>, help: Option<String>) {
-        self.push(Diagnostic {
-            span: Some(span),
-            message: message.into(),
-            help,
-        });
+        self.push(Diagnostic::error(span, message).with_help_opt(help));
+    }
+
+    /// Records a diagnostic (error or warning) unless one was recorded at its span this way:
+    /// the instances of a template entry share its spans, and a message naming each instance
+    /// would repeat one mistake per instance.
+    pub fn once_per_span(&mut self, d: Diagnostic) {
+        if let Some(span) = d.span {
+            if !self.spans.insert(span) {
+                return;
+            }
+        }
+        match d.severity {
+            Severity::Error => self.push(d),
+            Severity::Warning => self.warn(d),
+        }
+    }
+
+    /// Records a warning.
+    pub fn warn(&mut self, d: Diagnostic) {
+        if self.seen.insert((d.span, d.message.clone())) {
+            self.warnings.push(Diagnostic {
+                severity: Severity::Warning,
+                ..d
+            });
+        }
+    }
+
+    /// The warnings so far.
+    pub fn take_warnings(&mut self) -> Vec<Diagnostic> {
+        std::mem::take(&mut self.warnings)
     }
 
     /// Records a diagnostic; an identical one (same span and message) is recorded only once,
@@ -297,44 +374,106 @@ impl Ctxt {
         !self.diags.is_empty()
     }
 
-    /// The errors.
+    /// The errors, then the warnings.
     pub fn into_diagnostics(self) -> Vec<Diagnostic> {
-        self.diags
+        let mut all = self.diags;
+        all.extend(self.warnings);
+        all
     }
 }
 
-/// "did you mean" help: the candidate closest to `name` within edit distance 2 (and less than
-/// the name's length), if any.
+/// "did you mean" help: the candidates closest to `name`, when close enough to be a slip
+/// of the same name rather than another name ([`name_distance`] at most a third of the
+/// name's length, at least ½, at most 2); several equally close ones are all named.
 pub(crate) fn did_you_mean<'a>(
     name: &str,
     candidates: impl IntoIterator<Item = &'a str>,
 ) -> Option<String> {
-    let mut best: Option<(usize, &str)> = None;
+    let limit = (name.chars().count() as f64 / 3.0).clamp(0.5, 2.0);
+    let mut best: Vec<&str> = Vec::new();
+    let mut best_d = f64::INFINITY;
     for c in candidates {
         if c == name {
             continue;
         }
-        let d = edit_distance(name, c);
-        if d <= 2 && d < name.chars().count() && best.is_none_or(|(bd, _)| d < bd) {
-            best = Some((d, c));
+        let d = name_distance(name, c);
+        if d > limit || d > best_d {
+            continue;
+        }
+        if d < best_d {
+            best.clear();
+            best_d = d;
+        }
+        if !best.contains(&c) {
+            best.push(c);
         }
     }
-    best.map(|(_, c)| format!("did you mean `{c}`?"))
+    best.sort_unstable();
+    match best.as_slice() {
+        [] => None,
+        [one] => Some(format!("did you mean `{one}`?")),
+        [rest @ .., last] if rest.len() < 3 => Some(format!(
+            "did you mean {} or `{last}`?",
+            rest.iter()
+                .map(|c| format!("`{c}`"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )),
+        _ => None,
+    }
 }
 
-/// Levenshtein distance in characters.
-fn edit_distance(a: &str, b: &str) -> usize {
+/// Edit distance between two names, weighted by how likely each edit is a slip of the same
+/// name: a change of case costs ¼, an inserted or dropped `_` or doubled letter ½, swapping
+/// two neighbours ¾, any other insertion, deletion or substitution 1, and a substitution of or by a digit 1½
+/// (`CL1`, `CL2` and `CLt` name different things; `kt` and `kT` the same).
+pub(crate) fn name_distance(a: &str, b: &str) -> f64 {
+    let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut prev: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut cur = vec![i + 1; b.len() + 1];
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != *cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+    // Inserting or dropping `_`, or a letter next to the same letter (`kk`), is a slip.
+    let indel = |s: &[char], i: usize| {
+        if s[i] == '_' || (i > 0 && s[i - 1] == s[i]) {
+            0.5_f64
+        } else {
+            1.0
         }
-        prev = cur;
+    };
+    let sub = |x: char, y: char| -> f64 {
+        if x == y {
+            0.0
+        } else if x.eq_ignore_ascii_case(&y) {
+            0.25
+        } else if x.is_ascii_digit() || y.is_ascii_digit() {
+            1.5
+        } else {
+            1.0
+        }
+    };
+    // d[i][j]: distance between a[..i] and b[..j], rows kept for the transposition.
+    let mut d = vec![vec![0.0_f64; b.len() + 1]; a.len() + 1];
+    for i in 1..=a.len() {
+        d[i][0] = d[i - 1][0] + indel(&a, i - 1);
     }
-    prev[b.len()]
+    for j in 1..=b.len() {
+        d[0][j] = d[0][j - 1] + indel(&b, j - 1);
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let mut v = (d[i - 1][j - 1] + sub(a[i - 1], b[j - 1]))
+                .min(d[i - 1][j] + indel(&a, i - 1))
+                .min(d[i][j - 1] + indel(&b, j - 1));
+            if i > 1
+                && j > 1
+                && a[i - 1] == b[j - 2]
+                && a[i - 2] == b[j - 1]
+                && a[i - 1] != a[i - 2]
+            {
+                v = v.min(d[i - 2][j - 2] + 0.75);
+            }
+            d[i][j] = v;
+        }
+    }
+    d[a.len()][b.len()]
 }
 
 #[cfg(test)]
@@ -427,6 +566,41 @@ mod tests {
             Some("did you mean `mass`?")
         );
         assert_eq!(did_you_mean("zzzz", ["mass", "name"]), None);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(name_distance("kitten", "sitting"), 3.0);
+    }
+
+    #[test]
+    fn suggestions_are_slips_of_the_same_name() {
+        // The cases: another tyre's stiffness and another rate are not suggested.
+        let params = ["CL1", "CL2", "CL3", "CL_t", "ks", "kt", "K_t", "C_t"];
+        assert_eq!(
+            did_you_mean("CLt", params).as_deref(),
+            Some("did you mean `CL_t`?")
+        );
+        assert_eq!(
+            did_you_mean("kT", params).as_deref(),
+            Some("did you mean `kt`?")
+        );
+        assert_eq!(did_you_mean("CLt", ["CL1", "CL2"]), None);
+        assert_eq!(did_you_mean("kT", ["ks", "kx"]), None);
+        // Typos of longer names still are.
+        assert_eq!(
+            did_you_mean("whee1", ["wheel", "hub"]).as_deref(),
+            Some("did you mean `wheel`?")
+        );
+        assert_eq!(
+            did_you_mean("stop_rebuond", ["stop_rebound", "stop_compression"]).as_deref(),
+            Some("did you mean `stop_rebound`?")
+        );
+        assert_eq!(did_you_mean("m3", ["m1", "m2"]).as_deref(), None);
+        assert_eq!(did_you_mean("mA4", ["mA1", "mA_t"]), None);
+        assert_eq!(
+            did_you_mean("sping", ["spring", "string"]).as_deref(),
+            Some("did you mean `spring`?")
+        );
+        assert_eq!(
+            did_you_mean("damp", ["damper", "dump"]).as_deref(),
+            Some("did you mean `dump`?")
+        );
     }
 }

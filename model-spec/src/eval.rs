@@ -1,4 +1,6 @@
-//! Numeric evaluation of parameter expressions.
+//! Numeric evaluation of parameter expressions, with the functions of the one table
+//! ([`vdyn_model::func`]) and `^` as `vdyn_model::math::powf`: the values the generated
+//! parameter programs compute.
 
 use crate::ast::{BinOp, ExprNode, Func, Ref};
 
@@ -20,40 +22,17 @@ pub fn eval(node: &ExprNode, values: &[f64]) -> f64 {
                 BinOp::Sub => a - b,
                 BinOp::Mul => a * b,
                 BinOp::Div => a / b,
-                BinOp::Pow => a.powf(b),
+                BinOp::Pow => vdyn_model::math::powf(a, b),
             }
         }
-        ExprNode::Call(f, args) => {
-            let x = args.first().map_or(f64::NAN, |a| eval(a, values));
-            let y = || args.get(1).map_or(f64::NAN, |a| eval(a, values));
-            match f {
-                Func::Sin => x.sin(),
-                Func::Cos => x.cos(),
-                Func::Tan => x.tan(),
-                Func::Asin => x.asin(),
-                Func::Acos => x.acos(),
-                Func::Atan => x.atan(),
-                Func::Sqrt => x.sqrt(),
-                Func::Exp => x.exp(),
-                Func::Ln => x.ln(),
-                Func::Abs => x.abs(),
-                Func::Sign => sign(x),
-                Func::Min => x.min(y()),
-                Func::Max => x.max(y()),
-                Func::Rate | Func::Accel => f64::NAN,
+        ExprNode::Call(Func::Math(f), args) => {
+            let mut x = [f64::NAN; 2];
+            for (slot, a) in x.iter_mut().zip(args) {
+                *slot = eval(a, values);
             }
+            f.apply(&x[..args.len().min(2)])
         }
-    }
-}
-
-/// `sign(x)`: -1, 0 or 1 (NaN stays NaN).
-pub fn sign(x: f64) -> f64 {
-    if x > 0.0 {
-        1.0
-    } else if x < 0.0 {
-        -1.0
-    } else {
-        x
+        ExprNode::Call(Func::Rate | Func::Accel, _) => f64::NAN,
     }
 }
 
@@ -89,6 +68,10 @@ mod tests {
         assert_eq!(ev("12 / a / 2", &[3.0]), 2.0);
         assert_eq!(ev("min(a, b) + max(a, b)", &[1.0, 5.0]), 6.0);
         assert_eq!(ev("sign(-a) + sign(0) + abs(-2)", &[4.0]), 1.0);
+        // The table's choices: `min(x, NaN)` is NaN, `sign(NaN)` is 0, as in the kernels.
+        assert!(ev("min(a, b)", &[1.0, f64::NAN]).is_nan());
+        assert_eq!(ev("min(b, a)", &[1.0, f64::NAN]), 1.0);
+        assert_eq!(ev("sign(a)", &[f64::NAN]), 0.0);
         assert!((ev("sqrt(exp(ln(4)))", &[]) - 2.0).abs() < 1e-12);
         assert!((ev("sin(a)^2 + cos(a)^2", &[0.7]) - 1.0).abs() < 1e-12);
         let pi_4 = std::f64::consts::FRAC_PI_4;

@@ -18,7 +18,7 @@
 //! An expression has at most [`MAX_EXPR_OPERATORS`] operators and calls and nests at most
 //! [`MAX_EXPR_DEPTH`] levels, so every recursive walk of a tree is bounded.
 
-use crate::ast::{BinOp, ExprNode, Func, Ref};
+use crate::ast::{BinOp, ExprNode, Func, MathFunc, Ref};
 use crate::limits::{exceeded, MAX_EXPR_DEPTH, MAX_EXPR_OPERATORS};
 
 /// What an expression may contain, by where it is written.
@@ -67,41 +67,18 @@ pub struct ExprError {
 }
 
 impl Func {
-    /// Every function, for lookups and suggestions.
-    pub const ALL: &'static [Func] = &[
-        Func::Sin,
-        Func::Cos,
-        Func::Tan,
-        Func::Asin,
-        Func::Acos,
-        Func::Atan,
-        Func::Sqrt,
-        Func::Exp,
-        Func::Ln,
-        Func::Abs,
-        Func::Sign,
-        Func::Min,
-        Func::Max,
-        Func::Rate,
-        Func::Accel,
-    ];
+    /// Every function, for lookups and suggestions: the math functions of the one table,
+    /// then `rate` and `accel`.
+    pub fn all() -> impl Iterator<Item = Func> {
+        MathFunc::all()
+            .map(Func::Math)
+            .chain([Func::Rate, Func::Accel])
+    }
 
     /// The name as written in a spec.
     pub fn name(self) -> &'static str {
         match self {
-            Func::Sin => "sin",
-            Func::Cos => "cos",
-            Func::Tan => "tan",
-            Func::Asin => "asin",
-            Func::Acos => "acos",
-            Func::Atan => "atan",
-            Func::Sqrt => "sqrt",
-            Func::Exp => "exp",
-            Func::Ln => "ln",
-            Func::Abs => "abs",
-            Func::Sign => "sign",
-            Func::Min => "min",
-            Func::Max => "max",
+            Func::Math(f) => f.name(),
             Func::Rate => "rate",
             Func::Accel => "accel",
         }
@@ -109,14 +86,14 @@ impl Func {
 
     /// The function of that name.
     pub fn from_name(name: &str) -> Option<Func> {
-        Func::ALL.iter().copied().find(|f| f.name() == name)
+        Func::all().find(|f| f.name() == name)
     }
 
     /// Number of arguments.
     pub fn arity(self) -> usize {
         match self {
-            Func::Min | Func::Max => 2,
-            _ => 1,
+            Func::Math(f) => f.arity(),
+            Func::Rate | Func::Accel => 1,
         }
     }
 
@@ -580,15 +557,11 @@ impl Parser<'_, '_> {
                     name_tok.end,
                     format!("unknown function `{name}`"),
                 );
-                e.help = crate::diag::did_you_mean(name, Func::ALL.iter().map(|f| f.name()))
-                    .or_else(|| {
+                e.help =
+                    crate::diag::did_you_mean(name, Func::all().map(Func::name)).or_else(|| {
                         Some(format!(
                             "the functions are {}",
-                            Func::ALL
-                                .iter()
-                                .map(|f| f.name())
-                                .collect::<Vec<_>>()
-                                .join(", ")
+                            Func::all().map(Func::name).collect::<Vec<_>>().join(", ")
                         ))
                     });
                 return Err(e);

@@ -4,7 +4,8 @@
 use crate::ast::{Pose, Provenance, SourceMap, Span, Track};
 use crate::diag::Ctxt;
 use crate::include::Merged;
-use crate::laws::{self, EndsSyntax, LawSchema};
+use crate::joints::{JointField, JointType};
+use crate::laws::{Arg, EndsSyntax, Law};
 use crate::limits::{exceeded, MAX_PARAMS};
 use crate::parse::{as_str, get, header_span, str_list, unknown_key, written, Section};
 use crate::tree::{Key, Node, SStr, Table, Val};
@@ -20,6 +21,7 @@ pub(crate) struct RawParam {
     pub name: Key,
     pub value: RawParamValue,
     pub unit: String,
+    pub unit_span: Span,
     pub provenance: Provenance,
     pub note: String,
     pub span: Span,
@@ -54,30 +56,11 @@ pub(crate) struct RawPoint {
 }
 
 #[derive(Clone, Debug)]
-pub(crate) enum RawJointKind {
-    Pin {
-        parent: SStr,
-        child: SStr,
-        x: Option<SStr>,
-        y: Option<SStr>,
-    },
-    Beam {
-        body: SStr,
-        front: SStr,
-        rear: SStr,
-        length: SStr,
-    },
-    Hinge {
-        body: SStr,
-        parent: SStr,
-        pivot: SStr,
-    },
-}
-
-#[derive(Clone, Debug)]
 pub(crate) struct RawJoint {
     pub name: SStr,
-    pub kind: RawJointKind,
+    pub ty: JointType,
+    /// The fields given, in schema order.
+    pub fields: Vec<(&'static JointField, SStr)>,
     pub span: Span,
 }
 
@@ -98,10 +81,10 @@ pub(crate) enum RawEnds {
 #[derive(Clone, Debug)]
 pub(crate) struct RawElement {
     pub name: SStr,
-    pub law: &'static LawSchema,
+    pub law: Law,
     pub law_span: Span,
     pub ends: RawEnds,
-    pub args: Vec<(Key, SStr)>,
+    pub args: Vec<(Arg, SStr)>,
     pub span: Span,
 }
 
@@ -109,7 +92,7 @@ pub(crate) struct RawElement {
 pub(crate) struct RawOutput {
     pub name: SStr,
     pub expr: SStr,
-    pub unit: String,
+    pub unit: SStr,
     pub span: Span,
 }
 
@@ -378,7 +361,7 @@ fn read_param(r: &mut Reader, key: &Key, node: &Node) -> Option<RawParam> {
         (None, Some((ek, ev))) => as_str(r.cx, ek, ev).map(RawParamValue::Expr),
     };
     let unit = text_field(r, t, "unit", key, name, true);
-    let note = text_field(r, t, "note", key, name, false);
+    let note = text_field(r, t, "note", key, name, false).map(|n| n.text);
     let provenance = match (get(t, "source"), &value) {
         (None, Some(RawParamValue::Expr(_))) => Some(Provenance::Derived),
         (None, _) => {
@@ -428,14 +411,15 @@ fn read_param(r: &mut Reader, key: &Key, node: &Node) -> Option<RawParam> {
     Some(RawParam {
         name: key.clone(),
         value: value?,
-        unit: unit?,
+        unit_span: unit.as_ref()?.span,
+        unit: unit?.text,
         provenance: provenance?,
         note: note?,
         span,
     })
 }
 
-/// `unit` (may be empty) or `note` (must not be) of a parameter.
+/// `unit` (may be empty) or `note` (must not be) of a parameter, trimmed.
 fn text_field(
     r: &mut Reader,
     t: &Table,
@@ -443,7 +427,7 @@ fn text_field(
     key: &Key,
     name: &str,
     empty_ok: bool,
-) -> Option<String> {
+) -> Option<SStr> {
     match get(t, field) {
         None => {
             r.cx.error(key.span, format!("parameter `{name}` has no `{field}`"));
@@ -455,7 +439,10 @@ fn text_field(
                 r.cx.error(s.span, format!("parameter `{name}` has an empty `{field}`"));
                 return None;
             }
-            Some(s.text.trim().to_string())
+            Some(SStr {
+                text: s.text.trim().to_string(),
+                ..s
+            })
         }
     }
 }
@@ -565,71 +552,45 @@ fn read_point(r: &mut Reader, t: &Table) -> Option<RawPoint> {
     })
 }
 
-const JOINT_KEYS: &[&str] = &[
-    "name", "kind", "parent", "child", "x", "y", "body", "front", "rear", "length", "pivot",
-];
-
 fn read_joint(r: &mut Reader, t: &Table) -> Option<RawJoint> {
     let errors = r.cx.count();
     let (name, what) = r.name(t, Section::Joint);
     let kind = r.req(t, "kind", &what)?;
-    let keys: &[&str] = match kind.text.as_str() {
-        "pin" => &["name", "kind", "parent", "child", "x", "y"],
-        "beam" => &["name", "kind", "body", "front", "rear", "length"],
-        "hinge" => &["name", "kind", "body", "parent", "pivot"],
-        other => {
-            r.cx.error_help(
-                kind.span,
-                format!("unknown joint kind `{other}`"),
-                Some("the joint kinds are pin, beam and hinge".into()),
-            );
-            r.check_keys(t, JOINT_KEYS, &what);
-            return None;
-        }
+    let Some(ty) = JointType::from_name(&kind.text) else {
+        let names: Vec<&str> = JointType::ALL.iter().map(|k| k.name()).collect();
+        let help = crate::diag::did_you_mean(&kind.text, names.iter().copied())
+            .unwrap_or_else(|| format!("the joint kinds are {}", names.join(", ")));
+        r.cx.error_help(
+            kind.span,
+            format!("unknown joint kind `{}`", kind.text),
+            Some(help),
+        );
+        return None;
     };
-    r.check_keys(t, keys, &format!("a {} joint", kind.text));
-    let kind = match kind.text.as_str() {
-        "pin" => {
-            let parent = r.req(t, "parent", &what);
-            let child = r.req(t, "child", &what);
-            let x = r.opt(t, "x").ok()?;
-            let y = r.opt(t, "y").ok()?;
-            RawJointKind::Pin {
-                parent: parent?,
-                child: child?,
-                x,
-                y,
-            }
+    let schema = ty.schema();
+    let keys: Vec<&str> = ["name", "kind"]
+        .into_iter()
+        .chain(schema.fields.iter().map(|f| f.key))
+        .collect();
+    r.check_keys(t, &keys, &format!("a {} joint", schema.name));
+    let mut fields = Vec::new();
+    for f in schema.fields {
+        let value = if f.required {
+            r.req(t, f.key, &what)
+        } else {
+            r.opt(t, f.key).ok()?
+        };
+        if let Some(v) = value {
+            fields.push((f, v));
         }
-        "beam" => {
-            let body = r.req(t, "body", &what);
-            let front = r.req(t, "front", &what);
-            let rear = r.req(t, "rear", &what);
-            let length = r.req(t, "length", &what);
-            RawJointKind::Beam {
-                body: body?,
-                front: front?,
-                rear: rear?,
-                length: length?,
-            }
-        }
-        _ => {
-            let body = r.req(t, "body", &what);
-            let parent = r.req(t, "parent", &what);
-            let pivot = r.req(t, "pivot", &what);
-            RawJointKind::Hinge {
-                body: body?,
-                parent: parent?,
-                pivot: pivot?,
-            }
-        }
-    };
+    }
     if r.cx.count() != errors {
         return None;
     }
     Some(RawJoint {
         name: name?,
-        kind,
+        ty,
+        fields,
         span: t.span,
     })
 }
@@ -673,8 +634,8 @@ fn read_element(r: &mut Reader, t: &Table) -> Option<RawElement> {
     let errors = r.cx.count();
     let (name, what) = r.name(t, Section::Element);
     let law_s = r.req(t, "law", &what)?;
-    let Some(law) = laws::law(&law_s.text) else {
-        let names: Vec<&str> = laws::LAWS.iter().map(|l| l.name).collect();
+    let Some(law) = Law::from_name(&law_s.text) else {
+        let names: Vec<&str> = Law::ALL.iter().map(|l| l.name()).collect();
         let help = crate::diag::did_you_mean(&law_s.text, names.iter().copied())
             .unwrap_or_else(|| format!("the laws are: {}", names.join(", ")));
         r.cx.error_help(
@@ -684,7 +645,8 @@ fn read_element(r: &mut Reader, t: &Table) -> Option<RawElement> {
         );
         return None;
     };
-    let ends = match law.ends {
+    let schema = law.schema();
+    let ends = match schema.ends {
         EndsSyntax::Between => {
             for key in TIRE_KEYS {
                 if let Some((k, _)) = get(t, key) {
@@ -693,7 +655,7 @@ fn read_element(r: &mut Reader, t: &Table) -> Option<RawElement> {
                         format!("`{key}` is only for tires"),
                         Some(format!(
                             "a `{}` element takes `between = [\"<end>\", \"<end>\"]`",
-                            law.name
+                            schema.name
                         )),
                     );
                 }
@@ -742,41 +704,42 @@ fn read_element(r: &mut Reader, t: &Table) -> Option<RawElement> {
         }
     };
     let mut args = Vec::new();
-    let all: Vec<&str> = law.required.iter().chain(law.optional).copied().collect();
+    let all: Vec<&str> = schema.args.iter().map(|a| a.key).collect();
     for (k, v) in &t.entries {
         if ELEMENT_KEYS.contains(&k.name.as_str()) {
             continue;
         }
-        if !all.contains(&k.name.as_str()) {
+        let Some(arg) = law.arg(&k.name) else {
             let known: Vec<&str> = all.iter().chain(ELEMENT_KEYS).copied().collect();
             let help = crate::diag::did_you_mean(&k.name, known.iter().copied())
-                .unwrap_or_else(|| format!("law `{}` takes: {}", law.name, all.join(", ")));
+                .unwrap_or_else(|| format!("law `{}` takes: {}", schema.name, all.join(", ")));
             r.cx.error_help(
                 k.span,
-                format!("unknown argument `{}` for law `{}`", k.name, law.name),
+                format!("unknown argument `{}` for law `{}`", k.name, schema.name),
                 Some(help),
             );
             continue;
-        }
+        };
         if let Some(s) = as_str(r.cx, k, v) {
-            args.push((k.clone(), s));
+            args.push((arg, s));
         }
     }
-    for req in law.required {
-        if get(t, req).is_none() {
+    for a in schema.args.iter().filter(|a| a.required) {
+        if get(t, a.key).is_none() {
             r.cx.error(
                 law_s.span,
                 format!(
-                    "law `{}` needs argument `{req}`, missing in {what}",
-                    law.name
+                    "law `{}` needs argument `{}`, missing in {what}",
+                    schema.name, a.key
                 ),
             );
         }
     }
-    for group in law.all_or_none {
-        let given: Vec<&&str> = group.iter().filter(|g| get(t, g).is_some()).collect();
-        if !given.is_empty() && given.len() != group.len() {
-            let missing: Vec<String> = group
+    if let Some(group) = schema.together() {
+        let keys = group.map(Arg::key);
+        let given: Vec<&&str> = keys.iter().filter(|g| get(t, g).is_some()).collect();
+        if !given.is_empty() && given.len() != keys.len() {
+            let missing: Vec<String> = keys
                 .iter()
                 .filter(|g| get(t, g).is_none())
                 .map(|g| format!("`{g}`"))
@@ -786,12 +749,11 @@ fn read_element(r: &mut Reader, t: &Table) -> Option<RawElement> {
                 first,
                 format!(
                     "arguments {} of law `{}` go together: missing {}",
-                    group
-                        .iter()
+                    keys.iter()
                         .map(|g| format!("`{g}`"))
                         .collect::<Vec<_>>()
                         .join(", "),
-                    law.name,
+                    schema.name,
                     missing.join(", ")
                 ),
                 Some("give all of them or none".into()),
@@ -825,7 +787,7 @@ fn read_output(r: &mut Reader, t: &Table) -> Option<RawOutput> {
     Some(RawOutput {
         name: name?,
         expr: expr?,
-        unit: unit?.text,
+        unit: unit?,
         span: t.span,
     })
 }

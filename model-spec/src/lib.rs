@@ -7,7 +7,8 @@
 //!
 //! Stages, each in its own module: TOML with spans (`tree`), file sections (`parse`), includes
 //! and merging (`include`), templates (`template`), typed items (`items`), name resolution
-//! (`resolve`) and checks (`validate`). Errors are collected within a stage; a stage with errors
+//! (`resolve`), checks (`validate`) and the dimension check with its plausibility warnings
+//! (`units`). Laws and joint kinds are typed identities with schemas (`laws`, `joints`). Errors are collected within a stage; a stage with errors
 //! stops the pipeline, so later stages never report follow-on errors. See `README.md` for the
 //! format.
 #![warn(missing_docs)]
@@ -16,7 +17,9 @@ pub mod ast;
 pub mod diag;
 pub mod eval;
 pub mod expr;
+pub mod joints;
 pub mod laws;
+pub mod units;
 
 pub mod files;
 pub mod limits;
@@ -33,7 +36,9 @@ mod validate;
 use std::path::Path;
 
 pub use ast::*;
-pub use diag::{Diagnostic, Report};
+pub use diag::{Diagnostic, Report, Severity};
+pub use joints::JointType;
+pub use laws::{Arg, Law};
 
 use diag::Ctxt;
 
@@ -147,5 +152,12 @@ fn run(top: include::Top) -> Result<Spec, Report> {
     if cx.has_errors() {
         return fail(cx, &sources);
     }
+    let dims = units::check(&mut cx, &spec);
+    if cx.has_errors() {
+        return fail(cx, &sources);
+    }
+    let mut spec = spec;
+    units::warn(&mut cx, &spec, &spec.param_values(), &dims);
+    spec.warnings = cx.take_warnings();
     Ok(spec)
 }

@@ -9,6 +9,8 @@ use crate::ast::*;
 use crate::diag::{did_you_mean, Ctxt};
 use crate::expr::{self, Name, NameError};
 use crate::items::*;
+use crate::joints::{self, FieldRole, Fields, JointType, Resolved};
+use crate::laws::Law;
 use crate::limits::{exceeded, MAX_KINEMATIC_DEPTH};
 use crate::tree::SStr;
 
@@ -72,10 +74,10 @@ struct Entity {
 /// The namespace, and what lookups need to know about joints and elements.
 struct Names {
     map: HashMap<String, Entity>,
-    /// Joint kind names ("pin", "beam", "hinge") by joint index.
-    joint_kinds: Vec<&'static str>,
-    /// (law name, has internal coordinate) by element index.
-    element_laws: Vec<(&'static str, bool)>,
+    /// Joint kinds by joint index.
+    joint_kinds: Vec<JointType>,
+    /// Laws by element index.
+    element_laws: Vec<Law>,
     /// Suggestions searched so far (see [`MAX_SUGGESTIONS`]).
     suggestions: Cell<usize>,
 }
@@ -101,18 +103,14 @@ pub(crate) fn resolve(cx: &mut Ctxt, sources: &SourceMap, raw: &RawSpec) -> Opti
     }
     for (i, j) in raw.joints.iter().enumerate() {
         names.define(cx, sources, &j.name.text, j.name.span, Kind::Joint, i);
-        names.joint_kinds.push(match j.kind {
-            RawJointKind::Pin { .. } => "pin",
-            RawJointKind::Beam { .. } => "beam",
-            RawJointKind::Hinge { .. } => "hinge",
-        });
+        names.joint_kinds.push(j.ty);
     }
     for (i, r) in raw.roads.iter().enumerate() {
         names.define(cx, sources, &r.name.text, r.name.span, Kind::Road, i);
     }
     for (i, e) in raw.elements.iter().enumerate() {
         names.define(cx, sources, &e.name.text, e.name.span, Kind::Element, i);
-        names.element_laws.push((e.law.name, e.law.internal));
+        names.element_laws.push(e.law);
     }
 
     // Parameter indices are positions in the topological order.
@@ -161,7 +159,8 @@ pub(crate) fn resolve(cx: &mut Ctxt, sources: &SourceMap, raw: &RawSpec) -> Opti
         outputs.push(Output {
             name: o.name.text.clone(),
             expr: names.expr(cx, &o.expr, Ctx::Output),
-            unit: o.unit.clone(),
+            unit: o.unit.text.clone(),
+            unit_span: o.unit.span,
             span: o.span,
         });
     }
@@ -186,6 +185,7 @@ pub(crate) fn resolve(cx: &mut Ctxt, sources: &SourceMap, raw: &RawSpec) -> Opti
         outputs,
         gravity,
         sources: sources.clone(),
+        warnings: Vec::new(),
     })
 }
 
@@ -203,6 +203,7 @@ fn order_params(cx: &mut Ctxt, names: &Names, raw: &RawSpec) -> (Vec<Param>, Vec
                 RawParamValue::Expr(s) => ParamValue::Derived(names.expr(cx, s, Ctx::Params)),
             },
             unit: p.unit.clone(),
+            unit_span: p.unit_span,
             provenance: p.provenance,
             note: p.note.clone(),
             span: p.span,
@@ -475,24 +476,33 @@ impl Names {
             },
             (Kind::Joint, f) => {
                 let kind = self.joint_kinds[i];
-                match f {
-                    Some("angle") if kind == "hinge" => Ok(Ref::HingeAngle(i)),
-                    _ if kind != "hinge" => fail(
-                        format!("`{}` is a {kind} joint, which has no value", n.base),
-                        Some("only hinge joints have a coordinate (`.angle`)".into()),
+                match (kind.schema().coordinate, f) {
+                    (Some((field, _)), Some(f)) if f == field => Ok(Ref::JointCoord(i)),
+                    (None, _) => fail(
+                        format!(
+                            "`{}` is a {} joint, which has no value",
+                            n.base,
+                            kind.name()
+                        ),
+                        Some(format!(
+                            "only {} joints have a coordinate",
+                            joint_kinds_with_coordinates()
+                        )),
                     ),
-                    Some(f) => fail(
-                        format!("hinge joint `{}` has no field `{f}`", n.base),
-                        Some(format!("use `{}.angle`", n.base)),
+                    (Some((field, _)), Some(f)) => fail(
+                        format!("{} joint `{}` has no field `{f}`", kind.name(), n.base),
+                        Some(format!("use `{}.{field}`", n.base)),
                     ),
-                    None => fail(
-                        format!("`{}` is a hinge joint, not a value", n.base),
-                        Some(format!("use `{}.angle`", n.base)),
+                    (Some((field, _)), None) => fail(
+                        format!("`{}` is a {} joint, not a value", n.base, kind.name()),
+                        Some(format!("use `{}.{field}`", n.base)),
                     ),
                 }
             }
             (Kind::Element, f) => {
-                let (law, internal) = self.element_laws[i];
+                let law = self.element_laws[i];
+                let internal = law.schema().internal;
+                let law = law.name();
                 let fields = if internal {
                     "force, deflection or internal"
                 } else {
@@ -571,58 +581,28 @@ impl Names {
     }
 
     fn joint(&self, cx: &mut Ctxt, j: &RawJoint) -> Joint {
-        let kind = match &j.kind {
-            RawJointKind::Pin {
-                parent,
-                child,
-                x,
-                y,
-            } => JointKind::Pin {
-                parent: self
-                    .item(cx, parent, Kind::Point, "a pin's `parent`")
-                    .unwrap_or(0),
-                child: self
-                    .item(cx, child, Kind::Body, "a pin's `child`")
-                    .unwrap_or(0),
-                x: self.offset(cx, x.as_ref(), j.span),
-                y: self.offset(cx, y.as_ref(), j.span),
-            },
-            RawJointKind::Beam {
-                body,
-                front,
-                rear,
-                length,
-            } => JointKind::Beam {
-                body: self
-                    .item(cx, body, Kind::Body, "a beam's `body`")
-                    .unwrap_or(0),
-                front: self
-                    .item(cx, front, Kind::Point, "a beam's `front`")
-                    .unwrap_or(0),
-                rear: self
-                    .item(cx, rear, Kind::Point, "a beam's `rear`")
-                    .unwrap_or(0),
-                length: self.expr(cx, length, Ctx::Params),
-            },
-            RawJointKind::Hinge {
-                body,
-                parent,
-                pivot,
-            } => JointKind::Hinge {
-                body: self
-                    .item(cx, body, Kind::Body, "a hinge's `body`")
-                    .unwrap_or(0),
-                parent: self
-                    .item(cx, parent, Kind::Body, "a hinge's `parent`")
-                    .unwrap_or(0),
-                pivot: self
-                    .item(cx, pivot, Kind::Point, "a hinge's `pivot`")
-                    .unwrap_or(0),
-            },
-        };
+        let kind = j.ty.name();
+        let mut map = HashMap::new();
+        for (f, value) in &j.fields {
+            let role = format!("a {kind}'s `{}`", f.key);
+            let resolved = match f.role {
+                FieldRole::Target | FieldRole::Body => {
+                    self.item(cx, value, Kind::Body, &role).map(Resolved::Body)
+                }
+                FieldRole::Point { .. } => self
+                    .item(cx, value, Kind::Point, &role)
+                    .map(Resolved::Point),
+                FieldRole::Length | FieldRole::Offset => {
+                    Some(Resolved::Expr(self.expr(cx, value, Ctx::Params)))
+                }
+            };
+            if let Some(r) = resolved {
+                map.insert(f.key, r);
+            }
+        }
         Joint {
             name: j.name.text.clone(),
-            kind,
+            kind: joints::build(j.ty, Fields { map, span: j.span }),
             span: j.span,
         }
     }
@@ -653,19 +633,32 @@ impl Names {
         };
         Element {
             name: e.name.text.clone(),
-            law: e.law.name.to_string(),
+            law: e.law,
             law_span: e.law_span,
             ends,
             args: e
                 .args
                 .iter()
-                .map(|(k, s)| (k.name.clone(), self.expr(cx, s, Ctx::Params)))
+                .map(|(a, s)| (*a, self.expr(cx, s, Ctx::Params)))
                 .collect(),
             road,
             axle,
             span: e.span,
         }
     }
+}
+
+/// The joint kinds that create a coordinate, for messages.
+fn joint_kinds_with_coordinates() -> String {
+    let kinds: Vec<String> = JointType::ALL
+        .iter()
+        .filter_map(|k| {
+            k.schema()
+                .coordinate
+                .map(|(f, _)| format!("{} joints (`.{f}`)", k.name()))
+        })
+        .collect();
+    kinds.join(", ")
 }
 
 fn sorted<'a>(it: impl Iterator<Item = &'a str>) -> Vec<&'a str> {
@@ -695,23 +688,13 @@ fn check_kinematics(cx: &mut Ctxt, raw: &RawSpec, points: &[Point], joints: &[Jo
         }
     };
     for j in joints {
-        match &j.kind {
-            JointKind::Pin { parent, child, .. } => body_dep(&mut deps, *child, *parent),
-            JointKind::Beam {
-                body, front, rear, ..
-            } => {
-                body_dep(&mut deps, *body, *front);
-                body_dep(&mut deps, *body, *rear);
-            }
-            JointKind::Hinge {
-                body,
-                parent,
-                pivot,
-            } => {
-                body_dep(&mut deps, *body, *pivot);
-                if *body < raw.bodies.len() && *parent < raw.bodies.len() && body != parent {
-                    deps[body_node(*body)].push(body_node(*parent));
-                }
+        let body = j.kind.target();
+        for p in j.kind.points() {
+            body_dep(&mut deps, body, p);
+        }
+        for parent in j.kind.bodies() {
+            if body < raw.bodies.len() && parent < raw.bodies.len() && body != parent {
+                deps[body_node(body)].push(body_node(parent));
             }
         }
     }

@@ -119,8 +119,7 @@ pub(crate) fn parse_toml(file: FileId, text: &str) -> Result<Table, Diagnostic> 
             };
             Err(Diagnostic {
                 span,
-                message: msg,
-                help: None,
+                ..Diagnostic::unlocated(msg)
             })
         }
     }

@@ -4,7 +4,8 @@
 use crate::ast::*;
 use crate::diag::Ctxt;
 use crate::eval::eval;
-use crate::items::RawSpec;
+use crate::items::{RawJoint, RawSpec};
+use crate::joints::{FieldRole, JointType};
 use crate::limits::{exceeded, MAX_COORDINATES};
 
 /// Runs every check, recording all failures.
@@ -37,12 +38,12 @@ fn check_coordinate_count(cx: &mut Ctxt, spec: &Spec) {
     let hinges = spec
         .joints
         .iter()
-        .filter(|j| matches!(j.kind, JointKind::Hinge { .. }))
+        .filter(|j| j.kind.ty().schema().coordinate.is_some())
         .map(|j| (1, j.span));
     let internal = spec
         .elements
         .iter()
-        .filter(|e| crate::laws::law(&e.law).is_some_and(|l| l.internal))
+        .filter(|e| e.law.schema().internal)
         .map(|e| (1, e.span));
     let mut total = 0;
     for (n, span) in dofs.chain(hinges).chain(internal) {
@@ -127,10 +128,7 @@ fn check_bodies(cx: &mut Ctxt, raw: &RawSpec, spec: &Spec, values: &[f64]) {
 fn check_joints(cx: &mut Ctxt, raw: &RawSpec, spec: &Spec, values: &[f64]) {
     let mut positioned: Vec<Option<usize>> = vec![None; spec.bodies.len()];
     for (ji, j) in spec.joints.iter().enumerate() {
-        let target = match &j.kind {
-            JointKind::Pin { child, .. } => *child,
-            JointKind::Beam { body, .. } | JointKind::Hinge { body, .. } => *body,
-        };
+        let target = j.kind.target();
         let body = &spec.bodies[target];
         if let Some(first) = positioned[target] {
             cx.error_help(
@@ -148,81 +146,7 @@ fn check_joints(cx: &mut Ctxt, raw: &RawSpec, spec: &Spec, values: &[f64]) {
         } else {
             positioned[target] = Some(ji);
         }
-        match &j.kind {
-            JointKind::Pin { parent, child, .. } => {
-                if body.dofs.contains(&Pose::Z) {
-                    cx.error_help(
-                        dof_span(raw, *child, Pose::Z).unwrap_or(j.span),
-                        format!("body `{}` is the child of pin joint `{}`, so its heave is not a coordinate", body.name, j.name),
-                        Some("remove \"z\" from its dofs".into()),
-                    );
-                }
-                if on_body(spec, *parent) == Some(*child) {
-                    cx.error(
-                        j.span,
-                        format!(
-                            "pin joint `{}`: parent point `{}` is on the child body `{}`",
-                            j.name, spec.points[*parent].name, body.name
-                        ),
-                    );
-                }
-            }
-            JointKind::Beam {
-                front,
-                rear,
-                length,
-                ..
-            } => {
-                require_no_dofs(cx, raw, spec, target, j, "beam");
-                if front == rear {
-                    cx.error(
-                        j.span,
-                        format!("beam joint `{}` has the same point at both ends", j.name),
-                    );
-                }
-                for end in [front, rear] {
-                    if on_body(spec, *end) == Some(target) {
-                        cx.error(
-                            j.span,
-                            format!(
-                                "beam joint `{}`: end `{}` is on the beam body `{}` itself",
-                                j.name, spec.points[*end].name, body.name
-                            ),
-                        );
-                    }
-                }
-                positive(
-                    cx,
-                    length,
-                    values,
-                    &format!("length of beam joint `{}`", j.name),
-                    "m",
-                );
-            }
-            JointKind::Hinge { parent, pivot, .. } => {
-                require_no_dofs(cx, raw, spec, target, j, "hinge");
-                if *parent == target {
-                    cx.error(
-                        j.span,
-                        format!(
-                            "hinge joint `{}` makes body `{}` its own parent",
-                            j.name, body.name
-                        ),
-                    );
-                } else if let Some(on) = on_body(spec, *pivot).filter(|b| b != parent) {
-                    cx.error(
-                        j.span,
-                        format!(
-                            "hinge joint `{}`: pivot `{}` is on body `{}`, not on the parent `{}`",
-                            j.name,
-                            spec.points[*pivot].name,
-                            spec.bodies[on].name,
-                            spec.bodies[*parent].name
-                        ),
-                    );
-                }
-            }
-        }
+        check_joint_fields(cx, raw, spec, values, j, &raw.joints[ji]);
     }
     for (bi, b) in spec.bodies.iter().enumerate() {
         if b.dofs.is_empty() && positioned[bi].is_none() {
@@ -232,31 +156,156 @@ fn check_joints(cx: &mut Ctxt, raw: &RawSpec, spec: &Spec, values: &[f64]) {
                     "body `{}` has no coordinates and no joint positions it",
                     b.name
                 ),
-                Some("give it dofs, or connect it with a pin, beam or hinge joint".into()),
+                Some(format!(
+                    "give it dofs, or connect it with a {} joint",
+                    JointType::ALL
+                        .iter()
+                        .map(|k| k.name())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )),
             );
         }
     }
 }
 
-fn require_no_dofs(cx: &mut Ctxt, raw: &RawSpec, spec: &Spec, body: usize, j: &Joint, kind: &str) {
-    if let Some((_, span)) = raw.bodies[body].dofs.first() {
-        cx.error_help(
-            *span,
-            format!(
-                "body `{}` is positioned by {kind} joint `{}`, so it has no coordinates of its own",
-                spec.bodies[body].name, j.name
-            ),
-            Some("use `dofs = []`".into()),
-        );
+/// The rules of a joint's schema: the poses it sets are not the target's dofs, its points
+/// are not on the target (and on the body their schema names), no point is given twice, no
+/// other body is the target, lengths are positive.
+fn check_joint_fields(
+    cx: &mut Ctxt,
+    raw: &RawSpec,
+    spec: &Spec,
+    values: &[f64],
+    j: &Joint,
+    rj: &RawJoint,
+) {
+    let schema = j.kind.ty().schema();
+    let kind = schema.name;
+    let target = j.kind.target();
+    let body = &spec.bodies[target];
+    let taken: Vec<(Pose, Span)> = raw.bodies[target]
+        .dofs
+        .iter()
+        .filter(|(p, _)| schema.sets.contains(p))
+        .copied()
+        .collect();
+    if let Some((_, span)) = taken.first() {
+        if schema.sets.len() == 3 {
+            cx.error_help(
+                *span,
+                format!(
+                    "body `{}` is positioned by {kind} joint `{}`, so it has no coordinates of its own",
+                    body.name, j.name
+                ),
+                Some("use `dofs = []`".into()),
+            );
+        } else {
+            let poses: Vec<&str> = taken.iter().map(|(p, _)| pose_name(*p)).collect();
+            cx.error_help(
+                *span,
+                format!(
+                    "body `{}` is positioned by {kind} joint `{}`, which sets its {}: not a coordinate of its own",
+                    body.name,
+                    j.name,
+                    poses.join(" and ")
+                ),
+                Some(format!(
+                    "remove {} from its dofs",
+                    poses
+                        .iter()
+                        .map(|p| format!("\"{p}\""))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )),
+            );
+        }
+    }
+    let mut points: Vec<(&str, usize)> = Vec::new();
+    let mut bodies: Vec<(&str, usize)> = Vec::new();
+    for (f, value) in &rj.fields {
+        match f.role {
+            FieldRole::Point { .. } => {
+                points.extend(spec.point_index(&value.text).map(|p| (f.key, p)))
+            }
+            FieldRole::Body => bodies.extend(spec.body_index(&value.text).map(|b| (f.key, b))),
+            FieldRole::Target | FieldRole::Length | FieldRole::Offset => {}
+        }
+    }
+    for (i, &(key, p)) in points.iter().enumerate() {
+        if let Some((first, _)) = points[..i].iter().find(|(_, q)| *q == p) {
+            cx.error(
+                j.span,
+                format!(
+                    "{kind} joint `{}` has point `{}` as both `{first}` and `{key}`",
+                    j.name, spec.points[p].name
+                ),
+            );
+            continue;
+        }
+        let on = on_body(spec, p);
+        if on == Some(target) {
+            cx.error(
+                j.span,
+                format!(
+                    "{kind} joint `{}`: `{key}` point `{}` is on body `{}`, the body the joint positions",
+                    j.name, spec.points[p].name, body.name
+                ),
+            );
+            continue;
+        }
+        let must = schema
+            .fields
+            .iter()
+            .find(|f| f.key == key)
+            .and_then(|f| match f.role {
+                FieldRole::Point { on } => on,
+                _ => None,
+            });
+        let host = must.and_then(|m| bodies.iter().find(|(k, _)| *k == m));
+        if let (Some(&(hk, h)), Some(on)) = (host, on) {
+            if on != h && h != target {
+                cx.error(
+                    j.span,
+                    format!(
+                        "{kind} joint `{}`: {key} `{}` is on body `{}`, not on the {hk} `{}`",
+                        j.name, spec.points[p].name, spec.bodies[on].name, spec.bodies[h].name
+                    ),
+                );
+            }
+        }
+    }
+    for &(key, b) in &bodies {
+        if b == target {
+            cx.error(
+                j.span,
+                format!(
+                    "{kind} joint `{}` makes body `{}` its own {key}",
+                    j.name, body.name
+                ),
+            );
+        }
+    }
+    for (key, e) in j.kind.exprs() {
+        let role = schema.fields.iter().find(|f| f.key == key).map(|f| f.role);
+        if role == Some(FieldRole::Length) {
+            positive(
+                cx,
+                e,
+                values,
+                &format!("{key} of {kind} joint `{}`", j.name),
+                "m",
+            );
+        }
     }
 }
 
-fn dof_span(raw: &RawSpec, body: usize, pose: Pose) -> Option<Span> {
-    raw.bodies[body]
-        .dofs
-        .iter()
-        .find(|(p, _)| *p == pose)
-        .map(|(_, s)| *s)
+fn pose_name(p: Pose) -> &'static str {
+    match p {
+        Pose::Z => "z",
+        Pose::Pitch => "pitch",
+        Pose::Roll => "roll",
+    }
 }
 
 fn on_body(spec: &Spec, point: usize) -> Option<usize> {
@@ -284,9 +333,16 @@ fn check_finite(cx: &mut Ctxt, spec: &Spec, values: &[f64]) {
         }
     }
     for j in &spec.joints {
-        if let JointKind::Pin { x, y, .. } = &j.kind {
-            check(x, format!("`x` of joint `{}`", j.name));
-            check(y, format!("`y` of joint `{}`", j.name));
+        let schema = j.kind.ty().schema();
+        for (key, e) in j.kind.exprs() {
+            // Lengths are checked positive (which a non-finite value is not) above.
+            if schema
+                .fields
+                .iter()
+                .any(|f| f.key == key && f.role == FieldRole::Offset)
+            {
+                check(e, format!("`{key}` of joint `{}`", j.name));
+            }
         }
     }
     for r in &spec.roads {
@@ -294,7 +350,7 @@ fn check_finite(cx: &mut Ctxt, spec: &Spec, values: &[f64]) {
     }
     for e in &spec.elements {
         for (k, a) in &e.args {
-            check(a, format!("argument `{k}` of element `{}`", e.name));
+            check(a, format!("argument `{}` of element `{}`", k.key(), e.name));
         }
     }
 }

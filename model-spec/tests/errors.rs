@@ -191,8 +191,7 @@ fn unknown_names_point_into_the_string() {
     assert_eq!(r.diagnostics.len(), 2, "{r}");
     let rendered = assert_report(&r, "bad.toml:10:9", "unknown parameter `m2`");
     assert!(
-        rendered
-            .contains("10 | mass = \"m2 + km\"\n   |         ^^\n   = help: did you mean `m`?\n"),
+        rendered.contains("10 | mass = \"m2 + km\"\n   |         ^^\n"),
         "{rendered}"
     );
     assert_report(&r, "bad.toml:10:14", "unknown parameter `km`");
@@ -252,7 +251,7 @@ fn names_allowed_by_context() {
     );
     vdyn_spec::load_str(
         "ok.toml",
-        &out("accel(car.z) + tire.force*tire.deflection + t + p + r"),
+        &out("(accel(car.z)*t^2 + tire.force*tire.deflection/(k*p) + p + r)/p"),
         None,
     )
     .unwrap();
@@ -575,18 +574,18 @@ fn parameter_definitions() {
     let expr_source = with(
         BASE,
         kp,
-        "k = { expr = \"m*400\", unit = \"N/m\", source = \"paper\", note = \"x\" }",
+        "k = { expr = \"2e5\", unit = \"N/m\", source = \"paper\", note = \"x\" }",
     );
     let r = assert_error(
         &expr_source,
-        "bad.toml:7:46",
+        "bad.toml:7:44",
         "parameter `k` is an expression, so its source must be `derived`, not `paper`",
     );
     assert!(r.contains("7 | k = { expr"), "{r}");
     let derived = with(
         BASE,
         kp,
-        "k = { expr = \"m*400\", unit = \"N/m\", source = \"derived\", note = \"x\" }",
+        "k = { expr = \"2e5\", unit = \"N/m\", source = \"derived\", note = \"x\" }",
     );
     vdyn_spec::load_str("ok.toml", &derived, None).unwrap();
 }
@@ -704,15 +703,16 @@ gravity = "g"
 [params]
 g = { value = 9.81, unit = "m/s^2", source = "typical", note = "standard gravity" }
 m = { value = 250, unit = "kg", source = "paper", note = "Table 1" }
+J = { value = 100, unit = "kg*m^2", source = "paper", note = "Table 1" }
 [[body]]
 name = "a"
 mass = "m"
-pitch_inertia = "m"
+pitch_inertia = "J"
 dofs = ["z", "pitch"]
 [[body]]
 name = "b"
 mass = "m"
-pitch_inertia = "m"
+pitch_inertia = "J"
 dofs = ["pitch"]
 [[point]]
 name = "pa"
@@ -734,44 +734,44 @@ fn joint_rules() {
     vdyn_spec::load_str("ok.toml", JOINTS, None).unwrap();
     let r = assert_error(
         &with(JOINTS, "dofs = [\"pitch\"]", "dofs = [\"pitch\", \"z\"]"),
-        "bad.toml:16:18",
-        "body `b` is the child of pin joint `pin`, so its heave is not a coordinate",
+        "bad.toml:17:18",
+        "body `b` is positioned by pin joint `pin`, which sets its z: not a coordinate of its own",
     );
     assert!(r.contains("remove \"z\" from its dofs"), "{r}");
     assert_error(
         &with(JOINTS, "parent = \"pa\"", "parent = \"pb\""),
-        "bad.toml:25:1",
-        "pin joint `pin`: parent point `pb` is on the child body `b`",
+        "bad.toml:26:1",
+        "pin joint `pin`: `parent` point `pb` is on body `b`, the body the joint positions",
     );
     let twice = format!(
         "{JOINTS}[[joint]]\nname = \"pin2\"\nkind = \"pin\"\nparent = \"pa\"\nchild = \"b\"\n"
     );
     assert_error(
         &twice,
-        "bad.toml:30:1",
+        "bad.toml:31:1",
         "body `b` is positioned by two joints, `pin` and `pin2`",
     );
     let beam = format!("{JOINTS}[[body]]\nname = \"c\"\nmass = \"m\"\ndofs = [\"z\"]\n[[joint]]\nname = \"bm\"\nkind = \"beam\"\nbody = \"c\"\nfront = \"pa\"\nrear = \"pa\"\nlength = \"-1\"\n");
     let r = report(&beam);
     assert_report(
         &r,
-        "bad.toml:33:9",
+        "bad.toml:34:9",
         "body `c` is positioned by beam joint `bm`, so it has no coordinates of its own",
     );
     assert_report(
         &r,
-        "bad.toml:34:1",
-        "beam joint `bm` has the same point at both ends",
+        "bad.toml:35:1",
+        "beam joint `bm` has point `pa` as both `front` and `rear`",
     );
     assert_report(
         &r,
-        "bad.toml:40:10",
+        "bad.toml:41:10",
         "length of beam joint `bm` must be positive, got -1 m",
     );
     let hinge = format!("{JOINTS}[[body]]\nname = \"c\"\nmass = \"m\"\ndofs = []\n[[joint]]\nname = \"h\"\nkind = \"hinge\"\nbody = \"c\"\nparent = \"a\"\npivot = \"pb\"\n");
     assert_error(
         &hinge,
-        "bad.toml:34:1",
+        "bad.toml:35:1",
         "hinge joint `h`: pivot `pb` is on body `b`, not on the parent `a`",
     );
     let hinge_ok = with(&hinge, "pivot = \"pb\"", "pivot = \"pa\"");
@@ -780,7 +780,7 @@ fn joint_rules() {
     let spec = vdyn_spec::load_str("ok.toml", &hinge_ok, None).unwrap();
     assert!(matches!(
         spec.outputs[0].expr.node,
-        vdyn_spec::ExprNode::Ref(vdyn_spec::Ref::HingeAngle(1))
+        vdyn_spec::ExprNode::Ref(vdyn_spec::Ref::JointCoord(1))
     ));
 }
 
@@ -788,7 +788,7 @@ fn joint_rules() {
 fn joint_fields_depend_on_kind() {
     let r = assert_error(
         &with(JOINTS, "child = \"b\"", "child = \"b\"\nfront = \"pa\""),
-        "bad.toml:30:1",
+        "bad.toml:31:1",
         "unknown field `front` in a pin joint",
     );
     assert!(
@@ -797,13 +797,19 @@ fn joint_fields_depend_on_kind() {
     );
     let r = assert_error(
         &with(JOINTS, "kind = \"pin\"", "kind = \"pinn\""),
-        "bad.toml:27:8",
+        "bad.toml:28:8",
         "unknown joint kind `pinn`",
     );
-    assert!(r.contains("pin, beam and hinge"), "{r}");
+    assert!(r.contains("did you mean `pin`?"), "{r}");
+    let r = assert_error(
+        &with(JOINTS, "kind = \"pin\"", "kind = \"axle\""),
+        "bad.toml:28:8",
+        "unknown joint kind `axle`",
+    );
+    assert!(r.contains("the joint kinds are pin, beam, hinge"), "{r}");
     assert_error(
         &with(JOINTS, "child = \"b\"\n", ""),
-        "bad.toml:25:1",
+        "bad.toml:26:1",
         "missing field `child` in joint `pin`",
     );
 }
@@ -815,7 +821,7 @@ fn point_cycles() {
     );
     assert_error(
         &text,
-        "bad.toml:31:8",
+        "bad.toml:32:8",
         "point `u` depends on itself: u -> v -> u",
     );
     // Through a joint: the pin's parent point defined from a point on the child body.
@@ -826,7 +832,7 @@ fn point_cycles() {
     );
     assert_error(
         &text,
-        "bad.toml:18:8",
+        "bad.toml:19:8",
         "point `pa` depends on itself: pa -> pb -> body b -> pa",
     );
 }
@@ -1195,6 +1201,6 @@ fn varying_exponents_are_refused_where_they_are_differentiated() {
         "the exponent `car.z` varies in time, and a varying exponent cannot be differentiated",
     );
     // Outside rate() an output may use one; constant exponents are fine everywhere.
-    let ok = "[[output]]\nname = \"o\"\nexpr = \"2 ^ car.z + rate(car.z ^ (k/k))\"\nunit = \"\"\n";
+    let ok = "[[output]]\nname = \"o\"\nexpr = \"2 ^ car.pitch + rate(car.pitch ^ (k/k))*t\"\nunit = \"\"\n";
     vdyn_spec::load_str("ok.toml", &format!("{BASE}{ok}"), None).unwrap_or_else(|r| panic!("{r}"));
 }

@@ -19,7 +19,7 @@ fn multi_body_round_trip() {
     assert_eq!(s.roads.len(), 6);
     assert_eq!(s.elements.len(), 15);
     assert_eq!(s.outputs.len(), 6);
-    assert_eq!(s.params.len(), 38);
+    assert_eq!(s.params.len(), 39);
     assert_eq!(s.params[s.gravity].name, "g");
     assert_eq!(s.sources.files.len(), 1);
     assert_eq!(s.sources.files[0].display, "tests/data/semitrailer.toml");
@@ -55,7 +55,7 @@ fn template_expansion_order_and_text() {
     assert!(plus
         .node
         .refs()
-        .contains(&Ref::HingeAngle(s.joint_index("eq45_R").unwrap())));
+        .contains(&Ref::JointCoord(s.joint_index("eq45_R").unwrap())));
     // Every instance keeps the span of the template's string.
     let q = &s.points[s.point_index("frame_4L").unwrap()];
     let PointDef::OnBody { y: y4, .. } = &q.def else {
@@ -64,7 +64,7 @@ fn template_expansion_order_and_text() {
     assert_eq!(y4.span, y.span);
     assert_eq!(
         s.sources.location(y.span),
-        "tests/data/semitrailer.toml:115:5"
+        "tests/data/semitrailer.toml:116:5"
     );
 }
 
@@ -72,14 +72,14 @@ fn template_expansion_order_and_text() {
 fn references_resolve_to_indices() {
     let s = semitrailer();
     let spring = &s.elements[s.element_index("spring_4L").unwrap()];
-    assert_eq!(spring.law, "spring");
+    assert_eq!(spring.law, vdyn_spec::Law::Spring);
     assert!(
         matches!(spring.ends[0].node, ExprNode::Ref(Ref::Point(i)) if i == s.point_index("axle_4L").unwrap())
     );
     assert!(
         matches!(spring.ends[1].node, ExprNode::Ref(Ref::Point(i)) if i == s.point_index("frame_4L").unwrap())
     );
-    let keys: Vec<&str> = spring.args.iter().map(|(k, _)| k.as_str()).collect();
+    let keys: Vec<&str> = spring.args.iter().map(|(k, _)| k.key()).collect();
     assert_eq!(keys, ["k", "stop_compression", "stop_rebound", "k_stop"]);
     assert!(
         matches!(spring.args[0].1.node, ExprNode::Ref(Ref::Param(i)) if i == s.param_index("C4").unwrap())
@@ -119,8 +119,15 @@ fn references_resolve_to_indices() {
     let out = &s.outputs[s.output_index("air_w").unwrap()];
     let air = s.element_index("air_1L").unwrap();
     assert!(out.expr.node.uses_derivatives());
+    let refs: Vec<Ref> = out
+        .expr
+        .node
+        .refs()
+        .into_iter()
+        .filter(|r| !matches!(r, Ref::Param(_)))
+        .collect();
     assert_eq!(
-        out.expr.node.refs(),
+        refs,
         [
             Ref::Element(air, ElementQty::Internal),
             Ref::Pose(s.body_index("tractor").unwrap(), Pose::Pitch),
@@ -184,22 +191,22 @@ fn spans_locate_items() {
     let b = &s.bodies[s.body_index("trailer").unwrap()];
     assert_eq!(
         s.sources.location(b.span),
-        "tests/data/semitrailer.toml:58:1"
+        "tests/data/semitrailer.toml:59:1"
     );
     assert_eq!(
         s.sources.location(b.mass.span),
-        "tests/data/semitrailer.toml:60:8"
+        "tests/data/semitrailer.toml:61:8"
     );
     let e = &s.elements[s.element_index("air_1L").unwrap()];
     assert_eq!(
         s.sources.location(e.law_span),
-        "tests/data/semitrailer.toml:196:7"
+        "tests/data/semitrailer.toml:197:7"
     );
     // The generator reports through the same machinery.
     let d = Diagnostic::error(b.mass.span, "mass too large").with_help("check units");
     let r = Report::from_diagnostic(s.sources.clone(), d);
     assert_eq!(
         r.to_string(),
-        "error: mass too large\n  --> tests/data/semitrailer.toml:60:8\n   |\n60 | mass = \"m2\"\n   |        ^^^^\n   = help: check units\n"
+        "error: mass too large\n  --> tests/data/semitrailer.toml:61:8\n   |\n61 | mass = \"m2\"\n   |        ^^^^\n   = help: check units\n"
     );
 }

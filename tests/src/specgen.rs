@@ -124,6 +124,8 @@ fn entry(section: &str, fields: &[(&str, String)]) -> Entry {
 pub struct Names {
     /// Parameters.
     pub params: Vec<String>,
+    /// Each parameter's unit (as [`Names::params`]).
+    pub param_units: Vec<String>,
     /// Bodies.
     pub bodies: Vec<String>,
     /// Points.
@@ -144,11 +146,12 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
     if rng.gen_bool(0.3) {
         d.model.push(("doc".into(), q("A generated vehicle.")));
     }
-    let p = |d: &mut Doc, n: &mut Names, name: &str, v: String| {
-        d.params.push((name.into(), v));
+    let p = |d: &mut Doc, n: &mut Names, name: &str, v: (String, &str)| {
+        d.params.push((name.into(), v.0));
         n.params.push(name.into());
+        n.param_units.push(v.1.into());
     };
-    p(&mut d, &mut n, "g", param(9.81, "m/s^2"));
+    p(&mut d, &mut n, "g", (param(9.81, "m/s^2"), "m/s^2"));
     let wheels = rng.gen_range(1..=4usize);
     let pitch = wheels >= 2 && rng.gen_bool(0.5);
     let roll = wheels >= 3 && rng.gen_bool(0.4);
@@ -156,7 +159,7 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
         &mut d,
         &mut n,
         "m_body",
-        param(rng.gen_range(300.0..5000.0f64).round(), "kg"),
+        (param(rng.gen_range(300.0..5000.0f64).round(), "kg"), "kg"),
     );
     let mut dofs = vec![q("z")];
     let mut body = vec![("name", q("body")), ("mass", q("m_body"))];
@@ -165,7 +168,10 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
             &mut d,
             &mut n,
             "j_pitch",
-            param(rng.gen_range(500.0..20000.0f64).round(), "kg*m^2"),
+            (
+                param(rng.gen_range(500.0..20000.0f64).round(), "kg*m^2"),
+                "kg*m^2",
+            ),
         );
         body.push(("pitch_inertia", q("j_pitch")));
         dofs.push(q("pitch"));
@@ -175,7 +181,10 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
             &mut d,
             &mut n,
             "j_roll",
-            param(rng.gen_range(200.0..5000.0f64).round(), "kg*m^2"),
+            (
+                param(rng.gen_range(200.0..5000.0f64).round(), "kg*m^2"),
+                "kg*m^2",
+            ),
         );
         body.push(("roll_inertia", q("j_roll")));
         dofs.push(q("roll"));
@@ -187,28 +196,28 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
         &mut d,
         &mut n,
         "k_s",
-        param(rng.gen_range(2e4..4e5f64).round(), "N/m"),
+        (param(rng.gen_range(2e4..4e5f64).round(), "N/m"), "N/m"),
     );
     p(
         &mut d,
         &mut n,
         "c_s",
-        param(rng.gen_range(1e3..2e4f64).round(), "N*s/m"),
+        (param(rng.gen_range(1e3..2e4f64).round(), "N*s/m"), "N*s/m"),
     );
     p(
         &mut d,
         &mut n,
         "k_t",
-        param(rng.gen_range(2e5..2e6f64).round(), "N/m"),
+        (param(rng.gen_range(2e5..2e6f64).round(), "N/m"), "N/m"),
     );
     if rng.gen_bool(0.5) {
-        p(&mut d, &mut n, "k_t2", derived("2*k_t", "N/m"));
+        p(&mut d, &mut n, "k_t2", (derived("2*k_t", "N/m"), "N/m"));
     }
     p(
         &mut d,
         &mut n,
         "m_wheel",
-        param(rng.gen_range(30.0..600.0f64).round(), "kg"),
+        (param(rng.gen_range(30.0..600.0f64).round(), "kg"), "kg"),
     );
     let xs = [-1.4, 1.6, -1.4, 1.6];
     let ys = [0.8, 0.8, -0.8, -0.8];
@@ -380,23 +389,27 @@ pub fn vehicle(rng: &mut impl Rng) -> (Doc, Names) {
         n.hinges.push("rocker_joint".into());
     }
     if rng.gen_bool(0.3) {
+        p(&mut d, &mut n, "l_ref", (param(1.0, "m"), "m"));
         d.entries.push(entry(
             "point",
             &[
                 ("name", q("seat")),
-                ("z", q("0.5*(frame_0 + hub_0) + 0.1*sin(body.z)")),
+                (
+                    "z",
+                    q("0.5*(frame_0 + hub_0) + 0.1*l_ref*sin(body.z/l_ref)"),
+                ),
             ],
         ));
         n.points.push("seat".into());
     }
     for k in 0..rng.gen_range(0..4) {
-        let e = output_expr(rng, &n);
+        let (e, unit) = output_expr(rng, &n);
         d.entries.push(entry(
             "output",
             &[
                 ("name", q(&format!("out_{k}"))),
                 ("expr", q(&e)),
-                ("unit", q("1")),
+                ("unit", q(&unit)),
             ],
         ));
     }
@@ -546,6 +559,8 @@ fn trailer(rng: &mut impl Rng, d: &mut Doc, n: &mut Names) {
     ));
     n.params
         .extend(["m_trailer".to_string(), "j_trailer".to_string()]);
+    n.param_units
+        .extend(["kg".to_string(), "kg*m^2".to_string()]);
     n.bodies
         .extend(["trailer".to_string(), "t_axle".to_string()]);
     n.points.extend([
@@ -559,25 +574,43 @@ fn trailer(rng: &mut impl Rng, d: &mut Doc, n: &mut Names) {
 }
 
 /// A valid output expression over the vehicle's names.
-fn output_expr(rng: &mut impl Rng, n: &Names) -> String {
-    let base = match rng.gen_range(0..5) {
-        0 => n.points.choose(rng).cloned().unwrap_or_else(|| "t".into()),
-        1 => format!("{}.z", n.bodies.choose(rng).map_or("body", String::as_str)),
-        2 => format!(
-            "{}.force",
-            n.elements.choose(rng).map_or("x", String::as_str)
+fn output_expr(rng: &mut impl Rng, n: &Names) -> (String, String) {
+    let (base, unit) = match rng.gen_range(0..5) {
+        0 => match n.points.choose(rng) {
+            Some(p) => (p.clone(), "m".to_string()),
+            None => ("t".into(), "s".into()),
+        },
+        1 => (
+            format!("{}.z", n.bodies.choose(rng).map_or("body", String::as_str)),
+            "m".into(),
         ),
-        3 => format!(
-            "{}.deflection",
-            n.elements.choose(rng).map_or("x", String::as_str)
+        // Every generated element acts between heights: its force is in N.
+        2 => (
+            format!(
+                "{}.force",
+                n.elements.choose(rng).map_or("x", String::as_str)
+            ),
+            "N".into(),
         ),
-        _ => format!("{} * t", n.params.choose(rng).map_or("g", String::as_str)),
+        3 => (
+            format!(
+                "{}.deflection",
+                n.elements.choose(rng).map_or("x", String::as_str)
+            ),
+            "m".into(),
+        ),
+        _ => {
+            let i = rng.gen_range(0..n.params.len().max(1));
+            let name = n.params.get(i).map_or("g", String::as_str);
+            let unit = n.param_units.get(i).map_or("m/s^2", String::as_str);
+            (format!("{name} * t"), format!("({unit})*s"))
+        }
     };
     match rng.gen_range(0..4) {
-        0 => format!("rate({base})"),
-        1 => format!("accel({base})"),
-        2 => format!("rate(rate({base}))"),
-        _ => base,
+        0 => (format!("rate({base})"), format!("({unit})/s")),
+        1 => (format!("accel({base})"), format!("({unit})/s^2")),
+        2 => (format!("rate(rate({base}))"), format!("({unit})/s^2")),
+        _ => (base, unit),
     }
 }
 
@@ -715,11 +748,13 @@ pub enum Mutation {
     Joint,
     /// Extreme parameter values that defeat the statics.
     Extreme,
+    /// A unit of the wrong dimension, not SI, or not a unit at all.
+    Unit,
 }
 
 impl Mutation {
     /// Every mutation.
-    pub const ALL: [Mutation; 19] = [
+    pub const ALL: [Mutation; 20] = [
         Mutation::Expression,
         Mutation::DeleteField,
         Mutation::UnknownField,
@@ -739,6 +774,7 @@ impl Mutation {
         Mutation::BadName,
         Mutation::Joint,
         Mutation::Extreme,
+        Mutation::Unit,
     ];
 }
 
@@ -950,20 +986,26 @@ fn mutate(
             }
             let i = rng.gen_range(0..doc.params.len());
             let name = doc.params[i].0.clone();
+            let unit = names
+                .params
+                .iter()
+                .position(|p| *p == name)
+                .and_then(|k| names.param_units.get(k))
+                .map_or("1", String::as_str);
             let v = match rng.gen_range(0..9) {
-                0 => param(0.0, "x"),
-                1 => param(-1.0, "x"),
-                2 => param(1e308, "x"),
-                3 => param(1e-308, "x"),
-                4 => derived(&name, "x"),
+                0 => param(0.0, unit),
+                1 => param(-1.0, unit),
+                2 => param(1e308, unit),
+                3 => param(1e-308, unit),
+                4 => derived(&name, unit),
                 5 => derived(
                     &format!(
                         "{} / 0",
                         names.params.choose(rng).map_or("g", String::as_str)
                     ),
-                    "x",
+                    unit,
                 ),
-                6 => derived(&expr(rng, names, 3), "x"),
+                6 => derived(&expr(rng, names, 3), unit),
                 7 => "{ value = nan, unit = \"\", source = \"assumed\", note = \"n\" }".into(),
                 _ => "{ value = 1, expr = \"2\", unit = \"\", note = \"\" }".into(),
             };
@@ -1283,18 +1325,59 @@ fn mutate(
             "bad joint".into()
         }
         Mutation::Extreme => {
-            let name = ["k_s", "k_t", "m_body", "m_wheel", "c_s"]
-                .choose(rng)
-                .copied()
-                .unwrap_or("k_s");
+            let (name, unit) = [
+                ("k_s", "N/m"),
+                ("k_t", "N/m"),
+                ("m_body", "kg"),
+                ("m_wheel", "kg"),
+                ("c_s", "N*s/m"),
+            ]
+            .choose(rng)
+            .copied()
+            .unwrap_or(("k_s", "N/m"));
             let v = [1e308, 1e300, 1e200, 1e-300, 1e30, 5e-324]
                 .choose(rng)
                 .copied()
                 .unwrap_or(1e308);
             if let Some(p) = doc.params.iter_mut().find(|(k, _)| k == name) {
-                p.1 = param(v, "x");
+                p.1 = param(v, unit);
             }
             format!("{name} = {v:e}")
+        }
+        Mutation::Unit => {
+            let unit = [
+                "kg",
+                "N/m",
+                "m",
+                "s",
+                "t",
+                "km/h",
+                "mm",
+                "N*(s/m)^g",
+                "N*(s/m)^m_body",
+                "Nm",
+                "kg*m^",
+                "m^(a*b)",
+                "((m",
+                "1/s",
+                "",
+            ]
+            .choose(rng)
+            .copied()
+            .unwrap_or("kg");
+            if rng.gen_bool(0.7) && !doc.params.is_empty() {
+                let i = rng.gen_range(0..doc.params.len());
+                let v = rng.gen_range(0.5..5000.0f64).round();
+                doc.params[i].1 = param(v, unit);
+                format!("param {} in {unit:?}", doc.params[i].0)
+            } else if let Some(o) = doc.entries.iter_mut().find(|e| e.section == "output") {
+                if let Some(f) = o.fields.iter_mut().find(|(k, _)| k == "unit") {
+                    f.1 = q(unit);
+                }
+                format!("an output in {unit:?}")
+            } else {
+                "nothing".into()
+            }
         }
     }
 }

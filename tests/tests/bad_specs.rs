@@ -210,7 +210,7 @@ fn a_sixty_thousand_term_sum() {
 fn rate_of_a_rate_is_the_acceleration() {
     // `rate()` of an expression with velocities used to drop their rates: rate(rate(x)) was 0.
     let base = std::fs::read_to_string("tests/ui/specs/base.toml").unwrap();
-    let outputs = "\n[[output]]\nname = \"a1\"\nexpr = \"accel(top - hub)\"\nunit = \"\"\n\n[[output]]\nname = \"a2\"\nexpr = \"rate(rate(top - hub))\"\nunit = \"\"\n\n[[output]]\nname = \"a3\"\nexpr = \"rate(spring.deflection)\"\nunit = \"\"\n\n[[output]]\nname = \"a4\"\nexpr = \"-rate(top) + rate(hub)\"\nunit = \"\"\n";
+    let outputs = "\n[[output]]\nname = \"a1\"\nexpr = \"accel(top - hub)\"\nunit = \"m/s^2\"\n\n[[output]]\nname = \"a2\"\nexpr = \"rate(rate(top - hub))\"\nunit = \"m/s^2\"\n\n[[output]]\nname = \"a3\"\nexpr = \"rate(spring.deflection)\"\nunit = \"m/s\"\n\n[[output]]\nname = \"a4\"\nexpr = \"-rate(top) + rate(hub)\"\nunit = \"m/s\"\n";
     let spec = vdyn_spec::load_str("rates.toml", &format!("{base}{outputs}"), None)
         .unwrap_or_else(|r| panic!("{r}"));
     let sys = vdyn_codegen::assemble::assemble(&spec).unwrap_or_else(|_| panic!("assembles"));

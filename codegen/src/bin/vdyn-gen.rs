@@ -85,14 +85,28 @@ fn main() -> ExitCode {
     }
 }
 
+/// The kernel description, its warnings on standard error (warnings never fail).
+fn describe(spec: &std::path::Path) -> Result<vdyn_codegen::kernel::KernelDesc, ExportError> {
+    let d = vdyn_codegen::describe_file_with_warnings(spec).map_err(ExportError::Spec)?;
+    eprint!("{}", d.warnings);
+    Ok(d.desc)
+}
+
+/// The generated module, its warnings on standard error.
+fn generate(spec: &std::path::Path) -> Result<vdyn_codegen::Generated, ExportError> {
+    let g = vdyn_codegen::generate_file(spec).map_err(ExportError::Spec)?;
+    eprint!("{}", g.warnings);
+    Ok(g)
+}
+
 fn run(spec: &std::path::Path, mode: Mode, out: Option<PathBuf>) -> Result<(), ExportError> {
     match mode {
         Mode::Ir => {
-            let d = export::describe(spec)?;
+            let d = describe(spec)?;
             print!("{}", vdyn_codegen::kernel::dump::dump(&d));
         }
         Mode::Stats => {
-            let g = vdyn_codegen::generate_file(spec).map_err(ExportError::Spec)?;
+            let g = generate(spec)?;
             let s = &g.stats;
             println!(
                 "model {}: {} coordinates, {} states",
@@ -108,7 +122,7 @@ fn run(spec: &std::path::Path, mode: Mode, out: Option<PathBuf>) -> Result<(), E
             );
         }
         Mode::Rust => {
-            let g = vdyn_codegen::generate_file(spec).map_err(ExportError::Spec)?;
+            let g = generate(spec)?;
             match out {
                 Some(path) => export::atomic::write(&path, g.pretty().as_bytes())
                     .map_err(|e| ExportError::io(&path, e))?,
@@ -116,14 +130,14 @@ fn run(spec: &std::path::Path, mode: Mode, out: Option<PathBuf>) -> Result<(), E
             }
         }
         Mode::C => {
-            let d = export::describe(spec)?;
+            let d = describe(spec)?;
             let dir = out.unwrap_or_else(|| PathBuf::from("."));
             for p in export::write_c(&d, &dir)? {
                 eprintln!("wrote {}", p.display());
             }
         }
         Mode::Fmu => {
-            let d = export::describe(spec)?;
+            let d = describe(spec)?;
             let path = out.unwrap_or_else(|| PathBuf::from(format!("{}.fmu", d.layout.name)));
             let built = fmu::write(&d, &path, &fmu::Options::from_env())?;
             eprintln!("wrote {} ({} bytes)", path.display(), built.bytes);

@@ -11,15 +11,17 @@
 //! small flow speeds, where the latter vanishes with its slope.
 
 use super::{LawInput, LawOutput, Mode};
+use vdyn_spec::laws::air_spring::{BETA, C_EZ, C_LAM, C_VZ, K_ZB, MASS, PRELOAD};
+
 use crate::ir::{Graph, Unary};
 
 pub(super) fn build(g: &mut Graph, i: &LawInput, mode: Mode) -> LawOutput {
     let (w, w_rate) = i
         .internal
         .expect("the air_spring schema declares an internal coordinate");
-    let preload = i.arg("preload");
-    let c_ez = i.arg("c_ez");
-    let c_vz = i.arg("c_vz");
+    let preload = i.arg(PRELOAD);
+    let c_ez = i.arg(C_EZ);
+    let c_vz = i.arg(C_VZ);
     let main = g.mul(c_ez, i.delta);
     let main = g.add(preload, main);
     let branch_gap = g.sub(i.delta, w);
@@ -29,11 +31,11 @@ pub(super) fn build(g: &mut Graph, i: &LawInput, mode: Mode) -> LawOutput {
         Mode::Static => g.constant(0.0),
         Mode::Dynamic => {
             let speed = g.unary(Unary::Abs, w_rate);
-            let mag = g.powf(speed, i.arg("beta"));
+            let mag = g.powf(speed, i.arg(BETA));
             let dir = g.unary(Unary::Sign, w_rate);
             let shaped = g.mul(mag, dir);
-            let turbulent = g.mul(i.arg("k_zb"), shaped);
-            match i.opt("c_lam") {
+            let turbulent = g.mul(i.arg(K_ZB), shaped);
+            match i.opt(C_LAM) {
                 Some(c) => {
                     let laminar = g.mul(c, w_rate);
                     g.add(turbulent, laminar)
@@ -54,7 +56,7 @@ pub(super) fn build(g: &mut Graph, i: &LawInput, mode: Mode) -> LawOutput {
     LawOutput {
         force,
         work: vec![(i.delta, main), (branch_gap, branch), (w, orifice)],
-        internal_inertia: Some(i.arg("mass")),
+        internal_inertia: Some(i.arg(MASS)),
         potential,
     }
 }

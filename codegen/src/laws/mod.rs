@@ -11,7 +11,8 @@ mod damper;
 mod spring;
 mod tire;
 
-use std::collections::HashMap;
+use vdyn_spec::laws::Arg;
+use vdyn_spec::Law;
 
 use crate::ir::{Graph, Id};
 
@@ -29,8 +30,8 @@ pub enum Mode {
 
 /// What a law is given.
 pub struct LawInput<'a> {
-    /// Law arguments by key (parameter-only expressions).
-    pub args: &'a HashMap<String, Id>,
+    /// Law arguments by [`Arg::index`] (parameter-only expressions), `None` when not given.
+    pub args: &'a [Option<Id>],
     /// Deflection `δ` (m), compression positive.
     pub delta: Id,
     /// Its time rate.
@@ -55,29 +56,33 @@ pub struct LawOutput {
 }
 
 impl LawInput<'_> {
-    /// The argument `key`; the spec validated its presence against the law's schema.
-    fn arg(&self, key: &str) -> Id {
-        self.args[key]
+    /// A required argument (the spec checked it is given).
+    fn arg(&self, a: Arg) -> Id {
+        self.opt(a)
+            .unwrap_or_else(|| unreachable!("argument `{}` is required by its schema", a.key()))
     }
 
-    fn opt(&self, key: &str) -> Option<Id> {
-        self.args.get(key).copied()
+    /// An optional argument.
+    fn opt(&self, a: Arg) -> Option<Id> {
+        self.args.get(a.index).copied().flatten()
     }
 }
 
-/// True when the element's law is measured from the static ride position (needs a ride slot).
-pub fn needs_ride(law: &str, args: &HashMap<String, Id>) -> bool {
-    law == "spring" && args.contains_key("stop_compression")
+/// True when the element is measured from the static ride position (its law has stops and
+/// they are given), so it needs a ride slot.
+pub fn needs_ride(law: Law, args: &[Option<Id>]) -> bool {
+    law.schema()
+        .stops
+        .is_some_and(|s| args.get(s.compression.index).copied().flatten().is_some())
 }
 
-/// Build the law named `law` (validated by the spec against `vdyn_spec::laws::LAWS`).
-pub fn build(g: &mut Graph, law: &str, input: &LawInput, mode: Mode) -> LawOutput {
+/// Build the element's law.
+pub fn build(g: &mut Graph, law: Law, input: &LawInput, mode: Mode) -> LawOutput {
     match law {
-        "spring" => spring::build(g, input, mode),
-        "damper" => damper::build(g, input, mode),
-        "tire" => tire::build(g, input, mode),
-        "air_spring" => air_spring::build(g, input, mode),
-        other => unreachable!("law `{other}` passed spec validation but has no implementation"),
+        Law::Spring => spring::build(g, input, mode),
+        Law::Damper => damper::build(g, input, mode),
+        Law::Tire => tire::build(g, input, mode),
+        Law::AirSpring => air_spring::build(g, input, mode),
     }
 }
 

@@ -6,16 +6,18 @@
 //! Both travels are positive distances from the ride position. Branch-free (selects).
 
 use super::{half_k_sq, simple, LawInput, LawOutput, Mode};
+use vdyn_spec::laws::spring::{K, K_STOP, STOP_COMPRESSION, STOP_REBOUND};
+
 use crate::ir::Graph;
 
 pub(super) fn build(g: &mut Graph, i: &LawInput, mode: Mode) -> LawOutput {
-    let k = i.arg("k");
+    let k = i.arg(K);
     let linear = g.mul(k, i.delta);
     let elastic = half_k_sq(g, k, i.delta);
-    let (force, potential) = match (mode, i.ride, i.opt("stop_compression")) {
+    let (force, potential) = match (mode, i.ride, i.opt(STOP_COMPRESSION)) {
         (Mode::Dynamic, Some(ride), Some(travel_c)) => {
-            let travel_r = i.arg("stop_rebound");
-            let k_stop = i.arg("k_stop");
+            let travel_r = i.arg(STOP_REBOUND);
+            let k_stop = i.arg(K_STOP);
             let e = g.sub(i.delta, ride);
             let zero = g.constant(0.0);
             let over_c = g.sub(e, travel_c);

@@ -6,17 +6,19 @@
 //! The static form is the bilateral `k·δ`.
 
 use super::{half_k_sq, simple, LawInput, LawOutput, Mode};
+use vdyn_spec::laws::tire::{C, K};
+
 use crate::ir::Graph;
 
 pub(super) fn build(g: &mut Graph, i: &LawInput, mode: Mode) -> LawOutput {
-    let spring = g.mul(i.arg("k"), i.delta);
+    let spring = g.mul(i.arg(K), i.delta);
     let zero = g.constant(0.0);
     let compression = g.max(i.delta, zero);
-    let potential = half_k_sq(g, i.arg("k"), compression);
+    let potential = half_k_sq(g, i.arg(K), compression);
     let force = match mode {
         Mode::Static => spring,
         Mode::Dynamic => {
-            let push = match i.opt("c") {
+            let push = match i.opt(C) {
                 Some(c) => {
                     let damping = g.mul(c, i.rate);
                     g.add(spring, damping)

@@ -16,12 +16,15 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
+pub mod func;
 pub mod linalg;
 pub mod math;
 mod real;
+pub mod registry;
 pub mod statics;
 
 pub use real::{Lanes, Real};
+pub use registry::{ModelTask, Registry};
 
 /// A fixed-size vector of `f64`: a state, input or output record.
 pub trait Vector:

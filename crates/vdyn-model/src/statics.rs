@@ -2,9 +2,10 @@
 //!
 //! Generated kernels call [`newton`] with their static generalized-force residual and its
 //! analytic Jacobian (both emitted by the generator) to find the equilibrium once, whenever a
-//! parameter set is built or changed.
+//! parameter set is built or changed; the generator's build-time check runs the same
+//! iteration ([`newton_in`]) on its IR, so both stop at the same tolerance.
 
-use crate::linalg::{lu_solve, Singular};
+use crate::linalg::{lu_solve_flat, Singular};
 
 /// Why a static equilibrium could not be found.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,42 +41,82 @@ impl core::fmt::Display for StaticsError {
     }
 }
 
+/// Iterations Newton's method is allowed before [`StaticsError::NoConvergence`].
+pub const MAX_ITERATIONS: usize = 50;
+
+/// The step below which Newton's method has converged, relative to `1 + |q|∞`.
+pub const TOLERANCE: f64 = 1e-14;
+
+/// A square matrix stored row-major that [`newton_in`] can factor in place.
+pub trait Matrix {
+    /// The entries, row-major.
+    fn entries_mut(&mut self) -> &mut [f64];
+}
+
+impl<const N: usize> Matrix for [[f64; N]; N] {
+    fn entries_mut(&mut self) -> &mut [f64] {
+        self.as_flattened_mut()
+    }
+}
+
+impl Matrix for [f64] {
+    fn entries_mut(&mut self) -> &mut [f64] {
+        self
+    }
+}
+
 /// Solve `r(q) = 0` by Newton's method from the given `q`, in place.
 ///
 /// `eval(q, r, jac)` writes the residual and its Jacobian `∂r/∂q`. Iteration stops when the
-/// update is below `1e-14·(1 + |q|∞)`, which for the near-linear statics of a vehicle takes
-/// two to four steps. Returns the number of iterations.
+/// update is below `TOLERANCE·(1 + |q|∞)`, which for the near-linear statics of a vehicle
+/// takes two to four steps. Returns the number of iterations.
 pub fn newton<const N: usize>(
     q: &mut [f64; N],
-    mut eval: impl FnMut(&[f64; N], &mut [f64; N], &mut [[f64; N]; N]),
+    eval: impl FnMut(&[f64; N], &mut [f64; N], &mut [[f64; N]; N]),
 ) -> Result<usize, StaticsError> {
-    const MAX_ITER: usize = 50;
-    let mut r = [0.0; N];
-    let mut jac = [[0.0; N]; N];
-    for iter in 1..=MAX_ITER {
-        eval(q, &mut r, &mut jac);
-        if r.iter().any(|v| !v.is_finite()) {
+    newton_in(q, &mut [0.0; N], &mut [[0.0; N]; N], eval)
+}
+
+/// [`newton`] with the workspace given: the residual `r` and the Jacobian `jac` (`n × n`
+/// for `n = q.len() = r.len()`), so that the same iteration serves fixed-size kernels and
+/// sizes known only at run time (the generator's build-time check). A residual or Jacobian
+/// entry that is not finite ends it with [`StaticsError::NotFinite`] before the solve; `r`
+/// and `jac` then hold the values `eval` wrote.
+pub fn newton_in<Q, J>(
+    q: &mut Q,
+    r: &mut Q,
+    jac: &mut J,
+    mut eval: impl FnMut(&Q, &mut Q, &mut J),
+) -> Result<usize, StaticsError>
+where
+    Q: AsRef<[f64]> + AsMut<[f64]> + ?Sized,
+    J: Matrix + ?Sized,
+{
+    for iter in 1..=MAX_ITERATIONS {
+        eval(q, r, jac);
+        let finite = |v: &f64| v.is_finite();
+        if !(r.as_ref().iter().all(finite) && jac.entries_mut().iter().all(finite)) {
             return Err(StaticsError::NotFinite);
         }
-        lu_solve(&mut jac, &mut r)
+        lu_solve_flat(jac.entries_mut(), r.as_mut())
             .map_err(|Singular { column }| StaticsError::Singular { coordinate: column })?;
         let mut step = 0.0_f64;
         let mut size = 0.0_f64;
-        for i in 0..N {
-            q[i] -= r[i];
-            step = step.max(r[i].abs());
-            size = size.max(q[i].abs());
+        for (qi, ri) in q.as_mut().iter_mut().zip(r.as_ref()) {
+            *qi -= ri;
+            step = step.max(ri.abs());
+            size = size.max(qi.abs());
         }
         if !step.is_finite() {
             return Err(StaticsError::NotFinite);
         }
-        if step <= 1e-14 * (1.0 + size) {
+        if step <= TOLERANCE * (1.0 + size) {
             return Ok(iter);
         }
     }
-    eval(q, &mut r, &mut jac);
+    eval(q, r, jac);
     Err(StaticsError::NoConvergence {
-        residual: r.iter().fold(0.0_f64, |m, v| m.max(v.abs())),
+        residual: r.as_ref().iter().fold(0.0_f64, |m, v| m.max(v.abs())),
     })
 }
 
@@ -108,5 +149,36 @@ mod tests {
             j[1] = [1.0, 1.0];
         });
         assert_eq!(e, Err(StaticsError::Singular { coordinate: 1 }));
+    }
+
+    #[test]
+    fn run_time_sizes_iterate_the_same_as_fixed_ones() {
+        let eval2 = |q: &[f64], r: &mut [f64], j: &mut [f64]| {
+            r[0] = 2.0 * q[0] + 0.1 * crate::math::sin(q[1]) - 1.0;
+            r[1] = q[1] - 0.5 * q[0];
+            j.copy_from_slice(&[2.0, 0.1 * crate::math::cos(q[1]), -0.5, 1.0]);
+        };
+        let mut fixed = [0.0, 0.0];
+        let n_fixed = newton(&mut fixed, |q, r, j| eval2(q, r, j.as_flattened_mut())).unwrap();
+        let mut q = [0.0, 0.0];
+        let n = newton_in(
+            &mut q[..],
+            &mut [0.0; 2][..],
+            &mut [0.0; 4][..],
+            |q, r, j| eval2(q, r, j),
+        )
+        .unwrap();
+        assert_eq!((n, q), (n_fixed, fixed));
+    }
+
+    #[test]
+    fn a_jacobian_that_is_not_finite_stops_before_the_solve() {
+        let mut q = [0.0];
+        let e = newton(&mut q, |_, r, j| {
+            r[0] = 1.0;
+            j[0] = [f64::INFINITY];
+        });
+        assert_eq!(e, Err(StaticsError::NotFinite));
+        assert_eq!(q, [0.0]);
     }
 }

@@ -1,0 +1,286 @@
+//! Plausibility warnings: a value whose unit is right but which lies outside the typical
+//! range of its role (an axle mass of 0.6 "kg" is probably 0.6 t). The ranges are data, in
+//! `plausible.toml`; a warning never fails a build.
+
+use std::collections::{HashMap, HashSet};
+use std::sync::OnceLock;
+
+use serde::Deserialize;
+
+use crate::ast::{Expr, ExprNode, PointDef, Ref, Spec};
+use crate::diag::{Ctxt, Diagnostic};
+use crate::eval::eval;
+use crate::joints::FieldRole;
+use crate::laws::EndsSyntax;
+
+use super::check::Dims;
+use super::parse::{no_names, parse_unit};
+
+/// What a value is, for its typical range.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Role {
+    /// The mass of a body carrying a wheel.
+    UnsprungMass,
+    /// The mass of a body with coordinates of its own and no wheel.
+    SprungMass,
+    /// The mass of a body a joint positions.
+    LinkMass,
+    /// `sqrt(inertia / mass)` of a body.
+    RadiusOfGyration,
+    /// A spring rate between heights.
+    SpringRate,
+    /// A damping rate between heights.
+    DampingRate,
+    /// A tire's stiffness.
+    TireStiffness,
+    /// A tire's damping.
+    TireDamping,
+    /// A travel to a stop.
+    Travel,
+    /// A point's or a pin's position on a body.
+    Position,
+    /// A linkage length.
+    Length,
+    /// A road channel's offset.
+    RoadOffset,
+    /// Gravitational acceleration.
+    Gravity,
+}
+
+impl Role {
+    /// Every role.
+    pub const ALL: &'static [Role] = &[
+        Role::UnsprungMass,
+        Role::SprungMass,
+        Role::LinkMass,
+        Role::RadiusOfGyration,
+        Role::SpringRate,
+        Role::DampingRate,
+        Role::TireStiffness,
+        Role::TireDamping,
+        Role::Travel,
+        Role::Position,
+        Role::Length,
+        Role::RoadOffset,
+        Role::Gravity,
+    ];
+
+    /// Its table in `plausible.toml`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Role::UnsprungMass => "unsprung_mass",
+            Role::SprungMass => "sprung_mass",
+            Role::LinkMass => "link_mass",
+            Role::RadiusOfGyration => "radius_of_gyration",
+            Role::SpringRate => "spring_rate",
+            Role::DampingRate => "damping_rate",
+            Role::TireStiffness => "tire_stiffness",
+            Role::TireDamping => "tire_damping",
+            Role::Travel => "travel",
+            Role::Position => "position",
+            Role::Length => "length",
+            Role::RoadOffset => "road_offset",
+            Role::Gravity => "gravity",
+        }
+    }
+}
+
+/// The typical range of one role.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Range {
+    what: String,
+    unit: String,
+    min: f64,
+    max: f64,
+    /// Units a value may have been written in by mistake.
+    slips: Vec<String>,
+}
+
+/// The table, or why it could not be read (a bug, caught by the tests).
+fn ranges() -> &'static Result<HashMap<String, Range>, String> {
+    static RANGES: OnceLock<Result<HashMap<String, Range>, String>> = OnceLock::new();
+    RANGES.get_or_init(|| toml::from_str(include_str!("plausible.toml")).map_err(|e| e.to_string()))
+}
+
+/// Records a warning for every value outside its role's range.
+pub(crate) fn warn(cx: &mut Ctxt, spec: &Spec, values: &[f64], dims: &Dims) {
+    let table = match ranges() {
+        Ok(t) => t,
+        Err(e) => {
+            cx.warn(Diagnostic::unlocated(format!(
+                "the plausibility ranges of vdyn-spec cannot be read, no value was checked: {e}"
+            )));
+            return;
+        }
+    };
+    let mut w = Warner { cx, table, values };
+    let wheels = wheel_bodies(spec);
+    for (b, body) in spec.bodies.iter().enumerate() {
+        let role = if wheels.contains(&b) {
+            Role::UnsprungMass
+        } else if body.dofs.is_empty() {
+            Role::LinkMass
+        } else {
+            Role::SprungMass
+        };
+        let what = format!("mass of body `{}`", body.name);
+        w.value(role, &body.mass, &what);
+        let mass = eval(&body.mass.node, values);
+        for (inertia, axis) in [(&body.pitch_inertia, "pitch"), (&body.roll_inertia, "roll")] {
+            if let Some(j) = inertia {
+                let r = (eval(&j.node, values) / mass).sqrt();
+                let what = format!("the {axis} radius of gyration of body `{}`", body.name);
+                w.check(Role::RadiusOfGyration, r, j.span, &what);
+            }
+        }
+    }
+    for p in &spec.points {
+        if let PointDef::OnBody { x, y, .. } = &p.def {
+            w.value(Role::Position, x, &format!("`x` of point `{}`", p.name));
+            w.value(Role::Position, y, &format!("`y` of point `{}`", p.name));
+        }
+    }
+    for j in &spec.joints {
+        let schema = j.kind.ty().schema();
+        for (key, e) in j.kind.exprs() {
+            let role = match schema.fields.iter().find(|f| f.key == key).map(|f| f.role) {
+                Some(FieldRole::Length) => Role::Length,
+                Some(FieldRole::Offset) => Role::Position,
+                _ => continue,
+            };
+            w.value(role, e, &format!("`{key}` of joint `{}`", j.name));
+        }
+    }
+    for r in &spec.roads {
+        w.value(
+            Role::RoadOffset,
+            &r.offset,
+            &format!("offset of road `{}`", r.name),
+        );
+    }
+    let metre = parse_unit("m", &no_names()).ok().map(|u| u.dim);
+    for (el, d) in spec.elements.iter().zip(&dims.elements) {
+        // The ranges are for translational elements.
+        if d.as_ref() != metre.as_ref() {
+            continue;
+        }
+        for (arg, e) in &el.args {
+            if let Some(role) = arg.schema().role {
+                let what = format!(
+                    "argument `{}` of {} `{}`",
+                    arg.key(),
+                    el.law.name(),
+                    el.name
+                );
+                w.value(role, e, &what);
+            }
+        }
+    }
+    let g = &spec.params[spec.gravity];
+    let gv = values[spec.gravity];
+    w.check(Role::Gravity, gv, g.span, &format!("gravity `{}`", g.name));
+}
+
+/// The bodies a tire's wheel point is on (directly, or through the points it is defined by).
+fn wheel_bodies(spec: &Spec) -> HashSet<usize> {
+    let mut out = HashSet::new();
+    let mut seen = HashSet::new();
+    let mut stack: Vec<&ExprNode> = spec
+        .elements
+        .iter()
+        .filter(|e| e.law.schema().ends == EndsSyntax::Tire)
+        .map(|e| &e.ends[1].node)
+        .collect();
+    while let Some(n) = stack.pop() {
+        n.for_each_ref(&mut |r| match r {
+            Ref::Pose(b, _) => {
+                out.insert(b);
+            }
+            Ref::Point(p) if seen.insert(p) => match spec.points.get(p).map(|p| &p.def) {
+                Some(PointDef::OnBody { body, .. }) => {
+                    out.insert(*body);
+                }
+                Some(PointDef::Expr(z)) => stack.push(&z.node),
+                None => {}
+            },
+            _ => {}
+        });
+    }
+    out
+}
+
+struct Warner<'a, 'c> {
+    cx: &'c mut Ctxt,
+    table: &'a HashMap<String, Range>,
+    values: &'a [f64],
+}
+
+impl Warner<'_, '_> {
+    /// The value of a parameter-only expression at the default values.
+    fn value(&mut self, role: Role, e: &Expr, what: &str) {
+        self.check(role, eval(&e.node, self.values), e.span, what);
+    }
+
+    /// Records a warning when `v` is outside the range of `role`.
+    fn check(&mut self, role: Role, v: f64, span: crate::Span, what: &str) {
+        let Some(r) = self.table.get(role.key()) else {
+            self.cx.warn(Diagnostic::warning(
+                span,
+                format!(
+                    "no plausibility range for {what} (role `{}`): a bug of vdyn-spec",
+                    role.key()
+                ),
+            ));
+            return;
+        };
+        if !v.is_finite() || v == 0.0 || (r.min..=r.max).contains(&v) {
+            return;
+        }
+        let u = &r.unit;
+        let mut d = Diagnostic::warning(
+            span,
+            format!(
+                "{what} is {v} {u}, outside the typical {} to {} {u} of {}",
+                r.min, r.max, r.what
+            ),
+        );
+        let slip = r.slips.iter().find_map(|s| {
+            let scale = parse_unit(s, &no_names()).ok()?.scale;
+            (r.min..=r.max)
+                .contains(&(v * scale))
+                .then_some((s, v * scale))
+        });
+        d.help = Some(match slip {
+            Some((s, meant)) => format!(
+                "probably written in {s}: {v} {s} = {meant} {u}; vdyn reads values in SI units"
+            ),
+            None => "check the value and its unit; this is a warning only".into(),
+        });
+        self.cx.once_per_span(d);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_role_has_a_range_in_its_unit() {
+        let table = ranges().as_ref().expect("plausible.toml parses");
+        for role in Role::ALL {
+            let r = table
+                .get(role.key())
+                .unwrap_or_else(|| panic!("no range for `{}`", role.key()));
+            assert!(r.min < r.max, "{}", role.key());
+            let unit = parse_unit(&r.unit, &no_names()).expect("SI unit");
+            assert_eq!(unit.scale, 1.0, "{}", role.key());
+            for s in &r.slips {
+                let slip = parse_unit(s, &no_names()).expect("slip unit");
+                assert_eq!(slip.dim, unit.dim, "{}: {s}", role.key());
+                assert_ne!(slip.scale, 1.0, "{}: {s}", role.key());
+            }
+        }
+        assert_eq!(table.len(), Role::ALL.len(), "a range without a role");
+    }
+}
