@@ -65,15 +65,7 @@ pub struct Generated {
 impl Generated {
     /// The module as tokens: `pub mod <name> { ... }` with its documentation.
     pub fn module(&self) -> TokenStream {
-        let name = backend::rust::ident(&self.name);
-        let items = &self.items;
-        let doc = self.module_doc();
-        quote! {
-            #[doc = #doc]
-            pub mod #name {
-                #items
-            }
-        }
+        module_tokens(&self.name, &self.module_doc(), self.items.clone())
     }
 
     fn module_doc(&self) -> String {
@@ -98,6 +90,18 @@ impl Generated {
         let file: syn::File = syn::parse2(self.module())
             .unwrap_or_else(|e| unreachable!("generated code always parses: {e}"));
         prettyplease::unparse(&file)
+    }
+}
+
+/// `pub mod <name> { body }` with its documentation (generated items carry their own
+/// `#[allow]`s).
+pub(crate) fn module_tokens(name: &str, doc: &str, body: TokenStream) -> TokenStream {
+    let name = backend::rust::ident(name);
+    quote! {
+        #[doc = #doc]
+        pub mod #name {
+            #body
+        }
     }
 }
 
@@ -161,6 +165,18 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
         sources,
         warnings,
     })
+}
+
+/// A stand-in module for a model whose spec has errors: the generated API (constants,
+/// `Params`, the kernel functions, `Kernel`) of a model with no bodies, named `name`, so
+/// that code using the module compiles and only the spec's errors are reported (as
+/// thiserror and logos do for their derives). `None` when `name` is not a model name.
+pub fn stub(name: &str) -> Option<Generated> {
+    let text = format!(
+        "[model]\nname = \"{name}\"\ndoc = \"Stand-in for the model `{name}`, whose spec has errors (they are reported where the spec is compiled).\"\ngravity = \"g\"\n[params]\ng = {{ value = 9.81, unit = \"m/s^2\", source = \"assumed\", note = \"stand-in\" }}\n"
+    );
+    let spec = vdyn_spec::load_str("stub.toml", &text, None).ok()?;
+    generate(&spec).ok()
 }
 
 /// Load, validate and generate a spec file.

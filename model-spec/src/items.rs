@@ -121,6 +121,11 @@ const KEYWORDS: &[&str] = &[
     "override", "priv", "typeof", "unsized", "virtual", "yield", "try", "gen",
 ];
 
+/// True for a Rust keyword (which no name may be).
+pub(crate) fn is_keyword(s: &str) -> bool {
+    KEYWORDS.contains(&s)
+}
+
 fn is_ident(s: &str) -> bool {
     let mut c = s.chars();
     c.next()

@@ -131,6 +131,23 @@ pub fn load_str_with(
     })
 }
 
+/// The model name a spec's text declares (`[model] name`), if the text is TOML and the name
+/// a valid one: what a proc-macro needs to declare a stand-in module when the spec fails.
+pub fn declared_model_name(text: &str) -> Option<String> {
+    let table: toml::Table = toml::from_str(text).ok()?;
+    let name = table.get("model")?.get("name")?.as_str()?;
+    let valid = name
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_lowercase() || c == '_')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+        && name != "_"
+        && !items::is_keyword(name);
+    valid.then(|| name.to_string())
+}
+
 fn run(top: include::Top) -> Result<Spec, Report> {
     let mut cx = Ctxt::default();
     let (sources, merged) = include::load_all(&mut cx, top);

@@ -6,8 +6,11 @@
 //! ```
 //! The macro expands to `pub mod <model name> { ... }` (the crate must depend on
 //! `vdyn-model`, which the generated code calls for its math and its `Model` trait). A spec
-//! error becomes a compile error that names the spec file, line and column. Every file the
-//! spec reads is `include_str!`-ed, so Cargo rebuilds when a spec changes.
+//! error becomes a compile error that names the spec file, line and column, and the module
+//! is still declared, as a stand-in with the same API and no bodies
+//! (`vdyn_codegen::stub`), so that code using it reports nothing more. A spec's warnings
+//! (plausibility of values) become compiler warnings. Every file the spec reads is
+//! `include_str!`-ed, so Cargo rebuilds when a spec changes.
 //!
 //! The generator runs on a thread of its own with a large stack, and a panic in it becomes a
 //! compile error too: whatever the spec, rustc itself never crashes.
@@ -41,14 +44,20 @@ pub fn model(input: TokenStream) -> TokenStream {
     let result = on_generator_thread(|| {
         vdyn_spec::load_str(&written, &text, Some(&dir))
             .and_then(|spec| vdyn_codegen::generate(&spec))
-            .map(|g| (g.module().to_string(), g.sources))
+            .map(|g| (g.module().to_string(), g.sources, g.warnings.to_string()))
+            .map_err(|report| {
+                let stub = vdyn_spec::declared_model_name(&text)
+                    .and_then(|name| vdyn_codegen::stub(&name))
+                    .map(|g| g.module().to_string());
+                (report, stub)
+            })
     });
     match result {
         Err(internal) => {
             let msg = format!("vdyn's generator failed on `{written}` (a bug; please report it with the spec): {internal}");
             syn::Error::new(lit.span(), msg).to_compile_error().into()
         }
-        Ok(Ok((module, sources))) => {
+        Ok(Ok((module, sources, warnings))) => {
             let module: proc_macro2::TokenStream = match module.parse() {
                 Ok(m) => m,
                 Err(e) => {
@@ -75,20 +84,50 @@ pub fn model(input: TokenStream) -> TokenStream {
                     const _: &str = include_str!(#s);
                 )
             });
+            let warnings = warning_tokens(&warnings, lit.span());
             quote!(
                 #(#deps)*
+                #warnings
                 #module
             )
             .into()
         }
-        Ok(Err(report)) => {
+        Ok(Err((report, stub))) => {
             // rustc prints its own `error: ` before the message.
             let msg = report.to_string();
             let msg = msg.trim_end();
             let msg = msg.strip_prefix("error: ").unwrap_or(msg);
-            syn::Error::new(lit.span(), msg).to_compile_error().into()
+            let error = syn::Error::new(lit.span(), msg).to_compile_error();
+            let stub: proc_macro2::TokenStream =
+                stub.and_then(|s| s.parse().ok()).unwrap_or_default();
+            quote!(#error #stub).into()
         }
     }
+}
+
+/// The spec's warnings as compiler warnings: stable Rust gives a proc-macro no warning of
+/// its own, so each is the deprecation note of a constant used right away (the
+/// `proc-macro-warning` technique), located at the macro's argument.
+fn warning_tokens(rendered: &str, span: proc_macro2::Span) -> proc_macro2::TokenStream {
+    let mut out = proc_macro2::TokenStream::new();
+    for (i, w) in rendered.split("\nwarning: ").enumerate() {
+        let w = w.trim();
+        if w.is_empty() {
+            continue;
+        }
+        let text = w.strip_prefix("warning: ").unwrap_or(w);
+        let note = format!("vdyn spec: {text}");
+        let name = quote::format_ident!("vdyn_spec_warning_{}", i, span = span);
+        out.extend(quote::quote_spanned!(span=>
+            const _: () = {
+                #[deprecated(note = #note)]
+                #[allow(non_upper_case_globals)]
+                const #name: () = ();
+                #name
+            };
+        ));
+    }
+    out
 }
 
 /// Stack of the generator's thread.
