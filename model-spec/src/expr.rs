@@ -162,6 +162,23 @@ impl ExprNode {
     }
 }
 
+/// The names an expression uses: byte ranges of each name's part before the dot (`body` of
+/// `body.z`), function names excluded; empty when the text does not lex (the parse reports
+/// it).
+pub fn name_tokens(text: &str) -> Vec<(usize, usize)> {
+    let Ok(tokens) = lex(text) else {
+        return Vec::new();
+    };
+    tokens
+        .windows(2)
+        .filter_map(|w| match (w[0].tok, w[1].tok) {
+            (Tok::Name(_), Tok::LParen) => None,
+            (Tok::Name(dot), _) => Some((w[0].start, dot.unwrap_or(w[0].end))),
+            _ => None,
+        })
+        .collect()
+}
+
 /// Parses `text`, resolving every name through `resolve`.
 ///
 /// A syntax error (or a limit) stops the parse and is returned alone; name errors are all

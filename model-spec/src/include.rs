@@ -16,18 +16,34 @@ use std::path::{Component, Path, PathBuf};
 use crate::ast::{FileId, SourceMap, Span};
 use crate::diag::{Ctxt, Diagnostic};
 use crate::files::read_spec_file;
+use crate::interface::Removal;
 use crate::limits::{exceeded, MAX_FILES};
 use crate::parse::{split_file, ModelHeader, RawFile, Section};
-use crate::tree::{parse_toml, Key, Node, Table};
+use crate::tree::{parse_toml, Key, Node, SStr, Table};
 use crate::LoadOptions;
 
-/// All files merged into one.
-#[derive(Debug)]
+/// All files merged into one: the spec and its includes, with the uses of parts where
+/// they stand (instantiated by `parts`).
 pub(crate) struct Merged {
     pub model: ModelHeader,
     pub sets: Vec<(Key, Node)>,
     pub params: Vec<(Key, Node)>,
-    pub entries: Vec<(Section, Table)>,
+    /// Entries and uses in order: each file's includes first, then its own entries and uses
+    /// in document order.
+    pub pieces: Vec<Piece>,
+    /// Every `[remove]` of the spec and its includes, with the file that declares it.
+    pub removals: Vec<(FileId, Removal)>,
+    /// Every file read, by [`FileId`] (parts are instantiated from these).
+    pub files: Vec<Option<Loaded>>,
+}
+
+/// An entry of a merged spec, or a use of a part to be instantiated in its place.
+#[derive(Clone, Debug)]
+pub(crate) enum Piece {
+    /// A `[[section]]` entry.
+    Entry(Section, Table),
+    /// Use number `index` of file `file`.
+    Use { file: FileId, index: usize },
 }
 
 /// Where the top file comes from.
@@ -41,9 +57,12 @@ pub(crate) struct Top<'a> {
     pub options: &'a LoadOptions,
 }
 
-struct Loaded {
-    raw: RawFile,
+/// One file read: its sections, the files it includes, and the parts its uses name.
+pub(crate) struct Loaded {
+    pub raw: RawFile,
     children: Vec<FileId>,
+    /// The part file of each of `raw.uses` (`None` when it could not be read).
+    pub uses: Vec<Option<FileId>>,
 }
 
 struct Loader<'c> {
@@ -54,6 +73,8 @@ struct Loader<'c> {
     stack: Vec<PathBuf>,
     /// Canonical paths of all files loaded, with the include that loaded them.
     seen: HashMap<PathBuf, (Option<Span>, FileId)>,
+    /// Canonical paths of the part files loaded (a part may be used many times).
+    parts: HashMap<PathBuf, FileId>,
     /// The directory includes must stay in (canonical), unless the options allow any.
     root: Option<PathBuf>,
     /// That directory as messages show it (relative like the top file's name).
@@ -70,6 +91,7 @@ pub(crate) fn load_all(cx: &mut Ctxt, top: Top) -> (SourceMap, Option<Merged>) {
         files: Vec::new(),
         stack: Vec::new(),
         seen: HashMap::new(),
+        parts: HashMap::new(),
         root: top
             .base_dir
             .filter(|_| !top.options.includes_outside_spec_dir)
@@ -103,7 +125,8 @@ pub(crate) fn load_all(cx: &mut Ctxt, top: Top) -> (SourceMap, Option<Merged>) {
     if l.syntax_errors || l.files.first().is_none_or(Option::is_none) {
         return (l.sources, None);
     }
-    let (sets, params, entries) = l.merge(FileId(0));
+    let mut removals = Vec::new();
+    let (sets, params, pieces) = l.merge(FileId(0), &mut removals);
     let model = l.files[0]
         .as_ref()
         .map(|f| f.raw.model.clone())
@@ -114,12 +137,21 @@ pub(crate) fn load_all(cx: &mut Ctxt, top: Top) -> (SourceMap, Option<Merged>) {
             model,
             sets,
             params,
-            entries,
+            pieces,
+            removals,
+            files: l.files,
         }),
     )
 }
 
-type Parts = (Vec<(Key, Node)>, Vec<(Key, Node)>, Vec<(Section, Table)>);
+type Parts = (Vec<(Key, Node)>, Vec<(Key, Node)>, Vec<Piece>);
+
+/// How a file is reached.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Reach {
+    Include,
+    Part,
+}
 
 impl Loader<'_> {
     fn load(
@@ -146,100 +178,168 @@ impl Loader<'_> {
         }
         let mut children = Vec::new();
         for inc in &raw.includes {
-            let Some(dir) = &dir else {
-                self.cx.error_help(
-                    inc.span,
-                    format!(
-                        "cannot include `{}`: the spec has no base directory",
-                        inc.text
-                    ),
-                    Some("load the spec from a file, or pass a base directory".into()),
-                );
-                continue;
-            };
-            let disk = dir.join(&inc.text);
-            let shown = normalize(
-                &Path::new(&display)
-                    .parent()
-                    .unwrap_or(Path::new(""))
-                    .join(&inc.text),
-            );
-            if self.sources.files.len() >= MAX_FILES {
-                self.cx.error(
-                    inc.span,
-                    format!(
-                        "cannot include `{shown}`: {}",
-                        exceeded("files in one spec", MAX_FILES)
-                    ),
-                );
-                continue;
+            if let Some(child) = self.reach(inc, dir.as_deref(), &display, Reach::Include) {
+                children.push(child);
             }
-            let c = canonical(&disk);
-            if let Some(pos) = self.stack.iter().position(|p| *p == c) {
-                let chain: Vec<String> = self.stack[pos..]
-                    .iter()
-                    .map(|p| self.display_of(p))
-                    .chain([shown.clone()])
-                    .collect();
-                self.cx
-                    .error(inc.span, format!("include cycle: {}", chain.join(" -> ")));
-                continue;
-            }
-            if let Some((first, _)) = self.seen.get(&c) {
-                let help = first
-                    .map(|s| format!("it is already included at {}", self.sources.location(s)));
-                self.cx.error_help(
-                    inc.span,
-                    format!("`{shown}` is included more than once"),
-                    help,
-                );
-                continue;
-            }
-            if self
-                .root
-                .as_ref()
-                .is_some_and(|r| disk.exists() && !c.starts_with(r))
-            {
-                self.cx.error_help(
-                    inc.span,
-                    format!(
-                        "cannot include `{shown}`: it is outside the spec's directory `{}`",
-                        self.root_shown
-                    ),
-                    Some("includes name files in the top spec's directory or below; a build script may allow more with `Builder::allow_includes_outside_spec_dir`".into()),
-                );
-                continue;
-            }
-            let text = match read_spec_file(&disk) {
-                Ok(t) => t,
-                Err(e) => {
-                    self.cx.error(
-                        inc.span,
-                        format!("cannot read included file `{shown}`: {e}"),
-                    );
-                    continue;
-                }
-            };
-            let next = FileId(self.sources.files.len() as u32);
-            self.seen.insert(c.clone(), (Some(inc.span), next));
-            let child_dir = disk.parent().map(Path::to_path_buf);
-            children.push(self.load(disk, child_dir, shown, text, Some(c)));
+        }
+        let mut uses = Vec::new();
+        for u in &raw.uses {
+            uses.push(self.reach(&u.part, dir.as_deref(), &display, Reach::Part));
         }
         if canon.is_some() {
             self.stack.pop();
         }
-        self.files[id.0 as usize] = Some(Loaded { raw, children });
+        self.files[id.0 as usize] = Some(Loaded {
+            raw,
+            children,
+            uses,
+        });
         id
+    }
+
+    /// Reads the file an include or a use names (`name`, relative to `dir`, the directory of
+    /// the file `from` that names it), under the rules of both: a base directory, the file
+    /// limit, no cycle, inside the spec's directory tree, a readable spec file. An include
+    /// reads a file once and it may not be a part; a part is read once however often used.
+    fn reach(&mut self, name: &SStr, dir: Option<&Path>, from: &str, how: Reach) -> Option<FileId> {
+        let verb = match how {
+            Reach::Include => "include",
+            Reach::Part => "use",
+        };
+        let Some(dir) = dir else {
+            self.cx.error_help(
+                name.span,
+                format!(
+                    "cannot {verb} `{}`: the spec has no base directory",
+                    name.text
+                ),
+                Some("load the spec from a file, or pass a base directory".into()),
+            );
+            return None;
+        };
+        let disk = dir.join(&name.text);
+        let shown = normalize(
+            &Path::new(from)
+                .parent()
+                .unwrap_or(Path::new(""))
+                .join(&name.text),
+        );
+        if self.sources.files.len() >= MAX_FILES
+            && !(how == Reach::Part && self.parts.contains_key(&canonical(&disk)))
+        {
+            self.cx.error(
+                name.span,
+                format!(
+                    "cannot {verb} `{shown}`: {}",
+                    exceeded("files in one spec", MAX_FILES)
+                ),
+            );
+            return None;
+        }
+        let c = canonical(&disk);
+        if let Some(pos) = self.stack.iter().position(|p| *p == c) {
+            let chain: Vec<String> = self.stack[pos..]
+                .iter()
+                .map(|p| self.display_of(p))
+                .chain([shown.clone()])
+                .collect();
+            let what = match how {
+                Reach::Include => "include cycle",
+                Reach::Part => "a part uses itself",
+            };
+            self.cx
+                .error(name.span, format!("{what}: {}", chain.join(" -> ")));
+            return None;
+        }
+        if how == Reach::Part {
+            if let Some(&id) = self.parts.get(&c) {
+                return Some(id);
+            }
+        }
+        if let Some((first, _)) = self.seen.get(&c) {
+            let help =
+                first.map(|s| format!("it is already included at {}", self.sources.location(s)));
+            self.cx.error_help(
+                name.span,
+                format!("`{shown}` is included more than once"),
+                help,
+            );
+            return None;
+        }
+        if self
+            .root
+            .as_ref()
+            .is_some_and(|r| disk.exists() && !c.starts_with(r))
+        {
+            self.cx.error_help(
+                name.span,
+                format!(
+                    "cannot {verb} `{shown}`: it is outside the spec's directory `{}`",
+                    self.root_shown
+                ),
+                Some("includes and parts name files in the top spec's directory or below; a build script may allow more with `Builder::allow_includes_outside_spec_dir`".into()),
+            );
+            return None;
+        }
+        let text = match read_spec_file(&disk) {
+            Ok(t) => t,
+            Err(e) => {
+                let what = match how {
+                    Reach::Include => "included file",
+                    Reach::Part => "part",
+                };
+                self.cx
+                    .error(name.span, format!("cannot read {what} `{shown}`: {e}"));
+                return None;
+            }
+        };
+        let next = FileId(self.sources.files.len() as u32);
+        match how {
+            Reach::Include => {
+                self.seen.insert(c.clone(), (Some(name.span), next));
+            }
+            Reach::Part => {
+                self.parts.insert(c.clone(), next);
+            }
+        }
+        let child_dir = disk.parent().map(Path::to_path_buf);
+        let id = self.load(disk, child_dir, shown.clone(), text, Some(c));
+        let raw = self.files[id.0 as usize].as_ref().map(|f| &f.raw);
+        let (is_part, model) = (
+            raw.is_some_and(|r| r.part.is_some()),
+            raw.and_then(|r| r.model.span),
+        );
+        match how {
+            Reach::Include if is_part => self.cx.error_help(
+                name.span,
+                format!("`{shown}` is a part (it has a [part] table), so it cannot be included"),
+                Some(format!("use it: [[use]] part = \"{}\"", name.text)),
+            ),
+            Reach::Part if raw.is_some() && !is_part => self.cx.error_help(
+                name.span,
+                format!("`{shown}` is not a part: it has no [part] table"),
+                Some("a part declares what it needs and provides in [part]; include a plain file with `include` instead".into()),
+            ),
+            Reach::Part if model.is_some() => self.cx.error_help(
+                model.unwrap_or(name.span),
+                format!("part `{shown}` has a [model] table"),
+                Some("a part has a [part] table instead, and includes no files".into()),
+            ),
+            _ => {}
+        }
+        Some(id)
     }
 
     fn display_of(&self, canon: &Path) -> String {
         self.seen
             .get(canon)
-            .and_then(|(_, id)| self.sources.file(*id))
+            .map(|(_, id)| *id)
+            .or_else(|| self.parts.get(canon).copied())
+            .and_then(|id| self.sources.file(id))
             .map_or_else(|| canon.display().to_string(), |f| f.display.clone())
     }
 
-    fn merge(&mut self, id: FileId) -> Parts {
+    fn merge(&mut self, id: FileId, removals: &mut Vec<(FileId, Removal)>) -> Parts {
         let Some(file) = self.files[id.0 as usize].take() else {
             return (Vec::new(), Vec::new(), Vec::new());
         };
@@ -252,7 +352,7 @@ impl Loader<'_> {
             .map(|(k, _)| k.name.as_str())
             .collect();
         for &child in &file.children {
-            let (s, p, e) = self.merge(child);
+            let (s, p, e) = self.merge(child, removals);
             self.combine(&mut sets, s, &own_sets, "set", id);
             self.combine(&mut params, p, &own_params, "parameter", id);
             entries.extend(e);
@@ -263,7 +363,23 @@ impl Loader<'_> {
         for (k, v) in file.raw.params.iter().cloned() {
             params.replace_or_push(k, v);
         }
-        entries.extend(file.raw.entries.iter().cloned());
+        // Own entries and uses where they are written.
+        let mut own: Vec<(usize, Piece)> = file
+            .raw
+            .entries
+            .iter()
+            .map(|(s, t)| (t.span.start, Piece::Entry(*s, t.clone())))
+            .chain(
+                file.raw
+                    .uses
+                    .iter()
+                    .enumerate()
+                    .map(|(index, u)| (u.span.start, Piece::Use { file: id, index })),
+            )
+            .collect();
+        own.sort_by_key(|(at, _)| *at);
+        entries.extend(own.into_iter().map(|(_, p)| p));
+        removals.extend(file.raw.removals.iter().map(|r| (id, r.clone())));
         self.files[id.0 as usize] = Some(file);
         (sets.items, params.items, entries)
     }

@@ -3,11 +3,13 @@
 
 use crate::ast::{Pose, Provenance, SourceMap, Span, Track};
 use crate::diag::Ctxt;
-use crate::include::Merged;
+
 use crate::joints::{JointField, JointType};
 use crate::laws::{Arg, EndsSyntax, Law};
 use crate::limits::{exceeded, MAX_PARAMS};
-use crate::parse::{as_str, get, header_span, str_list, unknown_key, written, Section};
+use crate::parse::{
+    as_str, get, header_span, str_list, unknown_key, written, ModelHeader, Section,
+};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
 #[derive(Clone, Debug)]
@@ -219,12 +221,13 @@ impl Reader<'_> {
 pub(crate) fn read(
     cx: &mut Ctxt,
     sources: &SourceMap,
-    m: &Merged,
+    model: &ModelHeader,
+    params: &[(Key, Node)],
     entries: &[(Section, Table)],
 ) -> Option<RawSpec> {
     let errors = cx.count();
     let mut r = Reader { cx, sources };
-    let name = m.model.name.clone();
+    let name = model.name.clone();
     if let Some(n) = &name {
         check_model_name(r.cx, n);
     }
@@ -238,13 +241,12 @@ pub(crate) fn read(
             },
             base: None,
         }),
-        doc: m
-            .model
+        doc: model
             .doc
             .as_ref()
             .map(|d| d.text.trim().to_string())
             .unwrap_or_default(),
-        gravity: m.model.gravity.clone().unwrap_or_else(|| SStr {
+        gravity: model.gravity.clone().unwrap_or_else(|| SStr {
             text: String::new(),
             span: Span {
                 file: crate::ast::FileId(0),
@@ -261,10 +263,10 @@ pub(crate) fn read(
         elements: Vec::new(),
         outputs: Vec::new(),
     };
-    if let Some((key, _)) = m.params.get(MAX_PARAMS) {
+    if let Some((key, _)) = params.get(MAX_PARAMS) {
         r.cx.error(key.span, exceeded("parameters", MAX_PARAMS));
     }
-    for (key, node) in m.params.iter().take(MAX_PARAMS) {
+    for (key, node) in params.iter().take(MAX_PARAMS) {
         if let Some(p) = read_param(&mut r, key, node) {
             spec.params.push(p);
         }

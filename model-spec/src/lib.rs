@@ -24,9 +24,13 @@ pub mod units;
 pub mod files;
 pub mod limits;
 
+mod edits;
+mod fields;
 mod include;
+mod interface;
 mod items;
 mod parse;
+mod parts;
 mod resolve;
 mod spec;
 mod template;
@@ -157,8 +161,14 @@ fn run(top: include::Top) -> Result<Spec, Report> {
         return fail(cx, &sources);
     };
     let sets = template::read_sets(&mut cx, &merged.sets);
-    let entries = template::expand(&mut cx, &sets, merged.entries.clone());
-    let raw = items::read(&mut cx, &sources, &merged, &entries);
+    let inst = parts::instantiate_all(&mut cx, &sources, &merged, &sets);
+    let mut budget = limits::MAX_EXPANDED_BYTES;
+    let mut entries = template::expand(&mut cx, &sets, inst.entries, &mut budget);
+    edits::remove_and_replace(&mut cx, &sources, &merged.removals, &mut entries, |_| true);
+    edits::check_interfaces(&mut cx, &inst.instances, &inst.params, &entries);
+    let entries: Vec<(parse::Section, tree::Table)> =
+        entries.into_iter().map(|(s, t, _)| (s, t)).collect();
+    let raw = items::read(&mut cx, &sources, &merged.model, &inst.params, &entries);
     let Some(raw) = raw.filter(|_| !cx.has_errors()) else {
         return fail(cx, &sources);
     };

@@ -24,6 +24,8 @@ pub const MAX_COORDINATES: usize = 256;
 /// Nesting of a point's height through the points and joints it uses, counted in expression
 /// levels: bounds the generator's recursion through the kinematics.
 pub const MAX_KINEMATIC_DEPTH: usize = 20_000;
+/// Instances of parts in one spec (every `[[use]]`, also of parts used by parts).
+pub const MAX_PART_USES: usize = 256;
 /// Bytes of one template-set value.
 pub const MAX_SET_VALUE_BYTES: usize = 1024;
 /// Bytes of text that template expansion may produce in all.

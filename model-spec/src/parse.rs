@@ -3,6 +3,7 @@
 
 use crate::ast::{SourceMap, Span};
 use crate::diag::{did_you_mean, Ctxt};
+use crate::interface::{self, PartHeader, Removal, UseDecl};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
 /// The array-of-tables sections, in the order they are listed in messages.
@@ -57,10 +58,17 @@ pub(crate) struct RawFile {
     pub sets: Vec<(Key, Node)>,
     pub params: Vec<(Key, Node)>,
     pub entries: Vec<(Section, Table)>,
+    /// The `[part]` header, when the file is a part.
+    pub part: Option<PartHeader>,
+    /// Its uses of parts.
+    pub uses: Vec<UseDecl>,
+    /// Its `[remove]` table.
+    pub removals: Vec<Removal>,
 }
 
 const TOP_KEYS: &[&str] = &[
-    "model", "sets", "params", "body", "point", "joint", "road", "element", "output",
+    "model", "part", "use", "remove", "sets", "params", "body", "point", "joint", "road",
+    "element", "output",
 ];
 const MODEL_KEYS: &[&str] = &["name", "doc", "gravity", "include"];
 
@@ -72,6 +80,9 @@ pub(crate) fn split_file(cx: &mut Ctxt, sources: &SourceMap, root: &Table, top: 
         sets: Vec::new(),
         params: Vec::new(),
         entries: Vec::new(),
+        part: None,
+        uses: Vec::new(),
+        removals: Vec::new(),
     };
     for (key, node) in &root.entries {
         match key.name.as_str() {
@@ -80,6 +91,14 @@ pub(crate) fn split_file(cx: &mut Ctxt, sources: &SourceMap, root: &Table, top: 
                     read_model(cx, sources, t, top, &mut raw);
                 }
             }
+            "part" if top => cx.error_help(
+                key.span,
+                "a spec cannot be a part: it has a [part] table",
+                Some("a part is used by a spec with [[use]] part = \"...\"; load the spec that uses it".into()),
+            ),
+            "part" => raw.part = interface::read_header(cx, key, node),
+            "use" => raw.uses = interface::read_uses(cx, key, node),
+            "remove" => raw.removals = interface::read_removals(cx, key, node),
             "sets" => {
                 if let Some(t) = expect_table(cx, key, node) {
                     raw.sets = t.entries.clone();

@@ -44,7 +44,8 @@ pub(crate) fn read_sets(cx: &mut Ctxt, sets: &[(Key, Node)]) -> Sets {
     out
 }
 
-fn read_set(cx: &mut Ctxt, key: &Key, node: &Node) -> Option<Set> {
+/// Reads one set (rows of `key -> text`); `None` after an error.
+pub(crate) fn read_set(cx: &mut Ctxt, key: &Key, node: &Node) -> Option<Set> {
     let name = &key.name;
     let Val::Array(rows) = &node.val else {
         cx.error(
@@ -142,15 +143,19 @@ fn is_placeholder_key(k: &str) -> bool {
 
 /// Expands every entry; entries with errors in their `for` or placeholders are dropped (after
 /// reporting), as are entries past a limit.
-pub(crate) fn expand(
+///
+/// Each entry carries a tag (where it comes from) to its instances. `budget` is the text
+/// template expansion may still produce ([`MAX_EXPANDED_BYTES`] for a whole spec, shared by
+/// the instances of its parts).
+pub(crate) fn expand<T: Clone>(
     cx: &mut Ctxt,
     sets: &Sets,
-    entries: Vec<(Section, Table)>,
-) -> Vec<(Section, Table)> {
+    entries: Vec<(Section, Table, T)>,
+    budget: &mut usize,
+) -> Vec<(Section, Table, T)> {
     let mut out = Vec::new();
     let mut counts = [0usize; Section::ALL.len()];
-    let mut budget = MAX_EXPANDED_BYTES;
-    for (section, table) in entries {
+    for (section, table, tag) in entries {
         let errors = cx.count();
         let for_entry = get(&table, "for");
         let used = match for_entry {
@@ -207,12 +212,12 @@ pub(crate) fn expand(
         let mut body = table.clone();
         body.entries.retain(|(k, _)| k.name != "for");
         if !has_for {
-            out.push((section, body));
+            out.push((section, body, tag));
             continue;
         }
         for row in product(&chosen) {
-            match subst_table(&body, &row, &mut budget) {
-                Some(t) => out.push((section, t)),
+            match subst_table(&body, &row, budget) {
+                Some(t) => out.push((section, t, tag.clone())),
                 None => {
                     let at = for_entry.map_or(table.span, |(k, _)| k.span);
                     cx.error(
@@ -278,7 +283,7 @@ fn for_sets(cx: &mut Ctxt, sets: &Sets, key: &Key, node: &Node) -> Option<Vec<St
 }
 
 /// Every `{key}` in `text`: (byte start, byte end, key).
-fn placeholders(text: &str) -> Result<Vec<(usize, usize, &str)>, usize> {
+pub(crate) fn placeholders(text: &str) -> Result<Vec<(usize, usize, &str)>, usize> {
     let mut out = Vec::new();
     let mut rest = 0;
     while let Some(i) = text[rest..].find('{') {
@@ -343,7 +348,7 @@ fn check_str(cx: &mut Ctxt, s: &SStr, has_for: bool, keys: &[&str]) {
 }
 
 /// The rows of the cartesian product, first set outermost.
-fn product(sets: &[&Set]) -> Vec<BTreeMap<String, String>> {
+pub(crate) fn product(sets: &[&Set]) -> Vec<BTreeMap<String, String>> {
     let mut rows = vec![BTreeMap::new()];
     for set in sets {
         let mut next = Vec::with_capacity(rows.len() * set.rows.len());

@@ -6,7 +6,10 @@
 use std::ops::ControlFlow;
 
 use vdyn_integrate::integrate_fixed;
-use vdyn_kernels::{quarter_car, tractor_semitrailer_air, tractor_semitrailer_leaf};
+use vdyn_kernels::{
+    quarter_car, rigid_truck, tractor_semitrailer_air, tractor_semitrailer_leaf,
+    tractor_semitrailer_leaf_4axle,
+};
 use vdyn_model::{Model, Vector};
 
 /// RK4 step of the energy checks: 1/100 of the fastest period (the 35 Hz equalizer modes).
@@ -102,6 +105,38 @@ fn air_vehicle_conserves_energy_without_damping() {
     ];
     let d = drift::<M>(&p, &kick);
     println!("air vehicle: relative energy drift {d:e}");
+    assert!(d < 1e-7, "drift {d:e}");
+}
+
+#[test]
+fn four_axle_leaf_vehicle_conserves_energy_without_damping() {
+    type M = tractor_semitrailer_leaf_4axle::Kernel;
+    let p = without_damping::<M>(&["K1", "K23", "K_t", "c_tyre", "c_pivot"]);
+    let kick = [
+        ("tractor.z", 0.01),
+        ("trailer.pitch", 0.002),
+        ("axle_7.z", 0.003),
+        ("rocker_67R.angle", 0.005),
+    ];
+    let d = drift::<M>(&p, &kick);
+    println!("4-axle leaf vehicle: relative energy drift {d:e}");
+    assert!(d < 1e-7, "drift {d:e}");
+}
+
+#[test]
+fn rigid_truck_conserves_energy_without_damping() {
+    type M = rigid_truck::Kernel;
+    // The parts' parameters carry the uses' prefixes: rear_kt_loss, rear_mu_air.
+    let p = without_damping::<M>(&["c_front", "c_rear", "c_tyre", "rear_kt_loss", "rear_mu_air"]);
+    let kick = [
+        ("truck.z", 0.01),
+        ("truck.pitch", 0.002),
+        ("front_axle_1.z", 0.003),
+        ("rear_air_2L.internal", 0.003),
+        ("truck.roll", 0.003),
+    ];
+    let d = drift::<M>(&p, &kick);
+    println!("rigid truck: relative energy drift {d:e}");
     assert!(d < 1e-7, "drift {d:e}");
 }
 

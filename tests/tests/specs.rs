@@ -9,14 +9,19 @@
 use std::path::Path;
 
 use vdyn_kernels::{
-    quarter_car, tractor_semitrailer_air, tractor_semitrailer_air_4axle, tractor_semitrailer_leaf,
+    quarter_car, rigid_truck, tractor_semitrailer_air, tractor_semitrailer_air_4axle,
+    tractor_semitrailer_leaf, tractor_semitrailer_leaf_4axle,
 };
 
-const EXPECTED: [(&str, usize); 4] = [
+/// The 4-axle leaf variant adds axle 7 (heave, roll) and a third equalizer per side; the
+/// rigid truck is a frame (heave, pitch, roll), three axles (heave, roll) and four air masses.
+const EXPECTED: [(&str, usize); 6] = [
     ("quarter_car", 2),
     ("tractor_semitrailer_leaf", 21),
     ("tractor_semitrailer_air", 23),
     ("tractor_semitrailer_air_4axle", 27),
+    ("tractor_semitrailer_leaf_4axle", 25),
+    ("rigid_truck", 13),
 ];
 
 #[test]
@@ -58,6 +63,8 @@ fn compiled_kernels_have_the_stated_coordinates() {
     assert_eq!(tractor_semitrailer_leaf::N_COORD, 21);
     assert_eq!(tractor_semitrailer_air::N_COORD, 23);
     assert_eq!(tractor_semitrailer_air_4axle::N_COORD, 27);
+    assert_eq!(tractor_semitrailer_leaf_4axle::N_COORD, 25);
+    assert_eq!(rigid_truck::N_COORD, 13);
     assert_eq!(vdyn_kernels::MODEL_NAMES.len(), EXPECTED.len());
     // Six air-mass coordinates replace the leaf's four equalizer angles.
     assert_eq!(
@@ -81,6 +88,19 @@ fn compiled_kernels_have_the_stated_coordinates() {
         ["1", "2", "3", "4", "5", "6"]
     );
     assert_eq!(tractor_semitrailer_air_4axle::N_WHEEL, 14);
+    assert_eq!(tractor_semitrailer_leaf_4axle::N_WHEEL, 14);
+    assert_eq!(
+        tractor_semitrailer_leaf_4axle::COORDINATES
+            .iter()
+            .filter(|c| c.starts_with("rocker_"))
+            .count(),
+        6
+    );
+    // The truck's parts, used with prefixes: front axle on leaf springs, tandem on air.
+    assert_eq!(rigid_truck::AXLES, ["1", "2", "3"]);
+    assert!(rigid_truck::COORDINATES.contains(&"front_axle_1.z"));
+    assert!(rigid_truck::COORDINATES.contains(&"rear_air_3R.internal"));
+    assert!(rigid_truck::OUTPUTS.contains(&"front_spring_force_1L"));
 }
 
 #[test]

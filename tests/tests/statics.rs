@@ -4,7 +4,8 @@
 
 use vdyn_analysis::{static_axle_loads, static_wheel_loads};
 use vdyn_kernels::{
-    quarter_car, tractor_semitrailer_air, tractor_semitrailer_air_4axle, tractor_semitrailer_leaf,
+    quarter_car, rigid_truck, tractor_semitrailer_air, tractor_semitrailer_air_4axle,
+    tractor_semitrailer_leaf, tractor_semitrailer_leaf_4axle,
 };
 use vdyn_model::{Model, Vector};
 
@@ -37,6 +38,8 @@ fn every_model_rests_at_its_equilibrium() {
     accelerations_vanish::<tractor_semitrailer_leaf::Kernel>();
     accelerations_vanish::<tractor_semitrailer_air::Kernel>();
     accelerations_vanish::<tractor_semitrailer_air_4axle::Kernel>();
+    accelerations_vanish::<tractor_semitrailer_leaf_4axle::Kernel>();
+    accelerations_vanish::<rigid_truck::Kernel>();
 }
 
 fn get<M: Model>(p: &M::Params, name: &str) -> f64 {
@@ -81,49 +84,74 @@ fn tractor_hand<M: Model>(p: &M::Params, kingpin: f64) -> Tractor {
     }
 }
 
+/// Hand statics of a leaf semi-trailer with `n` equalized axles (`l4`, `l5`, ...): frame
+/// (m2 less the 2(n-1) equalizers) at its CG, the equalizers at their pivots; the equalizers
+/// make every spring load equal, so the group acts at the axles' centroid. Returns the
+/// axle loads, tractor first, and the spring group's load.
+fn leaf_hand<M: Model>(p: &M::Params, n: usize) -> (Vec<f64>, f64) {
+    let g = get::<M>(p, "g");
+    let (m2, lk2) = (get::<M>(p, "m2"), get::<M>(p, "lk2"));
+    let l: Vec<f64> = (4..4 + n).map(|i| get::<M>(p, &format!("l{i}"))).collect();
+    let (m_eq, ma) = (get::<M>(p, "m_eq"), get::<M>(p, "mA_t"));
+    let equalizers = 2.0 * (n - 1) as f64;
+    let frame = (m2 - equalizers * m_eq) * g;
+    let moment_about_kingpin = frame * lk2
+        + l.windows(2)
+            .map(|w| 2.0 * m_eq * g * (lk2 + (w[0] + w[1]) / 2.0))
+            .sum::<f64>();
+    let centroid = l.iter().sum::<f64>() / n as f64;
+    let group = moment_about_kingpin / (lk2 + centroid);
+    let kingpin = m2 * g - group;
+    let t = tractor_hand::<M>(p, kingpin);
+    let mut loads = vec![t.axle1, t.axle2, t.axle3];
+    loads.extend(std::iter::repeat_n(group / n as f64 + ma * g, n));
+    (loads, group)
+}
+
+fn leaf_loads_match<M: Model>(n: usize) -> f64 {
+    let p = M::default_params();
+    let (hand, group) = leaf_hand::<M>(&p, n);
+    let model = static_axle_loads::<M>(&p);
+    println!(
+        "{} static axle loads [N]: model {model:.1?}\n{:w$}hand  {hand:.1?}",
+        M::NAME,
+        "",
+        w = M::NAME.len() + 24
+    );
+    assert_eq!(model.len(), hand.len());
+    for (a, (m, h)) in M::axles().iter().zip(model.iter().zip(&hand)) {
+        assert!(
+            close(*m, *h, 1e-9),
+            "{}: axle {a}: model {m} N, hand {h} N",
+            M::NAME
+        );
+    }
+    group
+}
+
 #[test]
 fn leaf_axle_loads_match_hand_statics() {
     type M = tractor_semitrailer_leaf::Kernel;
-    let p = M::default_params();
-    let g = get::<M>(&p, "g");
-    let (m2, lk2, l4, l5, l6) = (
-        get::<M>(&p, "m2"),
-        get::<M>(&p, "lk2"),
-        get::<M>(&p, "l4"),
-        get::<M>(&p, "l5"),
-        get::<M>(&p, "l6"),
-    );
-    let (m_eq, ma) = (get::<M>(&p, "m_eq"), get::<M>(&p, "mA_t"));
-    // Semi-trailer: frame (m2 - 4 m_eq) at its CG, two equalizers per side at their pivots;
-    // the equalizers make the six spring loads equal, so the group acts at the middle axle.
-    let frame = (m2 - 4.0 * m_eq) * g;
-    let moment_about_kingpin = frame * lk2
-        + 2.0 * m_eq * g * (lk2 + (l4 + l5) / 2.0)
-        + 2.0 * m_eq * g * (lk2 + (l5 + l6) / 2.0);
-    let centroid = (l4 + l5 + l6) / 3.0;
-    let group = moment_about_kingpin / (lk2 + centroid);
-    let kingpin = m2 * g - group;
-    let trailer_axle = group / 3.0 + ma * g;
-    let t = tractor_hand::<M>(&p, kingpin);
-    let hand = [
-        t.axle1,
-        t.axle2,
-        t.axle3,
-        trailer_axle,
-        trailer_axle,
-        trailer_axle,
-    ];
-    let model = static_axle_loads::<M>(&p);
-    println!("leaf static axle loads [N]: model {model:.1?}\n                            hand  {hand:.1?}");
-    for (a, (m, h)) in M::axles().iter().zip(model.iter().zip(&hand)) {
-        assert!(close(*m, *h, 1e-9), "axle {a}: model {m} N, hand {h} N");
-    }
+    let group = leaf_loads_match::<M>(3);
     // The paper's derived value for the semi-trailer spring group (model notes: 208,063 N).
+    let p = M::default_params();
+    let (m2, g, lk2, l5) = (
+        get::<M>(&p, "m2"),
+        get::<M>(&p, "g"),
+        get::<M>(&p, "lk2"),
+        get::<M>(&p, "l5"),
+    );
     let paper_group = m2 * g * lk2 / (lk2 + l5);
     assert!(
         close(group, paper_group, 2e-3),
         "group {group} vs {paper_group}"
     );
+}
+
+/// The same leaf part for four axles: three equalizers per side share the load equally.
+#[test]
+fn four_equalized_leaf_axles_share_the_load_equally() {
+    leaf_loads_match::<tractor_semitrailer_leaf_4axle::Kernel>(4);
 }
 
 #[test]
@@ -147,7 +175,9 @@ fn total_weight_is_carried_by_the_tires() {
     let mut four = tractor.to_vec();
     four.extend(["mA_t"; 4]);
     check::<tractor_semitrailer_air_4axle::Kernel>(&four);
+    check::<tractor_semitrailer_leaf_4axle::Kernel>(&four);
     check::<quarter_car::Kernel>(&["ms", "mu"]);
+    check::<rigid_truck::Kernel>(&["m_body", "mA_front", "mA_rear", "mA_rear"]);
 }
 
 #[test]

@@ -241,7 +241,9 @@ fn main() {
 /// The spec of an air tractor semi-trailer with `n` semi-trailer axles (numbered from 4),
 /// 1.31 m apart from the 4th on.
 fn spec_text(n: usize) -> String {
-    let rows: Vec<String> = (4..4 + n).map(|i| format!("{{ i = \"{i}\" }}")).collect();
+    let rows: Vec<String> = (4..4 + n)
+        .map(|i| format!("{{ i = \"{i}\", x = \"l{i}\", offset = \"l1 + lk1 + lk2 + l{i}\" }}"))
+        .collect();
     let mut params = String::new();
     for i in 7..4 + n {
         let _ = writeln!(
@@ -258,8 +260,12 @@ fn spec_text(n: usize) -> String {
         2 * n,
         2 * n
     );
+    let _ = writeln!(
+        params,
+        "m_attached = {{ value = 0.0, unit = \"kg\", source = \"assumed\", note = \"no suspension part is a body\" }}"
+    );
     format!(
-        "[model]\nname = \"semi_{n}\"\ndoc = \"Scaling benchmark: the air tractor semi-trailer with {n} semi-trailer axles.\"\ngravity = \"g\"\ninclude = [\"parts/tractor.toml\", \"parts/trailer.toml\", \"parts/trailer_air.toml\"]\n\n[sets]\ntrailer_axle = [{}]\n\n[params]\n{params}",
+        "[model]\nname = \"semi_{n}\"\ndoc = \"Scaling benchmark: the air tractor semi-trailer with {n} semi-trailer axles.\"\ngravity = \"g\"\ninclude = [\"parts/tractor.toml\", \"parts/trailer.toml\"]\n\n[sets]\ntrailer_axle = [{}]\n\n[[use]]\npart = \"parts/air_springs.toml\"\nsets = {{ axle = \"trailer_axle\" }}\n\n[params]\n{params}",
         rows.join(", ")
     )
 }
