@@ -58,6 +58,9 @@ pub struct ArgSchema {
     pub bound: Option<Bound>,
     /// Its role for the plausibility warnings, when the deflection is a length.
     pub role: Option<Role>,
+    /// True for a damping coefficient: with every damping argument zero the law is
+    /// conservative (its force is the derivative of its potential).
+    pub damping: bool,
     /// One line for documentation.
     pub doc: &'static str,
 }
@@ -183,8 +186,15 @@ const fn arg(
         required,
         bound,
         role,
+        damping: false,
         doc,
     }
+}
+
+/// A damping coefficient (see [`ArgSchema::damping`]).
+const fn damping(mut a: ArgSchema) -> ArgSchema {
+    a.damping = true;
+    a
 }
 
 use Bound::{NonNegative, Positive};
@@ -213,14 +223,14 @@ const DAMPER: LawSchema = LawSchema {
     law: Law::Damper,
     name: "damper",
     ends: EndsSyntax::Between,
-    args: &[arg(
+    args: &[damping(arg(
         "c",
         "J*s/D^2",
         true,
         Some(NonNegative),
         Some(Role::DampingRate),
         "damping rate",
-    )],
+    ))],
     stops: None,
     contact: false,
     internal: false,
@@ -233,7 +243,7 @@ const TIRE: LawSchema = LawSchema {
     ends: EndsSyntax::Tire,
     args: &[
         arg("k", "J/D^2", true, Some(Positive), Some(Role::TireStiffness), "vertical stiffness"),
-        arg("c", "J*s/D^2", false, Some(NonNegative), Some(Role::TireDamping), "vertical damping"),
+        damping(arg("c", "J*s/D^2", false, Some(NonNegative), Some(Role::TireDamping), "vertical damping")),
     ],
     stops: None,
     contact: true,
@@ -249,10 +259,10 @@ const AIR_SPRING: LawSchema = LawSchema {
         arg("c_ez", "J/D^2", true, Some(NonNegative), Some(Role::SpringRate), "stiffness of spring and reservoir together"),
         arg("c_vz", "J/D^2", true, Some(NonNegative), Some(Role::SpringRate), "stiffness of the reservoir branch"),
         arg("mass", "J*s^2/D^2", true, Some(Positive), None, "equivalent mass of the air column in the pipe"),
-        arg("k_zb", "J/D*(s/D)^beta", true, Some(NonNegative), None, "orifice damping coefficient"),
+        damping(arg("k_zb", "J/D*(s/D)^beta", true, Some(NonNegative), None, "orifice damping coefficient")),
         arg("beta", "1", true, Some(Positive), None, "orifice damping exponent"),
         arg("preload", "J/D", true, None, None, "static load the levelling valve sets"),
-        arg("c_lam", "J*s/D^2", false, Some(NonNegative), None, "laminar pipe loss"),
+        damping(arg("c_lam", "J*s/D^2", false, Some(NonNegative), None, "laminar pipe loss")),
     ],
     stops: None,
     contact: false,
