@@ -89,9 +89,8 @@ fn values(law: Law, damping: bool) -> Vec<f64> {
                 return 0.0;
             }
             let stops = law.schema().stops;
-            let is_travel = stops.is_some_and(|s| {
-                [s.compression.index, s.rebound.index].contains(&i)
-            });
+            let is_travel =
+                stops.is_some_and(|s| [s.compression.index, s.rebound.index].contains(&i));
             match (is_travel, a.bound) {
                 (true, _) => 0.03 + 0.01 * i as f64,
                 (false, Some(Bound::Positive)) if a.unit == "1" => 1.5,
@@ -117,7 +116,9 @@ fn at(vals: &[f64], d: f64, w: f64, r: f64, ride: f64) -> impl Fn(Leaf) -> f64 +
 /// Deflections around a ride position that cross every stop and the contact.
 fn deflections(law: Law, vals: &[f64]) -> (f64, Vec<f64>) {
     let ride = 0.02;
-    let mut ds: Vec<f64> = (-12..=12).map(|k| ride + 0.011 * k as f64 + 0.0007).collect();
+    let mut ds: Vec<f64> = (-12..=12)
+        .map(|k| ride + 0.011 * k as f64 + 0.0007)
+        .collect();
     if let Some(s) = law.schema().stops {
         let (c, r) = (vals[s.compression.index], vals[s.rebound.index]);
         ds.extend([ride + c + 0.004, ride - r - 0.004]);
@@ -183,12 +184,20 @@ fn at_zero_rate_the_static_form_is_the_dynamic_one_where_it_holds() {
                 let leaf = at(&vals, d, w, 0.0, ride);
                 for (a, b) in fd.iter().zip(&fs) {
                     let (x, y) = (eval(&s.g, *a, &leaf), eval(&s.g, *b, &leaf));
-                    assert!(close(x, y), "{}: at δ = {d}: dynamic {x}, static {y}", law.name());
+                    assert!(
+                        close(x, y),
+                        "{}: at δ = {d}: dynamic {x}, static {y}",
+                        law.name()
+                    );
                 }
                 checked += 1;
             }
         }
-        assert!(checked > 10, "{}: only {checked} states checked", law.name());
+        assert!(
+            checked > 10,
+            "{}: only {checked} states checked",
+            law.name()
+        );
     }
 }
 
