@@ -4,46 +4,9 @@
 //! have been expanded; included files have been merged. Every item keeps the [`Span`] of the
 //! spec text it came from so that later stages (the generator) can report located errors.
 
-use std::path::PathBuf;
-
-use crate::joints::JointType;
 use crate::laws::{Arg, Law};
 
-/// Index of a source file in a [`SourceMap`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct FileId(pub u32);
-
-/// A byte range in one source file.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Span {
-    /// The file.
-    pub file: FileId,
-    /// Byte offset of the first character.
-    pub start: usize,
-    /// Byte offset one past the last character.
-    pub end: usize,
-}
-
-/// One loaded spec file.
-#[derive(Clone, Debug)]
-pub struct SourceFile {
-    /// Path on disk (absolute or as given), used to read includes.
-    pub path: PathBuf,
-    /// Name shown in messages (the path as the user wrote it).
-    pub display: String,
-    /// Full text.
-    pub text: String,
-}
-
-/// All files a spec was loaded from; turns spans into `file:line:col`.
-#[derive(Clone, Debug, Default)]
-pub struct SourceMap {
-    /// Files by [`FileId`] index.
-    pub files: Vec<SourceFile>,
-    /// Byte offsets of the line starts of each file added with [`SourceMap::add`], so that a
-    /// location costs a binary search, not a scan of the file.
-    pub(crate) line_starts: Vec<Vec<usize>>,
-}
+pub use crate::source::{FileId, SourceFile, SourceMap, Span};
 
 /// Where a parameter's value comes from (the spec's `source` tag); shared with the kernels.
 pub use vdyn_model::Provenance;
@@ -283,51 +246,6 @@ pub enum JointKind {
     },
 }
 
-impl JointKind {
-    /// Its kind.
-    pub fn ty(&self) -> JointType {
-        match self {
-            JointKind::Pin { .. } => JointType::Pin,
-            JointKind::Beam { .. } => JointType::Beam,
-            JointKind::Hinge { .. } => JointType::Hinge,
-        }
-    }
-
-    /// The body it positions.
-    pub fn target(&self) -> usize {
-        match self {
-            JointKind::Pin { child, .. } => *child,
-            JointKind::Beam { body, .. } | JointKind::Hinge { body, .. } => *body,
-        }
-    }
-
-    /// The points it refers to, in schema order.
-    pub fn points(&self) -> Vec<usize> {
-        match self {
-            JointKind::Pin { parent, .. } => vec![*parent],
-            JointKind::Beam { front, rear, .. } => vec![*front, *rear],
-            JointKind::Hinge { pivot, .. } => vec![*pivot],
-        }
-    }
-
-    /// The bodies other than the target it refers to.
-    pub fn bodies(&self) -> Vec<usize> {
-        match self {
-            JointKind::Pin { .. } | JointKind::Beam { .. } => Vec::new(),
-            JointKind::Hinge { parent, .. } => vec![*parent],
-        }
-    }
-
-    /// Its parameter-only expressions, with their keys.
-    pub fn exprs(&self) -> Vec<(&'static str, &Expr)> {
-        match self {
-            JointKind::Pin { x, y, .. } => vec![("x", x), ("y", y)],
-            JointKind::Beam { length, .. } => vec![("length", length)],
-            JointKind::Hinge { .. } => Vec::new(),
-        }
-    }
-}
-
 /// Left or right road track; shared with the kernels.
 pub use vdyn_model::Track;
 
@@ -407,5 +325,5 @@ pub struct Spec {
     /// The files it came from.
     pub sources: SourceMap,
     /// Warnings (plausibility of values): the spec is valid, but a value looks like a slip.
-    pub warnings: Vec<crate::Diagnostic>,
+    pub warnings: Vec<crate::diag::Diagnostic>,
 }

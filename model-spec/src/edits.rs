@@ -7,15 +7,31 @@
 //! defined by the spec with the kind declared, and no entry outside an instance may use a
 //! name the instance does not provide.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
-use crate::ast::{FileId, SourceMap};
+use crate::ast::{FileId, SourceMap, Span};
 use crate::diag::{did_you_mean, Ctxt};
-use crate::fields;
+use crate::fields::{self, entry_name};
 use crate::interface::{NeedKind, Removal};
-use crate::parse::Section;
-use crate::parts::{entry_name, Instance, Tagged};
+use crate::read::Section;
 use crate::tree::{Key, Node, Table, Val};
+
+/// An entry after instantiation, with the instance it comes from (`None`: the spec or a
+/// file it includes).
+pub(crate) type Tagged = (Section, Table, Option<usize>);
+
+/// What the spec-level checks need to know about one instance of a part.
+#[derive(Clone, Debug)]
+pub(crate) struct Instance {
+    /// The `[[use]]` it stands for.
+    pub span: Span,
+    /// The part, as messages name it.
+    pub part: String,
+    /// What it needs, in the spec's names: `(kind, name, as the part writes it)`.
+    pub needs: Vec<(NeedKind, String, String)>,
+    /// The names it defines and does not provide.
+    pub private: HashSet<String>,
+}
 
 /// An entry with its section and table, whatever else it carries.
 pub(crate) trait EntryLike {

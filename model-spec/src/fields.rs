@@ -8,7 +8,7 @@ use std::collections::HashMap;
 use crate::expr::name_tokens;
 use crate::joints::{FieldRole, JointType};
 use crate::laws::Law;
-use crate::parse::{get, Section};
+use crate::read::{get, Section};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
 /// How a field's string is read.
@@ -306,6 +306,14 @@ fn rename_node(n: &Node, holds: Holds, map: &HashMap<String, String>) -> Node {
         other => other.clone(),
     };
     Node { val, span: n.span }
+}
+
+/// The `name` of an entry (without the marks of values a part's user gave).
+pub(crate) fn entry_name(t: &Table) -> Option<String> {
+    match get(t, "name").map(|(_, v)| &v.val) {
+        Some(Val::Str(s)) => Some(plain(&s.text)),
+        _ => None,
+    }
 }
 
 /// What a parameter table's field holds: `expr` an expression, `unit` a unit.

@@ -18,7 +18,8 @@ use crate::diag::{Ctxt, Diagnostic};
 use crate::files::read_spec_file;
 use crate::interface::Removal;
 use crate::limits::{exceeded, MAX_FILES};
-use crate::parse::{split_file, ModelHeader, RawFile, Section};
+use crate::parse::{split_file, ModelHeader, RawFile};
+use crate::read::Section;
 use crate::tree::{parse_toml, Key, Node, SStr, Table};
 use crate::LoadOptions;
 

@@ -4,7 +4,7 @@
 
 use crate::ast::Span;
 use crate::diag::Ctxt;
-use crate::parse::{as_str, get, str_list, unknown_key, Section};
+use crate::read::{as_str, get, str_list, unknown_key, Section};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
 /// What kind of item a needed name is.

@@ -7,9 +7,8 @@ use crate::diag::Ctxt;
 use crate::joints::{JointField, JointType};
 use crate::laws::{Arg, EndsSyntax, Law};
 use crate::limits::{exceeded, MAX_PARAMS};
-use crate::parse::{
-    as_str, get, header_span, str_list, unknown_key, written, ModelHeader, Section,
-};
+use crate::parse::ModelHeader;
+use crate::read::{as_str, get, header_span, str_list, unknown_key, written, Section};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
 #[derive(Clone, Debug)]

@@ -183,6 +183,52 @@ impl JointType {
     }
 }
 
+/// What every stage asks of a joint, by kind.
+impl JointKind {
+    /// Its kind.
+    pub fn ty(&self) -> JointType {
+        match self {
+            JointKind::Pin { .. } => JointType::Pin,
+            JointKind::Beam { .. } => JointType::Beam,
+            JointKind::Hinge { .. } => JointType::Hinge,
+        }
+    }
+
+    /// The body it positions.
+    pub fn target(&self) -> usize {
+        match self {
+            JointKind::Pin { child, .. } => *child,
+            JointKind::Beam { body, .. } | JointKind::Hinge { body, .. } => *body,
+        }
+    }
+
+    /// The points it refers to, in schema order.
+    pub fn points(&self) -> Vec<usize> {
+        match self {
+            JointKind::Pin { parent, .. } => vec![*parent],
+            JointKind::Beam { front, rear, .. } => vec![*front, *rear],
+            JointKind::Hinge { pivot, .. } => vec![*pivot],
+        }
+    }
+
+    /// The bodies other than the target it refers to.
+    pub fn bodies(&self) -> Vec<usize> {
+        match self {
+            JointKind::Pin { .. } | JointKind::Beam { .. } => Vec::new(),
+            JointKind::Hinge { parent, .. } => vec![*parent],
+        }
+    }
+
+    /// Its parameter-only expressions, with their keys.
+    pub fn exprs(&self) -> Vec<(&'static str, &Expr)> {
+        match self {
+            JointKind::Pin { x, y, .. } => vec![("x", x), ("y", y)],
+            JointKind::Beam { length, .. } => vec![("length", length)],
+            JointKind::Hinge { .. } => Vec::new(),
+        }
+    }
+}
+
 /// A joint field after name resolution.
 #[derive(Clone, Debug)]
 pub enum Resolved {

@@ -11,7 +11,7 @@
 //! rotational elements: a force conjugate to `D` is `J/D` (N, or N·m), a rate `J/D^2`. An
 //! exponent may name another argument of the same element (`k_zb` is `J/D*(s/D)^beta`).
 
-use crate::units::Role;
+use crate::roles::Role;
 
 /// A force law.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -354,8 +354,6 @@ mod tests {
             assert_eq!(Law::from_name(s.name), Some(law));
             for (i, a) in s.args.iter().enumerate() {
                 assert!(!s.args[..i].iter().any(|b| b.key == a.key), "{}", a.key);
-                crate::units::parse_schema_unit(a.unit, law)
-                    .unwrap_or_else(|e| panic!("{}.{}: {e}", s.name, a.key));
             }
             if let Some(group) = s.together() {
                 assert!(group.iter().all(|a| a.law == law && !a.schema().required));

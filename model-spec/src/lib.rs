@@ -19,6 +19,7 @@ pub mod eval;
 pub mod expr;
 pub mod joints;
 pub mod laws;
+pub mod roles;
 pub mod units;
 
 pub mod files;
@@ -31,7 +32,9 @@ mod interface;
 mod items;
 mod parse;
 mod parts;
+mod read;
 mod resolve;
+mod source;
 mod spec;
 mod template;
 mod tree;
@@ -166,7 +169,7 @@ fn run(top: include::Top) -> Result<Spec, Report> {
     let mut entries = template::expand(&mut cx, &sets, inst.entries, &mut budget);
     edits::remove_and_replace(&mut cx, &sources, &merged.removals, &mut entries, |_| true);
     edits::check_interfaces(&mut cx, &inst.instances, &inst.params, &entries);
-    let entries: Vec<(parse::Section, tree::Table)> =
+    let entries: Vec<(read::Section, tree::Table)> =
         entries.into_iter().map(|(s, t, _)| (s, t)).collect();
     let raw = items::read(&mut cx, &sources, &merged.model, &inst.params, &entries);
     let Some(raw) = raw.filter(|_| !cx.has_errors()) else {

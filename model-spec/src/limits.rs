@@ -32,8 +32,8 @@ pub const MAX_SET_VALUE_BYTES: usize = 1024;
 pub const MAX_EXPANDED_BYTES: usize = 16 << 20;
 
 /// The limit on entries of one `[[...]]` kind.
-pub(crate) fn section_limit(section: crate::parse::Section) -> usize {
-    use crate::parse::Section;
+pub(crate) fn section_limit(section: crate::read::Section) -> usize {
+    use crate::read::Section;
     match section {
         Section::Body | Section::Joint => MAX_BODIES,
         Section::Point | Section::Road | Section::Element | Section::Output => MAX_ENTRIES,

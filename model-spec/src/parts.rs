@@ -15,37 +15,20 @@ use std::collections::{BTreeMap, HashMap, HashSet};
 
 use crate::ast::{FileId, SourceMap, Span};
 use crate::diag::{did_you_mean, Ctxt};
-use crate::edits;
-use crate::fields::{self, Holds};
+use crate::edits::{self, Instance, Tagged};
+use crate::fields::{self, entry_name, Holds};
 use crate::include::{Loaded, Merged, Piece};
 use crate::interface::{NeedKind, SetBinding, UseDecl};
 use crate::limits::{exceeded, MAX_EXPANDED_BYTES, MAX_PART_USES};
-use crate::parse::{get, Section};
+use crate::read::Section;
 use crate::template::{self, placeholders, product, read_set, subst_str, Set, Sets};
 use crate::tree::{Key, Node, SStr, Table, Val};
-
-/// An entry after instantiation, with the instance it comes from (`None`: the spec or a
-/// file it includes).
-pub(crate) type Tagged = (Section, Table, Option<usize>);
 
 /// The parameters an instance adds: the file whose use made it, its parameters, its index.
 type Added = (FileId, Vec<(Key, Node)>, usize);
 
 /// A run of entries at a position of a part: `(byte offset, order, entries, own)`.
 type Run = (usize, usize, Vec<(Section, Table)>, bool);
-
-/// What the spec-level checks need to know about one instance of a part.
-#[derive(Clone, Debug)]
-pub(crate) struct Instance {
-    /// The `[[use]]` it stands for.
-    pub span: Span,
-    /// The part, as messages name it.
-    pub part: String,
-    /// What it needs, in the spec's names: `(kind, name, as the part writes it)`.
-    pub needs: Vec<(NeedKind, String, String)>,
-    /// The names it defines and does not provide.
-    pub private: HashSet<String>,
-}
 
 /// The spec with every use instantiated.
 pub(crate) struct Instantiated {
@@ -625,14 +608,6 @@ fn decl(files: &[Option<Loaded>], file: FileId, index: usize) -> Option<(&UseDec
     let decl = loaded.raw.uses.get(index)?;
     let part = (*loaded.uses.get(index)?)?;
     Some((decl, part))
-}
-
-/// The `name` of an entry (without the marks of values a part's user gave).
-pub(crate) fn entry_name(t: &Table) -> Option<String> {
-    match get(t, "name").map(|(_, v)| &v.val) {
-        Some(Val::Str(s)) => Some(fields::plain(&s.text)),
-        _ => None,
-    }
 }
 
 /// An output entry with its name renamed by `map`.

@@ -10,7 +10,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use crate::diag::{did_you_mean, Ctxt};
 use crate::limits::{exceeded, section_limit, MAX_EXPANDED_BYTES, MAX_SET_VALUE_BYTES};
-use crate::parse::{get, str_list, Section};
+use crate::read::{get, str_list, Section};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
 /// A template set: rows of `key -> text`, all rows with the same keys.

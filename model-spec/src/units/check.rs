@@ -4,11 +4,10 @@
 
 use std::collections::HashMap;
 
-use crate::ast::{Expr, JointKind, PointDef, SourceMap, Span, Spec};
+use crate::ast::{Element, Expr, JointKind, ParamValue, PointDef, SourceMap, Span, Spec};
 use crate::diag::{Ctxt, Diagnostic};
 use crate::joints::FieldRole;
 use crate::laws::{Arg, EndsSyntax};
-use crate::ParamValue;
 
 use super::dim::{Dim, Exponent};
 use super::infer::{Env, Q};
@@ -28,11 +27,6 @@ pub(crate) struct Dims {
     pub params: Vec<Option<Dim>>,
     /// Each element's deflection dimension `D` (`None` when unknown).
     pub elements: Vec<Option<Dim>>,
-}
-
-/// `J / d`: the force conjugate to a deflection in `d` (N for m, N·m for rad).
-pub(crate) fn force_per(d: &Dim) -> Option<Dim> {
-    parse_unit("J", &no_names()).ok()?.dim.div(d)
 }
 
 fn si(text: &str) -> Dim {
@@ -289,7 +283,7 @@ fn joint(cx: &mut Ctxt, env: &Env, name: &str, kind: &JointKind, m: &Dim) {
 }
 
 /// The unit `D` of an element's ends: both ends agree (a tire's road is in m).
-fn deflection(cx: &mut Ctxt, spec: &Spec, dims: &Dims, el: &crate::Element) -> Option<Dim> {
+fn deflection(cx: &mut Ctxt, spec: &Spec, dims: &Dims, el: &Element) -> Option<Dim> {
     let env = Env {
         spec,
         params: &dims.params,
@@ -340,7 +334,7 @@ fn deflection(cx: &mut Ctxt, spec: &Spec, dims: &Dims, el: &crate::Element) -> O
     }
 }
 
-fn law_args(cx: &mut Ctxt, env: &Env, el: &crate::Element, d: &Dim) {
+fn law_args(cx: &mut Ctxt, env: &Env, el: &Element, d: &Dim) {
     let schema = el.law.schema();
     let given: HashMap<Arg, &Expr> = el.args.iter().map(|(a, e)| (*a, e)).collect();
     for (arg, expr) in &el.args {

@@ -72,6 +72,16 @@ impl Rational {
         None
     }
 
+    /// True when negative.
+    pub fn is_negative(self) -> bool {
+        self.num < 0
+    }
+
+    /// True for an integer.
+    pub fn is_integer(self) -> bool {
+        self.den == 1
+    }
+
     /// True for zero.
     pub fn is_zero(self) -> bool {
         self.num == 0
@@ -302,48 +312,6 @@ impl Dim {
             d.0[i] = self.0[i].mul(e)?;
         }
         Some(d)
-    }
-}
-
-/// How dimensions are shown: as a named unit when one matches (`N`, `N/m`, `Pa`...), else
-/// in base units (`kg*m^(1-beta)*s^(beta-2)`).
-impl fmt::Display for Dim {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        if self.is_one() {
-            return f.write_str("1");
-        }
-        if let Some(name) = super::parse::named(self) {
-            return f.write_str(name);
-        }
-        let mut num = Vec::new();
-        let mut den = Vec::new();
-        for (i, e) in self.0.iter().enumerate() {
-            if e.is_zero() {
-                continue;
-            }
-            let negative = e.terms.is_empty() && e.constant.num < 0;
-            let shown = if negative { e.neg() } else { e.clone() };
-            let text = match shown.as_constant() {
-                Some(c) if c == Rational::ONE => BASE[i].to_string(),
-                Some(c) if c.den == 1 => format!("{}^{c}", BASE[i]),
-                _ => format!("{}^({shown})", BASE[i]),
-            };
-            if negative {
-                den.push(text);
-            } else {
-                num.push(text);
-            }
-        }
-        let num = if num.is_empty() {
-            "1".to_string()
-        } else {
-            num.join("*")
-        };
-        match den.len() {
-            0 => f.write_str(&num),
-            1 => write!(f, "{num}/{}", den[0]),
-            _ => write!(f, "{num}/({})", den.join("*")),
-        }
     }
 }
 

@@ -250,7 +250,7 @@ impl Env<'_> {
             Ref::Element(e, qty) => match self.elements.get(e) {
                 Some(Some(d)) => match qty {
                     ElementQty::Deflection | ElementQty::Internal => Q::Known(d.clone()),
-                    ElementQty::Force => super::check::force_per(d).map_or(Q::Unknown, Q::Known),
+                    ElementQty::Force => force_per(d).map_or(Q::Unknown, Q::Known),
                 },
                 _ => Q::Unknown,
             },
@@ -291,6 +291,11 @@ fn fold<T, E>(root: &ExprNode, f: &mut Combine<'_, T, E>) -> Result<T, E> {
     Ok(values
         .pop()
         .unwrap_or_else(|| unreachable!("the root leaves one value")))
+}
+
+/// `J / d`: the force conjugate to a deflection in `d` (N for m, N·m for rad).
+pub(crate) fn force_per(d: &Dim) -> Option<Dim> {
+    parse_unit("J", &no_names()).ok()?.dim.div(d)
 }
 
 fn known(q: Q) -> Dim {

@@ -18,12 +18,13 @@ mod dim;
 mod infer;
 mod parse;
 mod plausible;
+mod show;
 
+pub use crate::roles::Role;
 pub(crate) use check::check;
 pub use dim::{Dim, Exponent, Rational};
 pub use parse::{no_names, parse_unit, Names, Unit, UnitError};
 pub(crate) use plausible::warn;
-pub use plausible::Role;
 
 use crate::laws::Law;
 
@@ -43,4 +44,19 @@ pub fn parse_schema_unit(text: &str, law: Law) -> Result<Dim, String> {
     parse_unit(text, &names)
         .map(|u| u.dim)
         .map_err(|e| e.message)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_law_argument_unit_parses() {
+        for &law in Law::ALL {
+            for a in law.schema().args {
+                parse_schema_unit(a.unit, law)
+                    .unwrap_or_else(|e| panic!("{}.{}: {e}", law.name(), a.key));
+            }
+        }
+    }
 }

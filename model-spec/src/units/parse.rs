@@ -11,8 +11,6 @@
 //! `rad` and `sr` (dimensionless), and, with a scale other than 1, `g t min h bar deg °
 //! rpm l L` and every SI-prefixed `m s g N Pa J W Hz` (`mm`, `kN`, `MPa`, `ms`, ...).
 
-use std::sync::OnceLock;
-
 use super::dim::{Dim, Exponent, Rational};
 
 /// A parsed unit: its dimension and the factor that converts a value in it to SI.
@@ -127,21 +125,6 @@ fn symbol(s: &str) -> Option<Unit> {
         }
     }
     None
-}
-
-/// The name a dimension is shown by, when it has one.
-pub fn named(d: &Dim) -> Option<&'static str> {
-    static NAMED: OnceLock<Vec<(&'static str, Dim)>> = OnceLock::new();
-    let table = NAMED.get_or_init(|| {
-        [
-            "N", "Pa", "N*m", "W", "N/m", "N*s/m", "N*m*s", "kg*m^2", "m/s", "m/s^2", "kg/m",
-            "kg/m^3", "m^2", "m^3", "Pa*s",
-        ]
-        .iter()
-        .filter_map(|&n| parse_unit(n, &no_names()).ok().map(|u| (n, u.dim)))
-        .collect()
-    });
-    table.iter().find(|(_, x)| x == d).map(|(n, _)| *n)
 }
 
 /// Parses a unit string.

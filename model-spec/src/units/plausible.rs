@@ -7,7 +7,7 @@ use std::sync::OnceLock;
 
 use serde::Deserialize;
 
-use crate::ast::{Expr, ExprNode, PointDef, Ref, Spec};
+use crate::ast::{Expr, ExprNode, PointDef, Ref, Span, Spec};
 use crate::diag::{Ctxt, Diagnostic};
 use crate::eval::eval;
 use crate::joints::FieldRole;
@@ -15,75 +15,7 @@ use crate::laws::EndsSyntax;
 
 use super::check::Dims;
 use super::parse::{no_names, parse_unit};
-
-/// What a value is, for its typical range.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum Role {
-    /// The mass of a body carrying a wheel.
-    UnsprungMass,
-    /// The mass of a body with coordinates of its own and no wheel.
-    SprungMass,
-    /// The mass of a body a joint positions.
-    LinkMass,
-    /// `sqrt(inertia / mass)` of a body.
-    RadiusOfGyration,
-    /// A spring rate between heights.
-    SpringRate,
-    /// A damping rate between heights.
-    DampingRate,
-    /// A tire's stiffness.
-    TireStiffness,
-    /// A tire's damping.
-    TireDamping,
-    /// A travel to a stop.
-    Travel,
-    /// A point's or a pin's position on a body.
-    Position,
-    /// A linkage length.
-    Length,
-    /// A road channel's offset.
-    RoadOffset,
-    /// Gravitational acceleration.
-    Gravity,
-}
-
-impl Role {
-    /// Every role.
-    pub const ALL: &'static [Role] = &[
-        Role::UnsprungMass,
-        Role::SprungMass,
-        Role::LinkMass,
-        Role::RadiusOfGyration,
-        Role::SpringRate,
-        Role::DampingRate,
-        Role::TireStiffness,
-        Role::TireDamping,
-        Role::Travel,
-        Role::Position,
-        Role::Length,
-        Role::RoadOffset,
-        Role::Gravity,
-    ];
-
-    /// Its table in `plausible.toml`.
-    pub fn key(self) -> &'static str {
-        match self {
-            Role::UnsprungMass => "unsprung_mass",
-            Role::SprungMass => "sprung_mass",
-            Role::LinkMass => "link_mass",
-            Role::RadiusOfGyration => "radius_of_gyration",
-            Role::SpringRate => "spring_rate",
-            Role::DampingRate => "damping_rate",
-            Role::TireStiffness => "tire_stiffness",
-            Role::TireDamping => "tire_damping",
-            Role::Travel => "travel",
-            Role::Position => "position",
-            Role::Length => "length",
-            Role::RoadOffset => "road_offset",
-            Role::Gravity => "gravity",
-        }
-    }
-}
+use crate::roles::Role;
 
 /// The typical range of one role.
 #[derive(Clone, Debug, Deserialize)]
@@ -223,7 +155,7 @@ impl Warner<'_, '_> {
     }
 
     /// Records a warning when `v` is outside the range of `role`.
-    fn check(&mut self, role: Role, v: f64, span: crate::Span, what: &str) {
+    fn check(&mut self, role: Role, v: f64, span: Span, what: &str) {
         let Some(r) = self.table.get(role.key()) else {
             self.cx.warn(Diagnostic::warning(
                 span,
