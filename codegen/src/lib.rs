@@ -58,20 +58,14 @@ pub struct Generated {
     pub coordinates: Vec<String>,
     /// Every file the spec was read from (for `cargo:rerun-if-changed`).
     pub sources: Vec<PathBuf>,
+    /// The spec's warnings (plausibility of values), rendered like errors; never a failure.
+    pub warnings: Report,
 }
 
 impl Generated {
     /// The module as tokens: `pub mod <name> { ... }` with its documentation.
     pub fn module(&self) -> TokenStream {
-        let name = backend::rust::ident(&self.name);
-        let items = &self.items;
-        let doc = self.module_doc();
-        quote! {
-            #[doc = #doc]
-            pub mod #name {
-                #items
-            }
-        }
+        module_tokens(&self.name, &self.module_doc(), self.items.clone())
     }
 
     fn module_doc(&self) -> String {
@@ -99,6 +93,18 @@ impl Generated {
     }
 }
 
+/// `pub mod <name> { body }` with its documentation (generated items carry their own
+/// `#[allow]`s).
+pub(crate) fn module_tokens(name: &str, doc: &str, body: TokenStream) -> TokenStream {
+    let name = backend::rust::ident(name);
+    quote! {
+        #[doc = #doc]
+        pub mod #name {
+            #body
+        }
+    }
+}
+
 /// A checked kernel description: everything a backend needs.
 pub struct Described {
     /// The description.
@@ -107,6 +113,8 @@ pub struct Described {
     pub equilibrium: Vec<f64>,
     /// Every file the spec was read from.
     pub sources: Vec<PathBuf>,
+    /// The spec's warnings.
+    pub warnings: Report,
 }
 
 /// Assemble, lower, check and describe a parsed spec.
@@ -122,13 +130,19 @@ pub fn describe(spec: &Spec) -> Result<Described, Report> {
         desc: kernel::describe(spec, &prog),
         equilibrium: checked.equilibrium,
         sources: spec.sources.files.iter().map(|f| f.path.clone()).collect(),
+        warnings: Report::new(spec.sources.clone(), spec.warnings.clone()),
     })
 }
 
 /// Load a spec file and describe its kernel.
 pub fn describe_file(path: &Path) -> Result<kernel::KernelDesc, Report> {
+    describe_file_with_warnings(path).map(|d| d.desc)
+}
+
+/// Load a spec file and describe its kernel, keeping the spec's warnings.
+pub fn describe_file_with_warnings(path: &Path) -> Result<Described, Report> {
     let spec = vdyn_spec::load(path)?;
-    describe(&spec).map(|d| d.desc)
+    describe(&spec)
 }
 
 /// Generate the kernel of a parsed spec.
@@ -137,6 +151,7 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
         desc,
         equilibrium,
         sources,
+        warnings,
     } = describe(spec)?;
     let items = backend::rust::Rust.emit(&desc);
     let stats = desc.stats.clone();
@@ -148,7 +163,20 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
         equilibrium,
         coordinates: desc.layout.coords.iter().map(|c| c.name.clone()).collect(),
         sources,
+        warnings,
     })
+}
+
+/// A stand-in module for a model whose spec has errors: the generated API (constants,
+/// `Params`, the kernel functions, `Kernel`) of a model with no bodies, named `name`, so
+/// that code using the module compiles and only the spec's errors are reported (as
+/// thiserror and logos do for their derives). `None` when `name` is not a model name.
+pub fn stub(name: &str) -> Option<Generated> {
+    let text = format!(
+        "[model]\nname = \"{name}\"\ndoc = \"Stand-in for the model `{name}`, whose spec has errors (they are reported where the spec is compiled).\"\ngravity = \"g\"\n[params]\ng = {{ value = 9.81, unit = \"m/s^2\", source = \"assumed\", note = \"stand-in\" }}\n"
+    );
+    let spec = vdyn_spec::load_str("stub.toml", &text, None).ok()?;
+    generate(&spec).ok()
 }
 
 /// Load, validate and generate a spec file.

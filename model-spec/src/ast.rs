@@ -4,43 +4,9 @@
 //! have been expanded; included files have been merged. Every item keeps the [`Span`] of the
 //! spec text it came from so that later stages (the generator) can report located errors.
 
-use std::path::PathBuf;
+use crate::laws::{Arg, Law};
 
-/// Index of a source file in a [`SourceMap`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub struct FileId(pub u32);
-
-/// A byte range in one source file.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub struct Span {
-    /// The file.
-    pub file: FileId,
-    /// Byte offset of the first character.
-    pub start: usize,
-    /// Byte offset one past the last character.
-    pub end: usize,
-}
-
-/// One loaded spec file.
-#[derive(Clone, Debug)]
-pub struct SourceFile {
-    /// Path on disk (absolute or as given), used to read includes.
-    pub path: PathBuf,
-    /// Name shown in messages (the path as the user wrote it).
-    pub display: String,
-    /// Full text.
-    pub text: String,
-}
-
-/// All files a spec was loaded from; turns spans into `file:line:col`.
-#[derive(Clone, Debug, Default)]
-pub struct SourceMap {
-    /// Files by [`FileId`] index.
-    pub files: Vec<SourceFile>,
-    /// Byte offsets of the line starts of each file added with [`SourceMap::add`], so that a
-    /// location costs a binary search, not a scan of the file.
-    pub(crate) line_starts: Vec<Vec<usize>>,
-}
+pub use crate::source::{FileId, SourceFile, SourceMap, Span};
 
 /// Where a parameter's value comes from (the spec's `source` tag); shared with the kernels.
 pub use vdyn_model::Provenance;
@@ -54,6 +20,8 @@ pub struct Param {
     pub value: ParamValue,
     /// Unit as written, e.g. `"N/m"`.
     pub unit: String,
+    /// Span of the unit string.
+    pub unit_span: Span,
     /// Provenance tag.
     pub provenance: Provenance,
     /// One-line source or justification.
@@ -82,6 +50,17 @@ pub struct Expr {
     pub span: Span,
 }
 
+impl Expr {
+    /// A number, standing at `span` (for defaults).
+    pub fn number(v: f64, span: Span) -> Expr {
+        Expr {
+            text: format!("{v}"),
+            node: ExprNode::Num(v),
+            span,
+        }
+    }
+}
+
 /// Binary operators.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum BinOp {
@@ -97,40 +76,20 @@ pub enum BinOp {
     Pow,
 }
 
-/// Built-in functions of the expression language.
+/// A function call of the expression language: a math function of the one table
+/// ([`vdyn_model::func`]) or a time derivative.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Func {
-    /// `sin(x)`
-    Sin,
-    /// `cos(x)`
-    Cos,
-    /// `tan(x)`
-    Tan,
-    /// `asin(x)`
-    Asin,
-    /// `acos(x)`
-    Acos,
-    /// `atan(x)`
-    Atan,
-    /// `sqrt(x)`
-    Sqrt,
-    /// `exp(x)`
-    Exp,
-    /// `ln(x)`
-    Ln,
-    /// `abs(x)`
-    Abs,
-    /// `sign(x)`: -1, 0, 1
-    Sign,
-    /// `min(a, b)`
-    Min,
-    /// `max(a, b)`
-    Max,
+    /// `sin(x)`, `min(a, b)`, ...: see [`vdyn_model::func::Func`].
+    Math(MathFunc),
     /// `rate(x)`: total time derivative (outputs only)
     Rate,
     /// `accel(x)`: second total time derivative, using the accelerations (outputs only)
     Accel,
 }
+
+/// The math functions, shared with the generator and the runtime.
+pub use vdyn_model::func::{Binary, Func as MathFunc, Unary};
 
 /// Expression syntax tree.
 #[derive(Clone, Debug)]
@@ -158,8 +117,9 @@ pub enum Ref {
     Point(usize),
     /// A body pose component: `body.z`, `body.pitch`, `body.roll`.
     Pose(usize, Pose),
-    /// The angle coordinate a hinge joint creates: `joint.angle` (rad, relative to its parent body's pitch).
-    HingeAngle(usize),
+    /// The coordinate a joint creates (`joint.angle` of a hinge: rad, relative to its parent
+    /// body's pitch); see [`crate::joints::JointSchema::coordinate`].
+    JointCoord(usize),
     /// A quantity of an element: `element.force`, `element.deflection`, `element.internal`.
     Element(usize, ElementQty),
     /// A road channel's height: `road_name`.
@@ -180,11 +140,12 @@ pub enum Pose {
 /// A quantity of an element that outputs may read.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum ElementQty {
-    /// The element's force (N), positive in compression; for a tire the total contact force.
+    /// The element's force (N, or N·m between angles: the unit `J/D` of the law schemas),
+    /// positive in compression; for a tire the total contact force.
     Force,
-    /// The element's deflection `δ` (m), positive in compression.
+    /// The element's deflection `δ` (the unit `D` of its ends), positive in compression.
     Deflection,
-    /// The element's internal coordinate (the air spring's air-mass displacement `w`, m).
+    /// The element's internal coordinate (the air spring's air-mass displacement `w`, `D`).
     Internal,
 }
 
@@ -306,15 +267,15 @@ pub struct Road {
 pub struct Element {
     /// Name.
     pub name: String,
-    /// Law name, one of [`crate::laws::LAWS`].
-    pub law: String,
+    /// Its law.
+    pub law: Law,
     /// Span of the law string.
     pub law_span: Span,
     /// The two ends: deflection `δ = ends[0] - ends[1]` (compression positive when `ends[0]`
     /// is the lower body). For a tire: `[road height, wheel point]`.
     pub ends: [Expr; 2],
-    /// Law arguments by key (validated against the law's schema), in spec order.
-    pub args: Vec<(String, Expr)>,
+    /// Law arguments (validated against the law's schema), in spec order.
+    pub args: Vec<(Arg, Expr)>,
     /// For tires: the road channel index.
     pub road: Option<usize>,
     /// For tires: the axle name the wheel belongs to.
@@ -332,6 +293,8 @@ pub struct Output {
     pub expr: Expr,
     /// Unit as written.
     pub unit: String,
+    /// Span of the unit string.
+    pub unit_span: Span,
     /// Span of the entry.
     pub span: Span,
 }
@@ -361,4 +324,6 @@ pub struct Spec {
     pub gravity: usize,
     /// The files it came from.
     pub sources: SourceMap,
+    /// Warnings (plausibility of values): the spec is valid, but a value looks like a slip.
+    pub warnings: Vec<crate::diag::Diagnostic>,
 }

@@ -7,7 +7,8 @@
 //!
 //! Stages, each in its own module: TOML with spans (`tree`), file sections (`parse`), includes
 //! and merging (`include`), templates (`template`), typed items (`items`), name resolution
-//! (`resolve`) and checks (`validate`). Errors are collected within a stage; a stage with errors
+//! (`resolve`), checks (`validate`) and the dimension check with its plausibility warnings
+//! (`units`). Laws and joint kinds are typed identities with schemas (`laws`, `joints`). Errors are collected within a stage; a stage with errors
 //! stops the pipeline, so later stages never report follow-on errors. See `README.md` for the
 //! format.
 #![warn(missing_docs)]
@@ -16,15 +17,24 @@ pub mod ast;
 pub mod diag;
 pub mod eval;
 pub mod expr;
+pub mod joints;
 pub mod laws;
+pub mod roles;
+pub mod units;
 
 pub mod files;
 pub mod limits;
 
+mod edits;
+mod fields;
 mod include;
+mod interface;
 mod items;
 mod parse;
+mod parts;
+mod read;
 mod resolve;
+mod source;
 mod spec;
 mod template;
 mod tree;
@@ -33,7 +43,9 @@ mod validate;
 use std::path::Path;
 
 pub use ast::*;
-pub use diag::{Diagnostic, Report};
+pub use diag::{Diagnostic, Report, Severity};
+pub use joints::JointType;
+pub use laws::{Arg, Law};
 
 use diag::Ctxt;
 
@@ -126,6 +138,23 @@ pub fn load_str_with(
     })
 }
 
+/// The model name a spec's text declares (`[model] name`), if the text is TOML and the name
+/// a valid one: what a proc-macro needs to declare a stand-in module when the spec fails.
+pub fn declared_model_name(text: &str) -> Option<String> {
+    let table: toml::Table = toml::from_str(text).ok()?;
+    let name = table.get("model")?.get("name")?.as_str()?;
+    let valid = name
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_lowercase() || c == '_')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+        && name != "_"
+        && !items::is_keyword(name);
+    valid.then(|| name.to_string())
+}
+
 fn run(top: include::Top) -> Result<Spec, Report> {
     let mut cx = Ctxt::default();
     let (sources, merged) = include::load_all(&mut cx, top);
@@ -135,8 +164,14 @@ fn run(top: include::Top) -> Result<Spec, Report> {
         return fail(cx, &sources);
     };
     let sets = template::read_sets(&mut cx, &merged.sets);
-    let entries = template::expand(&mut cx, &sets, merged.entries.clone());
-    let raw = items::read(&mut cx, &sources, &merged, &entries);
+    let inst = parts::instantiate_all(&mut cx, &sources, &merged, &sets);
+    let mut budget = limits::MAX_EXPANDED_BYTES;
+    let mut entries = template::expand(&mut cx, &sets, inst.entries, &mut budget);
+    edits::remove_and_replace(&mut cx, &sources, &merged.removals, &mut entries, |_| true);
+    edits::check_interfaces(&mut cx, &inst.instances, &inst.params, &entries);
+    let entries: Vec<(read::Section, tree::Table)> =
+        entries.into_iter().map(|(s, t, _)| (s, t)).collect();
+    let raw = items::read(&mut cx, &sources, &merged.model, &inst.params, &entries);
     let Some(raw) = raw.filter(|_| !cx.has_errors()) else {
         return fail(cx, &sources);
     };
@@ -147,5 +182,12 @@ fn run(top: include::Top) -> Result<Spec, Report> {
     if cx.has_errors() {
         return fail(cx, &sources);
     }
+    let dims = units::check(&mut cx, &spec);
+    if cx.has_errors() {
+        return fail(cx, &sources);
+    }
+    let mut spec = spec;
+    units::warn(&mut cx, &spec, &spec.param_values(), &dims);
+    spec.warnings = cx.take_warnings();
     Ok(spec)
 }

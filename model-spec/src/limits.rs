@@ -24,14 +24,16 @@ pub const MAX_COORDINATES: usize = 256;
 /// Nesting of a point's height through the points and joints it uses, counted in expression
 /// levels: bounds the generator's recursion through the kinematics.
 pub const MAX_KINEMATIC_DEPTH: usize = 20_000;
+/// Instances of parts in one spec (every `[[use]]`, also of parts used by parts).
+pub const MAX_PART_USES: usize = 256;
 /// Bytes of one template-set value.
 pub const MAX_SET_VALUE_BYTES: usize = 1024;
 /// Bytes of text that template expansion may produce in all.
 pub const MAX_EXPANDED_BYTES: usize = 16 << 20;
 
 /// The limit on entries of one `[[...]]` kind.
-pub(crate) fn section_limit(section: crate::parse::Section) -> usize {
-    use crate::parse::Section;
+pub(crate) fn section_limit(section: crate::read::Section) -> usize {
+    use crate::read::Section;
     match section {
         Section::Body | Section::Joint => MAX_BODIES,
         Section::Point | Section::Road | Section::Element | Section::Output => MAX_ENTRIES,
