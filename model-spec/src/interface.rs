@@ -4,7 +4,7 @@
 
 use crate::ast::Span;
 use crate::diag::Ctxt;
-use crate::read::{as_str, get, str_list, unknown_key, Section};
+use crate::read::{as_str, expect_table, get, str_list, unknown_key, Section};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
 /// What kind of item a needed name is.
@@ -96,22 +96,9 @@ pub(crate) struct Removal {
 const PART_KEYS: &[&str] = &["doc", "needs", "provides"];
 const USE_KEYS: &[&str] = &["part", "prefix", "sets", "bind"];
 
-fn table<'a>(cx: &mut Ctxt, key: &Key, node: &'a Node) -> Option<&'a Table> {
-    match &node.val {
-        Val::Table(t) => Some(t),
-        v => {
-            cx.error(
-                node.span,
-                format!("`{}` must be a table, found {}", key.name, v.kind_name()),
-            );
-            None
-        }
-    }
-}
-
 /// Reads a `[part]` table.
 pub(crate) fn read_header(cx: &mut Ctxt, key: &Key, node: &Node) -> Option<PartHeader> {
-    let t = table(cx, key, node)?;
+    let t = expect_table(cx, key, node)?;
     for (k, _) in &t.entries {
         if !PART_KEYS.contains(&k.name.as_str()) {
             unknown_key(cx, k, PART_KEYS, "the [part] table");
@@ -131,14 +118,14 @@ pub(crate) fn read_header(cx: &mut Ctxt, key: &Key, node: &Node) -> Option<PartH
     let Some((nk, nv)) = get(t, "needs") else {
         return Some(header);
     };
-    let needs = table(cx, nk, nv)?;
+    let needs = expect_table(cx, nk, nv)?;
     let known: Vec<&str> = ["sets"]
         .into_iter()
         .chain(NeedKind::NEEDABLE.iter().map(|k| k.key()))
         .collect();
     for (k, v) in &needs.entries {
         if k.name == "sets" {
-            let Some(sets) = table(cx, k, v) else {
+            let Some(sets) = expect_table(cx, k, v) else {
                 continue;
             };
             for (set, keys) in &sets.entries {
@@ -220,7 +207,7 @@ fn read_use(cx: &mut Ctxt, t: &Table) -> Option<UseDecl> {
     }
     let mut sets = Vec::new();
     if let Some((k, v)) = get(t, "sets") {
-        if let Some(st) = table(cx, k, v) {
+        if let Some(st) = expect_table(cx, k, v) {
             for (set, value) in &st.entries {
                 match &value.val {
                     Val::Str(s) => sets.push((set.clone(), SetBinding::Named(s.clone()))),
@@ -240,7 +227,7 @@ fn read_use(cx: &mut Ctxt, t: &Table) -> Option<UseDecl> {
     }
     let mut bind = Vec::new();
     if let Some((k, v)) = get(t, "bind") {
-        if let Some(bt) = table(cx, k, v) {
+        if let Some(bt) = expect_table(cx, k, v) {
             for (need, value) in &bt.entries {
                 if let Some(s) = as_str(cx, need, value) {
                     bind.push((need.clone(), s));
@@ -262,7 +249,7 @@ fn read_use(cx: &mut Ctxt, t: &Table) -> Option<UseDecl> {
 
 /// Reads a `[remove]` table: `element = ["damper_4L"]`, `body = [...]`, ...
 pub(crate) fn read_removals(cx: &mut Ctxt, key: &Key, node: &Node) -> Vec<Removal> {
-    let Some(t) = table(cx, key, node) else {
+    let Some(t) = expect_table(cx, key, node) else {
         return Vec::new();
     };
     let keys: Vec<&str> = Section::ALL.iter().map(|s| s.key()).collect();

@@ -289,20 +289,26 @@ impl Parser<'_> {
         Ok(Unit { dim, scale })
     }
 
+    /// `( inner )`, at the `(`: the inner form, nested one level deeper.
+    fn parenthesised<T>(
+        &mut self,
+        inner: fn(&mut Self) -> Result<T, UnitError>,
+    ) -> Result<T, UnitError> {
+        self.bump();
+        let v = self.nested(inner)?;
+        self.skip_ws();
+        if self.peek() != Some(')') {
+            return Err(self.error_here("expected `)`"));
+        }
+        self.bump();
+        Ok(v)
+    }
+
     fn atom(&mut self) -> Result<Unit, UnitError> {
         self.skip_ws();
         let start = self.pos;
         match self.peek() {
-            Some('(') => {
-                self.bump();
-                let u = self.nested(Self::product)?;
-                self.skip_ws();
-                if self.peek() != Some(')') {
-                    return Err(self.error_here("expected `)`"));
-                }
-                self.bump();
-                Ok(u)
-            }
+            Some('(') => self.parenthesised(Self::product),
             Some('1') => {
                 self.bump();
                 if self.peek().is_some_and(|c| c.is_ascii_digit() || c == '.') {
@@ -341,16 +347,7 @@ impl Parser<'_> {
     fn exponent_atom(&mut self) -> Result<Exponent, UnitError> {
         self.skip_ws();
         match self.peek() {
-            Some('(') => {
-                self.bump();
-                let e = self.nested(Self::linear_sum)?;
-                self.skip_ws();
-                if self.peek() != Some(')') {
-                    return Err(self.error_here("expected `)`"));
-                }
-                self.bump();
-                Ok(e)
-            }
+            Some('(') => self.parenthesised(Self::linear_sum),
             Some('-') => {
                 self.bump();
                 Ok(self.exponent_atom()?.neg())
@@ -421,16 +418,7 @@ impl Parser<'_> {
                 self.bump();
                 Ok(self.linear_unary()?.neg())
             }
-            Some('(') => {
-                self.bump();
-                let e = self.nested(Self::linear_sum)?;
-                self.skip_ws();
-                if self.peek() != Some(')') {
-                    return Err(self.error_here("expected `)`"));
-                }
-                self.bump();
-                Ok(e)
-            }
+            Some('(') => self.parenthesised(Self::linear_sum),
             _ => self.linear_primary(),
         }
     }
