@@ -242,5 +242,5 @@ fn the_shipped_specs_have_consistent_units_and_no_warnings() {
             n += 1;
         }
     }
-    assert_eq!(n, 6);
+    assert_eq!(n, 7);
 }

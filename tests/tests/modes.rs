@@ -7,6 +7,7 @@ use nalgebra::{DMatrix, Matrix4};
 use vdyn_analysis::{modes, Mode};
 use vdyn_kernels::{
     quarter_car, tractor_semitrailer_air, tractor_semitrailer_air_4axle, tractor_semitrailer_leaf,
+    tractor_semitrailer_leaf_4axle, tractor_semitrailer_leaf_frame_dampers,
 };
 use vdyn_model::Model;
 
@@ -61,6 +62,16 @@ fn assert_all_damped<M: Model>() {
 #[test]
 fn leaf_vehicle_modes_are_all_damped() {
     assert_all_damped::<tractor_semitrailer_leaf::Kernel>();
+}
+
+#[test]
+fn leaf_vehicle_with_frame_dampers_modes_are_all_damped() {
+    assert_all_damped::<tractor_semitrailer_leaf_frame_dampers::Kernel>();
+}
+
+#[test]
+fn four_axle_leaf_variant_modes_are_all_damped() {
+    assert_all_damped::<tractor_semitrailer_leaf_4axle::Kernel>();
 }
 
 #[test]

@@ -11,13 +11,16 @@ use std::path::Path;
 use vdyn_kernels::{
     quarter_car, rigid_truck, tractor_semitrailer_air, tractor_semitrailer_air_4axle,
     tractor_semitrailer_leaf, tractor_semitrailer_leaf_4axle,
+    tractor_semitrailer_leaf_frame_dampers,
 };
 
 /// The 4-axle leaf variant adds axle 7 (heave, roll) and a third equalizer per side; the
-/// rigid truck is a frame (heave, pitch, roll), three axles (heave, roll) and four air masses.
-const EXPECTED: [(&str, usize); 6] = [
+/// rigid truck is a frame (heave, pitch, roll), three axles (heave, roll) and four air masses;
+/// the frame-damper variant only moves the leaf vehicle's dampers.
+const EXPECTED: [(&str, usize); 7] = [
     ("quarter_car", 2),
     ("tractor_semitrailer_leaf", 21),
+    ("tractor_semitrailer_leaf_frame_dampers", 21),
     ("tractor_semitrailer_air", 23),
     ("tractor_semitrailer_air_4axle", 27),
     ("tractor_semitrailer_leaf_4axle", 25),
@@ -64,6 +67,7 @@ fn compiled_kernels_have_the_stated_coordinates() {
     assert_eq!(tractor_semitrailer_air::N_COORD, 23);
     assert_eq!(tractor_semitrailer_air_4axle::N_COORD, 27);
     assert_eq!(tractor_semitrailer_leaf_4axle::N_COORD, 25);
+    assert_eq!(tractor_semitrailer_leaf_frame_dampers::N_COORD, 21);
     assert_eq!(rigid_truck::N_COORD, 13);
     assert_eq!(vdyn_kernels::MODEL_NAMES.len(), EXPECTED.len());
     // Six air-mass coordinates replace the leaf's four equalizer angles.
@@ -126,4 +130,48 @@ fn road_channels_are_delayed_by_axle_position() {
     let get = |n: &str| p.get(n).unwrap();
     assert!((axle_offsets[1] - (get("l1") + get("l2"))).abs() < 1e-12);
     assert!((axle_offsets[3] - (get("l1") + get("lk1") + get("lk2") + get("l4"))).abs() < 1e-12);
+}
+
+/// The default leaf vehicle puts the semi-trailer's dampers where Eq. A7 with A10 puts them
+/// (between the axle and the spring's upper point, which the equalizers move); the named
+/// variant puts them between axle and frame, and is otherwise the same model in the same order.
+#[test]
+fn leaf_dampers_sit_at_the_spring_seats_and_the_variant_at_the_frame() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/specs");
+    let load = |name: &str| {
+        vdyn_spec::load(&dir.join(format!("{name}.toml"))).unwrap_or_else(|r| panic!("{r}"))
+    };
+    let (printed, frame) = (
+        load("tractor_semitrailer_leaf"),
+        load("tractor_semitrailer_leaf_frame_dampers"),
+    );
+    for (spec, upper) in [(&printed, "seat"), (&frame, "frame")] {
+        for i in ["4", "5", "6"] {
+            for s in ["L", "R"] {
+                let d = spec
+                    .elements
+                    .iter()
+                    .find(|e| e.name == format!("damper_{i}{s}"))
+                    .unwrap_or_else(|| panic!("{}: damper_{i}{s}", spec.name));
+                assert_eq!(d.ends[0].text, format!("axle_seat_{i}{s}"));
+                assert_eq!(d.ends[1].text, format!("{upper}_{i}{s}"), "{}", spec.name);
+                let spring = format!("spring_{i}{s}");
+                let sp = spec.elements.iter().find(|e| e.name == spring).unwrap();
+                if upper == "seat" {
+                    assert_eq!(
+                        d.ends[1].text, sp.ends[1].text,
+                        "damper and spring share z_ij"
+                    );
+                }
+            }
+        }
+    }
+    let names = |s: &vdyn_spec::Spec| {
+        s.elements
+            .iter()
+            .map(|e| e.name.clone())
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(names(&printed), names(&frame));
+    assert_eq!(printed.params.len(), frame.params.len());
 }
