@@ -83,3 +83,35 @@ fn kernel_descriptions_match_snapshots() {
         }
     }
 }
+
+/// The spec's `range = [lo, hi]` reaches both backends: `PARAMS[i].range` in Rust and
+/// `NAME_param_range_low/high(i)` in C (NAN without one), for the quarter car's tyre damping.
+#[test]
+fn parameter_ranges_reach_both_backends() {
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/specs/quarter_car.toml");
+    let rust = vdyn_codegen::generate_file(&spec)
+        .unwrap_or_else(|r| panic!("{r}"))
+        .pretty();
+    assert!(
+        rust.contains("name: \"ct\",") && rust.contains("range: Some([4000.0, 10000.0])"),
+        "{rust}"
+    );
+    assert!(rust.contains("range: None"));
+    let d = vdyn_codegen::describe_file(&spec).unwrap_or_else(|r| panic!("{r}"));
+    let ct = d.layout.params.iter().position(|p| p.name == "ct").unwrap();
+    let c = vdyn_codegen::export::c_source(&d);
+    let low = c
+        .source
+        .split("double quarter_car_param_range_low(int i)")
+        .nth(1)
+        .expect("the accessor is defined");
+    let body = &low[..low.find("\n}\n").unwrap()];
+    assert!(
+        body.contains(&format!("case {ct}: return 4000.0;")),
+        "{body}"
+    );
+    assert!(body.contains("default: return NAN;"));
+    assert!(c
+        .header
+        .contains("double quarter_car_param_range_high(int i);"));
+}

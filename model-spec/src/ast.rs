@@ -6,6 +6,7 @@
 
 use crate::laws::{Arg, Law};
 
+pub use crate::range::Range;
 pub use crate::source::{FileId, SourceFile, SourceMap, Span};
 
 /// Where a parameter's value comes from (the spec's `source` tag); shared with the kernels.
@@ -26,6 +27,8 @@ pub struct Param {
     pub provenance: Provenance,
     /// One-line source or justification.
     pub note: String,
+    /// Plausible range of a literal value (`range = [lo, hi]`, in `unit`), when given.
+    pub range: Option<Range>,
     /// Span of the whole entry.
     pub span: Span,
 }

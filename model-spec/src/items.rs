@@ -8,6 +8,7 @@ use crate::joints::{JointField, JointType};
 use crate::laws::{Arg, EndsSyntax, Law};
 use crate::limits::{exceeded, MAX_PARAMS};
 use crate::parse::ModelHeader;
+use crate::range::{read_range, Range};
 use crate::read::{as_str, get, header_span, str_list, unknown_key, written, Section};
 use crate::tree::{Key, Node, SStr, Table, Val};
 
@@ -25,6 +26,7 @@ pub(crate) struct RawParam {
     pub unit_span: Span,
     pub provenance: Provenance,
     pub note: String,
+    pub range: Option<Range>,
     pub span: Span,
 }
 
@@ -307,7 +309,7 @@ fn check_model_name(cx: &mut Ctxt, n: &SStr) {
     }
 }
 
-const PARAM_KEYS: &[&str] = &["value", "expr", "unit", "source", "note"];
+const PARAM_KEYS: &[&str] = &["value", "expr", "unit", "source", "note", "range"];
 
 fn read_param(r: &mut Reader, key: &Key, node: &Node) -> Option<RawParam> {
     let name = &key.name;
@@ -406,6 +408,16 @@ fn read_param(r: &mut Reader, key: &Key, node: &Node) -> Option<RawParam> {
             p
         }
     };
+    let range = match (get(t, "range"), &value, &unit) {
+        (Some((_, rn)), Some(v), Some(u)) => {
+            let literal = match v {
+                RawParamValue::Value(x) => Some(*x),
+                RawParamValue::Expr(_) => None,
+            };
+            read_range(r.cx, name, &u.text, rn, literal)
+        }
+        _ => None,
+    };
     if r.cx.count() != errors {
         return None;
     }
@@ -415,6 +427,7 @@ fn read_param(r: &mut Reader, key: &Key, node: &Node) -> Option<RawParam> {
         end: node.span.end.max(key.span.end),
     };
     Some(RawParam {
+        range,
         name: key.clone(),
         value: value?,
         unit_span: unit.as_ref()?.span,

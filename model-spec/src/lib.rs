@@ -32,6 +32,7 @@ mod interface;
 mod items;
 mod parse;
 mod parts;
+mod range;
 mod read;
 mod resolve;
 mod source;

@@ -206,6 +206,7 @@ fn order_params(cx: &mut Ctxt, names: &Names, raw: &RawSpec) -> (Vec<Param>, Vec
             unit_span: p.unit_span,
             provenance: p.provenance,
             note: p.note.clone(),
+            range: p.range,
             span: p.span,
         })
         .collect();

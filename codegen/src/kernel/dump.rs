@@ -54,9 +54,13 @@ pub fn dump(d: &KernelDesc) -> String {
         } else {
             "derived"
         };
+        let range = match p.range {
+            Some([lo, hi]) => format!(" range [{lo:e}, {hi:e}]"),
+            None => String::new(),
+        };
         let _ = writeln!(
             s,
-            "  {} [{}] {kind} ({})",
+            "  {} [{}] {kind} ({}){range}",
             p.ident,
             p.unit,
             p.provenance.as_str()

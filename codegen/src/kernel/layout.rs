@@ -60,6 +60,8 @@ pub struct ParamSlot {
     pub note: String,
     /// Default value; `None` for a derived parameter.
     pub default: Option<f64>,
+    /// Plausible range `[lo, hi]` of the value (the spec's `range`), when given.
+    pub range: Option<[f64; 2]>,
 }
 
 /// A cache slot: a hoisted parameter-only node.
@@ -154,6 +156,7 @@ impl Layout {
                     ParamValue::Value(v) => Some(v),
                     ParamValue::Derived(_) => None,
                 },
+                range: p.range.map(|r| [r.lo, r.hi]),
             })
             .collect();
         let ride = sys

@@ -129,6 +129,9 @@ pub struct ParamInfo {
     pub note: &'static str,
     /// True when the value is computed from other parameters (it cannot be set).
     pub derived: bool,
+    /// The spec's plausible range `[lo, hi]` of the value, in `unit` (every `assumed` or
+    /// `typical` parameter of the shipped specs has one): what a sensitivity study perturbs.
+    pub range: Option<[f64; 2]>,
 }
 
 /// Errors from changing a parameter set.

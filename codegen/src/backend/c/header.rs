@@ -220,6 +220,9 @@ pub fn header(d: &KernelDesc, c: &Names) -> String {
     for (what, doc, _) in meta::int_accessors(d) {
         s.push_str(&format!("/* {doc} */\nint {}(int i);\n", c.func(what)));
     }
+    for (what, doc, _) in meta::real_accessors(d) {
+        s.push_str(&format!("/* {doc} */\ndouble {}(int i);\n", c.func(what)));
+    }
     s.push_str("\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n");
     s
 }

@@ -1,6 +1,7 @@
 //! Names, units and documentation as functions over an index (no tables, so no globals):
 //! each returns a string, or null for an index out of range.
 
+use super::expr::float;
 use super::names::Names;
 use super::text::string_switch;
 use crate::kernel::KernelDesc;
@@ -111,6 +112,29 @@ pub fn int_accessors(d: &KernelDesc) -> Vec<(&'static str, &'static str, Vec<i64
     ]
 }
 
+/// Number facts by index: `(name suffix, doc, values)`; `None` is returned as NAN.
+pub fn real_accessors(d: &KernelDesc) -> Vec<(&'static str, &'static str, Vec<Option<f64>>)> {
+    let ends = |k: usize| {
+        d.layout
+            .params
+            .iter()
+            .map(|p| p.range.map(|r| r[k]))
+            .collect()
+    };
+    vec![
+        (
+            "param_range_low",
+            "Low end of the spec's plausible range of parameter i (its `range`), in its unit;\n   NAN when it has none or out of range.",
+            ends(0),
+        ),
+        (
+            "param_range_high",
+            "High end of the spec's plausible range of parameter i; NAN when it has none or\n   out of range.",
+            ends(1),
+        ),
+    ]
+}
+
 /// The definitions of every accessor.
 pub fn source(d: &KernelDesc, c: &Names) -> String {
     let mut s = String::new();
@@ -128,6 +152,18 @@ pub fn source(d: &KernelDesc, c: &Names) -> String {
             s.push_str(&format!("    case {k}: return {v};\n"));
         }
         s.push_str("    default: return -1;\n    }\n}\n\n");
+    }
+    for (what, _, values) in real_accessors(d) {
+        s.push_str(&format!(
+            "double {}(int i)\n{{\n    switch (i) {{\n",
+            c.func(what)
+        ));
+        for (k, v) in values.iter().enumerate() {
+            if let Some(v) = v {
+                s.push_str(&format!("    case {k}: return {};\n", float(*v)));
+            }
+        }
+        s.push_str("    default: return NAN;\n    }\n}\n\n");
     }
     s
 }

@@ -4,7 +4,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 use vdyn_spec::{Provenance, Track};
 
-use super::expr::index;
+use super::expr::{float, index};
 use crate::kernel::KernelDesc;
 
 /// A `vdyn_model::Provenance` path.
@@ -37,7 +37,14 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         let (name, unit, note) = (&p.name, &p.unit, &p.note);
         let prov = provenance(p.provenance);
         let derived = p.default.is_none();
-        quote!(::vdyn_model::ParamInfo { name: #name, unit: #unit, provenance: #prov, note: #note, derived: #derived },)
+        let range = match p.range {
+            Some([lo, hi]) => {
+                let (lo, hi) = (float(lo), float(hi));
+                quote!(Some([#lo, #hi]))
+            }
+            None => quote!(None),
+        };
+        quote!(::vdyn_model::ParamInfo { name: #name, unit: #unit, provenance: #prov, note: #note, derived: #derived, range: #range },)
     });
     let coord_names: Vec<&str> = lay.coords.iter().map(|c| c.name.as_str()).collect();
     let coord_units: Vec<&str> = lay.coords.iter().map(|c| c.unit).collect();
