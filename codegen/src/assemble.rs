@@ -102,6 +102,31 @@ pub struct WheelDef {
     pub force: Id,
 }
 
+/// A parameter the statics solve for together with the coordinates (`solve` in the spec).
+pub struct Level {
+    /// Index of the parameter.
+    pub param: usize,
+    /// The condition the statics make zero, over coordinates and parameters (flat road).
+    pub condition: Id,
+    /// Span of the `solve` expression.
+    pub span: vdyn_spec::Span,
+    /// The unknown is the parameter over this scale (its spec value, 1 for zero), so that
+    /// Newton's method sees a column of the size of the others: a pressure in Pa would
+    /// otherwise be a column 1e-7 times the stiffnesses and look singular to the LU.
+    pub scale: f64,
+}
+
+impl Level {
+    /// The scale of a parameter whose spec value is `value`.
+    pub fn scale_of(value: f64) -> f64 {
+        if value == 0.0 || !value.is_finite() {
+            1.0
+        } else {
+            value.abs()
+        }
+    }
+}
+
 /// The assembled equations of motion, as IR.
 pub struct System {
     /// The DAG holding every expression below.
@@ -114,8 +139,12 @@ pub struct System {
     pub mass: Vec<Id>,
     /// Right-hand sides `Q - convective`, one per coordinate.
     pub rhs: Vec<Id>,
-    /// Static residual: generalized forces of the static law forms at zero rates and road.
+    /// Static residual over the unknowns `[q, s]` (`s`: the [`Level`] parameters): the
+    /// generalized forces of the static law forms at zero rates and road, then each level's
+    /// condition. Without levels it is the `n` forces over `q`.
     pub static_residual: Vec<Id>,
+    /// Parameters the statics solve for, in spec order (`Leaf::Level(k)` in the residual).
+    pub levels: Vec<Level>,
     /// Ride deflections of stop-bearing elements, in terms of coordinates.
     pub ride: Vec<(String, Id)>,
     /// Road offsets (parameter expressions), one per road channel.
@@ -493,9 +522,37 @@ impl<'s> Cx<'s> {
                 "it needs the rate of the acceleration of `{}` (a third derivative), which is not computed",
                 coords.get(k as usize).map_or("?", |c| c.name.as_str())
             ))),
-            Leaf::Param(_) | Leaf::Ride(_) => Ok(None),
+            Leaf::Param(_) | Leaf::Ride(_) | Leaf::Level(_) => Ok(None),
         }
         })
+    }
+
+    /// The static residual over `[q, s]`: `forces` and each level's condition, with every
+    /// solved parameter read as its unknown `Leaf::Level(k)` and every derived parameter that
+    /// depends on one written out in terms of it, so that Newton's method sees (and
+    /// differentiates) the whole dependence while the kernels keep reading parameters.
+    fn with_levels(&mut self, forces: &[Id], levels: &[Level], derived: &[(usize, Id)]) -> Vec<Id> {
+        if levels.is_empty() {
+            return forces.to_vec();
+        }
+        let mut map = HashMap::new();
+        for (k, l) in levels.iter().enumerate() {
+            let unknown = self.g.leaf(Leaf::Level(k as u32));
+            let scale = self.g.constant(l.scale);
+            let value = self.g.mul(unknown, scale);
+            map.insert(Leaf::Param(l.param as u32), value);
+        }
+        for &(j, id) in derived {
+            let through = self.g.substitute(id, &map);
+            if through != id {
+                map.insert(Leaf::Param(j as u32), through);
+            }
+        }
+        forces
+            .iter()
+            .chain(levels.iter().map(|l| &l.condition))
+            .map(|&r| self.g.substitute(r, &map))
+            .collect()
     }
 
     /// Generalized-force contributions `-f·∂gap/∂q_k` added into `q`.
@@ -782,7 +839,7 @@ impl<'s> Cx<'s> {
             }
         }
 
-        let derived = spec
+        let derived: Vec<(usize, Id)> = spec
             .params
             .iter()
             .enumerate()
@@ -792,6 +849,30 @@ impl<'s> Cx<'s> {
             })
             .collect();
 
+        let mut levels = Vec::new();
+        for (i, p) in spec.params.iter().enumerate() {
+            let Some(e) = &p.solve else { continue };
+            let start = match p.value {
+                vdyn_spec::ParamValue::Value(v) => v,
+                vdyn_spec::ParamValue::Derived(_) => 1.0,
+            };
+            match self.lower(&e.node) {
+                Ok(c) => levels.push(Level {
+                    param: i,
+                    condition: self.g.substitute(c, &flat_road),
+                    span: e.span,
+                    scale: Level::scale_of(start),
+                }),
+                Err(f) => fail(
+                    errors,
+                    f,
+                    e.span,
+                    &format!("`solve` of parameter `{}`", p.name),
+                ),
+            }
+        }
+        let static_residual = self.with_levels(&static_residual, &levels, &derived);
+
         System {
             graph: self.g,
             coords: self.coords,
@@ -799,6 +880,7 @@ impl<'s> Cx<'s> {
             mass,
             rhs,
             static_residual,
+            levels,
             ride,
             road_offsets,
             wheels,

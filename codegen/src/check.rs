@@ -24,6 +24,8 @@ use crate::program::Program;
 pub struct Checked {
     /// The static equilibrium coordinates.
     pub equilibrium: Vec<f64>,
+    /// The value the statics found for each parameter they solve for (spec order).
+    pub levels: Vec<f64>,
     /// Newton iterations it took.
     pub iterations: usize,
 }
@@ -48,24 +50,31 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
         return Err(bounds);
     }
     let n = prog.sys.coords.len();
+    // Static unknowns: the coordinates, then the parameters the statics solve for.
+    let n_static = prog.sys.static_residual.len();
     let g = &prog.sys.graph;
-    let at = |q: &[f64]| {
+    let at = |q: &[f64], params: &[f64]| {
         let q = q.to_vec();
-        let params = params.clone();
+        let params = params.to_vec();
         move |l: Leaf| match l {
             Leaf::Param(i) => params[i as usize],
             Leaf::Coord(k) => q[k as usize],
+            Leaf::Level(k) => q[n + k as usize],
             _ => 0.0,
         }
     };
     // The kernels' Newton iteration (`vdyn_model::statics`), on the IR.
-    let (mut q, mut r, mut jac) = (vec![0.0; n], vec![0.0; n], vec![0.0; n * n]);
+    let mut q = vec![0.0; n_static];
+    for (k, l) in prog.sys.levels.iter().enumerate() {
+        q[n + k] = params[l.param] / l.scale;
+    }
+    let (mut r, mut jac) = (vec![0.0; n_static], vec![0.0; n_static * n_static]);
     let mut memo = HashMap::new();
     let mut evaluations = 0;
     let solved = newton_in(&mut q[..], &mut r[..], &mut jac[..], |q, r, j| {
         evaluations += 1;
         memo.clear();
-        let leaf = at(q);
+        let leaf = at(q, &params);
         for (v, &id) in r.iter_mut().zip(&prog.sys.static_residual) {
             *v = eval_memo(g, id, &leaf, &mut memo);
         }
@@ -83,11 +92,11 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
             };
             let bad = r.iter().chain(jac.iter()).position(|v| !v.is_finite());
             let (root, k, value) = match bad {
-                Some(bad) if bad < n => (prog.sys.static_residual[bad], bad, r[bad]),
+                Some(bad) if bad < n_static => (prog.sys.static_residual[bad], bad, r[bad]),
                 Some(bad) => (
-                    prog.static_jacobian[bad - n],
-                    (bad - n) / n.max(1),
-                    jac[bad - n],
+                    prog.static_jacobian[bad - n_static],
+                    (bad - n_static) / n_static.max(1),
+                    jac[bad - n_static],
                 ),
                 None => (prog.sys.static_residual[0], 0, f64::NAN),
             };
@@ -95,26 +104,50 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
                 spec, prog, &params, &memo, root, k, value, &when,
             )]);
         }
+        Err(StaticsError::Singular { coordinate }) if coordinate >= n => {
+            return Err(vec![level_singular(spec, prog, coordinate - n)]);
+        }
         Err(StaticsError::Singular { coordinate }) => {
             let column = coordinate.min(n.saturating_sub(1));
-            return Err(vec![singular(spec, prog, &params, &at(&q), &memo, column)]);
+            return Err(vec![singular(
+                spec,
+                prog,
+                &params,
+                &at(&q, &params),
+                &memo,
+                column,
+            )]);
         }
         Err(StaticsError::NoConvergence { .. }) => {
-            let worst = (0..n)
+            let worst = (0..n_static)
                 .max_by(|&a, &b| r[a].abs().total_cmp(&r[b].abs()))
                 .unwrap_or(0);
-            let c = &prog.sys.coords[worst];
+            let (span, on) = unknown(spec, prog, worst);
             return Err(vec![Diagnostic::error(
-                c.span,
+                span,
                 format!(
-                    "no static equilibrium found for model `{}` in {MAX_ITERATIONS} Newton steps: the largest remaining force is {:e} on coordinate `{}`",
-                    spec.name, r[worst].abs(), c.name
+                    "no static equilibrium found for model `{}` in {MAX_ITERATIONS} Newton steps: the largest remaining residual is {:e} on {on}",
+                    spec.name, r[worst].abs()
                 ),
             )
             .with_help("the statics are strongly nonlinear or have no solution: check the stiffnesses and travels of the elements on this coordinate")]);
         }
     };
-    let leaf = at(&q);
+    // The solved parameters and what is derived from them, as the kernels' refresh does.
+    let mut params = params;
+    for (k, l) in prog.sys.levels.iter().enumerate() {
+        params[l.param] = q[n + k] * l.scale;
+    }
+    if !prog.sys.levels.is_empty() {
+        for &(i, id) in &prog.sys.derived {
+            let v = crate::eval::eval(g, id, &|l| match l {
+                Leaf::Param(j) => params[j as usize],
+                _ => f64::NAN,
+            });
+            params[i] = v;
+        }
+    }
+    let leaf = at(&q, &params);
     let mut memo = HashMap::new();
     let mut errors = Vec::new();
     for (j, &d) in prog.pivots.iter().enumerate() {
@@ -148,9 +181,11 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
             }
         }
     }
+    q.truncate(n);
     if errors.is_empty() {
         Ok(Checked {
             equilibrium: q,
+            levels: params_of(prog, &params),
             iterations,
         })
     } else {
@@ -171,12 +206,12 @@ fn not_finite(
     value: f64,
     when: &str,
 ) -> Diagnostic {
-    let c = &prog.sys.coords[k];
+    let (at, on) = unknown(spec, prog, k);
     let culprits = diagnose::non_finite_origin(&prog.sys.graph, root, values);
     let span = culprits
         .first()
         .and_then(|&i| spec.params.get(i as usize))
-        .map_or(c.span, |p| p.span);
+        .map_or(at, |p| p.span);
     let cause = if culprits.is_empty() {
         String::new()
     } else {
@@ -187,10 +222,7 @@ fn not_finite(
     };
     Diagnostic::error(
         span,
-        format!(
-            "the static force on coordinate `{}` is {value} {when}{cause}",
-            c.name
-        ),
+        format!("the static residual on {on} is {value} {when}{cause}"),
     )
     .with_help(
         "check these values and their units: a value many orders of magnitude off makes the statics overflow",
@@ -248,4 +280,46 @@ fn singular(
         ),
     )
     .with_help("connect it to the road through springs or tires, or remove the coordinate")
+}
+
+/// The span and a description of static unknown `k`: a coordinate, or after them a parameter
+/// the statics solve for.
+fn unknown(spec: &Spec, prog: &Program, k: usize) -> (vdyn_spec::Span, String) {
+    let n = prog.sys.coords.len();
+    match (
+        prog.sys.coords.get(k),
+        prog.sys.levels.get(k.saturating_sub(n)),
+    ) {
+        (Some(c), _) => (c.span, format!("coordinate `{}`", c.name)),
+        (None, Some(l)) => (
+            l.span,
+            format!(
+                "the `solve` condition of parameter `{}`",
+                spec.params[l.param].name
+            ),
+        ),
+        (None, None) => (spec.params[0].span, "the statics".into()),
+    }
+}
+
+/// The solved parameters' values, in the order of the levels.
+fn params_of(prog: &Program, params: &[f64]) -> Vec<f64> {
+    prog.sys.levels.iter().map(|l| params[l.param]).collect()
+}
+
+/// The error for a `solve` condition the solved parameter cannot move (its column of the
+/// static Jacobian is singular): the condition does not depend on the parameter, or another
+/// condition already fixes the same thing.
+fn level_singular(spec: &Spec, prog: &Program, k: usize) -> Diagnostic {
+    let l = &prog.sys.levels[k];
+    let name = &spec.params[l.param].name;
+    Diagnostic::error(
+        l.span,
+        format!(
+            "parameter `{name}` cannot satisfy its `solve` condition: with it the static stiffness matrix is singular"
+        ),
+    )
+    .with_help(format!(
+        "the condition must change when `{name}` changes, and no other condition may fix the same thing"
+    ))
 }

@@ -32,6 +32,9 @@ pub enum Leaf {
     RoadRate(u32),
     /// Static ride deflection of stop-bearing element slot `j` (set by the statics).
     Ride(u32),
+    /// Level unknown `k`: a parameter the statics solve for together with the coordinates
+    /// (a spec parameter with `solve`), read only by the static residual and Jacobian.
+    Level(u32),
 }
 
 /// Elementary functions of one argument: the one table of expression functions, shared with
@@ -81,7 +84,7 @@ impl Deps {
     fn of_leaf(l: Leaf) -> Deps {
         Deps(match l {
             Leaf::Param(_) => 0,
-            Leaf::Coord(_) | Leaf::Vel(_) | Leaf::Acc(_) => Self::STATE,
+            Leaf::Coord(_) | Leaf::Vel(_) | Leaf::Acc(_) | Leaf::Level(_) => Self::STATE,
             Leaf::Road(_) | Leaf::RoadRate(_) => Self::INPUT,
             Leaf::Time => Self::TIME,
             Leaf::Ride(_) => Self::RIDE,

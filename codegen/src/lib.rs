@@ -54,6 +54,8 @@ pub struct Generated {
     pub stats: Stats,
     /// Static equilibrium at the default parameters found at generation time.
     pub equilibrium: Vec<f64>,
+    /// Each parameter the statics solve for (`solve`) with the value they found for it.
+    pub levels: Vec<(String, f64)>,
     /// Coordinate names.
     pub coordinates: Vec<String>,
     /// Every file the spec was read from (for `cargo:rerun-if-changed`).
@@ -111,6 +113,8 @@ pub struct Described {
     pub desc: kernel::KernelDesc,
     /// Static equilibrium at the default parameters found at generation time.
     pub equilibrium: Vec<f64>,
+    /// Each parameter the statics solve for with the value they found for it.
+    pub levels: Vec<(String, f64)>,
     /// Every file the spec was read from.
     pub sources: Vec<PathBuf>,
     /// The spec's warnings.
@@ -129,6 +133,13 @@ pub fn describe(spec: &Spec) -> Result<Described, Report> {
     Ok(Described {
         desc: kernel::describe(spec, &prog),
         equilibrium: checked.equilibrium,
+        levels: prog
+            .sys
+            .levels
+            .iter()
+            .zip(&checked.levels)
+            .map(|(l, &v)| (spec.params[l.param].name.clone(), v))
+            .collect(),
         sources: spec.sources.files.iter().map(|f| f.path.clone()).collect(),
         warnings: Report::new(spec.sources.clone(), spec.warnings.clone()),
     })
@@ -150,6 +161,7 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
     let Described {
         desc,
         equilibrium,
+        levels,
         sources,
         warnings,
     } = describe(spec)?;
@@ -161,6 +173,7 @@ pub fn generate(spec: &Spec) -> Result<Generated, Report> {
         items,
         stats,
         equilibrium,
+        levels,
         coordinates: desc.layout.coords.iter().map(|c| c.name.clone()).collect(),
         sources,
         warnings,

@@ -16,7 +16,7 @@ pub struct Program {
     pub accel: Vec<Id>,
     /// Output values with `Leaf::Acc` replaced by `accel`.
     pub outputs: Vec<Id>,
-    /// Static Jacobian `∂r_k/∂q_l`, row-major.
+    /// Static Jacobian `∂r_k/∂u_l` over the static unknowns `u = [q, s]`, row-major.
     pub static_jacobian: Vec<Id>,
     /// Mass-matrix pivots `D_j` (for the build-time inertia check).
     pub pivots: Vec<Id>,
@@ -42,10 +42,19 @@ pub fn lower(mut sys: System) -> Program {
     let roots: Vec<Id> = accel.iter().chain(&outputs).copied().collect();
     let rewritten = crate::rewrite::reciprocals(g, &roots, &mut sys.hints);
     let (accel, outputs) = (rewritten[..n].to_vec(), rewritten[n..].to_vec());
-    let mut static_jacobian = Vec::with_capacity(n * n);
-    for k in 0..n {
-        for l in 0..n {
-            let d = partial(g, sys.static_residual[k], Leaf::Coord(l as u32))
+    // Over the static unknowns `[q, s]`: the coordinates, then the levels' parameters.
+    let n_static = sys.static_residual.len();
+    let unknown = |l: usize| {
+        if l < n {
+            Leaf::Coord(l as u32)
+        } else {
+            Leaf::Level((l - n) as u32)
+        }
+    };
+    let mut static_jacobian = Vec::with_capacity(n_static * n_static);
+    for k in 0..n_static {
+        for l in 0..n_static {
+            let d = partial(g, sys.static_residual[k], unknown(l))
                 .unwrap_or_else(|_| unreachable!("static forces are differentiable in q"));
             static_jacobian.push(d);
         }

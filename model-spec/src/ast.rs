@@ -29,6 +29,10 @@ pub struct Param {
     pub note: String,
     /// Plausible range of a literal value (`range = [lo, hi]`, in `unit`), when given.
     pub range: Option<Range>,
+    /// `solve = "..."`: the statics choose this parameter, together with the coordinates, so
+    /// that this expression (of the kinematics, like an element end) is zero at equilibrium;
+    /// the literal value is where the static solve starts. A levelling valve, for instance.
+    pub solve: Option<Expr>,
     /// Span of the whole entry.
     pub span: Span,
 }

@@ -316,10 +316,10 @@ pub(crate) fn entry_name(t: &Table) -> Option<String> {
     }
 }
 
-/// What a parameter table's field holds: `expr` an expression, `unit` a unit.
+/// What a parameter table's field holds: `expr` and `solve` an expression, `unit` a unit.
 pub(crate) fn param_holds(key: &str) -> Holds {
     match key {
-        "expr" => Holds::Expression,
+        "expr" | "solve" => Holds::Expression,
         "unit" => Holds::Unit,
         _ => Holds::Label,
     }

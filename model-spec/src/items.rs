@@ -27,6 +27,8 @@ pub(crate) struct RawParam {
     pub provenance: Provenance,
     pub note: String,
     pub range: Option<Range>,
+    /// `solve`: the expression the statics make zero by choosing this parameter.
+    pub solve: Option<SStr>,
     pub span: Span,
 }
 
@@ -309,7 +311,7 @@ fn check_model_name(cx: &mut Ctxt, n: &SStr) {
     }
 }
 
-const PARAM_KEYS: &[&str] = &["value", "expr", "unit", "source", "note", "range"];
+const PARAM_KEYS: &[&str] = &["value", "expr", "unit", "source", "note", "range", "solve"];
 
 fn read_param(r: &mut Reader, key: &Key, node: &Node) -> Option<RawParam> {
     let name = &key.name;
@@ -418,6 +420,25 @@ fn read_param(r: &mut Reader, key: &Key, node: &Node) -> Option<RawParam> {
         }
         _ => None,
     };
+    let solve = match (get(t, "solve"), &value) {
+        (Some((sk, sv)), Some(RawParamValue::Value(_))) => as_str(r.cx, sk, sv),
+        (Some((sk, _)), Some(RawParamValue::Expr(_))) => {
+            r.cx.error_help(
+                sk.span,
+                format!("parameter `{name}` is an expression, so the statics cannot solve for it"),
+                Some("`solve` needs a `value`, the starting value of the static solve".into()),
+            );
+            None
+        }
+        _ => None,
+    };
+    if let (Some(s), Some(range)) = (&solve, &range) {
+        r.cx.error_help(
+            range.span,
+            format!("parameter `{name}` is solved by the statics (`solve = \"{}\"`), so it has no `range`", s.text),
+            Some("perturb the parameters that decide it".into()),
+        );
+    }
     if r.cx.count() != errors {
         return None;
     }
@@ -427,6 +448,7 @@ fn read_param(r: &mut Reader, key: &Key, node: &Node) -> Option<RawParam> {
         end: node.span.end.max(key.span.end),
     };
     Some(RawParam {
+        solve,
         range,
         name: key.clone(),
         value: value?,

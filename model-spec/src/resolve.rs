@@ -122,6 +122,12 @@ pub(crate) fn resolve(cx: &mut Ctxt, sources: &SourceMap, raw: &RawSpec) -> Opti
             }
         }
     }
+    let mut params = params;
+    for (final_idx, &spec_idx) in order.iter().enumerate() {
+        if let Some(s) = &raw.params[spec_idx].solve {
+            params[final_idx].solve = Some(names.expr(cx, s, Ctx::Kinematic));
+        }
+    }
     let gravity = names
         .item(cx, &raw.gravity, Kind::Param, "the gravity parameter")
         .unwrap_or(0);
@@ -207,6 +213,7 @@ fn order_params(cx: &mut Ctxt, names: &Names, raw: &RawSpec) -> (Vec<Param>, Vec
             provenance: p.provenance,
             note: p.note.clone(),
             range: p.range,
+            solve: None,
             span: p.span,
         })
         .collect();

@@ -1,5 +1,6 @@
 //! `range = [lo, hi]` of a parameter: read in the parameter's unit, located errors, and every
-//! `assumed` or `typical` parameter of the shipped specs has one.
+//! `assumed` or `typical` parameter of the shipped specs has one; and `solve`, a parameter
+//! the statics choose, read with its condition.
 
 mod common;
 use common::*;
@@ -130,4 +131,54 @@ fn every_assumed_or_typical_parameter_of_the_shipped_specs_has_a_range() {
         }
     }
     assert!(checked > 50, "{checked}");
+}
+
+// ---- `solve`: a parameter the statics choose ----------------------------------------------
+
+#[test]
+fn a_solved_parameter_reads_its_condition_as_kinematics() {
+    let text = k_with("solve = \"car.z\", ");
+    let spec = vdyn_spec::load_str("ok.toml", &text, None).unwrap_or_else(|r| panic!("{r}"));
+    let k = spec.params.iter().find(|p| p.name == "k").unwrap();
+    assert_eq!(k.solve.as_ref().map(|e| e.text.as_str()), Some("car.z"));
+    assert!(spec
+        .params
+        .iter()
+        .filter(|p| p.name != "k")
+        .all(|p| p.solve.is_none()));
+}
+
+#[test]
+fn bad_solve_conditions_are_located_errors() {
+    let text = k_with("solve = \"car.z\", range = [8e4, 2e5], ");
+    assert_error(
+        &text,
+        &loc(&text, 7, "[8e4"),
+        "parameter `k` is solved by the statics (`solve = \"car.z\"`), so it has no `range`",
+    );
+    let text = with(
+        BASE,
+        K,
+        r#"k = { expr = "4e2*m", unit = "N/m", solve = "car.z", note = "derived" }"#,
+    );
+    let r = report(&text);
+    assert_report(
+        &r,
+        &loc(&text, 7, "solve"),
+        "parameter `k` is an expression, so the statics cannot solve for it",
+    );
+    let text = k_with("solve = \"car.zz\", ");
+    assert_error(
+        &text,
+        &loc(&text, 7, "car.zz"),
+        "body `car` has no field `zz`",
+    );
+    let text = k_with("solve = \"car.z + g\", ");
+    let r = report(&text);
+    assert!(
+        r.diagnostics
+            .iter()
+            .any(|d| d.message.starts_with("`solve` of parameter `k`:")),
+        "{r}"
+    );
 }

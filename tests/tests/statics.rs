@@ -180,39 +180,92 @@ fn total_weight_is_carried_by_the_tires() {
     check::<rigid_truck::Kernel>(&["m_body", "mA_front", "mA_rear", "mA_rear"]);
 }
 
-#[test]
-fn air_springs_carry_their_levelled_load() {
-    type M = tractor_semitrailer_air::Kernel;
-    let p = M::default_params();
-    let x = M::equilibrium(&p);
-    let mut y = [0.0; tractor_semitrailer_air::N_OUTPUT];
-    M::outputs(
-        0.0,
-        &x,
-        &[0.0; 2 * tractor_semitrailer_air::N_ROAD],
-        &p,
-        &mut y,
-    );
-    let (p0, pa, ae) = (get::<M>(&p, "p0"), get::<M>(&p, "pa"), get::<M>(&p, "Ae"));
-    let levelled = (p0 - pa) * ae;
-    let springs: Vec<f64> = M::output_names()
+/// The static air-spring forces of a model, in output order.
+fn air_spring_forces<M: Model>(p: &M::Params) -> Vec<f64> {
+    let x = M::equilibrium(p);
+    let mut y = M::Output::zeros();
+    M::outputs(0.0, &x, &M::Input::zeros(), p, &mut y);
+    M::output_names()
         .iter()
-        .zip(y)
+        .zip(y.as_ref())
         .filter(|(n, _)| n.starts_with("air_force_"))
-        .map(|(_, v)| v)
-        .collect();
-    assert_eq!(springs.len(), 6);
-    let total: f64 = springs.iter().sum();
-    println!("air spring static forces [N]: {springs:.1?}; (p0 - pa)*Ae = {levelled:.1}");
-    // Eq. 13: each spring carries (p0 - pa)·Ae. Here the air springs are at their levelling
-    // height in the free reference configuration, so the semi-trailer pitches a little at
-    // rest and the loads spread by about 1 % around it; their sum is the paper's check.
-    for f in &springs {
-        assert!(close(*f, levelled, 0.015), "spring force {f} vs {levelled}");
-    }
-    assert!(
-        close(total, 6.0 * levelled, 2e-3),
-        "sum {total} vs {}",
-        6.0 * levelled
+        .map(|(_, v)| *v)
+        .collect()
+}
+
+/// The levelled air semi-trailer against a hand calculation: the statics solve the levelling
+/// valve's setting `air_level` so that the frame sits level (Eq. 13, a levelling valve);
+/// then the semi-trailer's sprung load on its axle group, m2·g·lk2/(lk2 + x̄) with x̄ the
+/// mean axle position, splits equally over the `n` springs, every semi-trailer axle carries
+/// that share of two springs plus its own weight, and the paper's p0 balances a share with
+/// (p0 - pa)·Ae to within its rounding. Checked at the defaults and after a load change (the
+/// valve relevels), with `air_level` itself not settable.
+fn air_loads_are_levelled<M: Model>(axles: &[&str]) -> f64 {
+    let check = |p: &M::Params| {
+        let x = M::equilibrium(p);
+        let pitch = M::coordinate_names()
+            .iter()
+            .position(|c| *c == "trailer.pitch")
+            .unwrap();
+        assert!(
+            x.as_ref()[pitch].abs() < 1e-12,
+            "frame pitch {:e}",
+            x.as_ref()[pitch]
+        );
+        let (m2, g, lk2) = (get::<M>(p, "m2"), get::<M>(p, "g"), get::<M>(p, "lk2"));
+        let positions: Vec<f64> = axles
+            .iter()
+            .map(|a| get::<M>(p, &format!("l{a}")))
+            .collect();
+        let mean = positions.iter().sum::<f64>() / positions.len() as f64;
+        let springs = 2.0 * axles.len() as f64;
+        let share = m2 * g * lk2 / (lk2 + mean) / springs;
+        let axle_hand = 2.0 * share + get::<M>(p, "mA_t") * g;
+        let loads = static_axle_loads::<M>(p);
+        let trailer = &loads[3..];
+        assert_eq!(trailer.len(), axles.len());
+        for (a, f) in axles.iter().zip(trailer) {
+            assert!(
+                close(*f, axle_hand, 1e-9),
+                "axle {a}: {f} N vs hand {axle_hand} N"
+            );
+        }
+        let forces = air_spring_forces::<M>(p);
+        assert_eq!(forces.len() as f64, springs);
+        for f in &forces {
+            assert!(close(*f, share, 1e-9), "spring {f} N vs share {share} N");
+        }
+        (trailer.to_vec(), share)
+    };
+    let p = M::default_params();
+    let (loads, share) = check(&p);
+    let eq13 = (get::<M>(&p, "p0") - get::<M>(&p, "pa")) * get::<M>(&p, "Ae");
+    println!(
+        "{}: static axle loads {loads:.1?} N, spring share {share:.1} N, (p0 - pa)*Ae = {eq13:.1} N, valve setting {:.4} m",
+        M::NAME,
+        get::<M>(&p, "air_level")
     );
+    let mut heavier = p.clone();
+    M::set_param(&mut heavier, "m2", 1.1 * get::<M>(&p, "m2")).unwrap();
+    let (more, _) = check(&heavier);
+    assert!(
+        more[0] > loads[0],
+        "the valve relevels a heavier load: {more:?}"
+    );
+    assert_eq!(
+        M::set_param(&mut heavier.clone(), "air_level", 0.0),
+        Err(vdyn_model::ParamError::Derived)
+    );
+    (eq13 - share).abs() / share
+}
+
+#[test]
+fn air_semitrailers_are_levelled_with_equal_loads() {
+    // Eq. 13 with the paper's p0: 34,679 N against the 34,677 N share.
+    let off = air_loads_are_levelled::<tractor_semitrailer_air::Kernel>(&["4", "5", "6"]);
+    assert!(off < 1e-4, "{off}");
+    // The 4-axle variant's p0 is the share of eight springs (its spec), so it balances exactly.
+    let off =
+        air_loads_are_levelled::<tractor_semitrailer_air_4axle::Kernel>(&["4", "5", "6", "7"]);
+    assert!(off < 1e-12, "{off}");
 }

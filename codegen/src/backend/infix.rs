@@ -162,9 +162,12 @@ pub fn leaf_ref<'a>(
         Leaf::Time => LeafRef::Time,
         Leaf::Param(i) => LeafRef::Field(&layout.params[i as usize].ident),
         Leaf::Ride(j) => LeafRef::Field(&layout.ride[j as usize].ident),
-        Leaf::Coord(_) | Leaf::Vel(_) | Leaf::Road(_) | Leaf::RoadRate(_) | Leaf::Acc(_) => {
-            LeafRef::Local(unbound)
-        }
+        Leaf::Coord(_)
+        | Leaf::Vel(_)
+        | Leaf::Road(_)
+        | Leaf::RoadRate(_)
+        | Leaf::Acc(_)
+        | Leaf::Level(_) => LeafRef::Local(unbound),
     }
 }
 
@@ -212,6 +215,7 @@ pub fn bindings<'a>(layout: &Layout, block: &'a Block, reads: Reads) -> Vec<Bind
                 (Leaf::Coord(k), Reads::Dynamic) => (Arg::X, k as usize),
                 (Leaf::Vel(k), Reads::Dynamic) => (Arg::X, n + k as usize),
                 (Leaf::Coord(k), Reads::Static) => (Arg::Q, k as usize),
+                (Leaf::Level(k), Reads::Static) => (Arg::Q, n + k as usize),
                 (Leaf::Road(r), Reads::Dynamic) => (Arg::U, r as usize),
                 (Leaf::RoadRate(r), Reads::Dynamic) => (Arg::U, n_road + r as usize),
                 _ => return None,
@@ -238,15 +242,16 @@ pub enum Dest {
     Check(usize),
 }
 
-/// The destination of result `k` of a function of `kind` in a model of `n` coordinates.
-pub fn dest(kind: FnKind, n: usize, k: usize) -> Dest {
+/// The destination of result `k` of a function of `kind` in a model of `n` coordinates and
+/// `n_static` static unknowns (the coordinates and the parameters the statics solve for).
+pub fn dest(kind: FnKind, n: usize, n_static: usize, k: usize) -> Dest {
     match kind {
         FnKind::Derivatives => Dest::Vector("dx", n + k),
         FnKind::Outputs => Dest::Vector("y", k),
         FnKind::DerivativesOutputs if k < n => Dest::Vector("dx", n + k),
         FnKind::DerivativesOutputs => Dest::Vector("y", k - n),
         FnKind::StaticResidual => Dest::Vector("r", k),
-        FnKind::StaticJacobian => Dest::Matrix("j", k / n, k % n),
+        FnKind::StaticJacobian => Dest::Matrix("j", k / n_static, k % n_static),
         FnKind::MassMatrix => Dest::Matrix("mass", k / n, k % n),
         FnKind::Energy => Dest::Return,
         FnKind::RideDeflections | FnKind::RoadOffsets => Dest::Vector("out", k),

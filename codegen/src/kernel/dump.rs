@@ -49,10 +49,10 @@ pub fn dump(d: &KernelDesc) -> String {
     }
     let _ = writeln!(s, "\nparameters ({}):", lay.params.len());
     for p in &lay.params {
-        let kind = if p.default.is_some() {
-            "set"
-        } else {
-            "derived"
+        let kind = match (p.settable(), p.solved) {
+            (true, _) => "set",
+            (false, true) => "solved",
+            (false, false) => "derived",
         };
         let range = match p.range {
             Some([lo, hi]) => format!(" range [{lo:e}, {hi:e}]"),
@@ -65,6 +65,18 @@ pub fn dump(d: &KernelDesc) -> String {
             p.unit,
             p.provenance.as_str()
         );
+    }
+    if !lay.levels.is_empty() {
+        let _ = writeln!(s, "\nsolved by the statics ({}):", lay.levels.len());
+        for (k, l) in lay.levels.iter().enumerate() {
+            let _ = writeln!(
+                s,
+                "  q[{}] {} (from {:e})",
+                lay.n_coord() + k,
+                l.ident,
+                l.start
+            );
+        }
     }
     let _ = writeln!(s, "\nride slots ({}):", lay.ride.len());
     for r in &lay.ride {
@@ -143,7 +155,11 @@ fn block(s: &mut String, d: &KernelDesc, b: &Block, kind: FnKind) {
             FnKind::DerivativesOutputs if k < n => format!("dx[{}]", n + k),
             FnKind::DerivativesOutputs => format!("y[{}]", k - n),
             FnKind::Outputs => format!("y[{k}]"),
-            FnKind::StaticJacobian | FnKind::MassMatrix => format!("[{}][{}]", k / n, k % n),
+            FnKind::StaticJacobian => {
+                let ns = d.layout.n_static();
+                format!("[{}][{}]", k / ns, k % ns)
+            }
+            FnKind::MassMatrix => format!("[{}][{}]", k / n, k % n),
             FnKind::Energy => "energy".into(),
             _ => format!("[{k}]"),
         };
@@ -165,6 +181,7 @@ impl Text<'_> {
             Leaf::Vel(k) => format!("x[{}]", n + k as usize),
             Leaf::Road(r) => format!("u[{r}]"),
             Leaf::RoadRate(r) => format!("u[{}]", nr + r as usize),
+            Leaf::Level(k) => format!("q[{}]", n + k as usize),
             _ => "?".into(),
         }
     }

@@ -62,6 +62,35 @@ pub struct ParamSlot {
     pub default: Option<f64>,
     /// Plausible range `[lo, hi]` of the value (the spec's `range`), when given.
     pub range: Option<[f64; 2]>,
+    /// True when the statics solve for it (the spec's `solve`; `default` is where they start).
+    pub solved: bool,
+}
+
+impl ParamSlot {
+    /// True when a user may set it: neither derived nor solved by the statics.
+    pub fn settable(&self) -> bool {
+        self.default.is_some() && !self.solved
+    }
+}
+
+/// A parameter the statics solve for (the spec's `solve`): unknown `N_COORD + k`.
+#[derive(Clone, Debug)]
+pub struct LevelSlot {
+    /// Index of the parameter.
+    pub param: usize,
+    /// The parameter's field identifier.
+    pub ident: String,
+    /// The spec's value: where every static solve starts.
+    pub start: f64,
+    /// The unknown is the parameter over this scale (`assemble::Level::scale`).
+    pub scale: f64,
+}
+
+impl LevelSlot {
+    /// The unknown's start value: the spec value over the scale.
+    pub fn unknown_start(&self) -> f64 {
+        self.start / self.scale
+    }
 }
 
 /// A cache slot: a hoisted parameter-only node.
@@ -132,6 +161,8 @@ pub struct Layout {
     pub wheels: Vec<WheelSlot>,
     /// Parameter bounds, in the order of the bounds program's results.
     pub bounds: Vec<BoundSlot>,
+    /// Parameters the statics solve for, in spec order.
+    pub levels: Vec<LevelSlot>,
     /// The values struct's field names (parameters, ride, then cache slots).
     fields: Namespace,
 }
@@ -157,6 +188,17 @@ impl Layout {
                     ParamValue::Derived(_) => None,
                 },
                 range: p.range.map(|r| [r.lo, r.hi]),
+                solved: p.solve.is_some(),
+            })
+            .collect();
+        let levels = sys
+            .levels
+            .iter()
+            .map(|l| LevelSlot {
+                param: l.param,
+                ident: params[l.param].ident.clone(),
+                start: params[l.param].default.unwrap_or(f64::NAN),
+                scale: l.scale,
             })
             .collect();
         let ride = sys
@@ -219,6 +261,7 @@ impl Layout {
                     strict: b.strict,
                 })
                 .collect(),
+            levels,
         }
     }
 
@@ -241,6 +284,11 @@ impl Layout {
     /// Number of coordinates.
     pub fn n_coord(&self) -> usize {
         self.coords.len()
+    }
+
+    /// Number of static unknowns: the coordinates, then the solved parameters.
+    pub fn n_static(&self) -> usize {
+        self.coords.len() + self.levels.len()
     }
 
     /// Number of state components.
@@ -280,6 +328,7 @@ pub fn test_layout(n: usize) -> Layout {
         axles: Vec::new(),
         wheels: Vec::new(),
         bounds: Vec::new(),
+        levels: Vec::new(),
         fields: Namespace::new(),
     }
 }

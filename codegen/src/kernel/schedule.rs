@@ -156,6 +156,7 @@ pub fn leaf_local(layout: &Layout, l: Leaf) -> Option<String> {
         Leaf::Vel(k) => format!("v_{}", layout.coords[k as usize].ident),
         Leaf::Road(r) => format!("h_{}", layout.roads[r as usize].ident),
         Leaf::RoadRate(r) => format!("hd_{}", layout.roads[r as usize].ident),
+        Leaf::Level(k) => format!("s_{}", layout.levels[k as usize].ident),
         Leaf::Time | Leaf::Param(_) | Leaf::Ride(_) | Leaf::Acc(_) => return None,
     })
 }

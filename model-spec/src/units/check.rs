@@ -173,7 +173,23 @@ pub(crate) fn check(cx: &mut Ctxt, spec: &Spec) -> Dims {
         }
     }
     outputs(cx, spec, &env);
+    solve_conditions(cx, spec, &env);
     dims
+}
+
+/// A `solve` condition may have any unit, but must have one (`trailer.pitch + l4` is an error).
+fn solve_conditions(cx: &mut Ctxt, spec: &Spec, env: &Env) {
+    for p in &spec.params {
+        if let Some(e) = &p.solve {
+            if let Err(m) = env.infer(&e.node) {
+                err(
+                    cx,
+                    e.span,
+                    format!("`solve` of parameter `{}`: {m}", p.name),
+                );
+            }
+        }
+    }
 }
 
 /// Declared dimensions of the parameters; unit errors reported.

@@ -27,6 +27,11 @@ pub fn header(d: &KernelDesc, c: &Names) -> String {
     );
     let sizes = [
         ("N_COORD", lay.n_coord(), "generalized coordinates q"),
+        (
+            "N_STATIC",
+            lay.n_static(),
+            "static unknowns: q, then the parameters the statics solve for",
+        ),
         ("N_STATE", lay.n_state(), "state components x = [q, q']"),
         ("N_ROAD", lay.n_road(), "road channels"),
         (
@@ -124,7 +129,11 @@ pub fn header(d: &KernelDesc, c: &Names) -> String {
         lay.params
             .iter()
             .map(|q| {
-                let kind = if q.default.is_some() { "" } else { "derived; " };
+                let kind = match (q.settable(), q.solved) {
+                    (true, _) => "",
+                    (false, true) => "solved by the statics; ",
+                    (false, false) => "derived; ",
+                };
                 format!(
                     "{} [{}] ({kind}source: {})",
                     q.name,

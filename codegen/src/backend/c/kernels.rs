@@ -48,6 +48,8 @@ pub fn proto(d: &KernelDesc, c: &Names, kind: FnKind) -> Proto {
     let q = array("const ", "q", &c.constant("N_COORD"), nc);
     let ncs = c.constant("N_COORD");
     let matrix = |name: &str| format!("double {name}[{ncs}][{ncs}]");
+    let nss = c.constant("N_STATIC");
+    let qs = array("const ", "q", &nss, lay.n_static());
     let dynamic = vec!["t", "x", "u", "p"];
     let (ret, params, doc, args): (&'static str, String, &'static str, Vec<&'static str>) =
         match kind {
@@ -71,13 +73,13 @@ pub fn proto(d: &KernelDesc, c: &Names, kind: FnKind) -> Proto {
             ),
             FnKind::StaticResidual => (
                 "void",
-                format!("{q}, {params_t}, {}", array("", "r", &ncs, nc)),
-                "Static generalized forces at coordinates q (rates and road zero; unilateral\n   contacts bilateral, travel stops off). Zero at the static equilibrium.",
+                format!("{qs}, {params_t}, {}", array("", "r", &nss, lay.n_static())),
+                "Static generalized forces at coordinates q (rates and road zero; unilateral\n   contacts bilateral, travel stops off). Zero at the static equilibrium. With\n   parameters the statics solve for, q and r go on past the coordinates: their values\n   and their conditions.",
                 vec!["q", "p"],
             ),
             FnKind::StaticJacobian => (
                 "void",
-                format!("{q}, {params_t}, {}", matrix("j")),
+                format!("{qs}, {params_t}, double j[{nss}][{nss}]"),
                 "Jacobian dr/dq of the static residual, row-major.",
                 vec!["q", "p"],
             ),
@@ -147,7 +149,7 @@ pub fn definition(d: &KernelDesc, c: &Names, f: &Function, first_contact_code: u
     }
     let mut tail = String::new();
     for (k, e) in pr.results().into_iter().enumerate() {
-        match dest(f.kind, n, k) {
+        match dest(f.kind, n, lay.n_static(), k) {
             Dest::Vector(a, i) => s.push_str(&format!("    {a}[{i}] = {e};\n")),
             Dest::Matrix(a, i, j) => s.push_str(&format!("    {a}[{i}][{j}] = {e};\n")),
             Dest::Return => tail = format!("    return {e};\n"),

@@ -94,10 +94,7 @@ pub fn int_accessors(d: &KernelDesc) -> Vec<(&'static str, &'static str, Vec<i64
         (
             "param_is_derived",
             "1 when parameter i is computed from others (it cannot be set), 0 when it can be\n   set, -1 out of range.",
-            lay.params
-                .iter()
-                .map(|p| i64::from(p.default.is_none()))
-                .collect(),
+            lay.params.iter().map(|p| i64::from(!p.settable())).collect(),
         ),
         (
             "wheel_output",

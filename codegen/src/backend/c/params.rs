@@ -125,13 +125,41 @@ fn refresh(d: &KernelDesc, c: &Names) -> String {
     let (n, p) = (lay.n_coord(), &c.lower);
     let mut s = format!(
         "/* Derived values, bounds, the cache, then the statics and the ride deflections, in\n   place (the caller keeps a copy to restore). */\nstatic int {p}_refresh({p}_params *p)\n{{\n    double q[{}];\n",
-        c.constant("N_COORD")
+        c.constant("N_STATIC")
     );
     if !lay.ride.is_empty() {
         s.push_str(&format!("    double ride[{}];\n", c.constant("N_RIDE")));
     }
+    let derive = format!(
+        "    {p}_derive(&p->v);\n    code = {p}_validate(&p->v);\n    if (code != 0) return code;\n    {p}_fill_cache(&p->v);\n"
+    );
     s.push_str(&format!(
-        "    int k, code, iterations = 0;\n    {p}_derive(&p->v);\n    code = {p}_validate(&p->v);\n    if (code != 0) return code;\n    {p}_fill_cache(&p->v);\n    for (k = 0; k < {n}; k++) q[k] = 0.0;\n    code = {p}_newton(p, q, &iterations);\n    if (code != 0) return code;\n    code = {p}_check_contact(q, p);\n    if (code != 0) return code;\n"
+        "    int k, code, iterations = 0;\n{derive}    for (k = 0; k < {}; k++) q[k] = 0.0;\n",
+        lay.n_static()
+    ));
+    for (k, l) in lay.levels.iter().enumerate() {
+        s.push_str(&format!(
+            "    q[{}] = {};\n",
+            n + k,
+            float(l.unknown_start())
+        ));
+    }
+    s.push_str(&format!(
+        "    code = {p}_newton(p, q, &iterations);\n    if (code != 0) return code;\n"
+    ));
+    for (k, l) in lay.levels.iter().enumerate() {
+        s.push_str(&format!(
+            "    p->v.{} = q[{}] * {};\n",
+            l.ident,
+            n + k,
+            float(l.scale)
+        ));
+    }
+    if !lay.levels.is_empty() {
+        s.push_str(&derive);
+    }
+    s.push_str(&format!(
+        "    code = {p}_check_contact(q, p);\n    if (code != 0) return code;\n"
     ));
     if !lay.ride.is_empty() {
         s.push_str(&format!("    {p}_ride_deflections(q, p, ride);\n"));
@@ -173,7 +201,7 @@ fn public(d: &KernelDesc, c: &Names) -> String {
         "static double *{p}_slot({p}_values *v, int i)\n{{\n    switch (i) {{\n"
     ));
     for (i, pa) in lay.params.iter().enumerate() {
-        if pa.default.is_some() {
+        if pa.settable() {
             s.push_str(&format!("    case {i}: return &v->{};\n", pa.ident));
         }
     }

@@ -101,9 +101,9 @@ static double {p}_sign(double x)
 const NEWTON: &str = r#"/* Solve a.x = b in place by LU with partial pivoting (vdyn_model::linalg::lu_solve); b
    becomes x, a is destroyed. Returns 0, or 1 when a pivot is below 1e-14 times the largest
    entry (singular). */
-static int {p}_lu_solve(double a[{P}_N_COORD][{P}_N_COORD], double b[{P}_N_COORD])
+static int {p}_lu_solve(double a[{P}_N_STATIC][{P}_N_STATIC], double b[{P}_N_STATIC])
 {
-    const int n = {P}_N_COORD;
+    const int n = {P}_N_STATIC;
     double scale = 0.0;
     double tiny;
     int row, col, k;
@@ -159,17 +159,17 @@ static int {p}_lu_solve(double a[{P}_N_COORD][{P}_N_COORD], double b[{P}_N_COORD
 /* Newton's method on the static residual from q (vdyn_model::statics::newton): stops when
    the update is below 1e-14 (1 + |q|inf), at most 50 iterations. Returns {P}_OK or a
    {P}_E_STATICS_* code. */
-static int {p}_newton(const {p}_params *p, double q[{P}_N_COORD], int *iterations)
+static int {p}_newton(const {p}_params *p, double q[{P}_N_STATIC], int *iterations)
 {
-    double r[{P}_N_COORD];
-    double jac[{P}_N_COORD][{P}_N_COORD];
+    double r[{P}_N_STATIC];
+    double jac[{P}_N_STATIC][{P}_N_STATIC];
     int iter, i;
     for (iter = 1; iter <= 50; iter++) {
         double step = 0.0;
         double size = 0.0;
         {p}_static_residual(q, p, r);
         {p}_static_jacobian(q, p, jac);
-        for (i = 0; i < {P}_N_COORD; i++) {
+        for (i = 0; i < {P}_N_STATIC; i++) {
             if (!isfinite(r[i])) {
                 return {P}_E_STATICS_NOT_FINITE;
             }
@@ -177,7 +177,7 @@ static int {p}_newton(const {p}_params *p, double q[{P}_N_COORD], int *iteration
         if ({p}_lu_solve(jac, r) != 0) {
             return {P}_E_STATICS_SINGULAR;
         }
-        for (i = 0; i < {P}_N_COORD; i++) {
+        for (i = 0; i < {P}_N_STATIC; i++) {
             q[i] -= r[i];
             step = fmax(step, fabs(r[i]));
             size = fmax(size, fabs(q[i]));

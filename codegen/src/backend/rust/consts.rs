@@ -36,7 +36,7 @@ pub fn items(d: &KernelDesc) -> TokenStream {
     let param_infos = lay.params.iter().map(|p| {
         let (name, unit, note) = (&p.name, &p.unit, &p.note);
         let prov = provenance(p.provenance);
-        let derived = p.default.is_none();
+        let derived = !p.settable();
         let range = match p.range {
             Some([lo, hi]) => {
                 let (lo, hi) = (float(lo), float(hi));
@@ -79,6 +79,13 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         index(lay.wheels.len()),
         index(lay.axles.len()),
     );
+    let nstatic_lit = index(lay.n_static());
+    let level_names: Vec<&str> = lay
+        .levels
+        .iter()
+        .map(|l| lay.params[l.param].name.as_str())
+        .collect();
+    let level_list = str_array(&level_names);
     let ops_lit = index(st.derivatives_kernel_ops);
     let fused_lit = index(st.fused_kernel_ops);
     let stats_doc = format!(
@@ -92,6 +99,9 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         pub const NAME: &str = #model_name;
         /// Number of generalized coordinates.
         pub const N_COORD: usize = #n_lit;
+        /// Number of static unknowns: the coordinates, then the parameters the statics
+        /// solve for ([`LEVELS`]).
+        pub const N_STATIC: usize = #nstatic_lit;
         /// Number of state components `[q, q̇]`.
         pub const N_STATE: usize = #ns_lit;
         /// Number of road channels.
@@ -131,6 +141,9 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         pub const ROADS: [::vdyn_model::RoadChannel; N_ROAD] = [#(#roads)*];
         /// Wheels.
         pub const WHEELS: [::vdyn_model::Wheel; N_WHEEL] = [#(#wheels)*];
+        /// Parameters the statics solve for with the coordinates (the spec's `solve`): their
+        /// names, unknowns `N_COORD..N_STATIC` of the static residual.
+        pub const LEVELS: [&str; N_STATIC - N_COORD] = #level_list;
         /// Parameter documentation, in spec order.
         pub const PARAMS: [::vdyn_model::ParamInfo; N_PARAM] = [#(#param_infos)*];
 
@@ -142,5 +155,7 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         pub type Output<R = f64> = [R; N_OUTPUT];
         /// Generalized coordinates.
         pub type Coords<R = f64> = [R; N_COORD];
+        /// The static unknowns: the coordinates, then the values of [`LEVELS`].
+        pub type StaticUnknowns<R = f64> = [R; N_STATIC];
     }
 }

@@ -25,12 +25,12 @@ fn ident(s: &str) -> Ident {
 }
 
 /// `dest = result;` for every result of a function of `kind`.
-fn assigns(kind: FnKind, n: usize, results: &[TokenStream]) -> Vec<TokenStream> {
+fn assigns(kind: FnKind, n: (usize, usize), results: &[TokenStream]) -> Vec<TokenStream> {
     results
         .iter()
         .enumerate()
         .filter_map(|(k, e)| {
-            let to = match dest(kind, n, k) {
+            let to = match dest(kind, n.0, n.1, k) {
                 Dest::Vector(name, i) => {
                     let (name, i) = (ident(name), index(i));
                     quote!(#name[#i])
@@ -68,7 +68,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
     match f.kind {
         FnKind::Derivatives => {
             let rates = rate_copies(n);
-            let acc = assigns(f.kind, n, &results);
+            let acc = assigns(f.kind, (n, lay.n_static()), &results);
             quote! {
                 /// State derivative `dx = f(t, x, u)`: straight-line code, no heap, no panics.
                 #[inline(always)]
@@ -80,7 +80,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             }
         }
         FnKind::Outputs => {
-            let outs = assigns(f.kind, n, &results);
+            let outs = assigns(f.kind, (n, lay.n_static()), &results);
             quote! {
                 /// The named outputs ([`OUTPUTS`]) at a state.
                 #[inline(always)]
@@ -92,7 +92,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
         }
         FnKind::DerivativesOutputs => {
             let rates = rate_copies(n);
-            let acc = assigns(f.kind, n, &results);
+            let acc = assigns(f.kind, (n, lay.n_static()), &results);
             quote! {
                 /// [`derivatives`] and [`outputs`] in one call, every common subexpression
                 /// computed once.
@@ -112,28 +112,30 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             }
         }
         FnKind::StaticResidual => {
-            let outs = assigns(f.kind, n, &results);
+            let outs = assigns(f.kind, (n, lay.n_static()), &results);
             quote! {
                 /// Static generalized forces at coordinates `q` (rates and road zero; unilateral
                 /// contacts bilateral, travel stops off). Zero at the static equilibrium.
-                pub fn static_residual<R: Real>(q: &Coords<R>, p: &Values<R>, r: &mut Coords<R>) {
+                /// With parameters the statics solve for (`solve`), `q` and `r` go on past the
+                /// coordinates: their values and their conditions (see [`LEVELS`]).
+                pub fn static_residual<R: Real>(q: &StaticUnknowns<R>, p: &Values<R>, r: &mut StaticUnknowns<R>) {
                     #body
                     #(#outs)*
                 }
             }
         }
         FnKind::StaticJacobian => {
-            let outs = assigns(f.kind, n, &results);
+            let outs = assigns(f.kind, (n, lay.n_static()), &results);
             quote! {
                 /// Jacobian `∂r/∂q` of [`static_residual`].
-                pub fn static_jacobian<R: Real>(q: &Coords<R>, p: &Values<R>, j: &mut [[R; N_COORD]; N_COORD]) {
+                pub fn static_jacobian<R: Real>(q: &StaticUnknowns<R>, p: &Values<R>, j: &mut [[R; N_STATIC]; N_STATIC]) {
                     #body
                     #(#outs)*
                 }
             }
         }
         FnKind::MassMatrix => {
-            let outs = assigns(f.kind, n, &results);
+            let outs = assigns(f.kind, (n, lay.n_static()), &results);
             quote! {
                 /// The mass matrix `M(q)` of the equations `M·q̈ = Q(q, q̇, u)`.
                 pub fn mass_matrix<R: Real>(q: &Coords<R>, p: &Values<R>, mass: &mut [[R; N_COORD]; N_COORD]) {
@@ -154,7 +156,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             }
         }
         FnKind::RideDeflections => {
-            let outs = assigns(f.kind, n, &results);
+            let outs = assigns(f.kind, (n, lay.n_static()), &results);
             quote! {
                 /// Deflections at `q` of the elements in [`RIDE_ELEMENTS`].
                 pub fn ride_deflections<R: Real>(q: &Coords<R>, p: &Values<R>, out: &mut [R; N_RIDE]) {
@@ -164,7 +166,7 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
             }
         }
         FnKind::RoadOffsets => {
-            let outs = assigns(f.kind, n, &results);
+            let outs = assigns(f.kind, (n, lay.n_static()), &results);
             quote! {
                 /// Distance (m) of each road channel's contact behind the front axle's.
                 pub fn road_offsets<R: Real>(p: &Values<R>, out: &mut [R; N_ROAD]) {

@@ -59,9 +59,10 @@ fn methods(d: &KernelDesc) -> TokenStream {
     });
     let set_arms = lay.params.iter().map(|p| {
         let (n, s) = (name(&p.ident), &p.name);
-        match p.default {
-            Some(_) => quote!(#s => &mut self.values.#n,),
-            None => quote!(#s => return Err(::vdyn_model::ParamError::Derived),),
+        if p.settable() {
+            quote!(#s => &mut self.values.#n,)
+        } else {
+            quote!(#s => return Err(::vdyn_model::ParamError::Derived),)
         }
     });
     let ride_fields = lay.ride.iter().map(|r| name(&r.ident));
@@ -158,9 +159,23 @@ fn refresh(d: &KernelDesc) -> TokenStream {
         let (n, k) = (name(&r.ident), index(k));
         quote!(self.values.#n = ride[#k];)
     });
+    let n = index(lay.n_coord());
+    let starts = lay.levels.iter().enumerate().map(|(k, l)| {
+        let (k, v) = (index(lay.n_coord() + k), float(l.unknown_start()));
+        quote!(u[#k] = #v;)
+    });
+    let solved = lay.levels.iter().enumerate().map(|(k, l)| {
+        let (k, f, scale) = (index(lay.n_coord() + k), name(&l.ident), float(l.scale));
+        quote!(self.values.#f = u[#k] * #scale;)
+    });
+    let rederive = if lay.levels.is_empty() {
+        quote!()
+    } else {
+        quote!(self.derive_and_cache()?;)
+    };
     quote! {
-        /// Recompute derived values, the cache and the statics.
-        fn refresh(&mut self) -> Result<(), ::vdyn_model::ParamError> {
+        /// Derived values, the bounds, then the cache.
+        fn derive_and_cache(&mut self) -> Result<(), ::vdyn_model::ParamError> {
             #(#derived)*
             self.validate()?;
             {
@@ -169,12 +184,24 @@ fn refresh(d: &KernelDesc) -> TokenStream {
                 #(#cache_stmts)*
                 #(#cache_assigns)*
             }
-            let mut q = [0.0; N_COORD];
-            let iterations = ::vdyn_model::statics::newton(&mut q, |q, r, j| {
-                static_residual(q, &self.values, r);
-                static_jacobian(q, &self.values, j);
+            Ok(())
+        }
+
+        /// Recompute derived values, the cache and the statics (with the parameters they
+        /// solve for, from the spec's values, then derived values and cache again).
+        fn refresh(&mut self) -> Result<(), ::vdyn_model::ParamError> {
+            self.derive_and_cache()?;
+            let mut u = [0.0; N_STATIC];
+            #(#starts)*
+            let iterations = ::vdyn_model::statics::newton(&mut u, |u, r, j| {
+                static_residual(u, &self.values, r);
+                static_jacobian(u, &self.values, j);
             })
             .map_err(::vdyn_model::ParamError::Statics)?;
+            #(#solved)*
+            #rederive
+            let mut q = [0.0; N_COORD];
+            q.copy_from_slice(&u[..#n]);
             check_contact(&q, &self.values)?;
             let mut ride = [0.0; N_RIDE];
             ride_deflections(&q, &self.values, &mut ride);

@@ -92,7 +92,7 @@ impl Variables {
         for p in &lay.params {
             let mut v = var(
                 p.name.clone(),
-                if p.default.is_some() {
+                if p.settable() {
                     Kind::Param
                 } else {
                     Kind::Calculated
