@@ -4,7 +4,6 @@
 
 mod common;
 use common::*;
-use std::path::Path;
 use vdyn_spec::Provenance;
 
 const K: &str = r#"k = { value = 1e5, unit = "N/m", source = "paper", note = "Table 1" }"#;
@@ -101,14 +100,8 @@ fn a_derived_parameter_has_no_range_of_its_own() {
 
 #[test]
 fn every_assumed_or_typical_parameter_of_the_shipped_specs_has_a_range() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("specs");
     let mut checked = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_none_or(|e| e != "toml") {
-            continue;
-        }
-        let spec = vdyn_spec::load(&path).unwrap_or_else(|r| panic!("{r}"));
+    for (path, spec) in shipped_specs() {
         for p in &spec.params {
             if matches!(p.provenance, Provenance::Assumed | Provenance::Typical) {
                 let r = p.range.unwrap_or_else(|| {

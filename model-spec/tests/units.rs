@@ -4,9 +4,7 @@
 
 mod common;
 
-use std::path::Path;
-
-use common::{report, with, BASE};
+use common::{report, shipped_specs, with, BASE};
 use vdyn_spec::{load_str, Severity};
 
 /// The rendered report of a spec that must fail.
@@ -227,20 +225,14 @@ fn implausible_values_are_warnings_naming_the_likely_slip() {
 
 #[test]
 fn the_shipped_specs_have_consistent_units_and_no_warnings() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("specs");
-    let mut n = 0;
-    for entry in std::fs::read_dir(&dir).unwrap() {
-        let path = entry.unwrap().path();
-        if path.extension().is_some_and(|e| e == "toml") {
-            let spec = vdyn_spec::load(&path).unwrap_or_else(|r| panic!("{r}"));
-            assert!(
-                spec.warnings.is_empty(),
-                "{}: {:?}",
-                path.display(),
-                spec.warnings
-            );
-            n += 1;
-        }
+    let specs = shipped_specs();
+    for (path, spec) in &specs {
+        assert!(
+            spec.warnings.is_empty(),
+            "{}: {:?}",
+            path.display(),
+            spec.warnings
+        );
     }
-    assert_eq!(n, 7);
+    assert_eq!(specs.len(), 7);
 }

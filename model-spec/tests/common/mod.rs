@@ -82,3 +82,18 @@ pub fn assert_report(r: &Report, location: &str, message: &str) -> String {
     );
     rendered
 }
+
+/// Every shipped spec (`specs/*.toml`) with its path, loaded; panics with the report of one
+/// that fails.
+pub fn shipped_specs() -> Vec<(std::path::PathBuf, vdyn_spec::Spec)> {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs");
+    let mut specs = Vec::new();
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let spec = vdyn_spec::load(&path).unwrap_or_else(|r| panic!("{r}"));
+            specs.push((path, spec));
+        }
+    }
+    specs
+}
