@@ -100,7 +100,8 @@ impl Variables {
                 p.unit.clone(),
                 format!("{} ({})", p.note, p.provenance.as_str()),
             );
-            v.start = p.default;
+            // FMI: a calculated parameter (derived, or solved by the statics) has no start.
+            v.start = if p.settable() { p.default } else { None };
             vars.push(v);
         }
         let step = vars.len();
