@@ -6,6 +6,7 @@
 
 use crate::laws::{Arg, Law};
 
+pub use crate::range::Range;
 pub use crate::source::{FileId, SourceFile, SourceMap, Span};
 
 /// Where a parameter's value comes from (the spec's `source` tag); shared with the kernels.
@@ -26,6 +27,12 @@ pub struct Param {
     pub provenance: Provenance,
     /// One-line source or justification.
     pub note: String,
+    /// Plausible range of a literal value (`range = [lo, hi]`, in `unit`), when given.
+    pub range: Option<Range>,
+    /// `solve = "..."`: the statics choose this parameter, together with the coordinates, so
+    /// that this expression (of the kinematics, like an element end) is zero at equilibrium;
+    /// the literal value is where the static solve starts. A levelling valve, for instance.
+    pub solve: Option<Expr>,
     /// Span of the whole entry.
     pub span: Span,
 }

@@ -92,7 +92,7 @@ impl Variables {
         for p in &lay.params {
             let mut v = var(
                 p.name.clone(),
-                if p.default.is_some() {
+                if p.settable() {
                     Kind::Param
                 } else {
                     Kind::Calculated
@@ -100,7 +100,8 @@ impl Variables {
                 p.unit.clone(),
                 format!("{} ({})", p.note, p.provenance.as_str()),
             );
-            v.start = p.default;
+            // FMI: a calculated parameter (derived, or solved by the statics) has no start.
+            v.start = if p.settable() { p.default } else { None };
             vars.push(v);
         }
         let step = vars.len();
