@@ -64,7 +64,9 @@ fn scenario(c: &mut Criterion) {
     g.throughput(Throughput::Elements(1));
     for key in scenarios(&cfg) {
         g.bench_function(key.model.as_str(), |b| {
-            b.iter(|| black_box(run_scenario(&cfg, &key).map(|r| r.samples)))
+            b.iter(|| {
+                black_box(run_scenario::<vdyn_kernels::Models>(&cfg, &key).map(|r| r.samples))
+            })
         });
     }
     g.finish();

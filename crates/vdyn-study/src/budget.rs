@@ -17,19 +17,16 @@
 //!   the thread count).
 
 use std::path::Path;
-use std::time::Instant;
 
-use vdyn_model::Model;
+use vdyn_model::{Model, Registry};
 
 use crate::config::StudyConfig;
 use crate::error::ConfigError;
 use crate::key::ScenarioKey;
-use crate::meter::AxleMeter;
-use crate::models::check_model;
+use crate::models::{lookup, model_axles};
 use crate::num::{sig, Num};
-use crate::params::build_params;
-use crate::simulate::{simulate, Integrator, SimSettings};
-use crate::source::RoadSource;
+use crate::probe::step_cost;
+use crate::simulate::{Integrator, SimSettings};
 
 /// Peak bytes per road-profile sample while a road is generated and driven: two tracks of
 /// (height, slope) pairs, the transform's bins and its twiddles (`2·16 + 16 + 8`).
@@ -46,8 +43,6 @@ const AXLE_TEXT_BYTES: f64 = 260.0;
 const NUMBER_TEXT_BYTES: f64 = 22.0;
 /// Bytes of one axle's rows in the tables (`dlc.csv`, `delta_dlc.csv`, `report.md`).
 const TABLE_ROW_BYTES: f64 = 200.0;
-/// Samples of one step-cost measurement.
-const PROBE_SAMPLES: f64 = 1000.0;
 /// Estimated wall time above which a run is announced with its estimate, s.
 pub const ANNOUNCE_S: f64 = 60.0;
 
@@ -171,38 +166,6 @@ pub fn free_disk(dir: &Path) -> Option<f64> {
     }
 }
 
-/// The measured time of one sample of `M` with parameters `p` under the integrator and
-/// step of `run`, s; `None` when the probe run fails (the run itself then reports why).
-fn step_cost<M: Model>(p: &M::Params, run: &SimSettings) -> Option<f64> {
-    let s = SimSettings {
-        ramp_s: 0.0,
-        transient_s: 0.0,
-        record_s: PROBE_SAMPLES * run.dt,
-        ..*run
-    };
-    let road = Flat(M::N_ROAD);
-    let probe = || {
-        let mut meter = AxleMeter::new::<M>(p, s.record_steps(), 2).ok()?;
-        let t0 = Instant::now();
-        let stats = simulate::<M, _, _>(p, &road, &s, &mut meter).ok()?;
-        Some(t0.elapsed().as_secs_f64() / stats.steps.max(1) as f64)
-    };
-    Some(probe()?.min(probe()?))
-}
-
-/// A flat road of `n` channels.
-struct Flat(usize);
-
-impl RoadSource for Flat {
-    fn channels(&self) -> usize {
-        self.0
-    }
-
-    fn fill(&self, _t: f64, u: &mut [f64]) {
-        u.fill(0.0);
-    }
-}
-
 /// Bytes one scenario adds on disk: its journal line and its rows of the tables.
 fn disk_bytes(axles: usize, batches: usize) -> f64 {
     let (a, b) = (axles as f64, batches as f64);
@@ -217,22 +180,21 @@ fn result_bytes(axles: usize, batches: usize) -> f64 {
 }
 
 /// The largest axle count of the models of `c`.
-fn max_axles(c: &StudyConfig) -> Result<usize, ConfigError> {
+fn max_axles<R: Registry>(c: &StudyConfig) -> Result<usize, ConfigError> {
     let mut n = 0;
     for m in &c.models {
-        check_model(m)?;
-        n = n.max(vdyn_kernels::with_model!(m.as_str(), |M| M::axles().len()).unwrap_or(0));
+        n = n.max(model_axles::<R>(m)?.len());
     }
     Ok(n)
 }
 
 /// Refuse a study of `c`'s models, roads and speeds with `seeds` seeds whose results alone
 /// cannot fit in memory; checked before the list of seeds is built.
-pub fn check_scenario_count(c: &StudyConfig, seeds: u64) -> Result<(), ConfigError> {
+pub fn check_scenario_count<R: Registry>(c: &StudyConfig, seeds: u64) -> Result<(), ConfigError> {
     let Some(available) = available_memory() else {
         return Ok(());
     };
-    let per = result_bytes(max_axles(c)?, c.batches);
+    let per = result_bytes(max_axles::<R>(c)?, c.batches);
     let shape = (c.models.len() * c.roads.len() * c.speeds_kmh.len()) as f64;
     let n = shape * seeds as f64;
     if n * per <= available {
@@ -255,7 +217,7 @@ pub fn check_scenario_count(c: &StudyConfig, seeds: u64) -> Result<(), ConfigErr
 }
 
 /// The estimated cost of computing `todo` (scenarios of `c`) on `threads` threads.
-pub fn study_estimate(
+pub fn study_estimate<R: Registry>(
     c: &StudyConfig,
     todo: &[&ScenarioKey],
     threads: usize,
@@ -278,11 +240,7 @@ pub fn study_estimate(
     };
     let probe = c.sim_settings(first.speed_kmh)?;
     for m in &c.models {
-        check_model(m)?;
-        let cost = vdyn_kernels::with_model!(m.as_str(), |M| {
-            build_params::<M>(&c.overrides).map(|p| step_cost::<M>(&p, &probe))
-        })
-        .unwrap_or(Ok(None))?;
+        let cost = lookup::<R>(m)?.step_cost(c, &probe)?;
         let Some(cost) = cost else { continue };
         costs.push(cost);
         for k in todo.iter().filter(|k| &k.model == m) {
@@ -300,7 +258,7 @@ pub fn study_estimate(
         })
         .map(|s| s.samples as f64)
         .fold(0.0, f64::max);
-    let axles = max_axles(c)?;
+    let axles = max_axles::<R>(c)?;
     let memory_bytes = threads as f64 * (ROAD_BYTES_PER_SAMPLE * samples + STACK_BYTES)
         + todo.len() as f64 * result_bytes(axles, c.batches);
     Ok(Estimate {

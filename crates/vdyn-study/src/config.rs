@@ -4,17 +4,16 @@ use serde::{Deserialize, Serialize};
 use vdyn_road::{RoadClass, RoadError, RoadSpec, TrackModel};
 
 use crate::error::ConfigError;
-use crate::models::{check_model, model_axles};
 use crate::num::{sig, Num};
-use crate::params::{check_overrides, Override};
+use crate::params::Override;
 use crate::simulate::{Integrator, RunawayLimit, SimSettings};
 use crate::values::{no_duplicates, positive};
 
 /// Version of vdyn, recorded in every `study.json`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
-/// The paper's leaf-spring vehicle (the ΔDLC reference).
+/// The paper's leaf-spring vehicle (its ΔDLC baseline).
 pub const LEAF_MODEL: &str = "tractor_semitrailer_leaf";
-/// The paper's air-spring vehicle.
+/// The paper's air-spring vehicle (its ΔDLC variant).
 pub const AIR_MODEL: &str = "tractor_semitrailer_air";
 /// ISO 8608 classification band, lower limit (cycles/m).
 pub const BAND_N_MIN: f64 = 0.011;
@@ -56,6 +55,25 @@ impl Tracks {
     }
 }
 
+/// The two models of a ΔDLC comparison: ΔDLC = (DLC_baseline − DLC_variant)/DLC_baseline.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Pair {
+    /// The reference model (the paper's leaf-spring vehicle).
+    pub baseline: String,
+    /// The compared model (the paper's air-spring vehicle).
+    pub variant: String,
+}
+
+impl Pair {
+    /// The paper's pair: leaf springs as the baseline, air springs as the variant.
+    pub fn paper() -> Self {
+        Pair {
+            baseline: LEAF_MODEL.into(),
+            variant: AIR_MODEL.into(),
+        }
+    }
+}
+
 /// Everything that determines a study's numbers. Two runs with equal configurations give
 /// bit-identical results; a study directory can only be resumed with an equal one.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -92,10 +110,8 @@ pub struct StudyConfig {
     pub runaway_limit: RunawayLimit,
     /// Parameter overrides, applied in order.
     pub overrides: Vec<Override>,
-    /// The reference model of ΔDLC (leaf springs).
-    pub leaf_model: String,
-    /// The compared model of ΔDLC (air springs).
-    pub air_model: String,
+    /// The two models ΔDLC compares (`None`: no ΔDLC); both among `models`.
+    pub pair: Option<Pair>,
     /// Axles reported in the ΔDLC tables and plots.
     pub compare_axles: Vec<String>,
     /// Version of vdyn that wrote the study.
@@ -123,8 +139,7 @@ impl Default for StudyConfig {
             batches: vdyn_dlc::DEFAULT_BATCHES,
             runaway_limit: RunawayLimit::default(),
             overrides: Vec::new(),
-            leaf_model: LEAF_MODEL.into(),
-            air_model: AIR_MODEL.into(),
+            pair: Some(Pair::paper()),
             compare_axles: ["4", "5", "6"].map(String::from).to_vec(),
             version: VERSION.into(),
         }
@@ -138,15 +153,10 @@ pub fn parse_road(s: &str) -> Result<RoadClass, ConfigError> {
 }
 
 impl StudyConfig {
-    /// Check every setting; on success the road classes are canonical upper-case letters.
-    pub fn validate(&mut self) -> Result<(), ConfigError> {
-        if self.models.is_empty() {
-            return Err(ConfigError::Empty("models"));
-        }
-        for m in &self.models {
-            check_model(m)?;
-        }
-        no_duplicates("model", &self.models)?;
+    /// Check every setting that involves no model (roads, speeds, seeds, timing, batches);
+    /// on success the road classes are canonical upper-case letters. The model checks are
+    /// [`StudyConfig::validate`]'s.
+    pub(crate) fn validate_settings(&mut self) -> Result<(), ConfigError> {
         if self.roads.is_empty() {
             return Err(ConfigError::Empty("road classes"));
         }
@@ -216,26 +226,7 @@ impl StudyConfig {
                 )));
             }
         }
-        check_overrides(&self.models, &self.overrides)?;
-        if self.has_pair() {
-            for a in &self.compare_axles {
-                for m in [&self.leaf_model, &self.air_model] {
-                    if !model_axles(m)?.iter().any(|x| x == a) {
-                        return Err(ConfigError::Inconsistent(format!(
-                            "model `{m}` has no axle `{a}` to compare"
-                        )));
-                    }
-                }
-            }
-        }
         Ok(())
-    }
-
-    /// True when both the leaf and the air model are simulated, so ΔDLC can be formed.
-    pub fn has_pair(&self) -> bool {
-        self.leaf_model != self.air_model
-            && self.models.contains(&self.leaf_model)
-            && self.models.contains(&self.air_model)
     }
 
     /// The road of class `class` and seed `seed`.

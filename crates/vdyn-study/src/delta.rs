@@ -151,14 +151,14 @@ pub fn dlc_rows(c: &StudyConfig, records: &[ScenarioRecord]) -> Vec<DlcRow> {
 /// same seeds, in the order axles, roads, speeds. Empty when the study has no pair.
 pub fn delta_rows(c: &StudyConfig, records: &[ScenarioRecord]) -> Vec<DeltaRow> {
     let mut out = Vec::new();
-    if !c.has_pair() {
+    let Some(pair) = &c.pair else {
         return out;
-    }
+    };
     for axle in &c.compare_axles {
         for r in &c.roads {
             for &v in &c.speeds_kmh {
-                let leaf = group(c, records, &c.leaf_model, r, v);
-                let air = group(c, records, &c.air_model, r, v);
+                let leaf = group(c, records, &pair.baseline, r, v);
+                let air = group(c, records, &pair.variant, r, v);
                 let mut pairs = Vec::new();
                 for l in &leaf {
                     let Some(a) = air.iter().find(|a| a.key.seed == l.key.seed) else {

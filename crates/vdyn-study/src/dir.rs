@@ -1,13 +1,21 @@
 //! The study directory as a small database: one run at a time holds it (an exclusive lock
-//! for the whole run, refused runs name the holder), and every file in it is replaced
+//! for the whole run, refused runs name the holder), or the shards of one cluster run
+//! together ([`StudyDir::open_shard`], see [`crate::lock`]); every file in it is replaced
 //! atomically (a table, report or plot is its previous version or its new one, whole).
 //!
+//! Files: `study.json` (the configuration), `scenarios.jsonl` (the journal of whole runs),
+//! `shards/K-of-N.jsonl` (the journal of shard `K/N`), the tables and plots, the locks
+//! `.lock`, `.config.lock` and `shards/K-of-N.lock`. A run reads every journal; it appends
+//! only to its own.
+//!
 //! ```no_run
+//! use vdyn_kernels::Models;
 //! use vdyn_study::{engine, write_tables, StudyConfig, StudyDir};
 //!
 //! let dir = StudyDir::open("out")?;          // created; refused while another run holds it
-//! let outcome = engine::run(&dir, &StudyConfig::default(), &Default::default(), &engine::Quiet)?;
-//! write_tables(&dir, &outcome)?;              // each file replaced atomically
+//! let config = StudyConfig::default();
+//! let outcome = engine::run::<Models>(&dir, &config, &Default::default(), &engine::Quiet)?;
+//! write_tables::<Models>(&dir, &outcome)?;    // each file replaced atomically
 //! # Ok::<(), vdyn_study::StudyError>(())
 //! ```
 
@@ -17,19 +25,22 @@ use std::path::{Path, PathBuf};
 use crate::atomic;
 use crate::error::StudyError;
 use crate::holder::Holder;
-use crate::lock::DirLock;
+use crate::lock::{ConfigLock, DirLock, SHARDS_DIR};
+use crate::shard::Shard;
 
 /// Name of the configuration file in a study directory.
 pub const STUDY_FILE: &str = "study.json";
 /// Name of the journal in a study directory.
 pub const JOURNAL_FILE: &str = "scenarios.jsonl";
 
-/// An open study directory, exclusively held by this run until dropped.
+/// An open study directory, held by this run until dropped: exclusively, or shared with the
+/// other shards of a sharded run.
 #[derive(Debug)]
 pub struct StudyDir {
     path: PathBuf,
     lock: DirLock,
     leftovers: usize,
+    shard: Option<Shard>,
 }
 
 impl StudyDir {
@@ -38,19 +49,86 @@ impl StudyDir {
     /// is an existing file. Temporary files of a writer that was killed are removed.
     pub fn open(path: impl AsRef<Path>) -> Result<Self, StudyError> {
         let path = path.as_ref();
-        if path.exists() && !path.is_dir() {
-            return Err(StudyError::NotADirectory {
-                path: path.to_path_buf(),
-            });
-        }
-        std::fs::create_dir_all(path).map_err(|e| StudyError::io(path, e))?;
+        create(path)?;
         let lock = DirLock::acquire(path)?;
         let leftovers = atomic::remove_leftovers(path).map_err(|e| StudyError::io(path, e))?;
         Ok(StudyDir {
             path: path.to_path_buf(),
             lock,
             leftovers,
+            shard: None,
         })
+    }
+
+    /// Create `path` if needed and take it for shard `shard`, alongside the other shards.
+    /// Fails with [`StudyError::Busy`] while a whole run holds it or the same shard runs.
+    /// (Temporary files are left alone: another shard may be writing.)
+    pub fn open_shard(path: impl AsRef<Path>, shard: Shard) -> Result<Self, StudyError> {
+        let path = path.as_ref();
+        create(path)?;
+        let lock = DirLock::acquire_shard(path, shard)?;
+        Ok(StudyDir {
+            path: path.to_path_buf(),
+            lock,
+            leftovers: 0,
+            shard: Some(shard),
+        })
+    }
+
+    /// The shard this run computes, when it is one.
+    pub fn shard(&self) -> Option<Shard> {
+        self.shard
+    }
+
+    /// The journal this run appends to: `scenarios.jsonl`, or its shard's.
+    pub fn journal_path(&self) -> PathBuf {
+        match self.shard {
+            Some(s) => self
+                .path
+                .join(SHARDS_DIR)
+                .join(format!("{}.jsonl", s.stem())),
+            None => self.file(JOURNAL_FILE),
+        }
+    }
+
+    /// Every journal in the directory: `scenarios.jsonl` (listed even when missing), then
+    /// the shards' journals in the order of their names.
+    pub fn journals(&self) -> Result<Vec<PathBuf>, StudyError> {
+        let mut shards = Vec::new();
+        let folder = self.path.join(SHARDS_DIR);
+        match std::fs::read_dir(&folder) {
+            Ok(entries) => {
+                for e in entries {
+                    let p = e.map_err(|e| StudyError::io(&folder, e))?.path();
+                    if p.extension().is_some_and(|x| x == "jsonl") {
+                        shards.push(p);
+                    }
+                }
+            }
+            Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+            Err(e) => return Err(StudyError::io(&folder, e)),
+        }
+        shards.sort();
+        let mut all = vec![self.file(JOURNAL_FILE)];
+        all.extend(shards);
+        Ok(all)
+    }
+
+    /// Remove every journal (a study started over).
+    pub fn remove_journals(&self) -> Result<(), StudyError> {
+        for path in self.journals()? {
+            match std::fs::remove_file(&path) {
+                Ok(()) => {}
+                Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+                Err(e) => return Err(StudyError::io(path, e)),
+            }
+        }
+        atomic::sync_dir(&self.path).map_err(|e| StudyError::io(&self.path, e))
+    }
+
+    /// Wait for the short lock under which `study.json` is compared or written.
+    pub fn config_lock(&self) -> Result<ConfigLock, StudyError> {
+        ConfigLock::acquire(&self.path)
     }
 
     /// The directory.
@@ -108,6 +186,16 @@ impl StudyDir {
             Err(e) => Err(StudyError::io(path, e)),
         }
     }
+}
+
+/// Create directory `path` if needed; refuse an existing file.
+fn create(path: &Path) -> Result<(), StudyError> {
+    if path.exists() && !path.is_dir() {
+        return Err(StudyError::NotADirectory {
+            path: path.to_path_buf(),
+        });
+    }
+    std::fs::create_dir_all(path).map_err(|e| StudyError::io(path, e))
 }
 
 #[cfg(test)]

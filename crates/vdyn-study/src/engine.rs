@@ -1,10 +1,18 @@
 //! The study engine: every missing scenario in parallel, each written to the journal as
 //! soon as it is done, so an interrupted study resumes where it stopped.
 //!
-//! Files in the study directory ([`StudyDir`], held exclusively for the run): `study.json`
-//! (the configuration; resuming with a different one is an error) and `scenarios.jsonl`
-//! (one line per finished or failed scenario, in completion order, each with the
-//! configuration's fingerprint: lines of another configuration are ignored and counted).
+//! Files in the study directory ([`StudyDir`], held for the run): `study.json` (the
+//! configuration; resuming with a different one is an error) and the journals:
+//! `scenarios.jsonl` and, of the shards of a sharded run, `shards/K-of-N.jsonl` (one line
+//! per finished or failed scenario, in completion order, each with the configuration's
+//! fingerprint: lines of another configuration are ignored and counted). A run reads every
+//! journal and appends to its own, so a run without a shard over the shards' journals
+//! computes only what none of them finished.
+//!
+//! A shard ([`StudyDir::open_shard`]) computes the scenarios its [`crate::Shard`] owns and
+//! nothing else; it writes `study.json` when it is the first (under the directory's
+//! configuration lock, so concurrent shards agree on one configuration) and never discards
+//! results (`fresh` is refused).
 //! Results are always re-read from the journal and put in the canonical scenario order, so
 //! they are bit-identical whatever the thread count or interruption history: each scenario
 //! is computed by one thread alone, from its key and the configuration only.
@@ -19,15 +27,17 @@ use rayon::prelude::*;
 use crate::budget::{self, Estimate};
 use crate::config::StudyConfig;
 use crate::dir::StudyDir;
-use crate::error::StudyError;
+use crate::error::{ConfigError, StudyError};
 use crate::journal::{self, Journal, Loaded};
 use crate::key::ScenarioKey;
+use crate::models::lookup;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
 use crate::scenario::scenarios;
 use crate::simulate::Integrator;
-use crate::stability::check_rk4_steps;
+use crate::validate::check_rk4_steps;
 use crate::verdict::{classify_first, run_and_classify};
 use vdyn_lanes::Isa;
+use vdyn_model::Registry;
 
 pub use crate::dir::{JOURNAL_FILE, STUDY_FILE};
 
@@ -118,14 +128,42 @@ fn stored_study(dir: &StudyDir, config: &StudyConfig) -> Result<bool, StudyError
     }
 }
 
-/// Start the study `config` in `dir` from nothing: the journal goes first (a journal
+/// Start the study `config` in `dir` from nothing: the journals go first (a journal
 /// without its configuration is never read), then `study.json` is replaced atomically.
 fn start_over(dir: &StudyDir, config: &StudyConfig) -> Result<(), StudyError> {
-    dir.remove(JOURNAL_FILE)?;
+    dir.remove_journals()?;
     let text = serde_json::to_string_pretty(config)
         .map_err(|e| StudyError::io(dir.file(STUDY_FILE), std::io::Error::other(e)))?;
     dir.write(STUDY_FILE, (text + "\n").as_bytes())?;
     Ok(())
+}
+
+/// What the journals of a directory hold.
+#[derive(Default)]
+struct Journals {
+    /// The lines of every journal; an unterminated last line counts as unreadable.
+    all: Loaded,
+    /// The length of this run's own journal up to its last complete line.
+    own_len: u64,
+    /// True when this run's own journal ends in an unterminated line.
+    own_truncated: bool,
+}
+
+/// Read every journal of `dir` ([`StudyDir::journals`]) for the configuration with
+/// fingerprint `fingerprint`.
+fn read_journals(dir: &StudyDir, fingerprint: &str) -> Result<Journals, StudyError> {
+    let own = dir.journal_path();
+    let mut out = Journals::default();
+    for path in dir.journals()? {
+        let l = journal::read(&path, fingerprint)?;
+        if path == own {
+            (out.own_len, out.own_truncated) = (l.complete_len, l.truncated_tail);
+        }
+        out.all.lines.extend(l.lines);
+        out.all.unreadable += l.unreadable + usize::from(l.truncated_tail);
+        out.all.foreign += l.foreign;
+    }
+    Ok(out)
 }
 
 /// The journal's lines by scenario id (first line wins).
@@ -137,32 +175,48 @@ fn by_id(loaded: Loaded) -> HashMap<String, JournalLine> {
     done
 }
 
-/// Run (or resume) the study `config` in `dir`. Nothing in `dir` changes before the
+/// Run (or resume) the study `config` of the models of registry `R` (e.g.
+/// `vdyn_kernels::Models`, or the type `vdyn_codegen::Builder` generated for a crate's own
+/// specs) in `dir`. Nothing in `dir` changes before the
 /// configuration is validated (the RK4 step against every model's stability limit
 /// included), compared with the stored one, and the work it asks for is estimated and
 /// found to fit in memory and in `opts.max_wall_s` ([`budget`]).
-pub fn run(
+pub fn run<R: Registry>(
     dir: &StudyDir,
     config: &StudyConfig,
     opts: &RunOptions<'_>,
     progress: &dyn Progress,
 ) -> Result<Outcome, StudyError> {
     let mut config = config.clone();
-    config.validate()?;
-    check_rk4_steps(&config)?;
+    config.validate::<R>()?;
+    check_rk4_steps::<R>(&config)?;
     let fingerprint = config.fingerprint();
-    let journal_path = dir.file(JOURNAL_FILE);
+    let journal_path = dir.journal_path();
+    if let (Some(shard), true) = (dir.shard(), opts.fresh) {
+        return Err(StudyError::Config(ConfigError::BadShard(format!(
+            "shard {shard} with --fresh: a shard never discards the results of the others; start the whole study afresh without --shard, or use a new directory"
+        ))));
+    }
+    // Held until the configuration is stored: concurrent shards agree on one.
+    let config_lock = dir.config_lock()?;
     let resumable = !opts.fresh && stored_study(dir, &config)?;
     let loaded = if resumable {
-        journal::read(&journal_path, &fingerprint)?
+        read_journals(dir, &fingerprint)?
     } else {
-        Loaded::default()
+        Journals::default()
     };
-    let ignored_lines = loaded.unreadable + usize::from(loaded.truncated_tail);
-    let foreign_lines = loaded.foreign;
-    let (complete_len, truncated_tail) = (loaded.complete_len, loaded.truncated_tail);
-    let done = by_id(loaded);
-    let all = scenarios(&config);
+    let ignored_lines = loaded.all.unreadable;
+    let foreign_lines = loaded.all.foreign;
+    let (complete_len, truncated_tail) = (loaded.own_len, loaded.own_truncated);
+    let done = by_id(loaded.all);
+    let mut all = scenarios(&config);
+    if let Some(shard) = dir.shard() {
+        all = all
+            .into_iter()
+            .enumerate()
+            .filter_map(|(i, k)| shard.owns(i).then_some(k))
+            .collect();
+    }
     let mut missing: Vec<&ScenarioKey> =
         all.iter().filter(|k| !done.contains_key(&k.id())).collect();
     let reused = all.len() - missing.len();
@@ -170,7 +224,7 @@ pub fn run(
         missing.truncate(n);
     }
     let threads = opts.threads.unwrap_or_else(rayon::current_num_threads);
-    let estimate = budget::study_estimate(&config, &missing, threads)?;
+    let estimate = budget::study_estimate::<R>(&config, &missing, threads)?;
     budget::check(&estimate, Some(dir.path()), opts.max_wall_s)?;
     progress.estimated(&estimate);
     if !resumable {
@@ -178,6 +232,7 @@ pub fn run(
     } else if truncated_tail {
         journal::cut_tail(&journal_path, complete_len)?;
     }
+    drop(config_lock);
     progress.start(reused + missing.len(), reused);
     let journal = Journal::open(&journal_path, &fingerprint)?;
     let write_error: Mutex<Option<StudyError>> = Mutex::new(None);
@@ -205,16 +260,17 @@ pub fn run(
         !cancelled && !stop.load(Ordering::SeqCst)
     };
     let isa = opts.isa.unwrap_or_else(Isa::best);
-    let work = || {
+    let work = || -> Result<(), StudyError> {
         if config.integrator == Integrator::Rk4 {
-            lanes_by_model(&config, &missing, estimate.threads, isa, &go_on, &emit);
+            lanes_by_model::<R>(&config, &missing, estimate.threads, isa, &go_on, &emit)?;
         } else {
             missing.par_iter().with_max_len(1).for_each(|key| {
                 if go_on() {
-                    emit(key, run_and_classify(&config, key));
+                    emit(key, run_and_classify::<R>(&config, key));
                 }
             });
         }
+        Ok(())
     };
     match opts.threads {
         // No more threads than scenarios: the results do not depend on the count.
@@ -225,8 +281,8 @@ pub fn run(
                 threads: estimate.threads,
                 reason: e.to_string(),
             })?
-            .install(work),
-        None => work(),
+            .install(work)?,
+        None => work()?,
     }
     drop(journal);
     if let Some(e) = write_error
@@ -235,9 +291,9 @@ pub fn run(
     {
         return Err(e);
     }
-    // Re-read everything from the journal: the results do not depend on which run
+    // Re-read everything from the journals: the results do not depend on which run
     // computed them.
-    let done = by_id(journal::read(&journal_path, &fingerprint)?);
+    let done = by_id(read_journals(dir, &fingerprint)?.all);
     let mut records = Vec::new();
     let mut failures = Vec::new();
     let mut still_missing = Vec::new();
@@ -266,46 +322,45 @@ pub fn run(
 /// once as its lanes hold; a lane that finishes takes the next scenario. Every scenario's
 /// numbers are those it has alone (see `vdyn-lanes`), so neither the thread count nor the
 /// company of a scenario changes the results.
-fn lanes_by_model(
+fn lanes_by_model<R: Registry>(
     config: &StudyConfig,
     missing: &[&ScenarioKey],
     threads: usize,
     isa: Isa,
     go_on: &(dyn Fn() -> bool + Sync),
     emit: &(dyn Fn(&ScenarioKey, JournalLine) + Sync),
-) {
+) -> Result<(), StudyError> {
     let mut models: Vec<&str> = Vec::new();
     for k in missing {
         if !models.contains(&k.model.as_str()) {
             models.push(k.model.as_str());
         }
     }
-    let queues: Vec<(&str, Vec<&ScenarioKey>, AtomicUsize)> = models
+    let queues = models
         .iter()
         .map(|&m| {
-            let keys = missing.iter().copied().filter(|k| k.model == m).collect();
-            (m, keys, AtomicUsize::new(0))
+            let keys: Vec<&ScenarioKey> =
+                missing.iter().copied().filter(|k| k.model == m).collect();
+            Ok((lookup::<R>(m)?, keys, AtomicUsize::new(0)))
         })
-        .collect();
+        .collect::<Result<Vec<_>, ConfigError>>()?;
     rayon::scope(|s| {
         for _ in 0..threads.max(1) {
             s.spawn(|_| {
                 for (model, keys, next) in &queues {
-                    let take = std::iter::from_fn(|| {
+                    let mut take = std::iter::from_fn(|| {
                         if !go_on() {
                             return None;
                         }
                         keys.get(next.fetch_add(1, Ordering::SeqCst)).copied()
                     });
                     let mut done = |key: &ScenarioKey, first| {
-                        emit(key, classify_first(config, key, first));
+                        emit(key, classify_first::<R>(config, key, first));
                     };
-                    // The validation refused unknown models: every name here dispatches.
-                    let _ = vdyn_kernels::with_model!(*model, |M| {
-                        crate::batch::run_in_lanes::<M>(config, take, isa, &mut done, &|| !go_on())
-                    });
+                    model.run_lanes(config, &mut take, isa, &mut done, &|| !go_on());
                 }
             });
         }
     });
+    Ok(())
 }

@@ -11,6 +11,9 @@ use crate::num::Num;
 /// An invalid study or simulation setting. Every message names the setting.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum ConfigError {
+    /// A shard that is not `K/N` with `1 ≤ K ≤ N`, or a request a shard cannot honour.
+    #[error("{0}")]
+    BadShard(String),
     /// A model name that is not compiled in.
     #[error("unknown model `{name}` (compiled-in models: {known})")]
     UnknownModel {

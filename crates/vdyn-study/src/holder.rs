@@ -14,6 +14,9 @@ pub struct Holder {
     pub host: String,
     /// Start of the run, seconds since the Unix epoch (UTC).
     pub started_unix_s: u64,
+    /// The shard it computes (`K/N`), when it is one of a sharded run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shard: Option<String>,
 }
 
 impl Holder {
@@ -25,6 +28,7 @@ impl Holder {
             started_unix_s: SystemTime::now()
                 .duration_since(UNIX_EPOCH)
                 .map_or(0, |d| d.as_secs()),
+            shard: None,
         }
     }
 }
@@ -37,7 +41,11 @@ impl std::fmt::Display for Holder {
             self.pid,
             self.host,
             utc(self.started_unix_s)
-        )
+        )?;
+        match &self.shard {
+            Some(k) => write!(f, ", computing shard {k}"),
+            None => Ok(()),
+        }
     }
 }
 

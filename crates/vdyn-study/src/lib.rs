@@ -1,7 +1,11 @@
-//! The paper's dynamic-load study as a library (Ha et al. 2022, Sections 3 and 5).
+//! The paper's dynamic-load study as a library (Ha et al. 2022, Sections 3 and 5), for the
+//! models of any [`vdyn_model::Registry`]: `vdyn_kernels::Models` (the shipped specs) or the
+//! registry `vdyn_codegen::Builder` generates for a crate's own specs. Every entry point that
+//! takes a model by name is generic over the registry `R`; one module dispatches the name.
 //!
-//! - [`StudyConfig`]: models × road classes × speeds × seeds and every numerical setting;
-//!   [`StudyConfig::default`] is the paper's design. Stored as `study.json`.
+//! - [`StudyConfig`]: models × road classes × speeds × seeds and every numerical setting,
+//!   the ΔDLC [`Pair`] (baseline and variant); [`StudyConfig::default`] is the paper's
+//!   design. Stored as `study.json`.
 //! - [`simulate()`]: one run of any [`vdyn_model::Model`] on any [`RoadSource`] (an ISO 8608
 //!   road, a [`Sinusoid`], a [`CosineBump`]): start at the static equilibrium, fade the road
 //!   in, discard a transient, hand every recorded step to a [`Recorder`]; divergence
@@ -24,8 +28,9 @@
 //!
 //! let config = StudyConfig::default();
 //! let dir = StudyDir::open("out")?;
-//! let outcome = engine::run(&dir, &config, &Default::default(), &engine::Quiet)?;
-//! let tables = write_tables(&dir, &outcome)?;
+//! let outcome =
+//!     engine::run::<vdyn_kernels::Models>(&dir, &config, &Default::default(), &engine::Quiet)?;
+//! let tables = write_tables::<vdyn_kernels::Models>(&dir, &outcome)?;
 //! # Ok::<(), vdyn_study::StudyError>(())
 //! ```
 #![warn(missing_docs)]
@@ -42,26 +47,29 @@ mod error;
 mod holder;
 pub mod journal;
 mod key;
-mod lock;
+pub mod lock;
 mod meter;
 mod modal;
 mod models;
 mod num;
 mod output;
 mod params;
+mod probe;
 mod record;
 pub mod report;
 mod scenario;
+mod shard;
 mod simulate;
 mod source;
 mod stability;
 mod trace;
+mod validate;
 mod values;
 mod verdict;
 
 pub use batch::{road_input, run_in_lanes};
 pub use config::{
-    parse_road, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
+    parse_road, Pair, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
     DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL, VERSION,
 };
 pub use delta::{delta_rows, dlc_rows, uncertainty_method, DeltaRow, DlcRow};
@@ -69,27 +77,28 @@ pub use dir::{StudyDir, JOURNAL_FILE, STUDY_FILE};
 pub use error::{ConfigError, ScenarioError, SimError, StudyError};
 pub use holder::Holder;
 pub use key::ScenarioKey;
-pub use lock::LOCK_FILE;
+pub use lock::{LOCK_FILE, SHARDS_DIR};
 pub use meter::{AxleMeter, AxleResult};
-pub use modal::{slowest_decay, Decay};
-pub use models::{check_model, model_axles};
+pub use modal::Decay;
+pub use models::{
+    axle_force_trace, check_model, model_axles, run_scenario, run_scenario_on, slowest_decay,
+};
 pub use num::{sig, Num};
 pub use output::{write_tables, Tables, MIN_TRANSIENT_DECAYS};
-pub use params::{
-    build_params, check_overrides, has_param, unusual_override, unusual_overrides, Override,
-};
+pub use params::{build_params, has_param, unusual_override, unusual_overrides, Override};
 pub use record::{FailureRecord, JournalLine, ScenarioRecord};
-pub use scenario::{run_scenario, run_scenario_on, run_with, scenarios};
+pub use scenario::{run_with, scenarios};
+pub use shard::Shard;
 pub use simulate::{
     ramp, simulate, Integrator, Recorder, RunStats, RunawayLimit, SimSettings, DEFAULT_RUNAWAY,
     DEFAULT_RUNAWAY_ANGLE,
 };
 pub use source::{model_offsets, CosineBump, RoadSource, Sinusoid};
 pub use stability::{
-    check_rk4_step, check_rk4_steps, rk4_amplification, rk4_limit, rk4_max_step, round_step_below,
-    StepLimit,
+    check_rk4_step, rk4_amplification, rk4_limit, rk4_max_step, round_step_below, StepLimit,
 };
-pub use trace::{axle_force_trace, static_outputs, AxleTrace};
+pub use trace::{static_outputs, AxleTrace};
+pub use validate::{check_overrides, check_rk4_steps};
 pub use vdyn_lanes::Isa;
 pub use verdict::{
     divergence, run_and_classify, step_label, Divergence, REFINEMENTS, SMOOTH_CROSSING,

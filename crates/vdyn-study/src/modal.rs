@@ -3,7 +3,6 @@
 use vdyn_model::Model;
 
 use crate::error::ConfigError;
-use crate::models::check_model;
 use crate::params::{build_params, Override};
 
 /// The mode with the longest decay time `1/(ζω) = −1/Re λ`.
@@ -21,7 +20,9 @@ pub struct Decay {
     pub dominant: String,
 }
 
-fn slowest<M: Model>(overrides: &[Override]) -> Result<Option<Decay>, ConfigError> {
+/// The slowest decaying mode of `M` with `overrides` applied, at its static equilibrium;
+/// `None` if the modal analysis fails.
+pub(crate) fn slowest<M: Model>(overrides: &[Override]) -> Result<Option<Decay>, ConfigError> {
     let p = build_params::<M>(overrides)?;
     let Ok(modes) = vdyn_analysis::modes::<M>(&p) else {
         return Ok(None);
@@ -45,11 +46,4 @@ fn slowest<M: Model>(overrides: &[Override]) -> Result<Option<Decay>, ConfigErro
             damping_ratio: m.damping_ratio,
             dominant: m.dominant(0.1),
         }))
-}
-
-/// The slowest decaying mode of `model` with `overrides` applied, at its static
-/// equilibrium; `None` if the modal analysis fails.
-pub fn slowest_decay(model: &str, overrides: &[Override]) -> Result<Option<Decay>, ConfigError> {
-    check_model(model)?;
-    vdyn_kernels::with_model!(model, |M| slowest::<M>(overrides)).unwrap_or(Ok(None))
 }

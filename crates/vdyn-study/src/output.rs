@@ -2,13 +2,16 @@
 
 use std::path::PathBuf;
 
+use vdyn_model::Registry;
+
 use crate::config::StudyConfig;
 use crate::csv::{delta_csv, dlc_csv};
 use crate::delta::{delta_rows, dlc_rows, DeltaRow, DlcRow};
 use crate::dir::StudyDir;
 use crate::engine::Outcome;
 use crate::error::StudyError;
-use crate::modal::{slowest_decay, Decay};
+use crate::modal::Decay;
+use crate::models::slowest_decay;
 use crate::num::{sig, Num};
 use crate::report::report_md;
 
@@ -75,15 +78,15 @@ fn transient_warning(c: &StudyConfig, d: &Decay) -> String {
 
 /// Compute the tables of `o` and write `dlc.csv`, `delta_dlc.csv` and `report.md` into its
 /// directory `dir`, each replaced atomically. The files depend only on the configuration
-/// and the journal.
-pub fn write_tables(dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
+/// and the journal; the models are those of registry `R`.
+pub fn write_tables<R: Registry>(dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
     let c = &o.config;
     let dlc = dlc_rows(c, &o.records);
     let delta = delta_rows(c, &o.records);
     let mut decays = Vec::new();
     let mut warnings = Vec::new();
     for m in &c.models {
-        if let Some(d) = slowest_decay(m, &c.overrides)? {
+        if let Some(d) = slowest_decay::<R>(m, &c.overrides)? {
             if c.transient_s < MIN_TRANSIENT_DECAYS * d.tau_s {
                 warnings.push(transient_warning(c, &d));
             }

@@ -5,7 +5,6 @@ use vdyn_model::statics::StaticsError;
 use vdyn_model::{Model, ParamError};
 
 use crate::error::ConfigError;
-use crate::models::check_model;
 use crate::num::{sig, Num};
 
 /// A parameter override `name = value`, applied to every model that has the parameter.
@@ -107,28 +106,4 @@ pub fn unusual_overrides<M: Model>(overrides: &[Override]) -> Vec<String> {
 /// True when model `M` has a parameter called `name`.
 pub fn has_param<M: Model>(name: &str) -> bool {
     M::get_param(&M::default_params(), name).is_some()
-}
-
-/// Check every override: each must name a parameter of at least one of `models`, and each
-/// model must accept the values it has parameters for.
-pub fn check_overrides(models: &[String], overrides: &[Override]) -> Result<(), ConfigError> {
-    for o in overrides {
-        let mut found = false;
-        for m in models {
-            check_model(m)?;
-            found |=
-                vdyn_kernels::with_model!(m.as_str(), |M| has_param::<M>(&o.name)).unwrap_or(false);
-        }
-        if !found {
-            return Err(ConfigError::UnknownParam {
-                name: o.name.clone(),
-                models: models.join(", "),
-            });
-        }
-    }
-    for m in models {
-        vdyn_kernels::with_model!(m.as_str(), |M| build_params::<M>(overrides).map(|_| ()))
-            .unwrap_or(Ok(()))?;
-    }
-    Ok(())
 }

@@ -167,10 +167,9 @@ fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow]) {
         "## DLC ranges per road class (axles {}, every finished speed)\n",
         c.compare_axles.join(", ")
     );
-    let models: Vec<&String> = if c.has_pair() {
-        vec![&c.leaf_model, &c.air_model]
-    } else {
-        c.models.iter().collect()
+    let models: Vec<&String> = match &c.pair {
+        Some(p) => vec![&p.baseline, &p.variant],
+        None => c.models.iter().collect(),
     };
     let _ = write!(s, "| road |");
     for m in &models {
@@ -239,11 +238,11 @@ pub fn report_md(o: &Outcome, dlc: &[DlcRow], delta: &[DeltaRow], decays: &[Deca
         o.records.len() + o.failures.len() + o.missing.len()
     );
     settings(&mut s, c, decays);
-    if c.has_pair() {
+    if let Some(pair) = &c.pair {
         let _ = writeln!(
             s,
             "## ΔDLC per axle (`{}` vs `{}`)\n",
-            c.leaf_model, c.air_model
+            pair.baseline, pair.variant
         );
         let mut avgs = Vec::new();
         for a in &c.compare_axles {
@@ -259,11 +258,7 @@ pub fn report_md(o: &Outcome, dlc: &[DlcRow], delta: &[DeltaRow], decays: &[Deca
         let all: Vec<f64> = delta.iter().map(|x| x.delta_pct).collect();
         let _ = writeln!(s, "| all | {} |\n", opt(mean(&all), 1));
     } else {
-        let _ = writeln!(
-            s,
-            "No ΔDLC: the study does not contain both `{}` and `{}`.\n",
-            c.leaf_model, c.air_model
-        );
+        let _ = writeln!(s, "No ΔDLC: the study compares no pair of models.\n");
     }
     dlc_ranges(&mut s, c, dlc);
     let refined: Vec<_> = o

@@ -12,12 +12,9 @@
 use vdyn_analysis::{Complex, Mode};
 use vdyn_model::Model;
 
-use crate::config::StudyConfig;
 use crate::error::ConfigError;
-use crate::models::check_model;
 use crate::num::{sig, Num};
-use crate::params::{build_params, unusual_overrides, Override};
-use crate::simulate::Integrator;
+use crate::params::{unusual_overrides, Override};
 
 /// RK4's amplification factor `R(z) = 1 + z + z²/2 + z³/6 + z⁴/24`.
 pub fn rk4_amplification(z: Complex<f64>) -> Complex<f64> {
@@ -168,23 +165,6 @@ fn describe(m: &Mode) -> String {
             Num(sig(m.eigenvalue.norm(), 3))
         )
     }
-}
-
-/// Check the RK4 step of every model of a study (nothing to check for DP45, whose step
-/// control keeps it stable).
-pub fn check_rk4_steps(c: &StudyConfig) -> Result<(), ConfigError> {
-    if c.integrator != Integrator::Rk4 {
-        return Ok(());
-    }
-    for m in &c.models {
-        check_model(m)?;
-        vdyn_kernels::with_model!(m.as_str(), |M| {
-            let p = build_params::<M>(&c.overrides)?;
-            check_rk4_step::<M>(&p, &c.overrides, c.dt_s)
-        })
-        .unwrap_or(Ok(()))?;
-    }
-    Ok(())
 }
 
 #[cfg(test)]

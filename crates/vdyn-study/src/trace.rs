@@ -5,9 +5,8 @@ use vdyn_model::{Model, Vector};
 
 use crate::batch::road_input;
 use crate::config::StudyConfig;
-use crate::error::{ConfigError, ScenarioError, SimError};
+use crate::error::{ConfigError, SimError};
 use crate::key::ScenarioKey;
-use crate::models::check_model;
 use crate::params::build_params;
 use crate::simulate::{simulate, Recorder};
 
@@ -68,7 +67,9 @@ impl<M: Model> Recorder<M> for AxleTrace {
     }
 }
 
-fn trace_typed<M: Model>(
+/// The dynamic tire force of `axles` of `M` in scenario `key` over the first `window_s`
+/// seconds after the transient (at most one road period).
+pub(crate) fn trace_typed<M: Model>(
     c: &StudyConfig,
     key: &ScenarioKey,
     axles: &[String],
@@ -87,21 +88,4 @@ fn trace_typed<M: Model>(
     })?;
     simulate::<M, _, _>(&p, &road, &s, &mut tr)?;
     Ok(tr)
-}
-
-/// The dynamic tire force of `axles` in scenario `key` over the first `window_s` seconds
-/// after the transient (at most one road period), for time-series plots.
-pub fn axle_force_trace(
-    c: &StudyConfig,
-    key: &ScenarioKey,
-    axles: &[String],
-    window_s: f64,
-) -> Result<AxleTrace, ScenarioError> {
-    let fail = |source| ScenarioError::new(key.clone(), source);
-    check_model(&key.model).map_err(|e| fail(e.into()))?;
-    vdyn_kernels::with_model!(key.model.as_str(), |M| trace_typed::<M>(
-        c, key, axles, window_s
-    ))
-    .unwrap_or(Err(SimError::NoEquilibrium))
-    .map_err(fail)
 }

@@ -13,12 +13,14 @@
 //! - anything else after the finest run is a numerical failure, with every attempt named
 //!   and a finer step suggested.
 
+use vdyn_model::Registry;
+
 use crate::config::StudyConfig;
 use crate::error::SimError;
 use crate::key::ScenarioKey;
+use crate::models::run_scenario;
 use crate::num::{sig, Num};
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
-use crate::scenario::run_scenario;
 use crate::simulate::Integrator;
 
 /// Largest crossing of a runaway bound, in bounds, that counts as motion (see the module
@@ -114,13 +116,15 @@ fn listed(attempts: &[Attempt]) -> String {
 
 /// Simulate scenario `key` of `c`, re-running a diverged run with finer steps, and classify
 /// the outcome (see the module documentation) as its journal line.
-pub fn run_and_classify(c: &StudyConfig, key: &ScenarioKey) -> JournalLine {
-    classify(c, key, |cfg| run_scenario(cfg, key).map_err(|e| *e.source))
+pub fn run_and_classify<R: Registry>(c: &StudyConfig, key: &ScenarioKey) -> JournalLine {
+    classify(c, key, |cfg| {
+        run_scenario::<R>(cfg, key).map_err(|e| *e.source)
+    })
 }
 
 /// Classify scenario `key` of `c` from the result of its first run, re-running a diverged
 /// run with finer steps ([`run_scenario`]).
-pub(crate) fn classify_first(
+pub(crate) fn classify_first<R: Registry>(
     c: &StudyConfig,
     key: &ScenarioKey,
     first: Result<ScenarioRecord, SimError>,
@@ -128,7 +132,7 @@ pub(crate) fn classify_first(
     let mut first = Some(first);
     classify(c, key, |cfg| match first.take() {
         Some(r) => r,
-        None => run_scenario(cfg, key).map_err(|e| *e.source),
+        None => run_scenario::<R>(cfg, key).map_err(|e| *e.source),
     })
 }
 

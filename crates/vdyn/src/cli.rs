@@ -31,6 +31,9 @@ pub enum Command {
     Bench(BenchArgs),
     /// A model as C source or an FMI 2.0 FMU (Model Exchange and Co-Simulation).
     Export(crate::cmd::export::ExportArgs),
+    /// A study as a Slurm job array: writes OUT/slurm/ with the array (task i computes
+    /// --shard i/N), a merge job that runs after every task succeeded, and submit.sh.
+    Slurm(crate::cmd::slurm::SlurmArgs),
 }
 
 /// Road track model choice.
@@ -176,12 +179,25 @@ pub struct StudyArgs {
     /// Batches per record for the batch-means standard error.
     #[arg(long, default_value_t = vdyn_dlc::DEFAULT_BATCHES, value_parser = whole::<usize>)]
     pub batches: usize,
-    /// Reference (leaf) model of ΔDLC.
-    #[arg(long, default_value = vdyn_study::LEAF_MODEL)]
-    pub leaf: String,
-    /// Compared (air) model of ΔDLC.
-    #[arg(long, default_value = vdyn_study::AIR_MODEL)]
-    pub air: String,
+    /// The reference model of ΔDLC, one of --models (default: the paper's leaf-spring
+    /// vehicle when both of the paper's vehicles are studied, else no ΔDLC).
+    #[arg(long, conflicts_with = "leaf")]
+    pub baseline: Option<String>,
+    /// The compared model of ΔDLC, one of --models (default: the paper's air-spring vehicle
+    /// when both of the paper's vehicles are studied, else no ΔDLC).
+    #[arg(long, conflicts_with = "air")]
+    pub variant: Option<String>,
+    /// The paper's name of --baseline (its leaf-spring vehicle).
+    #[arg(long)]
+    pub leaf: Option<String>,
+    /// The paper's name of --variant (its air-spring vehicle).
+    #[arg(long)]
+    pub air: Option<String>,
+    /// Compute only shard K of N (1 ≤ K ≤ N): every N-th scenario, into the same directory
+    /// with a journal of its own, alongside the other shards; no tables. The same command
+    /// without --shard then merges the shards' journals and writes the tables.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<vdyn_study::Shard>,
     /// Axles of the ΔDLC tables and plots, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "4,5,6")]
     pub axles: Vec<String>,

@@ -36,6 +36,11 @@ fn main() -> ExitCode {
         Command::Models(a) => cmd::models::run(a.json).map(|()| ExitStatus::Success),
         Command::Bench(a) => cmd::bench::run(a).map(|()| ExitStatus::Success),
         Command::Export(a) => cmd::export::run(a).map(|()| ExitStatus::Success),
+        Command::Slurm(a) => {
+            // The study flags as given, for the job scripts (after `vdyn slurm`).
+            let argv: Vec<_> = std::env::args_os().skip(2).collect();
+            cmd::slurm::run(a, &argv).map(|()| ExitStatus::Success)
+        }
     };
     match result {
         Ok(ExitStatus::Success) => ExitCode::SUCCESS,

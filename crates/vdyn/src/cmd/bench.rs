@@ -63,6 +63,7 @@ struct Row {
 fn loop_config<M: Model>(steps: u64) -> StudyConfig {
     StudyConfig {
         models: vec![M::NAME.into()],
+        pair: None,
         roads: vec!["C".into()],
         speeds_kmh: vec![60.0],
         transient_s: 0.0,
@@ -89,7 +90,7 @@ fn check_bench<M: Model>(
             (longest / (1e-3 * 60.0 / 3.6)).floor()
         )));
     }
-    c.validate()?;
+    c.validate::<vdyn_kernels::Models>()?;
     let p = M::default_params();
     let one = budget::run_estimate::<M>(&p, &c.sim_settings(60.0)?, 0.0, 0.0);
     // Per repeat: the calls (a quarter step each, scalar and in lanes), the bare RK4 run,
@@ -216,7 +217,7 @@ fn bench<M: LaneModel>(calls: u64, steps: u64, repeats: usize) -> Result<Row, Cl
 pub fn run(a: &BenchArgs) -> Result<(), CliError> {
     let names: Vec<&str> = match &a.model {
         Some(m) => {
-            check_model(m)?;
+            check_model::<vdyn_kernels::Models>(m)?;
             vec![m.as_str()]
         }
         None => vdyn_kernels::MODEL_NAMES.to_vec(),

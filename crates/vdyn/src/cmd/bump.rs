@@ -118,7 +118,7 @@ fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError>
 }
 
 fn check_args(a: &BumpArgs) -> Result<(), CliError> {
-    check_model(&a.model)?;
+    check_model::<vdyn_kernels::Models>(&a.model)?;
     check_out_file(&a.out, "bump.csv")?;
     if a.speeds.is_empty() {
         return Err(CliError::Usage("--speeds is empty".into()));

@@ -5,4 +5,5 @@ pub mod bump;
 pub mod export;
 pub mod models;
 pub mod simulate;
+pub mod slurm;
 pub mod study;

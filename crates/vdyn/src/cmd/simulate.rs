@@ -143,11 +143,12 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         speeds_kmh: vec![a.speed],
         seeds: vec![a.seed],
         batches: 2,
+        pair: None,
         ..StudyConfig::default()
     };
     apply_road(&mut c, &a.road_opts)?;
     apply_sim(&mut c, &a.sim)?;
-    c.validate()?;
+    c.validate::<vdyn_kernels::Models>()?;
     let key = ScenarioKey {
         model: c.models[0].clone(),
         road: c.roads[0].clone(),

@@ -1,9 +1,10 @@
-//! `vdyn study`: the paper's study end to end.
+//! `vdyn study`: the paper's study end to end, or one shard of it (`--shard K/N`).
 
 use std::time::Instant;
 
-use vdyn_study::engine::{self, RunOptions};
-use vdyn_study::{budget, write_tables, StudyConfig, StudyDir};
+use vdyn_kernels::Models;
+use vdyn_study::engine::{self, Outcome, RunOptions};
+use vdyn_study::{budget, write_tables, Pair, StudyConfig, StudyDir, AIR_MODEL, LEAF_MODEL};
 
 use crate::cli::{LanesArg, StudyArgs};
 use crate::error::CliError;
@@ -36,17 +37,33 @@ pub fn config(a: &StudyArgs) -> Result<StudyConfig, CliError> {
         speeds_kmh: a.speeds.clone(),
         seeds: vec![a.seed],
         batches: a.batches,
-        leaf_model: a.leaf.clone(),
-        air_model: a.air.clone(),
+        pair: pair(a),
         compare_axles: a.axles.clone(),
         ..StudyConfig::default()
     };
     apply_road(&mut c, &a.road)?;
     apply_sim(&mut c, &a.sim)?;
-    budget::check_scenario_count(&c, a.seeds)?;
+    budget::check_scenario_count::<Models>(&c, a.seeds)?;
     c.seeds = (a.seed..=last).collect();
-    c.validate()?;
+    c.validate::<Models>()?;
     Ok(c)
+}
+
+/// The ΔDLC pair of the flags: --baseline (--leaf) and --variant (--air), a side not given
+/// being the paper's; with neither given, the paper's pair when both its vehicles are
+/// studied, else none. The configuration's check refuses a pair outside --models.
+fn pair(a: &StudyArgs) -> Option<Pair> {
+    let baseline = a.baseline.clone().or_else(|| a.leaf.clone());
+    let variant = a.variant.clone().or_else(|| a.air.clone());
+    if baseline.is_none() && variant.is_none() {
+        let paper = Pair::paper();
+        let studied = |m: &String| a.models.contains(m);
+        return (studied(&paper.baseline) && studied(&paper.variant)).then_some(paper);
+    }
+    Some(Pair {
+        baseline: baseline.unwrap_or_else(|| LEAF_MODEL.into()),
+        variant: variant.unwrap_or_else(|| AIR_MODEL.into()),
+    })
 }
 
 /// Run the study and write its tables and plots.
@@ -62,18 +79,24 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
         max_wall_s: Some(max_wall_s(&a.sim)?),
         isa: a.lanes.map(LanesArg::isa),
     };
-    let dir = StudyDir::open(&a.out)?;
+    let dir = match a.shard {
+        Some(shard) => StudyDir::open_shard(&a.out, shard)?,
+        None => StudyDir::open(&a.out)?,
+    };
     if let Some(h) = dir.took_over() {
         eprintln!(
             "note: {}: took over the lock of a run that ended without releasing it ({h}; killed?); its finished scenarios are kept",
             dir.path().display()
         );
     }
-    let outcome = engine::run(&dir, &c, &opts, &bar);
+    let outcome = engine::run::<Models>(&dir, &c, &opts, &bar);
     bar.finish();
     let outcome = outcome?;
     let compute_s = t0.elapsed().as_secs_f64();
-    let tables = write_tables(&dir, &outcome)?;
+    if let Some(shard) = a.shard {
+        return Ok(shard_summary(&dir, shard, &outcome, compute_s));
+    }
+    let tables = write_tables::<Models>(&dir, &outcome)?;
     for w in &tables.warnings {
         eprintln!("warning: {w}");
     }
@@ -131,4 +154,31 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
         eprintln!("  {}: {}", f.key, f.error);
     }
     Ok(ExitStatus::ScenariosFailed)
+}
+
+/// What a shard did. A shard writes no tables; it succeeds when its part is done, failed
+/// scenarios included (they are in its journal, and the merge reports them).
+fn shard_summary(
+    dir: &StudyDir,
+    shard: vdyn_study::Shard,
+    o: &Outcome,
+    compute_s: f64,
+) -> ExitStatus {
+    eprintln!(
+        "shard {shard}: {} scenarios, {} computed now ({compute_s:.1} s), {} from earlier runs, {} failed or outside the model's range, {} not yet computed; journal {}",
+        o.records.len() + o.failures.len() + o.missing.len(),
+        o.computed,
+        o.reused,
+        o.failures.len(),
+        o.missing.len(),
+        dir.journal_path().display()
+    );
+    if !o.missing.is_empty() {
+        eprintln!("run the same command again to compute the remaining scenarios of this shard");
+        return ExitStatus::ScenariosFailed;
+    }
+    eprintln!(
+        "when every shard is done, run the same command without --shard to merge the shards' journals and write the tables"
+    );
+    ExitStatus::Success
 }

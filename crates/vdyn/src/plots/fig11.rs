@@ -42,7 +42,7 @@ impl AxleForces {
                 speed_kmh: speed,
                 seed,
             };
-            let tr = axle_force_trace(c, &key, &c.compare_axles, WINDOW_S)?;
+            let tr = axle_force_trace::<vdyn_kernels::Models>(c, &key, &c.compare_axles, WINDOW_S)?;
             traces.push((model_label(o, &m), tr));
         }
         Ok(Some(AxleForces {

@@ -20,7 +20,7 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use vdyn_study::engine::Outcome;
-use vdyn_study::{StudyDir, Tables};
+use vdyn_study::{Pair, StudyDir, Tables};
 
 use crate::error::CliError;
 
@@ -104,25 +104,21 @@ pub fn axle_color(i: usize) -> RGBColor {
     C[i % C.len()]
 }
 
-/// Short label of a model: "leaf"/"air" for the study's pair, else the name.
+/// Short label of a model: "leaf"/"air" for the paper's pair, else the name.
 pub fn model_label(o: &Outcome, model: &str) -> String {
-    let c = &o.config;
-    if c.has_pair() && model == c.leaf_model {
-        "leaf".into()
-    } else if c.has_pair() && model == c.air_model {
-        "air".into()
-    } else {
-        model.into()
+    let paper = Pair::paper();
+    match &o.config.pair {
+        Some(p) if *p == paper && model == paper.baseline => "leaf".into(),
+        Some(p) if *p == paper && model == paper.variant => "air".into(),
+        _ => model.into(),
     }
 }
 
-/// The models the figures compare: the leaf/air pair, or the study's models.
+/// The models the figures compare: the ΔDLC pair, or the study's models.
 pub fn compared_models(o: &Outcome) -> Vec<String> {
-    let c = &o.config;
-    if c.has_pair() {
-        vec![c.leaf_model.clone(), c.air_model.clone()]
-    } else {
-        c.models.clone()
+    match &o.config.pair {
+        Some(p) => vec![p.baseline.clone(), p.variant.clone()],
+        None => o.config.models.clone(),
     }
 }
 

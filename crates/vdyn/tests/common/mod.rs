@@ -107,3 +107,73 @@ pub fn study_args(out: &Path, extra: &[&str]) -> Vec<String> {
         .chain(["--out".to_string(), out.to_str().unwrap().to_string()])
         .collect()
 }
+
+/// A small study with the ΔDLC pair: 12 scenarios of both semi-trailers (roads A and C at
+/// 40, 60 and 80 km/h on 400 m), about a second in all.
+pub const SMALL: [&str; 9] = [
+    "--roads",
+    "A,C",
+    "--speeds",
+    "40,60,80",
+    "--length",
+    "400",
+    "--transient",
+    "5",
+    "--no-progress",
+];
+
+/// `vdyn command` with the [`SMALL`] study, `extra`, then `--out out`.
+pub fn small(command: &str, out: &Path, extra: &[&str]) -> Vec<String> {
+    std::iter::once(command)
+        .chain(SMALL)
+        .chain(extra.iter().copied())
+        .map(String::from)
+        .chain(["--out".to_string(), out.display().to_string()])
+        .collect()
+}
+
+/// Run `vdyn args`, which must succeed (`what` names it in the failure).
+pub fn succeeds(args: &[String], what: &str) -> Output {
+    let o = bin().args(args).output().expect("run vdyn");
+    assert!(o.status.success(), "{what}: {}", stderr(&o));
+    o
+}
+
+/// The output files of study directory `d` (journals, locks and folders aside), sorted.
+pub fn outputs(d: &Path) -> Vec<String> {
+    let mut v: Vec<String> = std::fs::read_dir(d)
+        .unwrap()
+        .flatten()
+        .filter(|e| e.path().is_file())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| !n.starts_with('.') && n != "scenarios.jsonl")
+        .collect();
+    v.sort();
+    v
+}
+
+/// Study directory `b` has the output files of `a`, the tables and `study.json` among them,
+/// byte for byte, and no other.
+pub fn assert_same_outputs(a: &Path, b: &Path) {
+    let names = outputs(a);
+    assert_eq!(names, outputs(b));
+    for must in ["study.json", "dlc.csv", "delta_dlc.csv", "report.md"] {
+        assert!(
+            names.iter().any(|n| n == must),
+            "{must} missing in {}",
+            a.display()
+        );
+    }
+    for n in &names {
+        let (x, y) = (
+            std::fs::read(a.join(n)).unwrap(),
+            std::fs::read(b.join(n)).unwrap(),
+        );
+        assert!(
+            x == y,
+            "{n} differs between {} and {}",
+            a.display(),
+            b.display()
+        );
+    }
+}

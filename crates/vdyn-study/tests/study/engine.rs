@@ -4,8 +4,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
+use crate::common::Paper;
 use vdyn_study::engine::{self, Progress, Quiet, RunOptions, JOURNAL_FILE};
-use vdyn_study::{write_tables, ScenarioKey, StudyConfig, StudyDir, StudyError};
+use vdyn_study::{write_tables, Pair, ScenarioKey, StudyConfig, StudyDir, StudyError};
 
 /// A short study: both semi-trailer variants, roads A and C, two speeds, 200 m of road.
 fn tiny() -> StudyConfig {
@@ -35,13 +36,13 @@ const OUTPUTS: [&str; 3] = ["dlc.csv", "delta_dlc.csv", "report.md"];
 
 fn run_and_write(dir: &Path, c: &StudyConfig, o: &RunOptions<'_>) -> engine::Outcome {
     let dir = StudyDir::open(dir).unwrap();
-    let out = engine::run(&dir, c, o, &Quiet).unwrap();
-    write_tables(&dir, &out).unwrap();
+    let out = engine::run::<Paper>(&dir, c, o, &Quiet).unwrap();
+    write_tables::<Paper>(&dir, &out).unwrap();
     out
 }
 
 fn run(dir: &Path, c: &StudyConfig, o: &RunOptions<'_>) -> Result<engine::Outcome, StudyError> {
-    engine::run(&StudyDir::open(dir)?, c, o, &Quiet)
+    engine::run::<Paper>(&StudyDir::open(dir)?, c, o, &Quiet)
 }
 
 fn assert_same_files(a: &Path, b: &Path) {
@@ -139,7 +140,7 @@ fn interrupted_then_resumed_equals_straight() {
         cancel: Some(&flag),
         ..RunOptions::default()
     };
-    let first = engine::run(&StudyDir::open(&resumed).unwrap(), &c, &o, &cancel).unwrap();
+    let first = engine::run::<Paper>(&StudyDir::open(&resumed).unwrap(), &c, &o, &cancel).unwrap();
     assert!(
         first.computed >= 3 && first.computed < 8,
         "{}",
@@ -255,7 +256,7 @@ fn an_rk4_step_beyond_the_stability_limit_is_refused_naming_the_mode() {
         .and_then(|s| s.split_whitespace().next())
         .and_then(|s| s.parse().ok())
         .expect("a suggested step");
-    vdyn_study::check_rk4_steps(&StudyConfig {
+    vdyn_study::check_rk4_steps::<Paper>(&StudyConfig {
         dt_s: step,
         ..tonnes
     })
@@ -270,6 +271,7 @@ fn a_step_that_blows_up_is_refined_and_named() {
     // what happened.
     let c = StudyConfig {
         models: vec!["tractor_semitrailer_air".into()],
+        pair: None,
         roads: vec!["F".into()],
         speeds_kmh: vec![100.0],
         length_m: 200.0,
@@ -303,6 +305,7 @@ fn a_vehicle_thrown_off_the_road_is_outside_the_model_range_not_a_failure() {
     // thrown; the finer-step confirmation run leaves the bounds too.
     let c = StudyConfig {
         models: vec!["tractor_semitrailer_leaf".into()],
+        pair: None,
         roads: vec!["F".into()],
         speeds_kmh: vec![100.0],
         // The default 2 km realisation (seed 1): the tractor is thrown within 4 s, so the
@@ -336,6 +339,34 @@ fn invalid_configurations_are_rejected_with_the_setting_named() {
                 ..tiny()
             },
             "no_such_model",
+        ),
+        (
+            StudyConfig {
+                models: vec!["tractor_semitrailer_leaf".into(), "quarter_car".into()],
+                ..tiny()
+            },
+            "the ΔDLC variant `tractor_semitrailer_air` is not one of the study's models",
+        ),
+        (
+            StudyConfig {
+                pair: Some(Pair {
+                    baseline: "tractor_semitrailer_leaf".into(),
+                    variant: "tractor_semitrailer_leaf".into(),
+                }),
+                ..tiny()
+            },
+            "both `tractor_semitrailer_leaf`",
+        ),
+        (
+            StudyConfig {
+                models: vec!["tractor_semitrailer_leaf".into(), "quarter_car".into()],
+                pair: Some(Pair {
+                    baseline: "tractor_semitrailer_leaf".into(),
+                    variant: "quarter_car".into(),
+                }),
+                ..tiny()
+            },
+            "model `quarter_car` has no axle `4` to compare",
         ),
         (
             StudyConfig {

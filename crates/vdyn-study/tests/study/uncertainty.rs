@@ -2,7 +2,8 @@
 //! why batch means are conservative for one-period records (phases drop out of a whole
 //! period of a linear response to a fixed-amplitude sinusoid sum).
 
-use vdyn_study::{delta_rows, dlc_rows, run_scenario, scenarios, StudyConfig};
+use crate::common::Paper;
+use vdyn_study::{delta_rows, dlc_rows, run_scenario, scenarios, Pair, StudyConfig};
 
 fn sd(v: &[f64]) -> f64 {
     let m = v.iter().sum::<f64>() / v.len() as f64;
@@ -21,10 +22,11 @@ fn several_seeds_use_the_scatter_over_seeds() {
     };
     let records: Vec<_> = scenarios(&c)
         .iter()
-        .map(|k| run_scenario(&c, k).unwrap())
+        .map(|k| run_scenario::<Paper>(&c, k).unwrap())
         .collect();
     let rows = dlc_rows(&c, &records);
-    for model in [&c.leaf_model, &c.air_model] {
+    let pair = Pair::paper();
+    for model in [&pair.baseline, &pair.variant] {
         let per: Vec<&vdyn_study::AxleResult> = records
             .iter()
             .filter(|r| &r.key.model == model)

@@ -1,0 +1,92 @@
+//! Checking a configuration against the models of a registry: every model compiled in, the
+//! overrides, the ΔDLC pair and its axles, the RK4 step.
+
+use vdyn_model::Registry;
+
+use crate::config::StudyConfig;
+use crate::error::ConfigError;
+use crate::models::lookup;
+use crate::params::Override;
+use crate::simulate::Integrator;
+use crate::values::no_duplicates;
+
+impl StudyConfig {
+    /// Check every setting, with the models looked up in registry `R`; on success the road
+    /// classes are canonical upper-case letters. The ΔDLC pair must be two different models
+    /// of the study, and both must have every compared axle.
+    pub fn validate<R: Registry>(&mut self) -> Result<(), ConfigError> {
+        if self.models.is_empty() {
+            return Err(ConfigError::Empty("models"));
+        }
+        for m in &self.models {
+            lookup::<R>(m)?;
+        }
+        no_duplicates("model", &self.models)?;
+        self.validate_settings()?;
+        check_overrides::<R>(&self.models, &self.overrides)?;
+        let Some(pair) = &self.pair else {
+            return Ok(());
+        };
+        for (role, m) in [("baseline", &pair.baseline), ("variant", &pair.variant)] {
+            lookup::<R>(m)?;
+            if !self.models.contains(m) {
+                return Err(ConfigError::Inconsistent(format!(
+                    "the ΔDLC {role} `{m}` is not one of the study's models ({}): add it to the models (--models) or compare two of them",
+                    self.models.join(", ")
+                )));
+            }
+        }
+        if pair.baseline == pair.variant {
+            return Err(ConfigError::Inconsistent(format!(
+                "the ΔDLC baseline and variant are both `{}`: compare two different models",
+                pair.baseline
+            )));
+        }
+        for a in &self.compare_axles {
+            for m in [&pair.baseline, &pair.variant] {
+                if !lookup::<R>(m)?.axles().contains(&a.as_str()) {
+                    return Err(ConfigError::Inconsistent(format!(
+                        "model `{m}` has no axle `{a}` to compare"
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Check every override: each must name a parameter of at least one of `models` (of registry
+/// `R`), and each model must accept the values it has parameters for.
+pub fn check_overrides<R: Registry>(
+    models: &[String],
+    overrides: &[Override],
+) -> Result<(), ConfigError> {
+    let tables = models
+        .iter()
+        .map(|m| lookup::<R>(m))
+        .collect::<Result<Vec<_>, _>>()?;
+    for o in overrides {
+        if !tables.iter().any(|t| t.has_param(&o.name)) {
+            return Err(ConfigError::UnknownParam {
+                name: o.name.clone(),
+                models: models.join(", "),
+            });
+        }
+    }
+    for t in &tables {
+        t.check_params(overrides)?;
+    }
+    Ok(())
+}
+
+/// Check the RK4 step of every model of a study (nothing to check for DP45, whose step
+/// control keeps it stable).
+pub fn check_rk4_steps<R: Registry>(c: &StudyConfig) -> Result<(), ConfigError> {
+    if c.integrator != Integrator::Rk4 {
+        return Ok(());
+    }
+    for m in &c.models {
+        lookup::<R>(m)?.check_rk4(c)?;
+    }
+    Ok(())
+}
