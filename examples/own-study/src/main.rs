@@ -11,7 +11,9 @@ use vdyn_study::{engine, write_tables, Pair, StudyConfig, StudyDir};
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = std::env::args().nth(1).unwrap_or_else(|| "own-study".into());
+    let out = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "own-study".into());
     let config = StudyConfig {
         models: vec!["station_leaf".into(), "station_air".into()],
         roads: vec!["A".into(), "C".into()],
