@@ -33,7 +33,7 @@ pub enum Command {
     Export(crate::cmd::export::ExportArgs),
     /// A study as a Slurm job array: writes OUT/slurm/ with the array (task i computes
     /// --shard i/N), a merge job that runs after every task succeeded, and submit.sh.
-    Slurm(crate::cmd::slurm::SlurmArgs),
+    Slurm(SlurmArgs),
 }
 
 /// Road track model choice.
@@ -323,4 +323,32 @@ pub struct BenchArgs {
     /// Refuse to start a bench estimated to take longer than this, hours.
     #[arg(long, default_value_t = MAX_HOURS, allow_negative_numbers = true)]
     pub max_hours: f64,
+}
+
+/// `vdyn slurm`.
+#[derive(Debug, Args)]
+pub struct SlurmArgs {
+    /// The study, with the flags of `vdyn study` (except --shard, --fresh, --limit and
+    /// --threads, which the jobs set).
+    #[command(flatten)]
+    pub study: StudyArgs,
+    /// Array tasks: the study is split into this many shards.
+    #[arg(long, value_parser = whole::<usize>)]
+    pub shards: usize,
+    /// CPUs of each task, which are its worker threads.
+    #[arg(long, default_value_t = 1, value_parser = whole::<usize>)]
+    pub cpus_per_task: usize,
+    /// Partition (queue) of the jobs (default: the cluster's default).
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Time limit of each job in Slurm's format: minutes, M:S, H:M:S, D-H, D-H:M or D-H:M:S.
+    #[arg(long)]
+    pub time: Option<String>,
+    /// Memory of each job in Slurm's format: a whole number of megabytes, or with a K, M,
+    /// G or T suffix (e.g. 4G).
+    #[arg(long)]
+    pub mem: Option<String>,
+    /// Name of the jobs (the merge job adds `-merge`).
+    #[arg(long, default_value = "vdyn-study")]
+    pub job_name: String,
 }

@@ -16,39 +16,10 @@
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
-use clap::Args;
 use vdyn_study::{atomic, check_rk4_steps, scenarios};
 
-use crate::cli::{whole, StudyArgs};
+use crate::cli::SlurmArgs;
 use crate::error::CliError;
-
-/// `vdyn slurm`.
-#[derive(Debug, Args)]
-pub struct SlurmArgs {
-    /// The study, with the flags of `vdyn study` (except --shard, --fresh, --limit and
-    /// --threads, which the jobs set).
-    #[command(flatten)]
-    pub study: StudyArgs,
-    /// Array tasks: the study is split into this many shards.
-    #[arg(long, value_parser = whole::<usize>)]
-    pub shards: usize,
-    /// CPUs of each task, which are its worker threads.
-    #[arg(long, default_value_t = 1, value_parser = whole::<usize>)]
-    pub cpus_per_task: usize,
-    /// Partition (queue) of the jobs (default: the cluster's default).
-    #[arg(long)]
-    pub partition: Option<String>,
-    /// Time limit of each job in Slurm's format: minutes, M:S, H:M:S, D-H, D-H:M or D-H:M:S.
-    #[arg(long)]
-    pub time: Option<String>,
-    /// Memory of each job in Slurm's format: a whole number of megabytes, or with a K, M,
-    /// G or T suffix (e.g. 4G).
-    #[arg(long)]
-    pub mem: Option<String>,
-    /// Name of the jobs (the merge job adds `-merge`).
-    #[arg(long, default_value = "vdyn-study")]
-    pub job_name: String,
-}
 
 /// The flags of `vdyn slurm` that are not study flags (each takes a value).
 const OWN_FLAGS: [&str; 6] = [
