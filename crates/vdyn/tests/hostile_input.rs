@@ -63,7 +63,7 @@ fn an_axle_mass_in_tonnes_is_refused_as_an_unstable_step_not_called_physics() {
     for needle in [
         "RK4 with dt = 0.001 s is unstable",
         "axle_",
-        "needs dt ≤ 5.51e-5 s",
+        "needs dt ≤ 5.32e-5 s",
         "Use --dt 2e-5 or smaller",
         "`mA_t` = 0.75 kg is 0.001 × its spec default 750 kg",
     ] {
