@@ -31,6 +31,9 @@ pub enum Command {
     Bench(BenchArgs),
     /// A model as C source or an FMI 2.0 FMU (Model Exchange and Co-Simulation).
     Export(crate::cmd::export::ExportArgs),
+    /// A study as a Slurm job array: writes OUT/slurm/ with the array (task i computes
+    /// --shard i/N), a merge job that runs after every task succeeded, and submit.sh.
+    Slurm(SlurmArgs),
 }
 
 /// Road track model choice.
@@ -176,12 +179,25 @@ pub struct StudyArgs {
     /// Batches per record for the batch-means standard error.
     #[arg(long, default_value_t = vdyn_dlc::DEFAULT_BATCHES, value_parser = whole::<usize>)]
     pub batches: usize,
-    /// Reference (leaf) model of ΔDLC.
-    #[arg(long, default_value = vdyn_study::LEAF_MODEL)]
-    pub leaf: String,
-    /// Compared (air) model of ΔDLC.
-    #[arg(long, default_value = vdyn_study::AIR_MODEL)]
-    pub air: String,
+    /// The reference model of ΔDLC, one of --models (default: the paper's leaf-spring
+    /// vehicle when both of the paper's vehicles are studied, else no ΔDLC).
+    #[arg(long, conflicts_with = "leaf")]
+    pub baseline: Option<String>,
+    /// The compared model of ΔDLC, one of --models (default: the paper's air-spring vehicle
+    /// when both of the paper's vehicles are studied, else no ΔDLC).
+    #[arg(long, conflicts_with = "air")]
+    pub variant: Option<String>,
+    /// The paper's name of --baseline (its leaf-spring vehicle).
+    #[arg(long)]
+    pub leaf: Option<String>,
+    /// The paper's name of --variant (its air-spring vehicle).
+    #[arg(long)]
+    pub air: Option<String>,
+    /// Compute only shard K of N (1 ≤ K ≤ N): every N-th scenario, into the same directory
+    /// with a journal of its own, alongside the other shards; no tables. The same command
+    /// without --shard then merges the shards' journals and writes the tables.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<vdyn_study::Shard>,
     /// Axles of the ΔDLC tables and plots, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "4,5,6")]
     pub axles: Vec<String>,
@@ -307,4 +323,32 @@ pub struct BenchArgs {
     /// Refuse to start a bench estimated to take longer than this, hours.
     #[arg(long, default_value_t = MAX_HOURS, allow_negative_numbers = true)]
     pub max_hours: f64,
+}
+
+/// `vdyn slurm`.
+#[derive(Debug, Args)]
+pub struct SlurmArgs {
+    /// The study, with the flags of `vdyn study` (except --shard, --fresh, --limit and
+    /// --threads, which the jobs set).
+    #[command(flatten)]
+    pub study: StudyArgs,
+    /// Array tasks: the study is split into this many shards.
+    #[arg(long, value_parser = whole::<usize>)]
+    pub shards: usize,
+    /// CPUs of each task, which are its worker threads.
+    #[arg(long, default_value_t = 1, value_parser = whole::<usize>)]
+    pub cpus_per_task: usize,
+    /// Partition (queue) of the jobs (default: the cluster's default).
+    #[arg(long)]
+    pub partition: Option<String>,
+    /// Time limit of each job in Slurm's format: minutes, M:S, H:M:S, D-H, D-H:M or D-H:M:S.
+    #[arg(long)]
+    pub time: Option<String>,
+    /// Memory of each job in Slurm's format: a whole number of megabytes, or with a K, M,
+    /// G or T suffix (e.g. 4G).
+    #[arg(long)]
+    pub mem: Option<String>,
+    /// Name of the jobs (the merge job adds `-merge`).
+    #[arg(long, default_value = "vdyn-study")]
+    pub job_name: String,
 }

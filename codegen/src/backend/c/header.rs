@@ -27,6 +27,11 @@ pub fn header(d: &KernelDesc, c: &Names) -> String {
     );
     let sizes = [
         ("N_COORD", lay.n_coord(), "generalized coordinates q"),
+        (
+            "N_STATIC",
+            lay.n_static(),
+            "static unknowns: q, then the parameters the statics solve for",
+        ),
         ("N_STATE", lay.n_state(), "state components x = [q, q']"),
         ("N_ROAD", lay.n_road(), "road channels"),
         (
@@ -124,7 +129,11 @@ pub fn header(d: &KernelDesc, c: &Names) -> String {
         lay.params
             .iter()
             .map(|q| {
-                let kind = if q.default.is_some() { "" } else { "derived; " };
+                let kind = match (q.settable(), q.solved) {
+                    (true, _) => "",
+                    (false, true) => "solved by the statics; ",
+                    (false, false) => "derived; ",
+                };
                 format!(
                     "{} [{}] ({kind}source: {})",
                     q.name,
@@ -219,6 +228,9 @@ pub fn header(d: &KernelDesc, c: &Names) -> String {
     }
     for (what, doc, _) in meta::int_accessors(d) {
         s.push_str(&format!("/* {doc} */\nint {}(int i);\n", c.func(what)));
+    }
+    for (what, doc, _) in meta::real_accessors(d) {
+        s.push_str(&format!("/* {doc} */\ndouble {}(int i);\n", c.func(what)));
     }
     s.push_str("\n#ifdef __cplusplus\n}\n#endif\n\n#endif\n");
     s
