@@ -10,7 +10,7 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use vdyn_integrate::Rk4;
 use vdyn_model::{Model, Vector};
-use vdyn_study::{check_rk4_step, run_scenario, scenarios, StudyConfig};
+use vdyn_study::{check_rk4_step, run_scenario, scenarios, StudyConfig, Variants};
 
 fn per_model<M: Model>(c: &mut Criterion) {
     let p = M::default_params();
@@ -62,7 +62,10 @@ fn scenario(c: &mut Criterion) {
     let mut g = c.benchmark_group("scenario_200m_80kmh");
     g.sample_size(10);
     g.throughput(Throughput::Elements(1));
-    for key in scenarios(&cfg) {
+    let Ok(variants) = Variants::of::<vdyn_kernels::Models>(&cfg) else {
+        return;
+    };
+    for key in scenarios(&cfg, &variants) {
         g.bench_function(key.model.as_str(), |b| {
             b.iter(|| {
                 black_box(run_scenario::<vdyn_kernels::Models>(&cfg, &key).map(|r| r.samples))

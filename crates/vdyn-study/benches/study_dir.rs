@@ -31,6 +31,7 @@ fn study_dir(c: &mut Criterion) {
             road: "F".into(),
             speed_kmh: 100.0,
             seed: 1,
+            overrides: Vec::new(),
         },
         error: "e".repeat(1500),
         out_of_range: true,

@@ -56,8 +56,9 @@ impl<'k, M: LaneModel> ScenarioJob<'k, M> {
     /// Prepare scenario `key` of `c`: parameters with the overrides, the stability check of
     /// the step, the road, the meter.
     pub(crate) fn new(c: &StudyConfig, key: &'k ScenarioKey) -> Result<Self, SimError> {
-        let params = build_params::<M>(&c.overrides)?;
-        check_rk4_step::<M>(&params, &c.overrides, c.dt_s)?;
+        let overrides = c.overrides_of(key);
+        let params = build_params::<M>(&overrides)?;
+        check_rk4_step::<M>(&params, &overrides, c.dt_s)?;
         let s = c.sim_settings(key.speed_kmh)?;
         let road = road_input::<M>(c, key, &params)?;
         if road.channels() != M::N_ROAD {

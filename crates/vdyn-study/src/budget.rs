@@ -195,14 +195,15 @@ pub fn check_scenario_count<R: Registry>(c: &StudyConfig, seeds: u64) -> Result<
         return Ok(());
     };
     let per = result_bytes(max_axles::<R>(c)?, c.batches);
-    let shape = (c.models.len() * c.roads.len() * c.speeds_kmh.len()) as f64;
+    let variants = c.variants.len().max(1);
+    let shape = (c.models.len() * variants * c.roads.len() * c.speeds_kmh.len()) as f64;
     let n = shape * seeds as f64;
     if n * per <= available {
         return Ok(());
     }
     let fit = (available / per).floor();
     Err(ConfigError::OverBudget(format!(
-        "{} seed(s) make {} scenarios ({} models × {} roads × {} speeds × {} seeds), whose results alone need ≈ {} of memory; {} are available, enough for {} scenarios: use --seeds {} or fewer",
+        "{} seed(s) make {} scenarios ({} models × {variants} parameter variants × {} roads × {} speeds × {} seeds), whose results alone need ≈ {} of memory; {} are available, enough for {} scenarios: use --seeds {} or fewer",
         seeds,
         Num(n),
         c.models.len(),

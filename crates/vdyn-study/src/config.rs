@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 use vdyn_road::{RoadClass, RoadError, RoadSpec, TrackModel};
 
 use crate::error::ConfigError;
+use crate::key::ScenarioKey;
 use crate::num::{sig, Num};
 use crate::params::Override;
 use crate::simulate::{Integrator, RunawayLimit, SimSettings};
@@ -13,6 +14,9 @@ use crate::values::{no_duplicates, positive};
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The paper's leaf-spring vehicle (its ΔDLC baseline).
 pub const LEAF_MODEL: &str = "tractor_semitrailer_leaf";
+/// The other reading of the paper's leaf-spring vehicle: its semi-trailer's dampers between
+/// frame and axle rather than at the equalized spring seats.
+pub const LEAF_FRAME_DAMPERS_MODEL: &str = "tractor_semitrailer_leaf_frame_dampers";
 /// The paper's air-spring vehicle (its ΔDLC variant).
 pub const AIR_MODEL: &str = "tractor_semitrailer_air";
 /// ISO 8608 classification band, lower limit (cycles/m).
@@ -110,6 +114,12 @@ pub struct StudyConfig {
     pub runaway_limit: RunawayLimit,
     /// Parameter overrides, applied in order.
     pub overrides: Vec<Override>,
+    /// Parameter variants: each a list of overrides applied after `overrides`, and every
+    /// scenario runs once per variant (`vdyn study --sweep`, `vdyn sensitivity`). A model
+    /// with none of a variant's parameters runs it once only, as the first variant it is
+    /// equal to. Empty: one variant, `overrides` alone.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub variants: Vec<Vec<Override>>,
     /// The two models ΔDLC compares (`None`: no ΔDLC); both among `models`.
     pub pair: Option<Pair>,
     /// Axles reported in the ΔDLC tables and plots.
@@ -139,6 +149,7 @@ impl Default for StudyConfig {
             batches: vdyn_dlc::DEFAULT_BATCHES,
             runaway_limit: RunawayLimit::default(),
             overrides: Vec::new(),
+            variants: Vec::new(),
             pair: Some(Pair::paper()),
             compare_axles: ["4", "5", "6"].map(String::from).to_vec(),
             version: VERSION.into(),
@@ -269,6 +280,13 @@ impl StudyConfig {
             record_s: self.record_s(speed_kmh),
             runaway_limit: self.runaway_limit,
         }
+    }
+
+    /// The overrides of scenario `key`: the study's, then its variant's.
+    pub fn overrides_of(&self, key: &ScenarioKey) -> Vec<Override> {
+        let mut all = self.overrides.clone();
+        all.extend(key.overrides.iter().cloned());
+        all
     }
 
     /// The configuration's fingerprint: FNV-1a (64 bit) of its JSON form, as 16 hex digits.

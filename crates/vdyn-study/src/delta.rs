@@ -3,14 +3,18 @@
 
 use vdyn_dlc::{delta_dlc_pct, mean_estimate, paired_delta, Estimate};
 
-use crate::config::StudyConfig;
+use crate::config::{Pair, StudyConfig};
+use crate::params::Override;
 use crate::record::ScenarioRecord;
+use crate::variants::Variants;
 
 /// DLC of one axle of one model at one road class and speed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DlcRow {
     /// Model name.
     pub model: String,
+    /// Parameter variant (index into [`Variants`]; 0 in a study without variants).
+    pub variant: usize,
     /// Road class letter.
     pub road: String,
     /// Speed, km/h.
@@ -33,6 +37,8 @@ pub struct DlcRow {
 /// ΔDLC of one axle at one road class and speed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeltaRow {
+    /// Parameter variant (index into [`Variants`]; 0 in a study without variants).
+    pub variant: usize,
     /// Axle name.
     pub axle: String,
     /// Road class letter.
@@ -52,11 +58,12 @@ pub struct DeltaRow {
     pub seeds: usize,
 }
 
-/// The records of one model, road and speed (one per seed present), in seed order.
+/// The records of one model with the overrides `own` of a variant, road and speed (one per
+/// seed present), in seed order.
 fn group<'a>(
     c: &StudyConfig,
     records: &'a [ScenarioRecord],
-    model: &str,
+    (model, own): (&str, &[Override]),
     road: &str,
     speed: f64,
 ) -> Vec<&'a ScenarioRecord> {
@@ -68,6 +75,7 @@ fn group<'a>(
                     && r.key.road == road
                     && r.key.speed_kmh == speed
                     && r.key.seed == s
+                    && r.key.overrides == own
             })
         })
         .collect()
@@ -106,59 +114,106 @@ fn mean(v: impl Iterator<Item = f64>) -> f64 {
     s / n as f64
 }
 
-/// DLC rows for every model, road, speed and axle with at least one finished seed, in the
-/// order models, roads, speeds, axles.
-pub fn dlc_rows(c: &StudyConfig, records: &[ScenarioRecord]) -> Vec<DlcRow> {
+/// DLC rows for every model, parameter variant, road, speed and axle with at least one
+/// finished seed, in the order models, variants, roads, speeds, axles.
+pub fn dlc_rows(c: &StudyConfig, variants: &Variants, records: &[ScenarioRecord]) -> Vec<DlcRow> {
     let mut out = Vec::new();
     for m in &c.models {
-        for r in &c.roads {
-            for &v in &c.speeds_kmh {
-                let g = group(c, records, m, r, v);
-                let Some(first) = g.first() else { continue };
-                for a in &first.axles {
-                    let per: Vec<_> = g.iter().filter_map(|rec| rec.axle(&a.axle)).collect();
-                    let e = match per.as_slice() {
-                        [] => continue,
-                        [one] => Estimate {
-                            value: one.dlc,
-                            stderr: one.dlc_stderr,
-                        },
-                        many => {
-                            let v: Vec<f64> = many.iter().map(|x| x.dlc).collect();
-                            let Ok(e) = mean_estimate(&v) else { continue };
-                            e
-                        }
-                    };
-                    out.push(DlcRow {
-                        model: m.clone(),
-                        road: r.clone(),
-                        speed_kmh: v,
-                        axle: a.axle.clone(),
-                        dlc: e.value,
-                        dlc_stderr: e.stderr,
-                        liftoff_fraction: mean(per.iter().map(|x| x.liftoff_fraction)),
-                        dlc_rms: mean(per.iter().map(|x| x.dlc_rms)),
-                        seeds: per.len(),
-                    });
-                }
-            }
+        for k in 0..variants.len() {
+            dlc_rows_of(c, (m, k, variants.of_model(m, k)), records, &mut out);
         }
     }
     out
 }
 
-/// ΔDLC rows for every compared axle, road and speed at which both models finished the
-/// same seeds, in the order axles, roads, speeds. Empty when the study has no pair.
-pub fn delta_rows(c: &StudyConfig, records: &[ScenarioRecord]) -> Vec<DeltaRow> {
+/// [`dlc_rows`] of model `m`, variant `k` with the model's overrides `own`.
+fn dlc_rows_of(
+    c: &StudyConfig,
+    (m, k, own): (&str, usize, &[Override]),
+    records: &[ScenarioRecord],
+    out: &mut Vec<DlcRow>,
+) {
+    for r in &c.roads {
+        for &v in &c.speeds_kmh {
+            let g = group(c, records, (m, own), r, v);
+            let Some(first) = g.first() else { continue };
+            for a in &first.axles {
+                let per: Vec<_> = g.iter().filter_map(|rec| rec.axle(&a.axle)).collect();
+                let e = match per.as_slice() {
+                    [] => continue,
+                    [one] => Estimate {
+                        value: one.dlc,
+                        stderr: one.dlc_stderr,
+                    },
+                    many => {
+                        let v: Vec<f64> = many.iter().map(|x| x.dlc).collect();
+                        let Ok(e) = mean_estimate(&v) else { continue };
+                        e
+                    }
+                };
+                out.push(DlcRow {
+                    model: m.to_string(),
+                    variant: k,
+                    road: r.clone(),
+                    speed_kmh: v,
+                    axle: a.axle.clone(),
+                    dlc: e.value,
+                    dlc_stderr: e.stderr,
+                    liftoff_fraction: mean(per.iter().map(|x| x.liftoff_fraction)),
+                    dlc_rms: mean(per.iter().map(|x| x.dlc_rms)),
+                    seeds: per.len(),
+                });
+            }
+        }
+    }
+}
+
+/// ΔDLC rows for every parameter variant, compared axle, road and speed at which both
+/// models finished the same seeds, in the order variants, axles, roads, speeds. Empty when
+/// the study has no pair.
+pub fn delta_rows(
+    c: &StudyConfig,
+    variants: &Variants,
+    records: &[ScenarioRecord],
+) -> Vec<DeltaRow> {
+    match &c.pair {
+        Some(pair) => pair_rows(c, pair, variants, records),
+        None => Vec::new(),
+    }
+}
+
+/// [`delta_rows`] of the pair `pair` (any two models of the study).
+pub fn pair_rows(
+    c: &StudyConfig,
+    pair: &Pair,
+    variants: &Variants,
+    records: &[ScenarioRecord],
+) -> Vec<DeltaRow> {
     let mut out = Vec::new();
-    let Some(pair) = &c.pair else {
-        return out;
-    };
+    for k in 0..variants.len() {
+        let baseline = (pair.baseline.as_str(), variants.of_model(&pair.baseline, k));
+        let variant = (pair.variant.as_str(), variants.of_model(&pair.variant, k));
+        delta_rows_of(c, k, (baseline, variant), records, &mut out);
+    }
+    out
+}
+
+/// The records of a ΔDLC's baseline and variant model: name and own overrides.
+type Sides<'a> = ((&'a str, &'a [Override]), (&'a str, &'a [Override]));
+
+/// [`delta_rows`] of variant `k`.
+fn delta_rows_of(
+    c: &StudyConfig,
+    k: usize,
+    (baseline, variant): Sides<'_>,
+    records: &[ScenarioRecord],
+    out: &mut Vec<DeltaRow>,
+) {
     for axle in &c.compare_axles {
         for r in &c.roads {
             for &v in &c.speeds_kmh {
-                let leaf = group(c, records, &pair.baseline, r, v);
-                let air = group(c, records, &pair.variant, r, v);
+                let leaf = group(c, records, baseline, r, v);
+                let air = group(c, records, variant, r, v);
                 let mut pairs = Vec::new();
                 for l in &leaf {
                     let Some(a) = air.iter().find(|a| a.key.seed == l.key.seed) else {
@@ -187,6 +242,7 @@ pub fn delta_rows(c: &StudyConfig, records: &[ScenarioRecord]) -> Vec<DeltaRow> 
                     continue;
                 }
                 out.push(DeltaRow {
+                    variant: k,
                     axle: axle.clone(),
                     road: r.clone(),
                     speed_kmh: v,
@@ -199,5 +255,4 @@ pub fn delta_rows(c: &StudyConfig, records: &[ScenarioRecord]) -> Vec<DeltaRow> 
             }
         }
     }
-    out
 }

@@ -35,6 +35,7 @@ use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
 use crate::scenario::scenarios;
 use crate::simulate::Integrator;
 use crate::validate::check_rk4_steps;
+use crate::variants::Variants;
 use crate::verdict::{classify_first, run_and_classify};
 use vdyn_lanes::Isa;
 use vdyn_model::Registry;
@@ -80,6 +81,8 @@ pub struct Outcome {
     pub dir: PathBuf,
     /// The configuration (validated).
     pub config: StudyConfig,
+    /// Its parameter variants, resolved for its models.
+    pub variants: Variants,
     /// Finished scenarios.
     pub records: Vec<ScenarioRecord>,
     /// Failed scenarios.
@@ -209,7 +212,8 @@ pub fn run<R: Registry>(
     let foreign_lines = loaded.all.foreign;
     let (complete_len, truncated_tail) = (loaded.own_len, loaded.own_truncated);
     let done = by_id(loaded.all);
-    let mut all = scenarios(&config);
+    let variants = Variants::of::<R>(&config)?;
+    let mut all = scenarios(&config, &variants);
     if let Some(shard) = dir.shard() {
         all = all
             .into_iter()
@@ -307,6 +311,7 @@ pub fn run<R: Registry>(
     Ok(Outcome {
         dir: dir.path().to_path_buf(),
         config,
+        variants,
         records,
         failures,
         missing: still_missing,

@@ -77,6 +77,12 @@ pub enum ConfigError {
     /// A `name=value` override that does not parse.
     #[error("bad parameter override `{0}`: expected name=value with a finite number")]
     BadOverride(String),
+    /// A `name=v1,v2,...` sweep that does not parse or repeats a parameter.
+    #[error("bad parameter sweep {0}")]
+    BadSweep(String),
+    /// A `--param NAME[=LO,HI]` of a sensitivity that does not parse.
+    #[error("bad sensitivity parameter {0}")]
+    BadParamRange(String),
     /// A value that must be finite and positive is not.
     #[error("{what} must be positive, got {value}")]
     NotPositive {

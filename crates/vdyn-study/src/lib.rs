@@ -22,6 +22,10 @@
 //!   whatever the thread count.
 //! - [`delta_rows`] (paired ΔDLC, Eq. 24), [`dlc_rows`], [`write_tables`]: `dlc.csv`,
 //!   `delta_dlc.csv`, `report.md`.
+//! - [`Variants`]: parameter variants as a scenario dimension ([`StudyConfig::variants`],
+//!   a [`grid`] of [`Sweep`]s); [`sensitivity_plan`], [`sensitivity_rows`] and
+//!   [`write_sensitivity`]: every ranged parameter at both ends, the paired changes of ΔDLC
+//!   and DLC, `sensitivity.csv`.
 //!
 //! ```no_run
 //! use vdyn_study::{engine, write_tables, StudyConfig, StudyDir};
@@ -53,11 +57,13 @@ mod modal;
 mod models;
 mod num;
 mod output;
+mod overrides;
 mod params;
 mod probe;
 mod record;
 pub mod report;
 mod scenario;
+mod sensitivity;
 mod shard;
 mod simulate;
 mod source;
@@ -65,12 +71,14 @@ mod stability;
 mod trace;
 mod validate;
 mod values;
+mod variants;
 mod verdict;
 
 pub use batch::{road_input, run_in_lanes};
 pub use config::{
     parse_road, Pair, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
-    DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL, VERSION,
+    DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_FRAME_DAMPERS_MODEL, LEAF_MODEL,
+    VERSION,
 };
 pub use delta::{delta_rows, dlc_rows, uncertainty_method, DeltaRow, DlcRow};
 pub use dir::{StudyDir, JOURNAL_FILE, STUDY_FILE};
@@ -84,10 +92,16 @@ pub use models::{
     axle_force_trace, check_model, model_axles, run_scenario, run_scenario_on, slowest_decay,
 };
 pub use num::{sig, Num};
-pub use output::{write_tables, Tables, MIN_TRANSIENT_DECAYS};
+pub use output::{
+    write_sensitivity, write_tables, SensitivityTables, Tables, MIN_TRANSIENT_DECAYS,
+};
 pub use params::{build_params, has_param, unusual_override, unusual_overrides, Override};
 pub use record::{FailureRecord, JournalLine, ScenarioRecord};
 pub use scenario::{run_with, scenarios};
+pub use sensitivity::{
+    plan as sensitivity_plan, sensitivity_csv, sensitivity_rows, EndChange, ParamRequest,
+    Perturbed, Plan, SensitivityRow, SENSITIVITY_HEADER,
+};
 pub use shard::Shard;
 pub use simulate::{
     ramp, simulate, Integrator, Recorder, RunStats, RunawayLimit, SimSettings, DEFAULT_RUNAWAY,
@@ -99,6 +113,7 @@ pub use stability::{
 };
 pub use trace::{static_outputs, AxleTrace};
 pub use validate::{check_overrides, check_rk4_steps};
+pub use variants::{grid, label as variant_label, Sweep, Variants};
 pub use vdyn_lanes::Isa;
 pub use verdict::{
     divergence, run_and_classify, step_label, Divergence, REFINEMENTS, SMOOTH_CROSSING,

@@ -8,7 +8,7 @@
 //! works with names and tables, never with kernel types.
 
 use vdyn_lanes::Isa;
-use vdyn_model::{LaneModel, ModelTask, Registry};
+use vdyn_model::{LaneModel, ModelTask, ParamInfo, Registry};
 
 use crate::batch;
 use crate::config::StudyConfig;
@@ -23,6 +23,7 @@ use crate::scenario::run_typed;
 use crate::simulate::{Integrator, SimSettings};
 use crate::stability::check_rk4_step;
 use crate::trace::{trace_typed, AxleTrace};
+use crate::variants::Variants;
 
 /// Hands a study model's records (or errors) on as its scenarios end.
 pub(crate) type Done<'a, 'k> = &'a mut dyn FnMut(&'k ScenarioKey, Result<ScenarioRecord, SimError>);
@@ -32,8 +33,10 @@ pub(crate) type Done<'a, 'k> = &'a mut dyn FnMut(&'k ScenarioKey, Result<Scenari
 pub(crate) struct StudyModel {
     axles: fn() -> &'static [&'static str],
     has_param: fn(&str) -> bool,
+    param_info: fn() -> &'static [ParamInfo],
+    param_value: fn(&[Override], &str) -> Option<f64>,
     check_params: fn(&[Override]) -> Result<(), ConfigError>,
-    check_rk4: fn(&StudyConfig) -> Result<(), ConfigError>,
+    check_rk4: fn(&StudyConfig, &[Override]) -> Result<(), ConfigError>,
     step_cost: fn(&StudyConfig, &SimSettings) -> Result<Option<f64>, ConfigError>,
     slowest: fn(&[Override]) -> Result<Option<Decay>, ConfigError>,
     run_one: fn(&StudyConfig, &ScenarioKey, Isa) -> Result<ScenarioRecord, SimError>,
@@ -60,14 +63,25 @@ impl StudyModel {
         (self.has_param)(name)
     }
 
+    /// The model's parameters: names, units, sources, ranges.
+    pub fn param_info(&self) -> &'static [ParamInfo] {
+        (self.param_info)()
+    }
+
+    /// The value of parameter `name` with `overrides` applied (`None`: no such parameter,
+    /// or the overrides are refused).
+    pub fn param_value(&self, overrides: &[Override], name: &str) -> Option<f64> {
+        (self.param_value)(overrides, name)
+    }
+
     /// Check that the model accepts every override it has a parameter for.
     pub fn check_params(&self, overrides: &[Override]) -> Result<(), ConfigError> {
         (self.check_params)(overrides)
     }
 
-    /// Check the RK4 step of `c` against the model's stability limit.
-    pub fn check_rk4(&self, c: &StudyConfig) -> Result<(), ConfigError> {
-        (self.check_rk4)(c)
+    /// Check the RK4 step of `c` against the model's stability limit with `overrides`.
+    pub fn check_rk4(&self, c: &StudyConfig, overrides: &[Override]) -> Result<(), ConfigError> {
+        (self.check_rk4)(c, overrides)
     }
 
     /// The measured time of one step under `probe`, s; `None` when the probe run fails.
@@ -137,10 +151,12 @@ impl ModelTask for Table {
         StudyModel {
             axles: M::axles,
             has_param: has_param::<M>,
+            param_info: M::param_info,
+            param_value: |o, name| M::get_param(&build_params::<M>(o).ok()?, name),
             check_params: |o| build_params::<M>(o).map(|_| ()),
-            check_rk4: |c| {
-                let p = build_params::<M>(&c.overrides)?;
-                check_rk4_step::<M>(&p, &c.overrides, c.dt_s)
+            check_rk4: |c, overrides| {
+                let p = build_params::<M>(overrides)?;
+                check_rk4_step::<M>(&p, overrides, c.dt_s)
             },
             step_cost: |c, probe| {
                 build_params::<M>(&c.overrides).map(|p| step_cost::<M>(&p, probe))
@@ -162,6 +178,20 @@ pub(crate) fn lookup<R: Registry>(name: &str) -> Result<StudyModel, ConfigError>
         name: name.to_string(),
         known: R::names().join(", "),
     })
+}
+
+impl Variants {
+    /// Resolve the variants of `c` for its models, looked up in registry `R`.
+    pub fn of<R: Registry>(c: &StudyConfig) -> Result<Self, ConfigError> {
+        let tables = c
+            .models
+            .iter()
+            .map(|m| Ok((m.as_str(), lookup::<R>(m)?)))
+            .collect::<Result<Vec<_>, ConfigError>>()?;
+        Ok(Variants::resolve(&c.variants, &c.models, |m, name| {
+            tables.iter().any(|(n, t)| *n == m && t.has_param(name))
+        }))
+    }
 }
 
 /// Check that registry `R` has a model called `name`.

@@ -4,16 +4,18 @@ use std::path::PathBuf;
 
 use vdyn_model::Registry;
 
+use crate::config::Pair;
 use crate::config::StudyConfig;
 use crate::csv::{delta_csv, dlc_csv};
-use crate::delta::{delta_rows, dlc_rows, DeltaRow, DlcRow};
+use crate::delta::{delta_rows, dlc_rows, pair_rows, DeltaRow, DlcRow};
 use crate::dir::StudyDir;
 use crate::engine::Outcome;
 use crate::error::StudyError;
 use crate::modal::Decay;
-use crate::models::slowest_decay;
+use crate::models::{model_axles, slowest_decay};
 use crate::num::{sig, Num};
-use crate::report::report_md;
+use crate::report::{report_md, sensitivity_md};
+use crate::sensitivity::{sensitivity_csv, sensitivity_rows, Plan, SensitivityRow};
 
 /// The tables of a study and the files they were written to.
 #[derive(Debug)]
@@ -22,6 +24,9 @@ pub struct Tables {
     pub dlc: Vec<DlcRow>,
     /// ΔDLC rows.
     pub delta: Vec<DeltaRow>,
+    /// ΔDLC rows of every other model of the study against the pair's variant (e.g. the
+    /// other reading of the paper's leaf semi-trailer), reported beside the pair's.
+    pub also: Vec<(Pair, Vec<DeltaRow>)>,
     /// The slowest decaying mode of each model.
     pub decays: Vec<Decay>,
     /// Files written.
@@ -76,13 +81,40 @@ fn transient_warning(c: &StudyConfig, d: &Decay) -> String {
     )
 }
 
-/// Compute the tables of `o` and write `dlc.csv`, `delta_dlc.csv` and `report.md` into its
-/// directory `dir`, each replaced atomically. The files depend only on the configuration
-/// and the journal; the models are those of registry `R`.
-pub fn write_tables<R: Registry>(dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
+/// The rows of `o`, the slowest mode of each model and the warnings about the settings.
+type Computed = (Vec<DlcRow>, Vec<DeltaRow>, Vec<Decay>, Vec<String>);
+
+/// The ΔDLC rows of every model of `o` with the compared axles, other than the pair's
+/// two, against the pair's variant model (registry `R`).
+fn also_compared<R: Registry>(o: &Outcome) -> Result<Vec<(Pair, Vec<DeltaRow>)>, StudyError> {
     let c = &o.config;
-    let dlc = dlc_rows(c, &o.records);
-    let delta = delta_rows(c, &o.records);
+    let Some(pair) = &c.pair else {
+        return Ok(Vec::new());
+    };
+    let mut out = Vec::new();
+    for m in &c.models {
+        if *m == pair.baseline || *m == pair.variant {
+            continue;
+        }
+        let axles = model_axles::<R>(m)?;
+        if !c.compare_axles.iter().all(|a| axles.contains(a)) {
+            continue;
+        }
+        let other = Pair {
+            baseline: m.clone(),
+            variant: pair.variant.clone(),
+        };
+        let rows = pair_rows(c, &other, &o.variants, &o.records);
+        out.push((other, rows));
+    }
+    Ok(out)
+}
+
+/// The tables of `o` (models of registry `R`).
+fn tables<R: Registry>(o: &Outcome) -> Result<Computed, StudyError> {
+    let c = &o.config;
+    let dlc = dlc_rows(c, &o.variants, &o.records);
+    let delta = delta_rows(c, &o.variants, &o.records);
     let mut decays = Vec::new();
     let mut warnings = Vec::new();
     for m in &c.models {
@@ -93,18 +125,84 @@ pub fn write_tables<R: Registry>(dir: &StudyDir, o: &Outcome) -> Result<Tables, 
             decays.push(d);
         }
     }
-    let report = report_md(o, &dlc, &delta, &decays);
+    Ok((dlc, delta, decays, warnings))
+}
+
+/// Write `dlc.csv`, `delta_dlc.csv` and the `more` files, each replaced atomically.
+fn write_files<const N: usize>(
+    dir: &StudyDir,
+    o: &Outcome,
+    dlc: &[DlcRow],
+    delta: &[DeltaRow],
+    more: [(&str, String); N],
+) -> Result<Vec<PathBuf>, StudyError> {
     let mut files = Vec::new();
     for (name, text) in [
-        ("dlc.csv", dlc_csv(&dlc)),
-        ("delta_dlc.csv", delta_csv(&delta)),
-        ("report.md", report),
-    ] {
+        ("dlc.csv", dlc_csv(dlc, &o.variants)),
+        ("delta_dlc.csv", delta_csv(delta, &o.variants)),
+    ]
+    .into_iter()
+    .chain(more)
+    {
         files.push(dir.write(name, text.as_bytes())?);
     }
+    Ok(files)
+}
+
+/// The tables of a sensitivity and the files they were written to.
+#[derive(Debug)]
+pub struct SensitivityTables {
+    /// The study's tables (every variant).
+    pub tables: Tables,
+    /// The sensitivity rows, ranked.
+    pub rows: Vec<SensitivityRow>,
+}
+
+/// Compute the sensitivity of `o` (run with the variants of `plan`) and write `dlc.csv`,
+/// `delta_dlc.csv`, `sensitivity.csv` and `report.md` into `dir`, each replaced atomically.
+pub fn write_sensitivity<R: Registry>(
+    dir: &StudyDir,
+    o: &Outcome,
+    plan: &Plan,
+) -> Result<SensitivityTables, StudyError> {
+    let (dlc, delta, decays, warnings) = tables::<R>(o)?;
+    let rows = sensitivity_rows(o, plan);
+    let report = sensitivity_md(o, plan, &rows, &decays);
+    let files = write_files(
+        dir,
+        o,
+        &dlc,
+        &delta,
+        [
+            ("sensitivity.csv", sensitivity_csv(&rows)),
+            ("report.md", report),
+        ],
+    )?;
+    Ok(SensitivityTables {
+        tables: Tables {
+            dlc,
+            delta,
+            also: Vec::new(),
+            decays,
+            files,
+            warnings,
+        },
+        rows,
+    })
+}
+
+/// Compute the tables of `o` and write `dlc.csv`, `delta_dlc.csv` and `report.md` into its
+/// directory `dir`, each replaced atomically. The files depend only on the configuration
+/// and the journal; the models are those of registry `R`.
+pub fn write_tables<R: Registry>(dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
+    let (dlc, delta, decays, warnings) = tables::<R>(o)?;
+    let also = also_compared::<R>(o)?;
+    let report = report_md(o, &dlc, (&delta, &also), &decays);
+    let files = write_files(dir, o, &dlc, &delta, [("report.md", report)])?;
     Ok(Tables {
         dlc,
         delta,
+        also,
         decays,
         files,
         warnings,

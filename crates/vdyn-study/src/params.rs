@@ -1,20 +1,12 @@
 //! Parameter overrides: `--set name=value`, applied to every model that has the parameter.
 
-use serde::{Deserialize, Serialize};
 use vdyn_model::statics::StaticsError;
 use vdyn_model::{Model, ParamError};
 
 use crate::error::ConfigError;
 use crate::num::{sig, Num};
 
-/// A parameter override `name = value`, applied to every model that has the parameter.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Override {
-    /// Parameter name, as in the specs.
-    pub name: String,
-    /// New value, in the spec's unit.
-    pub value: f64,
-}
+pub use crate::overrides::Override;
 
 impl std::str::FromStr for Override {
     type Err = ConfigError;

@@ -4,10 +4,11 @@
 
 use std::fmt::Write as _;
 
-use crate::config::{StudyConfig, Tracks};
+use crate::config::{Pair, StudyConfig, Tracks};
 use crate::delta::{DeltaRow, DlcRow};
 use crate::engine::Outcome;
 use crate::modal::Decay;
+use crate::sensitivity::{Plan, SensitivityRow};
 use crate::simulate::Integrator;
 
 fn mean(v: &[f64]) -> Option<f64> {
@@ -36,7 +37,11 @@ fn opt(v: Option<f64>, prec: usize) -> String {
     v.map_or_else(|| "–".to_string(), |x| format!("{x:.prec$}"))
 }
 
-fn settings(s: &mut String, c: &StudyConfig, decays: &[Decay]) {
+/// Most parameter variants the settings table lists by name.
+const MAX_LISTED_VARIANTS: usize = 12;
+
+fn settings(s: &mut String, o: &Outcome, decays: &[Decay]) {
+    let c = &o.config;
     let tracks = match c.tracks {
         Tracks::Identical => "identical left and right".to_string(),
         Tracks::Independent => "independent left and right".to_string(),
@@ -109,6 +114,21 @@ fn settings(s: &mut String, c: &StudyConfig, decays: &[Decay]) {
         );
     }
     let _ = writeln!(s, "| parameter overrides | {overrides} |");
+    if o.variants.varied() {
+        let n = o.variants.len();
+        let labels = if n <= MAX_LISTED_VARIANTS {
+            (0..n)
+                .map(|k| format!("`{}`", o.variants.label(k)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        } else {
+            "listed in the `variant` column of dlc.csv".to_string()
+        };
+        let _ = writeln!(
+            s,
+            "| parameter variants | {n}: {labels} (after the overrides; a model runs only those that change its parameters) |"
+        );
+    }
     let _ = writeln!(
         s,
         "| DLC | standard deviation of the axle's tire force (sum of its wheels) / static axle load from the equilibrium |"
@@ -224,8 +244,274 @@ fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow]) {
     );
 }
 
+/// The ΔDLC tables of `pair` (one per compared axle) and their averages per axle; `of`
+/// names the variant in the heading.
+fn delta_section(s: &mut String, c: &StudyConfig, pair: &Pair, of: &str, delta: &[DeltaRow]) {
+    let _ = writeln!(
+        s,
+        "## ΔDLC per axle (`{}` vs `{}`{of})\n",
+        pair.baseline, pair.variant
+    );
+    let mut avgs = Vec::new();
+    for a in &c.compare_axles {
+        avgs.push((a.clone(), delta_table(s, c, a, delta)));
+    }
+    let _ = writeln!(
+        s,
+        "### Averages per axle\n\n| axle | mean ΔDLC (%) |\n| --- | ---: |"
+    );
+    for (a, v) in &avgs {
+        let _ = writeln!(s, "| {a} | {} |", opt(*v, 1));
+    }
+    let all: Vec<f64> = delta.iter().map(|x| x.delta_pct).collect();
+    let _ = writeln!(s, "| all | {} |\n", opt(mean(&all), 1));
+}
+
+/// What each of the paper's two readings of its leaf semi-trailer assumes, in one sentence.
+fn reading(model: &str) -> Option<&'static str> {
+    match model {
+        crate::config::LEAF_MODEL => Some(
+            "as printed: the semi-trailer's dampers act between the axle and the spring seat the equalizers move (Eq. A7 with A10), so they do not resist the axles' load sharing",
+        ),
+        crate::config::LEAF_FRAME_DAMPERS_MODEL => Some(
+            "frame to axle: the same dampers act between frame and axle, where shock absorbers are usually mounted",
+        ),
+        _ => None,
+    }
+}
+
+/// ΔDLC of the pair's baseline and of every other model (`also`) against the pair's
+/// variant, side by side: per-axle averages and, per compared axle, every cell (first
+/// variant).
+fn side_by_side(
+    s: &mut String,
+    c: &StudyConfig,
+    pair: &Pair,
+    delta: &[DeltaRow],
+    also: &[(Pair, Vec<DeltaRow>)],
+) {
+    let mut all: Vec<(&str, Vec<&DeltaRow>)> = vec![(
+        &pair.baseline,
+        delta.iter().filter(|r| r.variant == 0).collect(),
+    )];
+    for (p, rows) in also {
+        all.push((
+            &p.baseline,
+            rows.iter().filter(|r| r.variant == 0).collect(),
+        ));
+    }
+    let names: Vec<String> = all.iter().map(|(m, _)| format!("`{m}`")).collect();
+    let _ = writeln!(
+        s,
+        "## ΔDLC against `{}`, side by side: {}\n",
+        pair.variant,
+        names.join(" / ")
+    );
+    for (m, _) in &all {
+        if let Some(why) = reading(m) {
+            let _ = writeln!(s, "- `{m}`, {why}.");
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n| axle | {} |\n| --- |{}",
+        names.join(" | "),
+        " ---: |".repeat(all.len())
+    );
+    for a in &c.compare_axles {
+        let cells: Vec<String> = all
+            .iter()
+            .map(|(_, rows)| {
+                let v: Vec<f64> = rows
+                    .iter()
+                    .filter(|r| &r.axle == a)
+                    .map(|r| r.delta_pct)
+                    .collect();
+                opt(mean(&v), 1)
+            })
+            .collect();
+        let _ = writeln!(s, "| {a} | {} |", cells.join(" | "));
+    }
+    let _ = writeln!(s, "\nMean ΔDLC (%) over the table of each axle.\n");
+    for a in &c.compare_axles {
+        let _ = writeln!(s, "### Axle {a}: ΔDLC (%), {}\n", names.join(" / "));
+        let _ = writeln!(s, "| speed (km/h) | {} |", c.roads.join(" | "));
+        let _ = writeln!(s, "| ---: |{}", " ---: |".repeat(c.roads.len()));
+        for &v in &c.speeds_kmh {
+            let cells: Vec<String> = c
+                .roads
+                .iter()
+                .map(|r| {
+                    all.iter()
+                        .map(|(_, rows)| {
+                            opt(
+                                rows.iter()
+                                    .find(|x| &x.axle == a && &x.road == r && x.speed_kmh == v)
+                                    .map(|x| x.delta_pct),
+                                1,
+                            )
+                        })
+                        .collect::<Vec<_>>()
+                        .join(" / ")
+                })
+                .collect();
+            let _ = writeln!(s, "| {v} | {} |", cells.join(" | "));
+        }
+        let _ = writeln!(s);
+    }
+}
+
+/// The failures and the scenarios not computed yet, if any.
+fn not_in_tables(s: &mut String, o: &Outcome) {
+    if o.failures.is_empty() && o.missing.is_empty() {
+        return;
+    }
+    let _ = writeln!(s, "## Not in the tables\n");
+    if o.failures.iter().any(|f| f.out_of_range) {
+        let _ = writeln!(
+            s,
+            "Scenarios *outside the model's range* were stopped when a coordinate passed its \
+             runaway bound: the vehicle is thrown off the road (on the roughest roads at speed \
+             every wheel leaves it) or a body angle leaves the small-angle kinematics. They have \
+             no DLC (shown as –).\n"
+        );
+    }
+    for f in &o.failures {
+        let what = if f.out_of_range {
+            "outside the model's range"
+        } else {
+            "failed"
+        };
+        let _ = writeln!(s, "- {what}: {}: {}", f.key, f.error);
+    }
+    for k in &o.missing {
+        let _ = writeln!(s, "- not computed yet: {k}");
+    }
+    let _ = writeln!(s);
+}
+
+/// A change with its standard error, in percentage points.
+fn pp(e: &vdyn_dlc::Estimate) -> String {
+    format!("{:+.2} ± {:.2}", e.value, e.stderr)
+}
+
+/// The text of a sensitivity's `report.md`: the settings, the parameters ranked by their
+/// largest effect on the ΔDLC of a compared axle, those left out, and any failures.
+pub fn sensitivity_md(
+    o: &Outcome,
+    plan: &Plan,
+    rows: &[SensitivityRow],
+    decays: &[Decay],
+) -> String {
+    let c = &o.config;
+    let mut s = String::new();
+    let _ = writeln!(s, "# Sensitivity of ΔDLC to the model parameters\n");
+    let (baseline, variant) = c
+        .pair
+        .as_ref()
+        .map_or(("?", "?"), |p| (p.baseline.as_str(), p.variant.as_str()));
+    let _ = writeln!(
+        s,
+        "Each parameter below is set to each end of its range alone, everything else nominal, and \
+         the study's cells (roads {} × {} km/h) are run again on the same road realisations. \
+         Shown: the change of ΔDLC (`{baseline}` vs `{variant}`, Eq. 24), in percentage points, \
+         averaged over the cells, ± its standard error ({}; the average's error is the mean of \
+         the cells' errors, an upper bound). `sensitivity.csv` has the DLC changes of both models \
+         too. {} parameters perturbed, {} of {} scenarios finished.\n",
+        c.roads.join(", "),
+        list(&c.speeds_kmh),
+        if c.seeds.len() >= 2 {
+            "paired seed by seed"
+        } else {
+            "batch means of the paired batch differences"
+        },
+        plan.params.len(),
+        o.records.len(),
+        o.records.len() + o.failures.len() + o.missing.len()
+    );
+    settings(&mut s, o, decays);
+    let _ = writeln!(s, "## Parameters ranked by effect\n");
+    let mut nominal = String::new();
+    for a in &c.compare_axles {
+        if let Some(r) = rows.iter().find(|r| &r.axle == a) {
+            let _ = write!(nominal, " axle {a} {:.1} %;", r.delta_nominal_pct);
+        }
+    }
+    if !nominal.is_empty() {
+        let _ = writeln!(
+            s,
+            "Nominal ΔDLC, mean over the cells:{}\n",
+            nominal.trim_end_matches(';')
+        );
+    }
+    let _ = write!(s, "| rank | parameter | source | nominal | low – high |");
+    for a in &c.compare_axles {
+        let _ = write!(s, " axle {a}: low end | axle {a}: high end |");
+    }
+    let _ = writeln!(
+        s,
+        "\n| ---: | --- | --- | ---: | ---: |{}",
+        " ---: | ---: |".repeat(c.compare_axles.len())
+    );
+    let mut names: Vec<&str> = Vec::new();
+    for r in rows {
+        if !names.contains(&r.param.name.as_str()) {
+            names.push(&r.param.name);
+        }
+    }
+    for (rank, name) in names.iter().enumerate() {
+        let mine: Vec<&SensitivityRow> = rows.iter().filter(|r| r.param.name == *name).collect();
+        let Some(p) = mine.first().map(|r| &r.param) else {
+            continue;
+        };
+        // A dimensionless parameter's unit "1" is left out.
+        let unit = if p.unit == "1" { "" } else { p.unit.as_str() };
+        let _ = write!(
+            s,
+            "| {} | `{}` | {} | {} {unit} | {} – {} |",
+            rank + 1,
+            p.name,
+            p.source,
+            crate::num::Num(p.nominal),
+            crate::num::Num(p.low),
+            crate::num::Num(p.high)
+        );
+        for a in &c.compare_axles {
+            match mine.iter().find(|r| &r.axle == a) {
+                Some(r) => {
+                    let _ = write!(
+                        s,
+                        " {} | {} |",
+                        pp(&r.ends[0].delta_pct),
+                        pp(&r.ends[1].delta_pct)
+                    );
+                }
+                None => {
+                    let _ = write!(s, " – | – |");
+                }
+            }
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s);
+    if !plan.skipped.is_empty() {
+        let _ = writeln!(s, "## Left out\n");
+        for (name, why) in &plan.skipped {
+            let _ = writeln!(s, "- `{name}`: {why}");
+        }
+        let _ = writeln!(s);
+    }
+    not_in_tables(&mut s, o);
+    s
+}
+
 /// The text of `report.md`.
-pub fn report_md(o: &Outcome, dlc: &[DlcRow], delta: &[DeltaRow], decays: &[Decay]) -> String {
+pub fn report_md(
+    o: &Outcome,
+    dlc: &[DlcRow],
+    (delta, also): (&[DeltaRow], &[(Pair, Vec<DeltaRow>)]),
+    decays: &[Decay],
+) -> String {
     let c = &o.config;
     let mut s = String::new();
     let _ = writeln!(s, "# Dynamic load coefficient: leaf vs air suspension\n");
@@ -237,30 +523,32 @@ pub fn report_md(o: &Outcome, dlc: &[DlcRow], delta: &[DeltaRow], decays: &[Deca
         o.records.len(),
         o.records.len() + o.failures.len() + o.missing.len()
     );
-    settings(&mut s, c, decays);
+    settings(&mut s, o, decays);
     if let Some(pair) = &c.pair {
-        let _ = writeln!(
-            s,
-            "## ΔDLC per axle (`{}` vs `{}`)\n",
-            pair.baseline, pair.variant
-        );
-        let mut avgs = Vec::new();
-        for a in &c.compare_axles {
-            avgs.push((a.clone(), delta_table(&mut s, c, a, delta)));
+        for k in 0..o.variants.len() {
+            let rows: Vec<DeltaRow> = delta.iter().filter(|r| r.variant == k).cloned().collect();
+            let of = if o.variants.varied() {
+                format!(", variant `{}`", o.variants.label(k))
+            } else {
+                String::new()
+            };
+            delta_section(&mut s, c, pair, &of, &rows);
         }
-        let _ = writeln!(
-            s,
-            "### Averages per axle\n\n| axle | mean ΔDLC (%) |\n| --- | ---: |"
-        );
-        for (a, v) in &avgs {
-            let _ = writeln!(s, "| {a} | {} |", opt(*v, 1));
+        if !also.is_empty() {
+            side_by_side(&mut s, c, pair, delta, also);
         }
-        let all: Vec<f64> = delta.iter().map(|x| x.delta_pct).collect();
-        let _ = writeln!(s, "| all | {} |\n", opt(mean(&all), 1));
     } else {
         let _ = writeln!(s, "No ΔDLC: the study compares no pair of models.\n");
     }
-    dlc_ranges(&mut s, c, dlc);
+    if o.variants.varied() {
+        let _ = writeln!(
+            s,
+            "The DLC ranges below are those of the first variant, `{}`; `dlc.csv` has every variant.\n",
+            o.variants.label(0)
+        );
+    }
+    let first: Vec<DlcRow> = dlc.iter().filter(|r| r.variant == 0).cloned().collect();
+    dlc_ranges(&mut s, c, &first);
     let refined: Vec<_> = o
         .records
         .iter()
@@ -273,29 +561,6 @@ pub fn report_md(o: &Outcome, dlc: &[DlcRow], delta: &[DeltaRow], decays: &[Deca
         }
         let _ = writeln!(s);
     }
-    if !o.failures.is_empty() || !o.missing.is_empty() {
-        let _ = writeln!(s, "## Not in the tables\n");
-        if o.failures.iter().any(|f| f.out_of_range) {
-            let _ = writeln!(
-                s,
-                "Scenarios *outside the model's range* were stopped when a coordinate passed its \
-                 runaway bound: the vehicle is thrown off the road (on the roughest roads at speed \
-                 every wheel leaves it) or a body angle leaves the small-angle kinematics. They have \
-                 no DLC (shown as –).\n"
-            );
-        }
-        for f in &o.failures {
-            let what = if f.out_of_range {
-                "outside the model's range"
-            } else {
-                "failed"
-            };
-            let _ = writeln!(s, "- {what}: {}: {}", f.key, f.error);
-        }
-        for k in &o.missing {
-            let _ = writeln!(s, "- not computed yet: {k}");
-        }
-        let _ = writeln!(s);
-    }
+    not_in_tables(&mut s, o);
     s
 }

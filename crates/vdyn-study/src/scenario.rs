@@ -10,21 +10,29 @@ use crate::meter::{AxleMeter, AxleResult};
 use crate::params::build_params;
 use crate::simulate::{simulate, Integrator, Recorder, RunStats};
 use crate::stability::check_rk4_step;
+use crate::variants::Variants;
 
-/// Every scenario of a configuration, in the canonical order: models, roads, speeds and
-/// seeds as listed. Results are always reported in this order.
-pub fn scenarios(c: &StudyConfig) -> Vec<ScenarioKey> {
+/// Every scenario of a configuration with its `variants`, in the canonical order: models,
+/// variants, roads, speeds and seeds as listed (a variant that repeats an earlier one for a
+/// model is left out for it). Results are always reported in this order.
+pub fn scenarios(c: &StudyConfig, variants: &Variants) -> Vec<ScenarioKey> {
     let mut out = Vec::new();
     for m in &c.models {
-        for r in &c.roads {
-            for &v in &c.speeds_kmh {
-                for &seed in &c.seeds {
-                    out.push(ScenarioKey {
-                        model: m.clone(),
-                        road: r.clone(),
-                        speed_kmh: v,
-                        seed,
-                    });
+        for k in 0..variants.len() {
+            if variants.repeats(m, k) {
+                continue;
+            }
+            for r in &c.roads {
+                for &v in &c.speeds_kmh {
+                    for &seed in &c.seeds {
+                        out.push(ScenarioKey {
+                            model: m.clone(),
+                            road: r.clone(),
+                            speed_kmh: v,
+                            seed,
+                            overrides: variants.of_model(m, k).to_vec(),
+                        });
+                    }
                 }
             }
         }
@@ -42,7 +50,7 @@ pub fn run_with<M: Model, O: Recorder<M> + ?Sized>(
     recorder: &mut O,
 ) -> Result<RunStats, SimError> {
     if c.integrator == Integrator::Rk4 {
-        check_rk4_step::<M>(p, &c.overrides, c.dt_s)?;
+        check_rk4_step::<M>(p, &c.overrides_of(key), c.dt_s)?;
     }
     let road = road_input::<M>(c, key, p)?;
     let s = c.sim_settings(key.speed_kmh)?;
@@ -54,7 +62,7 @@ pub(crate) fn run_typed<M: Model>(
     c: &StudyConfig,
     key: &ScenarioKey,
 ) -> Result<Vec<AxleResult>, SimError> {
-    let p = build_params::<M>(&c.overrides)?;
+    let p = build_params::<M>(&c.overrides_of(key))?;
     let mut meter = AxleMeter::new::<M>(&p, c.record_steps(key.speed_kmh), c.batches)?;
     run_with::<M, _>(c, key, &p, &mut meter)?;
     meter.results()

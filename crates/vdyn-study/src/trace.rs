@@ -75,7 +75,7 @@ pub(crate) fn trace_typed<M: Model>(
     axles: &[String],
     window_s: f64,
 ) -> Result<AxleTrace, SimError> {
-    let p = build_params::<M>(&c.overrides)?;
+    let p = build_params::<M>(&c.overrides_of(key))?;
     let road = road_input::<M>(c, key, &p)?;
     let mut s = c.sim_settings(key.speed_kmh)?;
     s.record_s = window_s.min(s.record_s);

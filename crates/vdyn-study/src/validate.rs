@@ -9,6 +9,7 @@ use crate::models::lookup;
 use crate::params::Override;
 use crate::simulate::Integrator;
 use crate::values::no_duplicates;
+use crate::variants::{label, Variants};
 
 impl StudyConfig {
     /// Check every setting, with the models looked up in registry `R`; on success the road
@@ -24,6 +25,18 @@ impl StudyConfig {
         no_duplicates("model", &self.models)?;
         self.validate_settings()?;
         check_overrides::<R>(&self.models, &self.overrides)?;
+        for v in &self.variants {
+            if v.is_empty() {
+                continue;
+            }
+            let mut all = self.overrides.clone();
+            all.extend(v.iter().cloned());
+            check_overrides::<R>(&self.models, &all)?;
+        }
+        no_duplicates(
+            "parameter variant",
+            &self.variants.iter().map(|v| label(v)).collect::<Vec<_>>(),
+        )?;
         let Some(pair) = &self.pair else {
             return Ok(());
         };
@@ -79,14 +92,23 @@ pub fn check_overrides<R: Registry>(
     Ok(())
 }
 
-/// Check the RK4 step of every model of a study (nothing to check for DP45, whose step
-/// control keeps it stable).
+/// Check the RK4 step of every model of a study in each of its parameter variants (nothing
+/// to check for DP45, whose step control keeps it stable).
 pub fn check_rk4_steps<R: Registry>(c: &StudyConfig) -> Result<(), ConfigError> {
     if c.integrator != Integrator::Rk4 {
         return Ok(());
     }
+    let variants = Variants::of::<R>(c)?;
     for m in &c.models {
-        lookup::<R>(m)?.check_rk4(c)?;
+        let t = lookup::<R>(m)?;
+        for k in 0..variants.len() {
+            if variants.repeats(m, k) {
+                continue;
+            }
+            let mut all = c.overrides.clone();
+            all.extend(variants.of_model(m, k).iter().cloned());
+            t.check_rk4(c, &all)?;
+        }
     }
     Ok(())
 }

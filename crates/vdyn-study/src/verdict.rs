@@ -233,6 +233,7 @@ mod tests {
             road: "F".into(),
             speed_kmh: 80.0,
             seed: 1,
+            overrides: Vec::new(),
         };
         let mut steps = Vec::new();
         let line = classify(&c, &key, |cfg| {

@@ -20,6 +20,15 @@ pub enum Command {
     /// The paper's study: DLC of every axle, leaf vs air, roads × speeds (× seeds), in
     /// parallel and resumable; writes dlc.csv, delta_dlc.csv, report.md and plots.
     Study(StudyArgs),
+    /// What moves ΔDLC: every parameter with a range in the specs (and any --param) at
+    /// each end alone, over roads A, C, E × 20, 60, 100 km/h by default; writes
+    /// sensitivity.csv, report.md and a tornado chart, resumable like a study.
+    #[command(
+        mut_arg("out", |a| a.default_value("sensitivity")),
+        mut_arg("roads", |a| a.default_value("A,C,E")),
+        mut_arg("speeds", |a| a.default_value("20,60,100"))
+    )]
+    Sensitivity(SensitivityArgs),
     /// One run: the time series of every named output (deviation from static) as CSV.
     Simulate(SimulateArgs),
     /// The validation scenario (Section 4): a cosine bump under both wheels; ξ4, ξ4−z4
@@ -36,7 +45,6 @@ pub enum Command {
     Slurm(SlurmArgs),
 }
 
-/// Road track model choice.
 /// The SIMD lanes RK4 scenarios run in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum LanesArg {
@@ -59,6 +67,7 @@ impl LanesArg {
     }
 }
 
+/// Road track model choice.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum TracksArg {
     /// The same profile under both wheel paths.
@@ -201,6 +210,12 @@ pub struct StudyArgs {
     /// Axles of the ΔDLC tables and plots, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "4,5,6")]
     pub axles: Vec<String>,
+    /// Sweep a parameter over values, a scenario dimension: NAME=V1,V2,... (repeatable;
+    /// several sweeps make a grid, the first varying slowest). Applied after --set to every
+    /// model that has the parameter; the tables get a `variant` column and report.md one
+    /// ΔDLC table per variant.
+    #[arg(long = "sweep", value_name = "NAME=V1,V2,...")]
+    pub sweep: Vec<vdyn_study::Sweep>,
     /// Worker threads (default: one per CPU; never more than the scenarios to compute).
     #[arg(long, value_parser = whole::<usize>)]
     pub threads: Option<usize>,
@@ -226,6 +241,22 @@ pub struct StudyArgs {
     /// Integration settings.
     #[command(flatten)]
     pub sim: SimOpts,
+}
+
+/// `vdyn sensitivity`: the flags of `vdyn study` (other defaults for --out, --roads and
+/// --speeds; no --sweep), and which parameters to perturb.
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// The study whose ΔDLC is perturbed.
+    #[command(flatten)]
+    pub study: StudyArgs,
+    /// Also perturb this parameter: NAME (the ends of its spec range) or NAME=LO,HI (these
+    /// ends, in the spec's unit); repeatable.
+    #[arg(long = "param", value_name = "NAME[=LO,HI]")]
+    pub param: Vec<vdyn_study::ParamRequest>,
+    /// Perturb only the --param parameters, not every ranged one.
+    #[arg(long, requires = "param")]
+    pub only: bool,
 }
 
 /// `vdyn simulate`.

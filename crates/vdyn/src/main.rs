@@ -31,6 +31,7 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Study(a) => cmd::study::run(a),
+        Command::Sensitivity(a) => cmd::sensitivity::run(a),
         Command::Simulate(a) => cmd::simulate::run(a).map(|()| ExitStatus::Success),
         Command::Bump(a) => cmd::bump::run(a).map(|()| ExitStatus::Success),
         Command::Models(a) => cmd::models::run(a.json).map(|()| ExitStatus::Success),

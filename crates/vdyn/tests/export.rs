@@ -210,6 +210,7 @@ fn agreement(sc: &Scenario, fmu: &Path, dir: &Path) -> Vec<(&'static str, f64)> 
         road: ROAD.into(),
         speed_kmh: sc.speed_kmh,
         seed: 1,
+        overrides: Vec::new(),
     };
     let stop = TRANSIENT_S + sc.length_m / (sc.speed_kmh / 3.6);
     let table = dir.join(format!("{}_road.csv", sc.name));

@@ -3,7 +3,7 @@
 //! tractor tandem): measured ≤ 5e-6 relative.
 
 use crate::common::Paper;
-use vdyn_study::{run_scenario, scenarios, Integrator, StudyConfig};
+use vdyn_study::{run_scenario, scenarios, Integrator, StudyConfig, Variants};
 
 #[test]
 fn rk4_at_one_millisecond_agrees_with_dp45() {
@@ -21,7 +21,7 @@ fn rk4_at_one_millisecond_agrees_with_dp45() {
         },
         ..base.clone()
     };
-    for key in scenarios(&base) {
+    for key in scenarios(&base, &Variants::of::<Paper>(&base).unwrap()) {
         let a = run_scenario::<Paper>(&base, &key).unwrap();
         let b = run_scenario::<Paper>(&dp, &key).unwrap();
         for (x, y) in a.axles.iter().zip(&b.axles) {

@@ -3,7 +3,7 @@
 //! period of a linear response to a fixed-amplitude sinusoid sum).
 
 use crate::common::Paper;
-use vdyn_study::{delta_rows, dlc_rows, run_scenario, scenarios, Pair, StudyConfig};
+use vdyn_study::{delta_rows, dlc_rows, run_scenario, scenarios, Pair, StudyConfig, Variants};
 
 fn sd(v: &[f64]) -> f64 {
     let m = v.iter().sum::<f64>() / v.len() as f64;
@@ -20,11 +20,12 @@ fn several_seeds_use_the_scatter_over_seeds() {
         transient_s: 5.0,
         ..StudyConfig::default()
     };
-    let records: Vec<_> = scenarios(&c)
+    let variants = Variants::of::<Paper>(&c).unwrap();
+    let records: Vec<_> = scenarios(&c, &variants)
         .iter()
         .map(|k| run_scenario::<Paper>(&c, k).unwrap())
         .collect();
-    let rows = dlc_rows(&c, &records);
+    let rows = dlc_rows(&c, &variants, &records);
     let pair = Pair::paper();
     for model in [&pair.baseline, &pair.variant] {
         let per: Vec<&vdyn_study::AxleResult> = records
@@ -51,7 +52,7 @@ fn several_seeds_use_the_scatter_over_seeds() {
         // independently of the phases.
         assert!(sd(&dlcs) < 0.2 * batch_se);
     }
-    let d = delta_rows(&c, &records);
+    let d = delta_rows(&c, &variants, &records);
     assert_eq!(d.len(), 3);
     assert!(d.iter().all(|r| r.seeds == 4 && r.delta_stderr_pct < 0.1));
 }

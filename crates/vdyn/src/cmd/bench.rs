@@ -147,6 +147,7 @@ fn key<M: Model>(seed: u64) -> ScenarioKey {
         road: "C".into(),
         speed_kmh: 60.0,
         seed,
+        overrides: Vec::new(),
     }
 }
 

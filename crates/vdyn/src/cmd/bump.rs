@@ -111,6 +111,7 @@ fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError>
             road: format!("bump {} m × {} m", a.height, a.bump_length),
             speed_kmh,
             seed: 0,
+            overrides: Vec::new(),
         };
         ScenarioError::new(key, source)
     })?;

@@ -4,6 +4,7 @@ pub mod bench;
 pub mod bump;
 pub mod export;
 pub mod models;
+pub mod sensitivity;
 pub mod simulate;
 pub mod slurm;
 pub mod study;

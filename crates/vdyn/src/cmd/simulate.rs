@@ -154,6 +154,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         road: c.roads[0].clone(),
         speed_kmh: a.speed,
         seed: a.seed,
+        overrides: Vec::new(),
     };
     let rows = vdyn_kernels::with_model!(key.model.as_str(), |M| run_typed::<M>(&c, &key, a))
         .ok_or_else(|| CliError::Usage(format!("unknown model `{}`", key.model)))??;

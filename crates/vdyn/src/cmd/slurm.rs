@@ -16,7 +16,7 @@
 use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 
-use vdyn_study::{atomic, check_rk4_steps, scenarios};
+use vdyn_study::{atomic, check_rk4_steps, scenarios, Variants};
 
 use crate::cli::SlurmArgs;
 use crate::error::CliError;
@@ -49,7 +49,7 @@ pub fn run(a: &SlurmArgs, argv: &[OsString]) -> Result<(), CliError> {
     }
     let c = crate::cmd::study::config(s)?;
     check_rk4_steps::<vdyn_kernels::Models>(&c)?;
-    let total = scenarios(&c).len();
+    let total = scenarios(&c, &Variants::of::<vdyn_kernels::Models>(&c)?).len();
     if a.shards == 0 || a.shards > total {
         return Err(CliError::Usage(format!(
             "--shards {}: the study has {total} scenarios, so use 1 to {total} shards",

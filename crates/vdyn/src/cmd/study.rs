@@ -1,10 +1,11 @@
 //! `vdyn study`: the paper's study end to end, or one shard of it (`--shard K/N`).
 
+use std::path::PathBuf;
 use std::time::Instant;
 
 use vdyn_kernels::Models;
 use vdyn_study::engine::{self, Outcome, RunOptions};
-use vdyn_study::{budget, write_tables, Pair, StudyConfig, StudyDir, AIR_MODEL, LEAF_MODEL};
+use vdyn_study::{budget, grid, write_tables, Pair, StudyConfig, StudyDir, AIR_MODEL, LEAF_MODEL};
 
 use crate::cli::{LanesArg, StudyArgs};
 use crate::error::CliError;
@@ -43,6 +44,7 @@ pub fn config(a: &StudyArgs) -> Result<StudyConfig, CliError> {
     };
     apply_road(&mut c, &a.road)?;
     apply_sim(&mut c, &a.sim)?;
+    c.variants = grid(&a.sweep)?;
     budget::check_scenario_count::<Models>(&c, a.seeds)?;
     c.seeds = (a.seed..=last).collect();
     c.validate::<Models>()?;
@@ -69,6 +71,29 @@ fn pair(a: &StudyArgs) -> Option<Pair> {
 /// Run the study and write its tables and plots.
 pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
     let c = config(a)?;
+    execute(a, &c, &|dir, outcome| {
+        let tables = write_tables::<Models>(dir, outcome)?;
+        for w in &tables.warnings {
+            eprintln!("warning: {w}");
+        }
+        let mut files = tables.files.clone();
+        if !a.no_plots {
+            files.extend(crate::plots::study_plots(dir, outcome, &tables)?);
+        }
+        Ok(files)
+    })
+}
+
+/// Writes a finished (or partly finished) study's files, returning their paths.
+pub type WriteFiles<'a> = &'a dyn Fn(&StudyDir, &Outcome) -> Result<Vec<PathBuf>, CliError>;
+
+/// Run (or resume) the study `c` with the run flags of `a` (directory, shard, threads,
+/// lanes, limit), write its files with `write` (not for a shard) and say what was done.
+pub fn execute(
+    a: &StudyArgs,
+    c: &StudyConfig,
+    write: WriteFiles<'_>,
+) -> Result<ExitStatus, CliError> {
     let t0 = Instant::now();
     let bar = Bar::new(!a.no_progress);
     let opts = RunOptions {
@@ -89,21 +114,14 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
             dir.path().display()
         );
     }
-    let outcome = engine::run::<Models>(&dir, &c, &opts, &bar);
+    let outcome = engine::run::<Models>(&dir, c, &opts, &bar);
     bar.finish();
     let outcome = outcome?;
     let compute_s = t0.elapsed().as_secs_f64();
     if let Some(shard) = a.shard {
         return Ok(shard_summary(&dir, shard, &outcome, compute_s));
     }
-    let tables = write_tables::<Models>(&dir, &outcome)?;
-    for w in &tables.warnings {
-        eprintln!("warning: {w}");
-    }
-    let mut files = tables.files.clone();
-    if !a.no_plots {
-        files.extend(crate::plots::study_plots(&dir, &outcome, &tables)?);
-    }
+    let files = write(&dir, &outcome)?;
     let total = outcome.records.len() + outcome.failures.len() + outcome.missing.len();
     eprintln!(
         "study: {total} scenarios, {} computed now ({compute_s:.1} s), {} from earlier runs, {} outside the model's range, {} failed, {} not yet computed",

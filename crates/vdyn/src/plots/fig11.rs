@@ -41,6 +41,7 @@ impl AxleForces {
                 road: road.clone(),
                 speed_kmh: speed,
                 seed,
+                overrides: o.variants.of_model(&m, 0).to_vec(),
             };
             let tr = axle_force_trace::<vdyn_kernels::Models>(c, &key, &c.compare_axles, WINDOW_S)?;
             traces.push((model_label(o, &m), tr));

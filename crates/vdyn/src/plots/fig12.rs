@@ -45,7 +45,12 @@ impl DlcVsSpeed {
                         let mut points: Vec<(f64, f64, f64)> = t
                             .dlc
                             .iter()
-                            .filter(|r| &r.model == m && &r.road == road && &r.axle == axle)
+                            .filter(|r| {
+                                r.variant == 0
+                                    && &r.model == m
+                                    && &r.road == road
+                                    && &r.axle == axle
+                            })
                             .map(|r| (r.speed_kmh, r.dlc, r.dlc_stderr))
                             .collect();
                         points.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -38,7 +38,12 @@ impl DeltaMap {
                             .map(|r| {
                                 t.delta
                                     .iter()
-                                    .find(|d| &d.axle == a && &d.road == r && d.speed_kmh == v)
+                                    .find(|d| {
+                                        d.variant == 0
+                                            && &d.axle == a
+                                            && &d.road == r
+                                            && d.speed_kmh == v
+                                    })
                                     .map(|d| d.delta_pct)
                             })
                             .collect()

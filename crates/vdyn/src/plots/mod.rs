@@ -7,12 +7,18 @@
 //! - `fig13_delta_dlc_map`: ΔDLC as a speed × road heat map per axle (the paper's Tables
 //!   4–6 as Fig. 13).
 //!
+//! - `tornado_delta_dlc` (of `vdyn sensitivity`): the change of ΔDLC per compared axle with
+//!   each parameter at either end of its range, ranked.
+//!
+//! A study with parameter variants draws its first variant.
+//!
 //! PNG text is drawn with DejaVu Sans, embedded in the binary (`assets/`, Bitstream Vera
 //! licence) and registered as "sans-serif".
 
 mod fig11;
 mod fig12;
 mod fig13;
+mod tornado;
 
 use std::path::PathBuf;
 use std::sync::Once;
@@ -20,7 +26,7 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use vdyn_study::engine::Outcome;
-use vdyn_study::{Pair, StudyDir, Tables};
+use vdyn_study::{Pair, SensitivityRow, StudyDir, Tables};
 
 use crate::error::CliError;
 
@@ -143,4 +149,16 @@ pub fn study_plots(dir: &StudyDir, o: &Outcome, t: &Tables) -> Result<Vec<PathBu
         files.extend(render(&fig, dir, "fig11_axle_forces")?);
     }
     Ok(files)
+}
+
+/// Draw the tornado chart of a sensitivity's ranked `rows` into its directory.
+pub fn sensitivity_plots(
+    dir: &StudyDir,
+    o: &Outcome,
+    rows: &[SensitivityRow],
+) -> Result<Vec<PathBuf>, CliError> {
+    match tornado::Tornado::new(rows, &o.config.compare_axles) {
+        Some(fig) => render(&fig, dir, "tornado_delta_dlc"),
+        None => Ok(Vec::new()),
+    }
 }
