@@ -165,6 +165,8 @@ impl core::fmt::Display for ParamError {
 pub trait Model: Send + Sync + 'static {
     /// Model name (the spec's `model.name`).
     const NAME: &'static str;
+    /// What the model is and assumes (the spec's `model.doc`).
+    const DOC: &'static str;
     /// Number of generalized coordinates.
     const N_COORD: usize;
     /// Number of state components (`2 * N_COORD`).

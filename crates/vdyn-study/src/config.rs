@@ -14,9 +14,6 @@ use crate::values::{no_duplicates, positive};
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
 /// The paper's leaf-spring vehicle (its ΔDLC baseline).
 pub const LEAF_MODEL: &str = "tractor_semitrailer_leaf";
-/// The other reading of the paper's leaf-spring vehicle: its semi-trailer's dampers between
-/// frame and axle rather than at the equalized spring seats.
-pub const LEAF_FRAME_DAMPERS_MODEL: &str = "tractor_semitrailer_leaf_frame_dampers";
 /// The paper's air-spring vehicle (its ΔDLC variant).
 pub const AIR_MODEL: &str = "tractor_semitrailer_air";
 /// ISO 8608 classification band, lower limit (cycles/m).

@@ -58,6 +58,17 @@ pub struct DeltaRow {
     pub seeds: usize,
 }
 
+/// One baseline model compared with the ΔDLC pair's variant.
+#[derive(Clone, Debug)]
+pub struct Compared {
+    /// The baseline and the pair's variant.
+    pub pair: Pair,
+    /// What the baseline is and assumes (its spec's `doc`).
+    pub doc: &'static str,
+    /// Its ΔDLC rows.
+    pub rows: Vec<DeltaRow>,
+}
+
 /// The records of one model with the overrides `own` of a variant, road and speed (one per
 /// seed present), in seed order.
 fn group<'a>(

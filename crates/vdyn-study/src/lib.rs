@@ -77,10 +77,9 @@ mod verdict;
 pub use batch::{road_input, run_in_lanes};
 pub use config::{
     parse_road, Pair, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
-    DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_FRAME_DAMPERS_MODEL, LEAF_MODEL,
-    VERSION,
+    DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL, VERSION,
 };
-pub use delta::{delta_rows, dlc_rows, uncertainty_method, DeltaRow, DlcRow};
+pub use delta::{delta_rows, dlc_rows, pair_rows, uncertainty_method, Compared, DeltaRow, DlcRow};
 pub use dir::{StudyDir, JOURNAL_FILE, STUDY_FILE};
 pub use error::{ConfigError, ScenarioError, SimError, StudyError};
 pub use holder::Holder;

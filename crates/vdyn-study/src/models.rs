@@ -32,6 +32,7 @@ pub(crate) type Done<'a, 'k> = &'a mut dyn FnMut(&'k ScenarioKey, Result<Scenari
 #[derive(Clone, Copy)]
 pub(crate) struct StudyModel {
     axles: fn() -> &'static [&'static str],
+    doc: &'static str,
     has_param: fn(&str) -> bool,
     param_info: fn() -> &'static [ParamInfo],
     param_value: fn(&[Override], &str) -> Option<f64>,
@@ -56,6 +57,11 @@ impl StudyModel {
     /// The model's axle names.
     pub fn axles(&self) -> &'static [&'static str] {
         (self.axles)()
+    }
+
+    /// What the model is and assumes (its spec's `doc`).
+    pub fn doc(&self) -> &'static str {
+        self.doc
     }
 
     /// True when the model has a parameter called `name`.
@@ -150,6 +156,7 @@ impl ModelTask for Table {
     fn run<M: LaneModel>(self) -> StudyModel {
         StudyModel {
             axles: M::axles,
+            doc: M::DOC,
             has_param: has_param::<M>,
             param_info: M::param_info,
             param_value: |o, name| M::get_param(&build_params::<M>(o).ok()?, name),
@@ -206,6 +213,11 @@ pub fn model_axles<R: Registry>(model: &str) -> Result<Vec<String>, ConfigError>
         .iter()
         .map(|a| a.to_string())
         .collect())
+}
+
+/// What model `model` of registry `R` is and assumes (its spec's `doc`).
+pub fn model_doc<R: Registry>(model: &str) -> Result<&'static str, ConfigError> {
+    Ok(lookup::<R>(model)?.doc())
 }
 
 /// The slowest decaying mode of `model` with `overrides` applied, at its static

@@ -7,12 +7,12 @@ use vdyn_model::Registry;
 use crate::config::Pair;
 use crate::config::StudyConfig;
 use crate::csv::{delta_csv, dlc_csv};
-use crate::delta::{delta_rows, dlc_rows, pair_rows, DeltaRow, DlcRow};
+use crate::delta::{delta_rows, dlc_rows, pair_rows, Compared, DeltaRow, DlcRow};
 use crate::dir::StudyDir;
 use crate::engine::Outcome;
 use crate::error::StudyError;
 use crate::modal::Decay;
-use crate::models::{model_axles, slowest_decay};
+use crate::models::{model_axles, model_doc, slowest_decay};
 use crate::num::{sig, Num};
 use crate::report::{report_md, sensitivity_md};
 use crate::sensitivity::{sensitivity_csv, sensitivity_rows, Plan, SensitivityRow};
@@ -24,9 +24,10 @@ pub struct Tables {
     pub dlc: Vec<DlcRow>,
     /// ΔDLC rows.
     pub delta: Vec<DeltaRow>,
-    /// ΔDLC rows of every other model of the study against the pair's variant (e.g. the
-    /// other reading of the paper's leaf semi-trailer), reported beside the pair's.
-    pub also: Vec<(Pair, Vec<DeltaRow>)>,
+    /// When the study has models besides its pair with the compared axles (e.g. the other
+    /// reading of the paper's leaf semi-trailer): the pair's baseline, then each of them,
+    /// compared with the pair's variant; reported side by side. Else empty.
+    pub also: Vec<Compared>,
     /// The slowest decaying mode of each model.
     pub decays: Vec<Decay>,
     /// Files written.
@@ -84,14 +85,20 @@ fn transient_warning(c: &StudyConfig, d: &Decay) -> String {
 /// The rows of `o`, the slowest mode of each model and the warnings about the settings.
 type Computed = (Vec<DlcRow>, Vec<DeltaRow>, Vec<Decay>, Vec<String>);
 
-/// The ΔDLC rows of every model of `o` with the compared axles, other than the pair's
-/// two, against the pair's variant model (registry `R`).
-fn also_compared<R: Registry>(o: &Outcome) -> Result<Vec<(Pair, Vec<DeltaRow>)>, StudyError> {
+/// [`Tables::also`] of `o` (registry `R`), the pair's rows being `delta`.
+fn also_compared<R: Registry>(
+    o: &Outcome,
+    delta: &[DeltaRow],
+) -> Result<Vec<Compared>, StudyError> {
     let c = &o.config;
     let Some(pair) = &c.pair else {
         return Ok(Vec::new());
     };
-    let mut out = Vec::new();
+    let mut out = vec![Compared {
+        pair: pair.clone(),
+        doc: model_doc::<R>(&pair.baseline)?,
+        rows: delta.to_vec(),
+    }];
     for m in &c.models {
         if *m == pair.baseline || *m == pair.variant {
             continue;
@@ -105,7 +112,14 @@ fn also_compared<R: Registry>(o: &Outcome) -> Result<Vec<(Pair, Vec<DeltaRow>)>,
             variant: pair.variant.clone(),
         };
         let rows = pair_rows(c, &other, &o.variants, &o.records);
-        out.push((other, rows));
+        out.push(Compared {
+            pair: other,
+            doc: model_doc::<R>(m)?,
+            rows,
+        });
+    }
+    if out.len() < 2 {
+        out.clear();
     }
     Ok(out)
 }
@@ -196,8 +210,8 @@ pub fn write_sensitivity<R: Registry>(
 /// and the journal; the models are those of registry `R`.
 pub fn write_tables<R: Registry>(dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
     let (dlc, delta, decays, warnings) = tables::<R>(o)?;
-    let also = also_compared::<R>(o)?;
-    let report = report_md(o, &dlc, (&delta, &also), &decays);
+    let also = also_compared::<R>(o, &delta)?;
+    let report = report_md(o, &dlc, &delta, &also, &decays);
     let files = write_files(dir, o, &dlc, &delta, [("report.md", report)])?;
     Ok(Tables {
         dlc,

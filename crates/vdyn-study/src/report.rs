@@ -5,7 +5,7 @@
 use std::fmt::Write as _;
 
 use crate::config::{Pair, StudyConfig, Tracks};
-use crate::delta::{DeltaRow, DlcRow};
+use crate::delta::{Compared, DeltaRow, DlcRow};
 use crate::engine::Outcome;
 use crate::modal::Decay;
 use crate::sensitivity::{Plan, SensitivityRow};
@@ -31,6 +31,11 @@ fn list<T: std::fmt::Display>(v: &[T]) -> String {
         .map(ToString::to_string)
         .collect::<Vec<_>>()
         .join(", ")
+}
+
+/// The mean ΔDLC of `rows` to one decimal, or – for none.
+fn mean_pct<'a>(rows: impl Iterator<Item = &'a DeltaRow>) -> String {
+    opt(mean(&rows.map(|x| x.delta_pct).collect::<Vec<_>>()), 1)
 }
 
 fn opt(v: Option<f64>, prec: usize) -> String {
@@ -158,14 +163,7 @@ fn delta_table(s: &mut String, c: &StudyConfig, axle: &str, rows: &[DeltaRow]) -
     let road_means: Vec<String> = c
         .roads
         .iter()
-        .map(|r| {
-            let v: Vec<f64> = rows
-                .iter()
-                .filter(|x| &x.road == r)
-                .map(|x| x.delta_pct)
-                .collect();
-            opt(mean(&v), 1)
-        })
+        .map(|r| mean_pct(rows.iter().copied().filter(|x| &x.road == r)))
         .collect();
     let _ = writeln!(s, "| **mean** | {} |", road_means.join(" | "));
     let all: Vec<f64> = rows.iter().map(|x| x.delta_pct).collect();
@@ -267,50 +265,26 @@ fn delta_section(s: &mut String, c: &StudyConfig, pair: &Pair, of: &str, delta: 
     let _ = writeln!(s, "| all | {} |\n", opt(mean(&all), 1));
 }
 
-/// What each of the paper's two readings of its leaf semi-trailer assumes, in one sentence.
-fn reading(model: &str) -> Option<&'static str> {
-    match model {
-        crate::config::LEAF_MODEL => Some(
-            "as printed: the semi-trailer's dampers act between the axle and the spring seat the equalizers move (Eq. A7 with A10), so they do not resist the axles' load sharing",
-        ),
-        crate::config::LEAF_FRAME_DAMPERS_MODEL => Some(
-            "frame to axle: the same dampers act between frame and axle, where shock absorbers are usually mounted",
-        ),
-        _ => None,
-    }
-}
-
-/// ΔDLC of the pair's baseline and of every other model (`also`) against the pair's
-/// variant, side by side: per-axle averages and, per compared axle, every cell (first
-/// variant).
-fn side_by_side(
-    s: &mut String,
-    c: &StudyConfig,
-    pair: &Pair,
-    delta: &[DeltaRow],
-    also: &[(Pair, Vec<DeltaRow>)],
-) {
-    let mut all: Vec<(&str, Vec<&DeltaRow>)> = vec![(
-        &pair.baseline,
-        delta.iter().filter(|r| r.variant == 0).collect(),
-    )];
-    for (p, rows) in also {
-        all.push((
-            &p.baseline,
-            rows.iter().filter(|r| r.variant == 0).collect(),
-        ));
-    }
+/// Every baseline of `compared` (the pair's first) against the pair's variant, side by
+/// side, each with its spec's `doc`: per-axle averages and, per compared axle, every cell
+/// (first variant).
+fn side_by_side(s: &mut String, c: &StudyConfig, compared: &[Compared]) {
+    let all: Vec<(&str, Vec<&DeltaRow>)> = compared
+        .iter()
+        .map(|x| {
+            let first = x.rows.iter().filter(|r| r.variant == 0).collect();
+            (x.pair.baseline.as_str(), first)
+        })
+        .collect();
     let names: Vec<String> = all.iter().map(|(m, _)| format!("`{m}`")).collect();
+    let variant = compared.first().map_or("", |x| x.pair.variant.as_str());
     let _ = writeln!(
         s,
-        "## ΔDLC against `{}`, side by side: {}\n",
-        pair.variant,
+        "## ΔDLC against `{variant}`, side by side: {}\n",
         names.join(" / ")
     );
-    for (m, _) in &all {
-        if let Some(why) = reading(m) {
-            let _ = writeln!(s, "- `{m}`, {why}.");
-        }
+    for x in compared.iter().filter(|x| !x.doc.is_empty()) {
+        let _ = writeln!(s, "- `{}`: {}", x.pair.baseline, x.doc);
     }
     let _ = writeln!(
         s,
@@ -321,14 +295,7 @@ fn side_by_side(
     for a in &c.compare_axles {
         let cells: Vec<String> = all
             .iter()
-            .map(|(_, rows)| {
-                let v: Vec<f64> = rows
-                    .iter()
-                    .filter(|r| &r.axle == a)
-                    .map(|r| r.delta_pct)
-                    .collect();
-                opt(mean(&v), 1)
-            })
+            .map(|(_, rows)| mean_pct(rows.iter().copied().filter(|r| &r.axle == a)))
             .collect();
         let _ = writeln!(s, "| {a} | {} |", cells.join(" | "));
     }
@@ -509,7 +476,8 @@ pub fn sensitivity_md(
 pub fn report_md(
     o: &Outcome,
     dlc: &[DlcRow],
-    (delta, also): (&[DeltaRow], &[(Pair, Vec<DeltaRow>)]),
+    delta: &[DeltaRow],
+    also: &[Compared],
     decays: &[Decay],
 ) -> String {
     let c = &o.config;
@@ -535,7 +503,7 @@ pub fn report_md(
             delta_section(&mut s, c, pair, &of, &rows);
         }
         if !also.is_empty() {
-            side_by_side(&mut s, c, pair, delta, also);
+            side_by_side(&mut s, c, also);
         }
     } else {
         let _ = writeln!(s, "No ΔDLC: the study compares no pair of models.\n");

@@ -100,11 +100,20 @@ pub struct Perturbed {
 }
 
 impl Perturbed {
+    /// The value at end `end` (0 low, 1 high).
+    fn end(&self, end: usize) -> f64 {
+        if end == 0 {
+            self.low
+        } else {
+            self.high
+        }
+    }
+
     /// The variant of end `end` (0 low, 1 high).
     fn variant(&self, end: usize) -> Vec<Override> {
         vec![Override {
             name: self.name.clone(),
-            value: if end == 0 { self.low } else { self.high },
+            value: self.end(end),
         }]
     }
 }
@@ -224,7 +233,6 @@ fn refusal(
     for end in 0..2 {
         let mut all = c.overrides.clone();
         all.extend(p.variant(end));
-        let value = all.last().map_or(0.0, |o| o.value);
         for (m, t) in having {
             let checked = t.check_params(&all).and_then(|()| {
                 if c.integrator == Integrator::Rk4 {
@@ -237,7 +245,7 @@ fn refusal(
                 return Some(format!(
                     "at its {} end {} {} `{m}` cannot run: {e}",
                     ["low", "high"][end],
-                    Num(value),
+                    Num(p.end(end)),
                     p.unit
                 ));
             }
@@ -351,17 +359,6 @@ pub fn sensitivity_rows(o: &Outcome, plan: &Plan) -> Vec<SensitivityRow> {
         return Vec::new();
     };
     let records = by_id(&o.records);
-    let v = &o.variants;
-    let axle_of = |model: &str, k: usize, road: &str, speed: f64, seed: u64, axle: &str| {
-        let key = crate::key::ScenarioKey {
-            model: model.to_string(),
-            road: road.to_string(),
-            speed_kmh: speed,
-            seed,
-            overrides: v.of_model(model, k).to_vec(),
-        };
-        records.get(&key.id()).and_then(|r| r.axle(axle))
-    };
     let mut rows = Vec::new();
     for (i, p) in plan.params.iter().enumerate() {
         for axle in &c.compare_axles {
@@ -369,44 +366,29 @@ pub fn sensitivity_rows(o: &Outcome, plan: &Plan) -> Vec<SensitivityRow> {
             let mut nominal = Vec::new();
             for road in &c.roads {
                 for &speed in &c.speeds_kmh {
-                    let mut seeds: [Vec<SeedChange>; 2] = Default::default();
-                    let mut nominal_seeds = Vec::new();
-                    for &seed in &c.seeds {
-                        let side = |k| {
-                            Some((
-                                axle_of(&pair.baseline, k, road, speed, seed, axle)?,
-                                axle_of(&pair.variant, k, road, speed, seed, axle)?,
-                            ))
+                    // The baseline's and the variant's result of variant k, one seed.
+                    let side = |k: usize, seed: u64| {
+                        let of = |model: &str| {
+                            let key = crate::key::ScenarioKey {
+                                model: model.to_string(),
+                                road: road.clone(),
+                                speed_kmh: speed,
+                                seed,
+                                overrides: o.variants.of_model(model, k).to_vec(),
+                            };
+                            records.get(&key.id()).and_then(|r| r.axle(axle))
                         };
-                        let (Some(n), Some(lo), Some(hi)) =
-                            (side(0), side(1 + 2 * i), side(2 + 2 * i))
-                        else {
-                            continue;
-                        };
-                        let (Some(l), Some(h)) = (seed_change(n, lo), seed_change(n, hi)) else {
-                            continue;
-                        };
-                        nominal_seeds.push(delta_dlc_pct(n.0.dlc, n.1.dlc));
-                        seeds[0].push(l);
-                        seeds[1].push(h);
-                    }
-                    let mut est = [[None; 3]; 2];
-                    for (end, per) in seeds.iter().enumerate() {
-                        for (q, slot) in est[end].iter_mut().enumerate() {
-                            *slot = cell_estimate(&per.iter().map(|s| &s[q]).collect::<Vec<_>>());
-                        }
-                    }
-                    if est.iter().flatten().any(Option::is_none) {
+                        Some((of(&pair.baseline)?, of(&pair.variant)?))
+                    };
+                    let Some((est, n)) = cell_changes(&c.seeds, i, &side) else {
                         continue;
-                    }
+                    };
                     for (end, qs) in est.iter().enumerate() {
                         for (q, e) in qs.iter().enumerate() {
-                            if let Some(e) = e {
-                                cells[end][q].push(*e);
-                            }
+                            cells[end][q].push(*e);
                         }
                     }
-                    nominal.push(nominal_seeds.iter().sum::<f64>() / nominal_seeds.len() as f64);
+                    nominal.push(n);
                 }
             }
             if nominal.is_empty() {
@@ -428,6 +410,48 @@ pub fn sensitivity_rows(o: &Outcome, plan: &Plan) -> Vec<SensitivityRow> {
     }
     rank(&mut rows);
     rows
+}
+
+/// The baseline's and the variant model's result on one axle.
+type Sides<'a> = (&'a AxleResult, &'a AxleResult);
+
+/// One cell's changes for parameter `i` (variants `1 + 2i`, `2 + 2i`): per end, the
+/// estimates of the ΔDLC and both DLC changes over the `seeds` that finished at the
+/// nominal and both ends (`side(variant, seed)`), and the nominal ΔDLC, mean over those
+/// seeds; `None` when no seed finished or an estimate cannot be formed.
+fn cell_changes<'a>(
+    seeds: &[u64],
+    i: usize,
+    side: &dyn Fn(usize, u64) -> Option<Sides<'a>>,
+) -> Option<([[Estimate; 3]; 2], f64)> {
+    let mut changes: [Vec<SeedChange>; 2] = Default::default();
+    let mut nominal = Vec::new();
+    for &seed in seeds {
+        let (Some(n), Some(lo), Some(hi)) =
+            (side(0, seed), side(1 + 2 * i, seed), side(2 + 2 * i, seed))
+        else {
+            continue;
+        };
+        let (Some(l), Some(h)) = (seed_change(n, lo), seed_change(n, hi)) else {
+            continue;
+        };
+        nominal.push(delta_dlc_pct(n.0.dlc, n.1.dlc));
+        changes[0].push(l);
+        changes[1].push(h);
+    }
+    let estimate = |end: usize, q: usize| {
+        cell_estimate(&changes[end].iter().map(|s| &s[q]).collect::<Vec<_>>())
+    };
+    let mut out = [[Estimate {
+        value: 0.0,
+        stderr: 0.0,
+    }; 3]; 2];
+    for (end, qs) in out.iter_mut().enumerate() {
+        for (q, e) in qs.iter_mut().enumerate() {
+            *e = estimate(end, q)?;
+        }
+    }
+    Some((out, nominal.iter().sum::<f64>() / nominal.len() as f64))
 }
 
 /// Order rows by their parameter's largest effect over the axles (descending; ties by

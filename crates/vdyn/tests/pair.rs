@@ -66,3 +66,51 @@ fn a_study_without_the_paper_s_pair_has_no_delta_and_says_so() {
         "{report}"
     );
 }
+
+#[test]
+fn every_other_model_is_compared_side_by_side_with_its_spec_doc() {
+    let out = scratch("side-by-side").join("s");
+    let o = vdyn(&[
+        "study",
+        "--models",
+        "tractor_semitrailer_leaf,tractor_semitrailer_leaf_frame_dampers,tractor_semitrailer_air,quarter_car",
+        "--roads",
+        "C",
+        "--speeds",
+        "60",
+        "--length",
+        "200",
+        "--transient",
+        "5",
+        "--no-plots",
+        "--no-progress",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let report = std::fs::read_to_string(out.join("report.md")).unwrap();
+    assert!(
+        report.contains(
+            "## ΔDLC against `tractor_semitrailer_air`, side by side: `tractor_semitrailer_leaf` / `tractor_semitrailer_leaf_frame_dampers`"
+        ),
+        "{report}"
+    );
+    // Each reading in its spec's words; the quarter car has no axle 4 and is left out.
+    assert!(report.contains("- `tractor_semitrailer_leaf`: Six-axle tractor semi-trailer"));
+    assert!(report.contains(
+        "- `tractor_semitrailer_leaf_frame_dampers`: Variant of tractor_semitrailer_leaf with the semi-trailer's dampers between frame and axle"
+    ));
+    assert!(!report.contains("`quarter_car` /"), "{report}");
+    let row = report
+        .lines()
+        .skip_while(|l| !l.starts_with("| axle | `tractor_semitrailer_leaf` |"))
+        .nth(2)
+        .unwrap_or_default()
+        .to_string();
+    let cells: Vec<&str> = row.split('|').map(str::trim).collect();
+    assert_eq!(cells[1], "4", "{row}");
+    assert!(
+        cells[2].parse::<f64>().is_ok() && cells[3].parse::<f64>().is_ok(),
+        "{row}"
+    );
+}

@@ -65,6 +65,7 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         quote!(::vdyn_model::Wheel { name: #name, axle: #axle, road: #road, force_output: #out },)
     });
     let model_name = &lay.name;
+    let model_doc = &lay.doc;
     let (n_lit, ns_lit, nr_lit, ni_lit, no_lit) = (
         index(lay.n_coord()),
         index(lay.n_state()),
@@ -97,6 +98,8 @@ pub fn items(d: &KernelDesc) -> TokenStream {
 
         /// Model name.
         pub const NAME: &str = #model_name;
+        /// What the model is and assumes (the spec's `model.doc`).
+        pub const DOC: &str = #model_doc;
         /// Number of generalized coordinates.
         pub const N_COORD: usize = #n_lit;
         /// Number of static unknowns: the coordinates, then the parameters the statics

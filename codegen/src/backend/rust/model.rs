@@ -12,6 +12,7 @@ pub fn items() -> TokenStream {
 
         impl ::vdyn_model::Model for Kernel {
             const NAME: &'static str = NAME;
+            const DOC: &'static str = DOC;
             const N_COORD: usize = N_COORD;
             const N_STATE: usize = N_STATE;
             const N_ROAD: usize = N_ROAD;

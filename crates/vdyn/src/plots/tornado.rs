@@ -21,8 +21,8 @@ const LOW: RGBColor = RGBColor(31, 119, 180);
 /// Colour of the high-end bars.
 const HIGH: RGBColor = RGBColor(214, 39, 40);
 
-/// One parameter's bars on one axle: (change, standard error) at the low and high end.
-type Bars = [(f64, f64); 2];
+/// One parameter's bars on one axle: the change at the low and at the high end.
+type Bars = [f64; 2];
 
 /// The figure's data.
 pub struct Tornado {
@@ -55,12 +55,9 @@ impl Tornado {
                     .iter()
                     .map(|n| {
                         let r = rows.iter().find(|r| r.param.name == *n && &r.axle == a)?;
-                        let b = r
-                            .ends
-                            .each_ref()
-                            .map(|e| (e.delta_pct.value, e.delta_pct.stderr));
-                        for (v, se) in b {
-                            span = span.max(v.abs() + se);
+                        let b = r.ends.each_ref().map(|e| e.delta_pct.value);
+                        for v in b {
+                            span = span.max(v.abs());
                         }
                         Some(b)
                     })
@@ -156,7 +153,7 @@ impl Figure for Tornado {
                     (SegmentValue::Exact(y), SegmentValue::CenterOf(y), LOW),
                     (SegmentValue::CenterOf(y), SegmentValue::Exact(y + 1), HIGH),
                 ];
-                for ((v, _), (y0, y1, colour)) in b.iter().zip(halves) {
+                for (v, (y0, y1, colour)) in b.iter().zip(halves) {
                     chart.draw_series(std::iter::once(Rectangle::new(
                         [(0.0, y0), (*v, y1)],
                         colour.mix(0.85).filled(),
