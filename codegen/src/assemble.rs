@@ -857,6 +857,18 @@ impl<'s> Cx<'s> {
                 vdyn_spec::ParamValue::Derived(_) => 1.0,
             };
             match self.lower(&e.node) {
+                // The statics hold at rest: a condition that moves with time has no static
+                // solution (and the static residual has no time to read).
+                Ok(c) if self.g.deps(c).on_time() => errors.push(
+                    Diagnostic::error(
+                        e.span,
+                        format!(
+                            "the `solve` condition of parameter `{}` depends on time `t` (directly or through a point it uses), but the statics hold at rest",
+                            p.name
+                        ),
+                    )
+                    .with_help("write the condition with parameters, points and coordinates that do not move with time"),
+                ),
                 Ok(c) => levels.push(Level {
                     param: i,
                     condition: self.g.substitute(c, &flat_road),

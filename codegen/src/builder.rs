@@ -16,7 +16,7 @@
 //! // ... then `crate::quarter_car::Kernel`, `crate::MODEL_NAMES`, `crate::Models`.
 //! ```
 //! The index ([`Builder::index_file`], default `models.rs`) holds one `pub mod <model>` per
-//! spec, `MODEL_NAMES`, a unit struct ([`Builder::registry`], default `Models`) implementing
+//! spec, `MODEL_NAMES`, `MODELS` (every model's kernel ABI table), a unit struct ([`Builder::registry`], default `Models`) implementing
 //! `vdyn_model::Registry`, and, when asked for, a `#[macro_export]` dispatch macro (the
 //! index must then be included at the crate root). Each spec and every file it includes is
 //! reported with `cargo:rerun-if-changed`, each warning of a spec with `cargo:warning=`.
@@ -244,9 +244,17 @@ impl Builder {
             "Every model compiled by this crate's build script ({}), as a [`::vdyn_model::Registry`]: pass it to code generic over `R: Registry` to choose a model by name at run time.",
             names.join(", ")
         );
+        let abis = names.iter().map(|n| {
+            let m = crate::backend::rust::ident(n);
+            quote!(&#m::ABI)
+        });
         let mut items = quote! {
             /// Names of every compiled-in model, in the order the specs were compiled.
             pub const MODEL_NAMES: [&str; #count] = [#(#names),*];
+
+            /// Every compiled-in model as data (the kernel ABI), in the order of
+            /// [`MODEL_NAMES`]: what code that runs models by value takes.
+            pub static MODELS: [&::vdyn_model::ModelAbi; #count] = [#(#abis),*];
 
             #[doc = #registry_doc]
             #[derive(Clone, Copy, Debug, Default)]

@@ -81,6 +81,11 @@ impl Deps {
         self.0 == 0
     }
 
+    /// True when the node depends on time `t`.
+    pub fn on_time(self) -> bool {
+        self.0 & Self::TIME != 0
+    }
+
     fn of_leaf(l: Leaf) -> Deps {
         Deps(match l {
             Leaf::Param(_) => 0,

@@ -210,11 +210,6 @@ impl Report {
     pub fn is_empty(&self) -> bool {
         self.diagnostics.is_empty()
     }
-
-    /// The first diagnostic's message, if any.
-    pub fn first_message(&self) -> Option<&str> {
-        self.diagnostics.first().map(|d| d.message.as_str())
-    }
 }
 
 impl fmt::Display for Report {

@@ -6,6 +6,9 @@
  *   P <index> <value>   params_set: prints the return code and the equilibrium
  *   M <code>            prints the error message of a code
  *   S <t> <x...> <u...> prints dx, y (separate calls), dx, y (fused), energy, mass matrix
+ *   G                   prints the return codes of calls with a null pointer and with a
+ *                       NaN road input (derivatives, outputs, fused, equilibrium, mass
+ *                       matrix), then 1 if energy gave NaN for both, else 0
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -71,6 +74,19 @@ int main(void)
             F(mass_matrix)(x, &p, mass);
             for (i = 0; i < K(N_COORD); i++)
                 for (j = 0; j < K(N_COORD); j++) put(mass[i][j]);
+        } else if (line[0] == 'G') {
+            double x[K(N_STATE)], u[K(N_INPUT) + 1], dx[K(N_STATE)], y[K(N_OUTPUT) + 1];
+            for (k = 0; k < K(N_STATE); k++) x[k] = p.equilibrium[k];
+            for (k = 0; k < K(N_INPUT); k++) u[k] = 0.0;
+            printf("%d %d %d %d %d", F(derivatives)(0.0, NULL, u, &p, dx),
+                   F(outputs)(0.0, x, u, NULL, y), F(derivatives_outputs)(0.0, x, u, &p, dx, NULL),
+                   F(equilibrium)(NULL, x), F(mass_matrix)(x, &p, NULL));
+            u[0] = strtod("nan", NULL);
+            printf(" %d %d %d", F(derivatives)(0.0, x, u, &p, dx), F(outputs)(0.0, x, u, &p, y),
+                   F(derivatives_outputs)(0.0, x, u, &p, dx, y));
+            printf(" %d", F(energy)(x, u, &p) != F(energy)(x, u, &p) &&
+                              F(energy)(NULL, u, &p) != F(energy)(NULL, u, &p));
+            printf(" %d", F(equilibrium)(&p, x));
         } else {
             continue;
         }

@@ -3,6 +3,14 @@
     fmu_check.py validate FMU...
         fmpy's validate_fmu on each FMU; prints every problem, exits 1 if there is one.
 
+    fmu_check.py dostep FMU H
+        one Co-Simulation fmi2DoStep of H seconds from the initialized state; prints
+        `ok SECONDS` or `refused SECONDS` (the status was fmi2Error) with the call's wall time.
+
+    fmu_check.py setnan FMU
+        sets the first input of an initialized Co-Simulation instance to NaN; prints
+        `refused NAME` (the status was fmi2Error) or `accepted NAME`.
+
     fmu_check.py simulate FMU ModelExchange|CoSimulation INPUT.csv OUT.csv STOP INTERVAL NAME...
         fmpy.simulate_fmu from 0 to STOP, recording every INTERVAL seconds, with the inputs of
         INPUT.csv (a header `time,<input>...`, linearly interpolated by FMPy); writes
@@ -20,6 +28,7 @@ continuous-time model should do them:
 """
 
 import sys
+import time
 
 import fmpy.simulation
 import fmpy.sundials
@@ -87,9 +96,61 @@ def simulate(path, kind, inputs, out, stop, interval, names):
     return 0
 
 
+def _initialized_slave(path, name):
+    from fmpy import extract, read_model_description
+    from fmpy.fmi2 import FMU2Slave
+
+    md = read_model_description(path)
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=extract(path),
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName=name,
+    )
+    fmu.instantiate()
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    return md, fmu
+
+
+def setnan(path):
+    from fmpy.fmi1 import FMICallException
+
+    md, fmu = _initialized_slave(path, "setnan")
+    first = next(v for v in md.modelVariables if v.causality == "input")
+    try:
+        fmu.setReal([first.valueReference], [float("nan")])
+        verdict = "accepted"
+    except FMICallException:
+        verdict = "refused"
+    print(f"{verdict} {first.name}")
+    fmu.freeInstance()
+    return 0
+
+
+def dostep(path, h):
+    from fmpy.fmi1 import FMICallException
+
+    _, fmu = _initialized_slave(path, "dostep")
+    start = time.perf_counter()
+    try:
+        fmu.doStep(currentCommunicationPoint=0.0, communicationStepSize=float(h))
+        verdict = "ok"
+    except FMICallException:
+        verdict = "refused"
+    print(f"{verdict} {time.perf_counter() - start}")
+    fmu.freeInstance()
+    return 0
+
+
 def main(argv):
     if len(argv) >= 2 and argv[0] == "validate":
         return validate(argv[1:])
+    if len(argv) == 2 and argv[0] == "setnan":
+        return setnan(argv[1])
+    if len(argv) == 3 and argv[0] == "dostep":
+        return dostep(argv[1], argv[2])
     if len(argv) >= 8 and argv[0] == "simulate":
         return simulate(argv[1], argv[2], argv[3], argv[4], argv[5], argv[6], argv[7:])
     print(__doc__, file=sys.stderr)

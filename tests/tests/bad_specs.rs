@@ -262,3 +262,12 @@ fn a_file_that_is_not_utf8_is_located() {
         "it is not UTF-8 text (invalid byte at line 1, column 83)",
     );
 }
+
+#[test]
+fn a_solve_condition_that_moves_with_time() {
+    assert_error(
+        "solve_on_time.toml",
+        "11:",
+        "the `solve` condition of parameter `ks` depends on time `t`",
+    );
+}

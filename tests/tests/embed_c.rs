@@ -205,6 +205,13 @@ fn check_model<M: Model>(spec: &Path, dir: &Path) -> usize {
     assert_eq!(h.ask("M 1"), ParamError::Unknown.to_string());
     let (code, _) = parse(&h.ask(&format!("P 99999 {}", hex(1.0))));
     assert_eq!(code, 1, "unknown index");
+    // Null pointers and a NaN road input: error codes (E_BAD_ARGUMENT = 7,
+    // E_INPUT_NOT_FINITE = 8), never a dereference or a wheel read as lifted off.
+    assert_eq!(h.ask("G"), "7 7 7 7 7 8 8 8 1 0", "{}", M::NAME);
+    assert_eq!(
+        h.ask("M 8"),
+        "a road input is not finite (a broken signal, not a wheel in the air)"
+    );
     changed
 }
 

@@ -8,6 +8,7 @@
 //! dependency classes, once for every function; backends only print.
 
 pub mod dump;
+pub mod identity;
 pub mod layout;
 pub mod names;
 pub mod schedule;

@@ -3,7 +3,9 @@
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use vdyn_kernels::with_model;
+use vdyn_lanes::timing::lane_call;
 use vdyn_lanes::Isa;
+use vdyn_model::abi::value_words;
 use vdyn_model::{LaneModel, Model, Vector};
 
 fn scalar<M: Model>(c: &mut Criterion) {
@@ -21,8 +23,9 @@ fn lanes<M: LaneModel>(c: &mut Criterion) {
     for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
         g.bench_function(BenchmarkId::from_parameter(isa.name()), |b| {
             let p = M::default_params();
+            let (values, x0) = (value_words::<M>(&p), M::equilibrium(&p));
             b.iter_custom(|iters| {
-                let per_lane = vdyn_lanes::timing::lane_call::<M>(isa, &p, iters);
+                let per_lane = lane_call(M::abi(), isa, values, x0.as_ref(), iters);
                 std::time::Duration::from_secs_f64(per_lane * iters as f64)
             })
         });

@@ -7,25 +7,30 @@
 //! size, and a lane's arithmetic never mixes with another's, so a run's result does not
 //! depend on which runs share its vector, on the lane width or on the instruction set.
 //!
+//! The model is a value: its kernel ABI table ([`ModelAbi`]), whose lane entry points for
+//! the chosen instruction set the runner calls through function pointers. So the runner is
+//! compiled once per lane type, not once per model, and any model that fills the table (a
+//! generated module, or a spec compiled at run time) runs in it.
+//!
 //! One step of a lane from `t = k·dt`: a fused derivatives-and-outputs call at `(t, x)` (its
 //! outputs are those of the state reached by step `k`, shown to [`Job::observe`]), then the
-//! three further RK4 stages from one call site (the kernel is inlined twice per lane type,
-//! which keeps compile time and instruction cache small). After the step every component is
-//! checked in lanes against the job's limits; a lane past them, or not finite, ends with
-//! [`End::Left`].
+//! three further RK4 stages. After the step every component is checked in lanes against
+//! the job's limits; a lane past them, or not finite, ends with [`End::Left`].
 
 use core::ops::ControlFlow;
 
-use vdyn_model::{Array, LaneModel, Model, Real, Vector};
+use vdyn_model::abi::{LaneFns, SizeMismatch};
+use vdyn_model::isa::{run, Isa, LaneTask};
+use vdyn_model::{ModelAbi, Real};
 
-use crate::dispatch::{run, Isa, LaneTask};
-
-/// One run in a lane.
-pub trait Job<M: LaneModel> {
-    /// Its parameters.
-    fn values(&self) -> &M::Values<f64>;
+/// One run in a lane. Every buffer it hands over or is shown has the model's size: values
+/// `n_values`, states `n_state`, inputs `n_input`, outputs `n_output` (a job whose buffers do
+/// not is ended with [`End::Mismatch`] before it starts).
+pub trait Job {
+    /// Its kernel values (parameters, ride deflections, cache: `vdyn_model::abi`).
+    fn values(&self) -> &[f64];
     /// The state at step 0.
-    fn start(&self) -> M::State;
+    fn start(&self) -> &[f64];
     /// Step size, s.
     fn dt(&self) -> f64;
     /// Steps to take.
@@ -33,22 +38,15 @@ pub trait Job<M: LaneModel> {
     /// The first step whose state [`Job::observe`] is shown.
     fn observe_from(&self) -> u64;
     /// Per component, the value the limits are measured from.
-    fn reference(&self) -> &M::State;
+    fn reference(&self) -> &[f64];
     /// Per component, how far it may move from [`Job::reference`] (∞: anywhere finite).
-    fn limits(&self) -> &M::State;
+    fn limits(&self) -> &[f64];
     /// Write the input at time `t` into `u`. Called at each stage time once, in increasing
     /// order.
-    fn input(&mut self, t: f64, u: &mut M::Input);
+    fn input(&mut self, t: f64, u: &mut [f64]);
     /// The state reached by step `k` (time `t`), with its input and outputs, for every
     /// `k ≥ observe_from()`; `Break` ends the run.
-    fn observe(
-        &mut self,
-        k: u64,
-        t: f64,
-        x: &M::State,
-        u: &M::Input,
-        y: &M::Output,
-    ) -> ControlFlow<()>;
+    fn observe(&mut self, k: u64, t: f64, x: &[f64], u: &[f64], y: &[f64]) -> ControlFlow<()>;
     /// Whether [`Job::observe`] reads the state (when no lane's job does, the runner does not
     /// copy states out of the lanes at every observed step; `observe` then sees the state of
     /// the last copy).
@@ -57,7 +55,7 @@ pub trait Job<M: LaneModel> {
     }
     /// The state after step `k`, which is past the limits: the run ends with [`End::Left`]
     /// next.
-    fn left(&mut self, _k: u64, _x: &M::State) {}
+    fn left(&mut self, _k: u64, _x: &[f64]) {}
 }
 
 /// How a run ended.
@@ -81,40 +79,53 @@ pub enum End {
         /// The component with that ratio (the first non-finite one for NaN).
         component: usize,
     },
+    /// A buffer of the job does not have the model's size: it was not run.
+    Mismatch(SizeMismatch),
 }
 
-/// Run every job of `jobs` in the lanes of `isa` (or the widest available), handing each to
-/// `finish` with how it ended, in the order they end. `abort` is asked every
-/// [`ABORT_POLL`] steps: once it says yes, every running job ends with [`End::Aborted`] and
-/// no further job is taken.
-pub fn run_jobs<M, J>(
+/// Run every job of `jobs` on `model` in the lanes of `isa` (or of the widest available, or
+/// one portable lane when the model has no entry points for it), handing each to `finish`
+/// with how it ended, in the order they end. `abort` is asked every [`ABORT_POLL`] steps:
+/// once it says yes, every running job ends with [`End::Aborted`] and no further job is
+/// taken.
+pub fn run_jobs<J: Job>(
+    model: &ModelAbi,
     isa: Isa,
     jobs: impl Iterator<Item = J>,
     finish: impl FnMut(J, End),
     abort: &dyn Fn() -> bool,
-) where
-    M: LaneModel,
-    J: Job<M>,
-{
+) {
+    let (isa, fns) = lane_fns(model, isa);
     run(
         isa,
         Runner {
+            model,
+            fns,
             jobs,
             finish,
             abort,
-            model: core::marker::PhantomData::<fn() -> M>,
         },
     );
+}
+
+/// The instruction set to run `model` on when `isa` is asked for, and its entry points.
+pub fn lane_fns(model: &ModelAbi, isa: Isa) -> (Isa, LaneFns) {
+    let isa = if isa.available() { isa } else { Isa::best() };
+    match model.lanes(isa) {
+        Some(f) => (isa, *f),
+        None => (Isa::Single, model.single),
+    }
 }
 
 /// Steps between two questions to `abort`.
 pub const ABORT_POLL: u64 = 1024;
 
-struct Runner<'a, M, I, F> {
+struct Runner<'a, I, F> {
+    model: &'a ModelAbi,
+    fns: LaneFns,
     jobs: I,
     finish: F,
     abort: &'a dyn Fn() -> bool,
-    model: core::marker::PhantomData<fn() -> M>,
 }
 
 /// A lane's job and its progress.
@@ -135,18 +146,68 @@ impl<J> Lane<J> {
     }
 }
 
-/// Scalar staging of the lanes' data.
-struct Staging<M: Model> {
-    u: Vec<M::Input>,
-    x: Vec<M::State>,
-    y: Vec<M::Output>,
+/// Scalar staging of the lanes' data: per lane a state, an input and an output.
+struct Staging {
+    u: Vec<Vec<f64>>,
+    x: Vec<Vec<f64>>,
+    y: Vec<Vec<f64>>,
     column: Vec<f64>,
 }
 
-impl<M, J, I, F> LaneTask for Runner<'_, M, I, F>
+/// The first buffer of `job` that does not have `model`'s size.
+fn mismatch(model: &ModelAbi, job: &impl Job) -> Option<SizeMismatch> {
+    let n = model.n_state;
+    let check = SizeMismatch::check;
+    check("values", job.values().len(), model.n_values)
+        .and_then(|()| check("start", job.start().len(), n))
+        .and_then(|()| check("reference", job.reference().len(), n))
+        .and_then(|()| check("limits", job.limits().len(), n))
+        .err()
+}
+
+/// The lane buffers of one kernel call.
+struct Call<'b, R> {
+    t: R,
+    x: &'b [R],
+    u: &'b [R],
+    v: &'b [R],
+}
+
+impl<I, F, J> Runner<'_, I, F>
 where
-    M: LaneModel,
-    J: Job<M>,
+    J: Job,
+    I: Iterator<Item = J>,
+    F: FnMut(J, End),
+{
+    /// `dx = f(t, x, u)` in every lane, and the outputs into `y` when given.
+    #[inline(always)]
+    fn kernel<R: Real>(&self, c: Call<'_, R>, dx: &mut [R], y: Option<&mut [R]>) {
+        let f = if y.is_some() {
+            self.fns.derivatives_outputs
+        } else {
+            self.fns.derivatives
+        };
+        let y = y.map_or(core::ptr::null_mut(), |y| y.as_mut_ptr().cast::<f64>());
+        // SAFETY: `R` is the lane type of `self.fns` (checked in `run`: one lane type per
+        // width, and the dispatch chose the table's instruction set, which the CPU has);
+        // every buffer is a `Vec<R>` of the model's size (allocated in `run`), so sized and
+        // aligned for `R`; `dx` and `y` are exclusive.
+        unsafe {
+            f(
+                (&c.t as *const R).cast::<f64>(),
+                c.x.as_ptr().cast::<f64>(),
+                c.u.as_ptr().cast::<f64>(),
+                c.v.as_ptr().cast::<f64>(),
+                dx.as_mut_ptr().cast::<f64>(),
+                y,
+            );
+        }
+    }
+}
+
+impl<I, F, J> LaneTask for Runner<'_, I, F>
+where
+    J: Job,
     I: Iterator<Item = J>,
     F: FnMut(J, End),
 {
@@ -155,25 +216,28 @@ where
     #[inline(always)]
     fn run<R: Real>(mut self) {
         let n = R::LANES;
+        if n != self.fns.lanes {
+            return;
+        }
+        let m = self.model;
+        let (ns, ni, no, nv) = (m.n_state, m.n_input(), m.n_output, m.n_values);
         let mut lanes: Vec<Option<Lane<J>>> = (0..n).map(|_| None).collect();
-        let mut st = Staging::<M> {
-            u: vec![M::Input::zeros(); n],
-            x: vec![M::State::zeros(); n],
-            y: vec![M::Output::zeros(); n],
+        let mut st = Staging {
+            u: vec![vec![0.0; ni]; n],
+            x: vec![vec![0.0; ns]; n],
+            y: vec![vec![0.0; no]; n],
             column: vec![0.0; n],
         };
         let zero = R::from(0.0);
-        let mut x = M::StateOf::<R>::splat(zero);
-        let (mut u, mut u_mid, mut u_end) = (
-            M::InputOf::<R>::splat(zero),
-            M::InputOf::<R>::splat(zero),
-            M::InputOf::<R>::splat(zero),
-        );
-        let (mut k1, mut y) = (x, M::OutputOf::<R>::splat(zero));
+        let mut x = vec![zero; ns];
+        let (mut u, mut u_mid, mut u_end) = (vec![zero; ni], vec![zero; ni], vec![zero; ni]);
+        let (mut k1, mut y) = (vec![zero; ns], vec![zero; no]);
+        let (mut next, mut k, mut stage_x) = (vec![zero; ns], vec![zero; ns], vec![zero; ns]);
         // Reciprocal limits: the check multiplies (an infinite limit gives 0, and a
         // non-finite component still gives NaN).
-        let (mut reference, mut inv_limit) = (x, x);
-        let mut values: Option<M::Values<R>> = None;
+        let (mut reference, mut inv_limit) = (vec![zero; ns], vec![zero; ns]);
+        let mut values = vec![zero; nv];
+        let mut have_values = false;
         let mut ratios = vec![0.0; n];
         // A lane ended since the data was gathered.
         let mut dirty = true;
@@ -182,21 +246,26 @@ where
             // Idle lanes take new jobs; then every lane's data is gathered again.
             let mut fresh = vec![false; 0];
             for (i, slot) in lanes.iter_mut().enumerate() {
-                if slot.is_none() {
-                    if let Some(mut job) = self.jobs.next() {
-                        st.x[i] = job.start();
-                        job.input(0.0, &mut st.u[i]);
-                        *slot = Some(Lane {
-                            k: 0,
-                            steps: job.steps(),
-                            dt: job.dt(),
-                            observe_from: job.observe_from(),
-                            observed: false,
-                            job,
-                        });
-                        fresh.resize(n, false);
-                        fresh[i] = true;
+                while slot.is_none() {
+                    let Some(mut job) = self.jobs.next() else {
+                        break;
+                    };
+                    if let Some(e) = mismatch(m, &job) {
+                        (self.finish)(job, End::Mismatch(e));
+                        continue;
                     }
+                    st.x[i].copy_from_slice(job.start());
+                    job.input(0.0, &mut st.u[i]);
+                    *slot = Some(Lane {
+                        k: 0,
+                        steps: job.steps(),
+                        dt: job.dt(),
+                        observe_from: job.observe_from(),
+                        observed: false,
+                        job,
+                    });
+                    fresh.resize(n, false);
+                    fresh[i] = true;
                 }
             }
             let Some(first) = lanes.iter().position(Option::is_some) else {
@@ -213,35 +282,43 @@ where
                     .iter()
                     .filter_map(|&s| lanes[s].as_ref().map(|l| &l.job))
                     .collect();
-                let vs: Vec<&M::Values<f64>> = jobs.iter().map(|j| j.values()).collect();
-                values = Some(M::gather::<R>(&vs));
-                for c in 0..M::N_STATE {
-                    reference.as_mut()[c] = R::from_fn(|i| jobs[i].reference().as_ref()[c]);
-                    inv_limit.as_mut()[c] = R::from_fn(|i| 1.0 / jobs[i].limits().as_ref()[c]);
+                for (c, v) in values.iter_mut().enumerate() {
+                    *v = R::from_fn(|i| jobs[i].values()[c]);
+                }
+                have_values = true;
+                for c in 0..ns {
+                    reference[c] = R::from_fn(|i| jobs[i].reference()[c]);
+                    inv_limit[c] = R::from_fn(|i| 1.0 / jobs[i].limits()[c]);
                     // Running lanes keep their state, new lanes take their start state.
-                    x.as_ref()[c].store(&mut st.column);
+                    x[c].store(&mut st.column);
                     for (i, &f) in fresh.iter().enumerate() {
                         if f {
-                            st.column[i] = st.x[i].as_ref()[c];
+                            st.column[i] = st.x[i][c];
                         }
                     }
                     let col = &st.column;
-                    x.as_mut()[c] = R::from_fn(|i| col[src[i]]);
+                    x[c] = R::from_fn(|i| col[src[i]]);
                 }
                 for (i, &s) in src.iter().enumerate() {
-                    if s != i {
-                        st.u[i] = st.u[s];
+                    for c in 0..ni {
+                        st.u[i][c] = st.u[s][c];
                     }
                 }
             }
-            let Some(v) = values.as_ref() else {
+            if !have_values {
                 return;
-            };
+            }
             let t = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, Lane::t));
             let h = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.dt));
             let half = R::from(0.5) * h;
-            transpose_in::<M, R>(&st.u, &mut u);
-            M::derivatives_outputs_in(t, &x, &u, v, &mut k1, &mut y);
+            transpose_in(&st.u, &mut u);
+            let call = Call {
+                t,
+                x: &x,
+                u: &u,
+                v: &values,
+            };
+            self.kernel(call, &mut k1, Some(&mut y));
 
             // Show each lane the state its last step reached; end the lanes that are done.
             let mut ended = false;
@@ -251,9 +328,9 @@ where
                 .any(|l| !l.observed && (l.k >= l.observe_from || l.k >= l.steps))
             {
                 if lanes.iter().flatten().any(|l| l.job.observes_state()) {
-                    scatter::<R>(x.as_ref(), &mut st.x, &mut st.column);
+                    scatter(&x, &mut st.x, &mut st.column);
                 }
-                scatter::<R>(y.as_ref(), &mut st.y, &mut st.column);
+                scatter(&y, &mut st.y, &mut st.column);
                 for (i, slot) in lanes.iter_mut().enumerate() {
                     let Some(l) = slot else { continue };
                     if l.observed {
@@ -303,26 +380,31 @@ where
                     l.job.input(l.t() + 0.5 * l.dt, &mut st.u[i]);
                 }
             }
-            transpose_in::<M, R>(&st.u, &mut u_mid);
+            transpose_in(&st.u, &mut u_mid);
             for (i, slot) in lanes.iter_mut().enumerate() {
                 if let Some(l) = slot {
                     l.job.input((l.k + 1) as f64 * l.dt, &mut st.u[i]);
                 }
             }
-            transpose_in::<M, R>(&st.u, &mut u_end);
-            // RK4 from k1: one call site for the three further stages, so the kernel is
-            // inlined (and compiled for the instruction set) twice, not four times.
+            transpose_in(&st.u, &mut u_end);
+            // RK4 from k1: the three further stages.
             let h6 = h / R::from(6.0);
-            let mut next = x;
+            next.copy_from_slice(&x);
             axpy(&mut next, h6, &k1);
-            let mut k = k1;
+            k.copy_from_slice(&k1);
             for (c, us, w) in [(half, &u_mid, 2.0), (half, &u_mid, 2.0), (h, &u_end, 1.0)] {
-                let mut stage_x = x;
+                stage_x.copy_from_slice(&x);
                 axpy(&mut stage_x, c, &k);
-                M::derivatives_in(t + c, &stage_x, us, v, &mut k);
+                let call = Call {
+                    t: t + c,
+                    x: &stage_x,
+                    u: us,
+                    v: &values,
+                };
+                self.kernel(call, &mut k, None);
                 axpy(&mut next, h6 * R::from(w), &k);
             }
-            x = next;
+            x.copy_from_slice(&next);
             for l in lanes.iter_mut().flatten() {
                 l.k += 1;
                 l.observed = false;
@@ -330,20 +412,20 @@ where
 
             // Limits, in lanes: the largest |x - reference| / limit (NaN wins).
             let mut worst = zero;
-            for c in 0..M::N_STATE {
-                let d = (x.as_ref()[c] - reference.as_ref()[c]).abs() * inv_limit.as_ref()[c];
+            for c in 0..ns {
+                let d = (x[c] - reference[c]).abs() * inv_limit[c];
                 worst = R::select_gt(worst, d, worst, d);
             }
             worst.store(&mut ratios);
             // Past the limit, or NaN.
             let past = |i: usize| ratios[i] > 1.0 || ratios[i].is_nan();
             if (0..n).any(|i| lanes[i].is_some() && past(i)) {
-                scatter::<R>(x.as_ref(), &mut st.x, &mut st.column);
+                scatter(&x, &mut st.x, &mut st.column);
                 for (i, slot) in lanes.iter_mut().enumerate() {
                     if slot.is_some() && past(i) {
                         if let Some(mut l) = slot.take() {
                             let (ratio, component) =
-                                furthest::<M>(&st.x[i], l.job.reference(), l.job.limits());
+                                furthest(&st.x[i], l.job.reference(), l.job.limits());
                             l.job.left(l.k, &st.x[i]);
                             (self.finish)(
                                 l.job,
@@ -363,14 +445,9 @@ where
 }
 
 /// The component furthest past its limit: `(ratio, index)`, the first NaN ratio if any.
-fn furthest<M: Model>(x: &M::State, reference: &M::State, limits: &M::State) -> (f64, usize) {
+fn furthest(x: &[f64], reference: &[f64], limits: &[f64]) -> (f64, usize) {
     let mut best = (0.0, 0);
-    let pairs = x
-        .as_ref()
-        .iter()
-        .zip(reference.as_ref())
-        .zip(limits.as_ref());
-    for (c, ((x, r), l)) in pairs.enumerate() {
+    for (c, ((x, r), l)) in x.iter().zip(reference).zip(limits).enumerate() {
         let ratio = (x - r).abs() / l;
         if ratio.is_nan() {
             return (ratio, c);
@@ -384,27 +461,29 @@ fn furthest<M: Model>(x: &M::State, reference: &M::State, limits: &M::State) -> 
 
 /// `y += a·x`, component by component (the operation order of `vdyn-integrate`'s RK4).
 #[inline(always)]
-fn axpy<R: Real, S: Array<R>>(y: &mut S, a: R, x: &S) {
-    for (y, &x) in y.as_mut().iter_mut().zip(x.as_ref()) {
+fn axpy<R: Real>(y: &mut [R], a: R, x: &[R]) {
+    for (y, &x) in y.iter_mut().zip(x) {
         *y = *y + a * x;
     }
 }
 
 /// Lane inputs into vectors.
 #[inline(always)]
-fn transpose_in<M: LaneModel, R: Real>(from: &[M::Input], to: &mut M::InputOf<R>) {
-    for (c, v) in to.as_mut().iter_mut().enumerate() {
-        *v = R::from_fn(|i| from.get(i).map_or(0.0, |u| u.as_ref()[c]));
+fn transpose_in<R: Real>(from: &[Vec<f64>], to: &mut [R]) {
+    for (c, v) in to.iter_mut().enumerate() {
+        *v = R::from_fn(|i| from.get(i).and_then(|u| u.get(c)).copied().unwrap_or(0.0));
     }
 }
 
 /// Vectors into per-lane records.
 #[inline(always)]
-fn scatter<R: Real>(from: &[R], to: &mut [impl AsMut<[f64]>], column: &mut [f64]) {
+fn scatter<R: Real>(from: &[R], to: &mut [Vec<f64>], column: &mut [f64]) {
     for (c, v) in from.iter().enumerate() {
         v.store(column);
         for (rec, &val) in to.iter_mut().zip(column.iter()) {
-            rec.as_mut()[c] = val;
+            if let Some(slot) = rec.get_mut(c) {
+                *slot = val;
+            }
         }
     }
 }

@@ -1,12 +1,16 @@
 //! Every lane type computes, lane by lane, the bits of the portable one-lane reference, and
 //! the scalar `f64` kernel to rounding: for every shipped model, on random states and road
-//! inputs, with a different parameter set in every lane.
+//! inputs, with a different parameter set in every lane. All through the kernel ABI (the
+//! entry points the study runs), whose scalar entry points equal the `Model` trait's bit for
+//! bit.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use vdyn_kernels::with_model;
-use vdyn_lanes::{run, Isa, LaneTask};
-use vdyn_model::{Array, LaneModel, Real, Vector};
+use vdyn_lanes::eval::{evaluate, Point};
+use vdyn_lanes::Isa;
+use vdyn_model::abi::value_words;
+use vdyn_model::{LaneModel, Vector};
 
 /// One random evaluation point per lane: parameters, state, input.
 struct Case<M: LaneModel> {
@@ -15,37 +19,13 @@ struct Case<M: LaneModel> {
     inputs: Vec<M::Input>,
 }
 
-/// `[dx, y]` of every lane, evaluated with the lane type of the dispatch.
-struct Eval<'a, M: LaneModel>(&'a Case<M>, usize);
-
-impl<M: LaneModel> LaneTask for Eval<'_, M> {
-    type Output = Vec<Vec<f64>>;
-
-    #[inline(always)]
-    fn run<R: Real>(self) -> Vec<Vec<f64>> {
-        let (case, start) = (self.0, self.1);
-        let lanes = |i: usize| (start + i).min(case.states.len() - 1);
-        let values: Vec<&M::Values<f64>> = (0..R::LANES)
-            .map(|i| M::values(&case.params[lanes(i)]))
-            .collect();
-        let v = M::gather::<R>(&values);
-        let mut x = M::StateOf::<R>::splat(R::from(0.0));
-        for (k, c) in x.as_mut().iter_mut().enumerate() {
-            *c = R::from_fn(|i| case.states[lanes(i)].as_ref()[k]);
-        }
-        let mut u = M::InputOf::<R>::splat(R::from(0.0));
-        for (k, c) in u.as_mut().iter_mut().enumerate() {
-            *c = R::from_fn(|i| case.inputs[lanes(i)].as_ref()[k]);
-        }
-        let (mut dx, mut y) = (x, M::OutputOf::<R>::splat(R::from(0.0)));
-        M::derivatives_outputs_in(R::from(0.0), &x, &u, &v, &mut dx, &mut y);
-        (0..R::LANES)
-            .map(|i| {
-                dx.as_ref()
-                    .iter()
-                    .chain(y.as_ref())
-                    .map(|c| c.lane(i))
-                    .collect()
+impl<M: LaneModel> Case<M> {
+    fn points(&self) -> Vec<Point<'_>> {
+        (0..self.states.len())
+            .map(|i| Point {
+                values: value_words::<M>(&self.params[i]),
+                x: self.states[i].as_ref(),
+                u: self.inputs[i].as_ref(),
             })
             .collect()
     }
@@ -95,8 +75,10 @@ fn case<M: LaneModel>(n: usize, seed: u64) -> Case<M> {
     }
 }
 
-/// Scalar `f64` results of every point.
+/// Scalar `f64` results of every point, through the `Model` trait; the ABI's scalar entry
+/// points must give the same bits.
 fn scalar<M: LaneModel>(c: &Case<M>) -> Vec<Vec<f64>> {
+    let abi = M::abi();
     (0..c.states.len())
         .map(|i| {
             let (mut dx, mut y) = (M::State::zeros(), M::Output::zeros());
@@ -108,6 +90,42 @@ fn scalar<M: LaneModel>(c: &Case<M>) -> Vec<Vec<f64>> {
                 &mut dx,
                 &mut y,
             );
+            let (mut dx_abi, mut y_abi) = (M::State::zeros(), M::Output::zeros());
+            let v = value_words::<M>(&c.params[i]);
+            let (x, u) = (c.states[i].as_ref(), c.inputs[i].as_ref());
+            abi.derivatives_outputs(0.0, x, u, v, dx_abi.as_mut(), y_abi.as_mut())
+                .unwrap_or_else(|e| panic!("{e}"));
+            let bits = |v: &[f64]| v.iter().map(|c| c.to_bits()).collect::<Vec<_>>();
+            assert_eq!(
+                bits(dx.as_ref()),
+                bits(dx_abi.as_ref()),
+                "{}: ABI dx",
+                M::NAME
+            );
+            assert_eq!(bits(y.as_ref()), bits(y_abi.as_ref()), "{}: ABI y", M::NAME);
+            let mut d = M::State::zeros();
+            abi.derivatives(0.0, x, u, v, d.as_mut())
+                .unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(
+                bits(d.as_ref()),
+                bits(dx.as_ref()),
+                "{}: ABI derivatives",
+                M::NAME
+            );
+            let mut o = M::Output::zeros();
+            abi.outputs(0.0, x, u, v, o.as_mut())
+                .unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(
+                bits(o.as_ref()),
+                bits(y.as_ref()),
+                "{}: ABI outputs",
+                M::NAME
+            );
+            let e = abi.energy(x, u, v).unwrap_or_else(|e| panic!("{e}"));
+            assert_eq!(
+                e.to_bits(),
+                M::energy(&c.states[i], &c.inputs[i], &c.params[i]).to_bits()
+            );
             dx.as_ref().iter().chain(y.as_ref()).copied().collect()
         })
         .collect()
@@ -115,15 +133,9 @@ fn scalar<M: LaneModel>(c: &Case<M>) -> Vec<Vec<f64>> {
 
 /// Results of every point with the lane type of `isa`.
 fn lanes<M: LaneModel>(c: &Case<M>, isa: Isa) -> Vec<Vec<f64>> {
-    let mut out = Vec::new();
-    let mut start = 0;
-    while start < c.states.len() {
-        let batch = run(isa, Eval(c, start));
-        let take = isa.lanes().min(c.states.len() - start);
-        out.extend(batch.into_iter().take(take));
-        start += take;
-    }
-    out
+    let got = evaluate(M::abi(), isa, 0.0, &c.points()).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(got.len(), c.states.len());
+    got
 }
 
 fn check<M: LaneModel>() {

@@ -7,7 +7,8 @@ use std::ops::ControlFlow;
 use vdyn_integrate::Rk4;
 use vdyn_kernels::quarter_car as qc;
 use vdyn_lanes::{run_jobs, End, Isa, Job};
-use vdyn_model::Model;
+use vdyn_model::abi::value_words;
+use vdyn_model::{LaneModel, Model};
 
 #[global_allocator]
 static ALLOC: vdyn_alloc_count::CountingAllocator = vdyn_alloc_count::CountingAllocator;
@@ -19,6 +20,7 @@ type M = qc::Kernel;
 struct Sine {
     id: usize,
     params: qc::Params,
+    values: Vec<f64>,
     reference: qc::State,
     limits: qc::State,
     dt: f64,
@@ -41,6 +43,7 @@ impl Sine {
         Sine {
             id,
             reference: params.equilibrium(),
+            values: value_words::<M>(&params).to_vec(),
             params,
             limits: [f64::INFINITY; qc::N_STATE],
             dt: 1e-3 * (1.0 + 0.25 * (id % 3) as f64),
@@ -61,12 +64,12 @@ impl Sine {
     }
 }
 
-impl Job<M> for Sine {
-    fn values(&self) -> &qc::Values {
-        self.params.values()
+impl Job for Sine {
+    fn values(&self) -> &[f64] {
+        &self.values
     }
-    fn start(&self) -> qc::State {
-        self.params.equilibrium()
+    fn start(&self) -> &[f64] {
+        &self.reference
     }
     fn dt(&self) -> f64 {
         self.dt
@@ -77,26 +80,19 @@ impl Job<M> for Sine {
     fn observe_from(&self) -> u64 {
         self.from
     }
-    fn reference(&self) -> &qc::State {
+    fn reference(&self) -> &[f64] {
         &self.reference
     }
-    fn limits(&self) -> &qc::State {
+    fn limits(&self) -> &[f64] {
         &self.limits
     }
-    fn input(&mut self, t: f64, u: &mut qc::Input) {
-        *u = self.road(t);
+    fn input(&mut self, t: f64, u: &mut [f64]) {
+        u.copy_from_slice(&self.road(t));
     }
-    fn observe(
-        &mut self,
-        k: u64,
-        _t: f64,
-        x: &qc::State,
-        _u: &qc::Input,
-        y: &qc::Output,
-    ) -> ControlFlow<()> {
+    fn observe(&mut self, k: u64, _t: f64, x: &[f64], _u: &[f64], y: &[f64]) -> ControlFlow<()> {
         self.sum += y[0];
         self.observed += 1;
-        self.last = *x;
+        self.last.copy_from_slice(x);
         if self.stop_at == Some(k) {
             ControlFlow::Break(())
         } else {
@@ -108,7 +104,8 @@ impl Job<M> for Sine {
 /// Every job's `(id, end, sum, observed, last state)`, sorted by id.
 fn results(isa: Isa, jobs: Vec<Sine>) -> Vec<(usize, End, u64, u64, Vec<u64>)> {
     let mut out = Vec::new();
-    run_jobs::<M, _>(
+    run_jobs(
+        M::abi(),
         isa,
         jobs.into_iter(),
         |j, end| {
@@ -147,7 +144,8 @@ fn results_do_not_depend_on_instruction_set_company_or_order() {
 fn lanes_equal_a_scalar_rk4_run_to_rounding() {
     let jobs: Vec<Sine> = (0..6).map(Sine::new).collect();
     let mut lane_results = Vec::new();
-    run_jobs::<M, _>(
+    run_jobs(
+        M::abi(),
         Isa::best(),
         jobs.clone().into_iter(),
         |j, end| {
@@ -253,7 +251,13 @@ fn the_step_loop_does_not_allocate() {
         let mut job = Sine::new(1);
         job.steps = steps;
         let before = vdyn_alloc_count::thread_allocations();
-        run_jobs::<M, _>(Isa::best(), std::iter::once(job), |_, _| {}, &|| false);
+        run_jobs(
+            M::abi(),
+            Isa::best(),
+            std::iter::once(job),
+            |_, _| {},
+            &|| false,
+        );
         vdyn_alloc_count::thread_allocations() - before
     };
     assert_eq!(count(200_000), count(1_000));
@@ -270,7 +274,8 @@ fn an_abort_ends_every_running_job_and_starts_no_more() {
         .collect();
     let asked = std::cell::Cell::new(0);
     let mut ends = Vec::new();
-    run_jobs::<M, _>(
+    run_jobs(
+        M::abi(),
         Isa::best(),
         jobs.into_iter(),
         |j, end| ends.push((j.id, end)),
@@ -283,4 +288,22 @@ fn an_abort_ends_every_running_job_and_starts_no_more() {
     assert_eq!(ends.len(), lanes, "only the running jobs end");
     assert!(ends.iter().all(|(_, e)| *e == End::Aborted));
     assert_eq!(asked.get(), 3);
+}
+
+#[test]
+fn a_job_whose_buffers_do_not_fit_the_model_is_refused_and_the_others_run() {
+    let mut bad = Sine::new(1);
+    bad.values.pop();
+    let n = bad.values.len();
+    let r = results(Isa::best(), vec![Sine::new(0), bad, Sine::new(2)]);
+    assert_eq!(r[0].1, End::Done);
+    assert_eq!(
+        r[1].1,
+        End::Mismatch(vdyn_model::abi::SizeMismatch {
+            buffer: "values",
+            len: n,
+            expected: n + 1
+        })
+    );
+    assert_eq!(r[2].1, End::Done);
 }

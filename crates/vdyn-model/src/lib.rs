@@ -16,13 +16,19 @@
 #![cfg_attr(not(feature = "std"), no_std)]
 #![warn(missing_docs)]
 
+pub mod abi;
 pub mod func;
+pub mod isa;
 pub mod linalg;
 pub mod math;
 mod real;
 pub mod registry;
 pub mod statics;
 
+pub use abi::ModelAbi;
+#[cfg(feature = "std")]
+pub use abi::ParamSet;
+pub use isa::{Isa, LaneTask};
 pub use real::{Lanes, Real};
 pub use registry::{ModelTask, Registry};
 
@@ -167,6 +173,9 @@ pub trait Model: Send + Sync + 'static {
     const NAME: &'static str;
     /// What the model is and assumes (the spec's `model.doc`).
     const DOC: &'static str;
+    /// The model's identity by content (16 hex digits): a hash of its kernel description
+    /// and parameter defaults. Equal names with different hashes are different models.
+    const CONTENT_HASH: &'static str;
     /// Number of generalized coordinates.
     const N_COORD: usize;
     /// Number of state components (`2 * N_COORD`).
@@ -248,7 +257,14 @@ pub trait Model: Send + Sync + 'static {
 /// runs on `f64` and on [`Lanes`] of independent scenarios, each lane with its own
 /// parameters, state and input. Lane `i` of a lane evaluation equals the scalar evaluation
 /// on lane `i`'s data bit for bit.
-pub trait LaneModel: Model {
+///
+/// # Safety
+/// The kernel ABI ([`abi`]) reads and writes these types through pointers to plain
+/// buffers of `R`: an implementation guarantees that `StateOf<R>`, `InputOf<R>` and
+/// `OutputOf<R>` are arrays `[R; N]` of `N_STATE`, `2·N_ROAD` and `N_OUTPUT` components,
+/// and that `Values<R>` is a `#[repr(C)]` struct whose fields are all of type `R` (the
+/// generated modules are).
+pub unsafe trait LaneModel: Model {
     /// What the kernels read: parameter values, the cache of hoisted parameter-only work and
     /// the static ride deflections.
     type Values<R: Real>: Copy + Send + Sync + core::fmt::Debug;
@@ -272,6 +288,21 @@ pub trait LaneModel: Model {
         v: &Self::Values<R>,
         dx: &mut Self::StateOf<R>,
     );
+    /// [`Model::outputs`] in `R`.
+    fn outputs_in<R: Real>(
+        t: R,
+        x: &Self::StateOf<R>,
+        u: &Self::InputOf<R>,
+        v: &Self::Values<R>,
+        y: &mut Self::OutputOf<R>,
+    );
+    /// [`Model::mass_matrix`] from kernel values: `x` holds a state (`N_STATE`), `out`
+    /// receives `N_COORD²` entries row-major.
+    fn mass_matrix_in(x: &[f64], v: &Self::Values<f64>, out: &mut [f64]);
+    /// [`Model::energy`] from kernel values.
+    fn energy_in(x: &Self::StateOf<f64>, u: &Self::InputOf<f64>, v: &Self::Values<f64>) -> f64;
+    /// The model as data: the kernel ABI table ([`abi::ModelAbi`]).
+    fn abi() -> &'static ModelAbi;
     /// [`Model::derivatives_outputs`] in `R`.
     fn derivatives_outputs_in<R: Real>(
         t: R,

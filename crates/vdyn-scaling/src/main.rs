@@ -190,34 +190,10 @@ fn write_project(dir: &Path, kernel: &str) -> Result<(), String> {
 const MAIN: &str = r#"#[allow(non_snake_case, unused_variables, unused_parens, clippy::all)]
 mod kernel { include!("kernel.rs"); }
 use std::time::Instant;
-use vdyn_lanes::{run, Isa, LaneTask};
-use vdyn_model::{Array, LaneModel, Model, Real};
+use vdyn_lanes::timing::lane_call;
+use vdyn_model::abi::value_words;
+use vdyn_model::{Isa, LaneModel, Model};
 type M = kernel::Kernel;
-struct Calls(kernel::Params, u64);
-impl LaneTask for Calls {
-    type Output = f64;
-    #[inline(always)]
-    fn run<R: Real>(self) -> f64 {
-        let v = M::gather::<R>(&[self.0.values()]);
-        let eq = self.0.equilibrium();
-        let mut x = <M as LaneModel>::StateOf::<R>::splat(R::from(0.0));
-        for (i, (a, b)) in x.as_mut().iter_mut().zip(eq.iter()).enumerate() {
-            *a = R::from_fn(|l| b + 1e-4 * (i + l) as f64);
-        }
-        let u = <M as LaneModel>::InputOf::<R>::splat(R::from(1e-3));
-        let mut dx = x;
-        let mut best = f64::INFINITY;
-        for _ in 0..5 {
-            let t = Instant::now();
-            for _ in 0..self.1 {
-                M::derivatives_in(R::from(0.0), std::hint::black_box(&x), &u, &v, &mut dx);
-                std::hint::black_box(&mut dx);
-            }
-            best = best.min(t.elapsed().as_secs_f64() / self.1 as f64 / R::LANES as f64);
-        }
-        best * 1e9
-    }
-}
 fn main() {
     let p = kernel::Params::new();
     let x = p.equilibrium();
@@ -233,8 +209,10 @@ fn main() {
         }
         best = best.min(t.elapsed().as_secs_f64() / n as f64);
     }
-    let lane = run(Isa::best(), Calls(p, n / 4));
-    println!("{} {}", best * 1e9, lane);
+    let lane = (0..5)
+        .map(|_| lane_call(M::abi(), Isa::best(), value_words::<M>(&p), &x, n / 4))
+        .fold(f64::INFINITY, f64::min);
+    println!("{} {}", best * 1e9, lane * 1e9);
 }
 "#;
 

@@ -24,7 +24,12 @@ fn study_dir(c: &mut Criterion) {
     g.bench_function("atomic_write_10kB", |b| {
         b.iter(|| atomic::write(&base.join("atomic.csv"), &table).unwrap())
     });
-    let journal = Journal::open(&base.join("scenarios.jsonl"), "0123456789abcdef").unwrap();
+    let journal = Journal::open(
+        &base.join("scenarios.jsonl"),
+        "0123456789abcdef",
+        &Default::default(),
+    )
+    .unwrap();
     let line = JournalLine::Failed(FailureRecord {
         key: ScenarioKey {
             model: "tractor_semitrailer_leaf".into(),

@@ -10,7 +10,8 @@
 use std::ops::ControlFlow;
 
 use vdyn_lanes::{run_jobs, End, Isa, Job};
-use vdyn_model::{LaneModel, Model};
+use vdyn_model::abi::value_words;
+use vdyn_model::{LaneModel, Model, ModelAbi};
 use vdyn_road::{Cursor, RoadInput};
 
 use crate::config::{parse_road, StudyConfig};
@@ -19,7 +20,7 @@ use crate::key::ScenarioKey;
 use crate::meter::AxleMeter;
 use crate::params::build_params;
 use crate::record::ScenarioRecord;
-use crate::simulate::{fade_in, state_error, Recorder, RunawayLimit};
+use crate::simulate::{fade_in, state_error, RunawayLimit};
 use crate::stability::check_rk4_step;
 
 /// The ISO road of scenario `key` as an input of `M`.
@@ -33,10 +34,12 @@ pub fn road_input<M: Model>(
     Ok(RoadInput::for_model::<M>(road, key.speed_kmh / 3.6, p)?)
 }
 
-/// One RK4 scenario as a lane job.
-pub(crate) struct ScenarioJob<'k, M: LaneModel> {
+/// One RK4 scenario as a lane job: everything the lanes need, as values.
+pub(crate) struct ScenarioJob<'k> {
     key: &'k ScenarioKey,
-    params: M::Params,
+    model: &'static ModelAbi,
+    /// The kernel values of the scenario's parameters.
+    values: Vec<f64>,
     road: RoadInput,
     /// Where each road channel read last (the road is read in small time steps).
     cursors: Vec<Cursor>,
@@ -44,18 +47,21 @@ pub(crate) struct ScenarioJob<'k, M: LaneModel> {
     dt: f64,
     transient: u64,
     steps: u64,
-    start: M::State,
-    limits: M::State,
+    start: Vec<f64>,
+    limits: Vec<f64>,
     runaway: RunawayLimit,
     meter: AxleMeter,
     /// The state past the runaway bounds, when the run left them.
-    left: Option<M::State>,
+    left: Option<Vec<f64>>,
 }
 
-impl<'k, M: LaneModel> ScenarioJob<'k, M> {
-    /// Prepare scenario `key` of `c`: parameters with the overrides, the stability check of
-    /// the step, the road, the meter.
-    pub(crate) fn new(c: &StudyConfig, key: &'k ScenarioKey) -> Result<Self, SimError> {
+impl<'k> ScenarioJob<'k> {
+    /// Prepare scenario `key` of `c` for model `M`: parameters with the overrides, the
+    /// stability check of the step, the road, the meter.
+    pub(crate) fn new<M: LaneModel>(
+        c: &StudyConfig,
+        key: &'k ScenarioKey,
+    ) -> Result<Self, SimError> {
         let overrides = c.overrides_of(key);
         let params = build_params::<M>(&overrides)?;
         check_rk4_step::<M>(&params, &overrides, c.dt_s)?;
@@ -67,13 +73,13 @@ impl<'k, M: LaneModel> ScenarioJob<'k, M> {
                 model: M::N_ROAD,
             });
         }
-        let start = M::equilibrium(&params);
-        if start.as_ref().iter().any(|v| !v.is_finite()) {
+        let start = M::equilibrium(&params).as_ref().to_vec();
+        if start.iter().any(|v| !v.is_finite()) {
             return Err(SimError::NoEquilibrium);
         }
-        let mut limits = start;
+        let mut limits = start.clone();
         let units = M::coordinate_units();
-        for (i, l) in limits.as_mut().iter_mut().enumerate() {
+        for (i, l) in limits.iter_mut().enumerate() {
             *l = match units.get(i) {
                 Some(u) => s.runaway_limit.for_unit(u),
                 None => f64::INFINITY,
@@ -83,7 +89,8 @@ impl<'k, M: LaneModel> ScenarioJob<'k, M> {
         let meter = AxleMeter::new::<M>(&params, record, c.batches)?;
         Ok(ScenarioJob {
             key,
-            params,
+            model: M::abi(),
+            values: value_words::<M>(&params).to_vec(),
             cursors: road.cursors(),
             road,
             ramp_s: s.ramp_s,
@@ -111,24 +118,27 @@ impl<'k, M: LaneModel> ScenarioJob<'k, M> {
             }),
             End::Left { k, .. } => {
                 // Named like the scalar check names it.
-                let x = self.left.unwrap_or(self.start);
-                Err(state_error::<M>(
+                let x = self.left.as_deref().unwrap_or(&self.start);
+                Err(state_error(
+                    self.model.coordinates,
+                    self.model.coordinate_units,
                     k as f64 * self.dt,
-                    x.as_ref(),
-                    self.start.as_ref(),
+                    x,
+                    &self.start,
                     self.runaway,
                 ))
             }
+            End::Mismatch(e) => Err(SimError::Abi(e.to_string())),
         })
     }
 }
 
-impl<M: LaneModel> Job<M> for ScenarioJob<'_, M> {
-    fn values(&self) -> &M::Values<f64> {
-        M::values(&self.params)
+impl Job for ScenarioJob<'_> {
+    fn values(&self) -> &[f64] {
+        &self.values
     }
-    fn start(&self) -> M::State {
-        self.start
+    fn start(&self) -> &[f64] {
+        &self.start
     }
     fn dt(&self) -> f64 {
         self.dt
@@ -139,34 +149,27 @@ impl<M: LaneModel> Job<M> for ScenarioJob<'_, M> {
     fn observe_from(&self) -> u64 {
         self.transient + 1
     }
-    fn reference(&self) -> &M::State {
+    fn reference(&self) -> &[f64] {
         &self.start
     }
-    fn limits(&self) -> &M::State {
+    fn limits(&self) -> &[f64] {
         &self.limits
     }
     #[inline]
-    fn input(&mut self, t: f64, u: &mut M::Input) {
-        self.road.fill_with(t, u.as_mut(), &mut self.cursors);
-        fade_in::<M>(self.ramp_s, t, u.as_mut());
+    fn input(&mut self, t: f64, u: &mut [f64]) {
+        self.road.fill_with(t, u, &mut self.cursors);
+        fade_in(self.model.n_road, self.ramp_s, t, u);
     }
     #[inline]
-    fn observe(
-        &mut self,
-        _k: u64,
-        t: f64,
-        x: &M::State,
-        u: &M::Input,
-        y: &M::Output,
-    ) -> ControlFlow<()> {
-        Recorder::<M>::record(&mut self.meter, t, x, u, y);
+    fn observe(&mut self, _k: u64, _t: f64, _x: &[f64], _u: &[f64], y: &[f64]) -> ControlFlow<()> {
+        self.meter.record_outputs(y);
         ControlFlow::Continue(())
     }
     fn observes_state(&self) -> bool {
         false
     }
-    fn left(&mut self, _k: u64, x: &M::State) {
-        self.left = Some(*x);
+    fn left(&mut self, _k: u64, x: &[f64]) {
+        self.left = Some(x.to_vec());
     }
 }
 
@@ -184,7 +187,7 @@ pub(crate) fn run_one<M: LaneModel>(
         &mut |_, r| out = Some(r),
         &|| false,
     );
-    out.unwrap_or(Err(SimError::NoEquilibrium))
+    out.unwrap_or(Err(SimError::NotRun))
 }
 
 /// Run the scenarios `keys` (all of model `M`) of `c` in lanes, handing each record (or
@@ -203,23 +206,30 @@ pub fn run_in_lanes<'k, M: LaneModel>(
     let samples = |key: &ScenarioKey| c.record_steps(key.speed_kmh);
     // Scenarios that cannot start are reported at once; the rest become jobs.
     let done = std::cell::RefCell::new(done);
-    let jobs = keys.filter_map(|key| match ScenarioJob::<M>::new(c, key) {
+    let mut jobs = keys.filter_map(|key| match ScenarioJob::new::<M>(c, key) {
         Ok(job) => Some(job),
         Err(e) => {
             (done.borrow_mut())(key, Err(e));
             None
         }
     });
-    run_jobs::<M, _>(
-        isa,
-        jobs,
-        |job, end| {
-            let key = job.key;
-            let n = samples(key);
-            if let Some(r) = job.finish(end, n) {
-                (done.borrow_mut())(key, r);
-            }
-        },
-        abort,
-    );
+    let mut finish = |job: ScenarioJob<'k>, end| {
+        let key = job.key;
+        let n = samples(key);
+        if let Some(r) = job.finish(end, n) {
+            (done.borrow_mut())(key, r);
+        }
+    };
+    run_scenario_jobs(M::abi(), isa, &mut jobs, &mut finish, abort);
+}
+
+/// [`run_jobs`] of scenario jobs: one instantiation of the lane runner for every model.
+fn run_scenario_jobs<'k>(
+    model: &ModelAbi,
+    isa: Isa,
+    jobs: &mut dyn Iterator<Item = ScenarioJob<'k>>,
+    finish: &mut dyn FnMut(ScenarioJob<'k>, End),
+    abort: &dyn Fn() -> bool,
+) {
+    run_jobs(model, isa, jobs, finish, abort);
 }

@@ -27,8 +27,9 @@ use rayon::prelude::*;
 use crate::budget::{self, Estimate};
 use crate::config::StudyConfig;
 use crate::dir::StudyDir;
-use crate::error::{ConfigError, StudyError};
-use crate::journal::{self, Journal, Loaded};
+use crate::error::{ConfigError, ModelChanged, StudyError};
+use crate::identity::{changed_models, ModelHashes, StoredStudy};
+use crate::journal::{self, Journal, Loaded, ModelHashCounts};
 use crate::key::ScenarioKey;
 use crate::models::lookup;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
@@ -98,6 +99,12 @@ pub struct Outcome {
     /// Journal lines of another configuration (another fingerprint, or none), ignored:
     /// their scenarios were computed from this configuration.
     pub foreign_lines: usize,
+    /// Journal lines of a model that changed since they were computed (another content
+    /// hash), by model: ignored, their scenarios computed again by this run.
+    pub changed_lines: ModelHashCounts,
+    /// The models whose content hash differs from the one `study.json` held: name, the
+    /// stored hash (`None`: the study did not record one) and the hash now.
+    pub changed_models: Vec<(String, Option<String>, String)>,
 }
 
 impl Outcome {
@@ -107,38 +114,65 @@ impl Outcome {
     }
 }
 
-/// Whether `dir` holds a study, and if so, that it is the study `config`.
-fn stored_study(dir: &StudyDir, config: &StudyConfig) -> Result<bool, StudyError> {
+/// Whether `dir` holds a study, and if so, that it is the study `config`: the content
+/// hashes of its models as stored (`None`: no study there).
+fn stored_study(dir: &StudyDir, config: &StudyConfig) -> Result<Option<ModelHashes>, StudyError> {
     let path = dir.file(STUDY_FILE);
     let text = match std::fs::read_to_string(&path) {
         Ok(text) => text,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(false),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
         Err(e) => return Err(StudyError::io(&path, e)),
     };
-    let stored: StudyConfig =
+    let stored: StoredStudy =
         serde_json::from_str(&text).map_err(|e| StudyError::BadStudyFile {
             path: path.clone(),
             reason: e.to_string(),
         })?;
-    match stored.first_difference(config) {
+    match stored.config.first_difference(config) {
         Some((setting, stored, requested)) => Err(StudyError::Mismatch {
             dir: dir.path().to_path_buf(),
             setting,
             stored,
             requested,
         }),
-        None => Ok(true),
+        None => Ok(Some(stored.model_hashes)),
     }
+}
+
+/// Replace `study.json` atomically with `config` and the hashes of its models.
+fn write_study(
+    dir: &StudyDir,
+    config: &StudyConfig,
+    hashes: &ModelHashes,
+) -> Result<(), StudyError> {
+    let stored = StoredStudy {
+        config: config.clone(),
+        model_hashes: hashes.clone(),
+    };
+    let text = serde_json::to_string_pretty(&stored)
+        .map_err(|e| StudyError::io(dir.file(STUDY_FILE), std::io::Error::other(e)))?;
+    dir.write(STUDY_FILE, (text + "\n").as_bytes())?;
+    Ok(())
 }
 
 /// Start the study `config` in `dir` from nothing: the journals go first (a journal
 /// without its configuration is never read), then `study.json` is replaced atomically.
-fn start_over(dir: &StudyDir, config: &StudyConfig) -> Result<(), StudyError> {
+fn start_over(
+    dir: &StudyDir,
+    config: &StudyConfig,
+    hashes: &ModelHashes,
+) -> Result<(), StudyError> {
     dir.remove_journals()?;
-    let text = serde_json::to_string_pretty(config)
-        .map_err(|e| StudyError::io(dir.file(STUDY_FILE), std::io::Error::other(e)))?;
-    dir.write(STUDY_FILE, (text + "\n").as_bytes())?;
-    Ok(())
+    write_study(dir, config, hashes)
+}
+
+/// The content hash of every model of `config`, from registry `R`.
+fn model_hashes<R: Registry>(config: &StudyConfig) -> Result<ModelHashes, ConfigError> {
+    config
+        .models
+        .iter()
+        .map(|m| Ok((m.clone(), lookup::<R>(m)?.content_hash().to_string())))
+        .collect()
 }
 
 /// What the journals of a directory hold.
@@ -153,18 +187,25 @@ struct Journals {
 }
 
 /// Read every journal of `dir` ([`StudyDir::journals`]) for the configuration with
-/// fingerprint `fingerprint`.
-fn read_journals(dir: &StudyDir, fingerprint: &str) -> Result<Journals, StudyError> {
+/// fingerprint `fingerprint` and the models of `models`.
+fn read_journals(
+    dir: &StudyDir,
+    fingerprint: &str,
+    models: &ModelHashes,
+) -> Result<Journals, StudyError> {
     let own = dir.journal_path();
     let mut out = Journals::default();
     for path in dir.journals()? {
-        let l = journal::read(&path, fingerprint)?;
+        let l = journal::read(&path, fingerprint, models)?;
         if path == own {
             (out.own_len, out.own_truncated) = (l.complete_len, l.truncated_tail);
         }
         out.all.lines.extend(l.lines);
         out.all.unreadable += l.unreadable + usize::from(l.truncated_tail);
         out.all.foreign += l.foreign;
+        for (model, n) in l.changed {
+            *out.all.changed.entry(model).or_default() += n;
+        }
     }
     Ok(out)
 }
@@ -202,14 +243,42 @@ pub fn run<R: Registry>(
     }
     // Held until the configuration is stored: concurrent shards agree on one.
     let config_lock = dir.config_lock()?;
-    let resumable = !opts.fresh && stored_study(dir, &config)?;
+    let hashes = model_hashes::<R>(&config)?;
+    let stored = if opts.fresh {
+        None
+    } else {
+        stored_study(dir, &config)?
+    };
+    let changed: Vec<(String, Option<String>, String)> = stored
+        .as_ref()
+        .map(|s| {
+            changed_models(s, &hashes)
+                .into_iter()
+                .map(|(m, old, new)| (m.to_string(), old.map(str::to_string), new.to_string()))
+                .collect()
+        })
+        .unwrap_or_default();
+    let recorded_change = changed.iter().find(|(_, old, _)| old.is_some());
+    if let (Some(shard), Some((model, Some(old), new))) = (dir.shard(), recorded_change) {
+        // Shards of one study run one build of its models: never two versions of a model
+        // into one directory.
+        return Err(StudyError::ModelChanged(Box::new(ModelChanged {
+            dir: dir.path().to_path_buf(),
+            shard: shard.to_string(),
+            model: model.clone(),
+            stored: old.clone(),
+            compiled: new.clone(),
+        })));
+    }
+    let resumable = stored.is_some();
     let loaded = if resumable {
-        read_journals(dir, &fingerprint)?
+        read_journals(dir, &fingerprint, &hashes)?
     } else {
         Journals::default()
     };
     let ignored_lines = loaded.all.unreadable;
     let foreign_lines = loaded.all.foreign;
+    let changed_lines = loaded.all.changed.clone();
     let (complete_len, truncated_tail) = (loaded.own_len, loaded.own_truncated);
     let done = by_id(loaded.all);
     let variants = Variants::of::<R>(&config)?;
@@ -232,13 +301,18 @@ pub fn run<R: Registry>(
     budget::check(&estimate, Some(dir.path()), opts.max_wall_s)?;
     progress.estimated(&estimate);
     if !resumable {
-        start_over(dir, &config)?;
-    } else if truncated_tail {
-        journal::cut_tail(&journal_path, complete_len)?;
+        start_over(dir, &config, &hashes)?;
+    } else {
+        if !changed.is_empty() {
+            write_study(dir, &config, &hashes)?;
+        }
+        if truncated_tail {
+            journal::cut_tail(&journal_path, complete_len)?;
+        }
     }
     drop(config_lock);
     progress.start(reused + missing.len(), reused);
-    let journal = Journal::open(&journal_path, &fingerprint)?;
+    let journal = Journal::open(&journal_path, &fingerprint, &hashes)?;
     let write_error: Mutex<Option<StudyError>> = Mutex::new(None);
     let stop = AtomicBool::new(false);
     let computed = AtomicUsize::new(0);
@@ -297,7 +371,7 @@ pub fn run<R: Registry>(
     }
     // Re-read everything from the journals: the results do not depend on which run
     // computed them.
-    let done = by_id(read_journals(dir, &fingerprint)?.all);
+    let done = by_id(read_journals(dir, &fingerprint, &hashes)?.all);
     let mut records = Vec::new();
     let mut failures = Vec::new();
     let mut still_missing = Vec::new();
@@ -319,6 +393,8 @@ pub fn run<R: Registry>(
         reused,
         ignored_lines,
         foreign_lines,
+        changed_lines,
+        changed_models: changed,
     })
 }
 

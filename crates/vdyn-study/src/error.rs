@@ -127,6 +127,13 @@ pub enum SimError {
     /// The model has no finite static equilibrium with these parameters.
     #[error("the model has no finite static equilibrium")]
     NoEquilibrium,
+    /// The lane runner ended without a result for the scenario (it was stopped before the
+    /// scenario ran).
+    #[error("the run ended without a result (it was stopped before the scenario ran)")]
+    NotRun,
+    /// A buffer handed to the model's kernel ABI did not have the model's size.
+    #[error("kernel ABI: {0}")]
+    Abi(String),
     /// The road source fills a different number of channels than the model has.
     #[error("the road has {road} channels but the model has {model}")]
     Channels {
@@ -258,6 +265,9 @@ pub enum StudyError {
         /// Its requested value (JSON).
         requested: String,
     },
+    /// A shard's model differs from the one the study's other runs computed with.
+    #[error("{0}")]
+    ModelChanged(Box<ModelChanged>),
     /// `study.json` exists but cannot be read as a study configuration.
     #[error("{} is not a valid study configuration ({reason}); use --fresh to start over", path.display())]
     BadStudyFile {
@@ -284,4 +294,24 @@ impl StudyError {
             source,
         }
     }
+}
+
+/// A shard of a study whose model changed since the study recorded it
+/// ([`StudyError::ModelChanged`]).
+#[derive(Debug, Error)]
+#[error(
+    "{} holds a study whose model `{model}` had content hash {stored}; this build of it has {compiled} (its spec changed). Shard {shard} refuses to mix the two: run every shard with one build, or run the whole study once without --shard to recompute that model's scenarios",
+    dir.display()
+)]
+pub struct ModelChanged {
+    /// The study directory.
+    pub dir: PathBuf,
+    /// The shard, `K/N`.
+    pub shard: String,
+    /// The model.
+    pub model: String,
+    /// Its hash in `study.json`.
+    pub stored: String,
+    /// Its hash in this build.
+    pub compiled: String,
 }

@@ -1,6 +1,7 @@
 //! `scenarios.jsonl`: one whole line per finished scenario, each carrying the fingerprint of
-//! the configuration that computed it; read back tolerating a line cut short by an
-//! interruption and ignoring lines of any other configuration.
+//! the configuration and the content hash of the model that computed it; read back
+//! tolerating a line cut short by an interruption, ignoring lines of any other
+//! configuration and lines of a model that has changed since.
 
 use std::fs::{File, OpenOptions};
 use std::io::Write;
@@ -8,6 +9,7 @@ use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
 use crate::error::StudyError;
+use crate::identity::{ModelHashes, JOURNAL_FORMAT};
 use crate::record::{JournalEntry, JournalLine};
 
 /// What [`read`] found.
@@ -19,6 +21,9 @@ pub struct Loaded {
     pub unreadable: usize,
     /// Lines of another configuration (another fingerprint, or none): ignored, never used.
     pub foreign: usize,
+    /// Lines of this configuration computed by another version of their model (another
+    /// content hash, or none): ignored, their scenarios recomputed; by model name.
+    pub changed: ModelHashCounts,
     /// Length of the file up to its last complete line, bytes.
     pub complete_len: u64,
     /// True when the file ended in an unterminated line (cut by an interruption); it is
@@ -26,9 +31,13 @@ pub struct Loaded {
     pub truncated_tail: bool,
 }
 
+/// Journal lines by model name.
+pub type ModelHashCounts = std::collections::BTreeMap<String, usize>;
+
 /// Read the journal at `path` (a missing file is empty), keeping the lines of the
-/// configuration with fingerprint `fingerprint`. The file is not changed.
-pub fn read(path: &Path, fingerprint: &str) -> Result<Loaded, StudyError> {
+/// configuration with fingerprint `fingerprint` whose model has the hash in `models`.
+/// The file is not changed.
+pub fn read(path: &Path, fingerprint: &str, models: &ModelHashes) -> Result<Loaded, StudyError> {
     let bytes = match std::fs::read(path) {
         Ok(b) => b,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Loaded::default()),
@@ -45,8 +54,16 @@ pub fn read(path: &Path, fingerprint: &str) -> Result<Loaded, StudyError> {
             continue;
         }
         match serde_json::from_slice::<JournalEntry>(line) {
-            Ok(e) if e.config.as_deref() == Some(fingerprint) => out.lines.push(e.line),
-            Ok(_) => out.foreign += 1,
+            Ok(e) if e.config.as_deref() != Some(fingerprint) => out.foreign += 1,
+            Ok(e) => {
+                let model = &e.line.key().model;
+                let current = models.get(model);
+                if current.is_some() && e.model_hash.as_ref() == current {
+                    out.lines.push(e.line);
+                } else {
+                    *out.changed.entry(model.clone()).or_default() += 1;
+                }
+            }
             Err(_) => out.unreadable += 1,
         }
     }
@@ -70,14 +87,16 @@ pub fn cut_tail(path: &Path, len: u64) -> Result<(), StudyError> {
 pub struct Journal {
     path: PathBuf,
     fingerprint: String,
+    models: ModelHashes,
     /// `None` after a failed write: nothing more is appended behind a partial line.
     file: Mutex<Option<File>>,
 }
 
 impl Journal {
     /// Open (create) `path` for appending lines of the configuration with fingerprint
-    /// `fingerprint`.
-    pub fn open(path: &Path, fingerprint: &str) -> Result<Self, StudyError> {
+    /// `fingerprint`, computed by the models of `models` (each line carries its model's
+    /// hash).
+    pub fn open(path: &Path, fingerprint: &str, models: &ModelHashes) -> Result<Self, StudyError> {
         let file = OpenOptions::new()
             .create(true)
             .append(true)
@@ -86,6 +105,7 @@ impl Journal {
         Ok(Journal {
             path: path.to_path_buf(),
             fingerprint: fingerprint.to_string(),
+            models: models.clone(),
             file: Mutex::new(Some(file)),
         })
     }
@@ -97,6 +117,8 @@ impl Journal {
     pub fn append(&self, line: &JournalLine) -> Result<(), StudyError> {
         let entry = JournalEntry {
             config: Some(self.fingerprint.clone()),
+            format: Some(JOURNAL_FORMAT),
+            model_hash: self.models.get(&line.key().model).cloned(),
             line: line.clone(),
         };
         let mut text = serde_json::to_string(&entry)

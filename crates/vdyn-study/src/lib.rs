@@ -49,6 +49,7 @@ mod dir;
 pub mod engine;
 mod error;
 mod holder;
+pub mod identity;
 pub mod journal;
 mod key;
 pub mod lock;
@@ -81,7 +82,7 @@ pub use config::{
 };
 pub use delta::{delta_rows, dlc_rows, pair_rows, uncertainty_method, Compared, DeltaRow, DlcRow};
 pub use dir::{StudyDir, JOURNAL_FILE, STUDY_FILE};
-pub use error::{ConfigError, ScenarioError, SimError, StudyError};
+pub use error::{ConfigError, ModelChanged, ScenarioError, SimError, StudyError};
 pub use holder::Holder;
 pub use key::ScenarioKey;
 pub use lock::{LOCK_FILE, SHARDS_DIR};
@@ -94,7 +95,9 @@ pub use num::{sig, Num};
 pub use output::{
     write_sensitivity, write_tables, SensitivityTables, Tables, MIN_TRANSIENT_DECAYS,
 };
-pub use params::{build_params, has_param, unusual_override, unusual_overrides, Override};
+pub use params::{
+    build_params, has_param, no_duplicate_overrides, unusual_override, unusual_overrides, Override,
+};
 pub use record::{FailureRecord, JournalLine, ScenarioRecord};
 pub use scenario::{run_with, scenarios};
 pub use sensitivity::{

@@ -116,12 +116,19 @@ impl AxleMeter {
 impl<M: Model> Recorder<M> for AxleMeter {
     #[inline]
     fn record(&mut self, _t: f64, _x: &M::State, _u: &M::Input, y: &M::Output) {
-        let y = y.as_ref();
+        self.record_outputs(y.as_ref());
+    }
+}
+
+impl AxleMeter {
+    /// Record one sample from the outputs `y` of a model (its wheels' tire forces).
+    #[inline]
+    pub fn record_outputs(&mut self, y: &[f64]) {
         for a in &mut self.axles {
             let mut sum = 0.0;
             let mut lifted = false;
             for &w in &a.wheels {
-                let f = y[w];
+                let f = y.get(w).copied().unwrap_or(f64::NAN);
                 sum += f;
                 lifted |= f <= 0.0;
             }

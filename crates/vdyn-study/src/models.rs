@@ -33,6 +33,7 @@ pub(crate) type Done<'a, 'k> = &'a mut dyn FnMut(&'k ScenarioKey, Result<Scenari
 pub(crate) struct StudyModel {
     axles: fn() -> &'static [&'static str],
     doc: &'static str,
+    content_hash: &'static str,
     has_param: fn(&str) -> bool,
     param_info: fn() -> &'static [ParamInfo],
     param_value: fn(&[Override], &str) -> Option<f64>,
@@ -62,6 +63,11 @@ impl StudyModel {
     /// What the model is and assumes (its spec's `doc`).
     pub fn doc(&self) -> &'static str {
         self.doc
+    }
+
+    /// The model's identity by content (`vdyn_model::Model::CONTENT_HASH`).
+    pub fn content_hash(&self) -> &'static str {
+        self.content_hash
     }
 
     /// True when the model has a parameter called `name`.
@@ -157,6 +163,7 @@ impl ModelTask for Table {
         StudyModel {
             axles: M::axles,
             doc: M::DOC,
+            content_hash: M::CONTENT_HASH,
             has_param: has_param::<M>,
             param_info: M::param_info,
             param_value: |o, name| M::get_param(&build_params::<M>(o).ok()?, name),

@@ -99,3 +99,10 @@ pub fn unusual_overrides<M: Model>(overrides: &[Override]) -> Vec<String> {
 pub fn has_param<M: Model>(name: &str) -> bool {
     M::get_param(&M::default_params(), name).is_some()
 }
+
+/// `Ok(())` when no parameter is overridden twice (two values for one parameter would
+/// silently keep the last).
+pub fn no_duplicate_overrides(overrides: &[Override]) -> Result<(), ConfigError> {
+    let names: Vec<&str> = overrides.iter().map(|o| o.name.as_str()).collect();
+    crate::values::no_duplicates("parameter override", &names)
+}

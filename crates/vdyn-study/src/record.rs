@@ -62,14 +62,21 @@ impl JournalLine {
 }
 
 /// One line of the journal as stored: the fingerprint of the configuration that computed it
-/// (`StudyConfig::fingerprint`) and the line. A line whose fingerprint is not the
-/// study's own (copied from another study, or written before fingerprints existed) is never
-/// used.
+/// (`StudyConfig::fingerprint`), the content hash of the model that computed it, and the
+/// line. A line whose fingerprint is not the study's own (copied from another study, or
+/// written before fingerprints existed), or whose model hash is not the model's now (the
+/// spec was edited), is never used.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JournalEntry {
     /// Fingerprint of the configuration that computed the line.
     #[serde(default)]
     pub config: Option<String>,
+    /// The line format ([`crate::identity::JOURNAL_FORMAT`]; absent before version 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub format: Option<u32>,
+    /// Content hash of the model that computed the line (absent before format 2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model_hash: Option<String>,
     /// The line.
     #[serde(flatten)]
     pub line: JournalLine,

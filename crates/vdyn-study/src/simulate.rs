@@ -217,16 +217,16 @@ pub(crate) fn road_input_at<M: Model>(
     u: &mut [f64],
 ) {
     road.fill(t, u);
-    fade_in::<M>(ramp_s, t, u);
+    fade_in(M::N_ROAD, ramp_s, t, u);
 }
 
 /// Heights and rates `u` of `M` at `t` faded in over `ramp_s`: heights times `r(t)`,
 /// rates `r·ḣ + ṙ·h`.
 #[inline]
-pub(crate) fn fade_in<M: Model>(ramp_s: f64, t: f64, u: &mut [f64]) {
+pub(crate) fn fade_in(n_road: usize, ramp_s: f64, t: f64, u: &mut [f64]) {
     let (r, rdot) = ramp(t, ramp_s);
-    if r != 1.0 {
-        let (h, hd) = u.split_at_mut(M::N_ROAD);
+    if r != 1.0 && n_road <= u.len() {
+        let (h, hd) = u.split_at_mut(n_road);
         for (h, hd) in h.iter_mut().zip(hd.iter_mut()) {
             *hd = r * *hd + rdot * *h;
             *h *= r;
@@ -255,23 +255,32 @@ fn check<M: Model>(
     if inside {
         return Ok(());
     }
-    Err(state_error::<M>(t, x, x_eq, limit))
+    Err(state_error(
+        M::coordinate_names(),
+        M::coordinate_units(),
+        t,
+        x,
+        x_eq,
+        limit,
+    ))
 }
 
 /// Why the state `x` at `t` fails the check: the first non-finite component, or the
-/// coordinate furthest beyond its bound relative to the bound.
+/// coordinate furthest beyond its bound relative to the bound (coordinates named by `names`,
+/// in `units`).
 #[cold]
-pub(crate) fn state_error<M: Model>(
+pub(crate) fn state_error(
+    names: &[&str],
+    units: &[&str],
     t: f64,
     x: &[f64],
     x_eq: &[f64],
     limit: RunawayLimit,
 ) -> SimError {
-    let names = M::coordinate_names();
-    let units = M::coordinate_units();
+    let n_coord = names.len().max(1);
     if let Some(i) = x.iter().position(|v| !v.is_finite()) {
-        let n = names.get(i % M::N_COORD).copied().unwrap_or("?");
-        let component = if i < M::N_COORD {
+        let n = names.get(i % n_coord).copied().unwrap_or("?");
+        let component = if i < n_coord {
             format!("coordinate {n}")
         } else {
             format!("rate of {n}")

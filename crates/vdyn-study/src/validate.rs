@@ -23,6 +23,7 @@ impl StudyConfig {
             lookup::<R>(m)?;
         }
         no_duplicates("model", &self.models)?;
+        crate::params::no_duplicate_overrides(&self.overrides)?;
         self.validate_settings()?;
         check_overrides::<R>(&self.models, &self.overrides)?;
         for v in &self.variants {

@@ -19,10 +19,13 @@ pub fn integrator(s: &SimOpts) -> Integrator {
 
 /// The parameter overrides of the flags.
 pub fn overrides(s: &SimOpts) -> Result<Vec<Override>, CliError> {
-    Ok(s.set
+    let all = s
+        .set
         .iter()
         .map(|o| o.parse())
-        .collect::<Result<Vec<Override>, _>>()?)
+        .collect::<Result<Vec<Override>, _>>()?;
+    vdyn_study::no_duplicate_overrides(&all)?;
+    Ok(all)
 }
 
 /// The wall-time limit of the flags, s.

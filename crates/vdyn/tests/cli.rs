@@ -42,6 +42,29 @@ fn bad_input_is_named_and_exits_non_zero() {
         1,
         "unknown parameter `no_such`",
     );
+    // Two values for one parameter: refused, not the last silently kept.
+    fails_with(
+        &["study", "--out", out, "--set", "g=9.81", "--set", "g=11"],
+        1,
+        "parameter override `g` is listed twice",
+    );
+    fails_with(
+        &[
+            "simulate",
+            "--model",
+            "quarter_car",
+            "--road",
+            "C",
+            "--speed",
+            "60",
+            "--set",
+            "ks=3e5",
+            "--set",
+            "ks=4e5",
+        ],
+        1,
+        "parameter override `ks` is listed twice",
+    );
     fails_with(
         &[
             "simulate", "--model", "nope", "--road", "C", "--speed", "60",

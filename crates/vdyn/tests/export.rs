@@ -101,6 +101,51 @@ fn fmus_of_the_quarter_car_and_the_air_vehicle_validate() {
     assert_eq!(out.matches(": valid").count(), 2, "{out}");
 }
 
+/// `(verdict, seconds)` of one Co-Simulation `fmi2DoStep` of `h` seconds.
+fn do_step(fmu: &Path, h: &str) -> (String, f64) {
+    let out = ok(fmu_check().arg("dostep").arg(fmu).arg(h));
+    // The FMU's log messages come first.
+    let line = out
+        .lines()
+        .find(|l| l.starts_with("ok ") || l.starts_with("refused "))
+        .unwrap_or_else(|| panic!("no verdict in:\n{out}"));
+    let mut words = line.split_whitespace();
+    let verdict = words.next().unwrap_or_default().to_string();
+    let seconds = words
+        .next()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(f64::NAN);
+    (verdict, seconds)
+}
+
+#[test]
+fn a_co_simulation_step_does_bounded_work_for_any_size() {
+    let dir = scratch("fmu_dostep");
+    let fmu = export_fmu(AIR_MODEL, &dir);
+    // 10^6 s at cs.step = 1 ms would be 10^9 RK4 steps: refused at once.
+    let (verdict, seconds) = do_step(&fmu, "1e6");
+    eprintln!("fmi2DoStep(0, 1e6): {verdict} in {seconds:.4} s");
+    assert_eq!(verdict, "refused");
+    // A generous bound: a regression to running the steps takes minutes.
+    assert!(seconds < 10.0, "{seconds} s");
+    // The largest step it takes, 100 s (10^5 steps), runs.
+    let (verdict, seconds) = do_step(&fmu, "100");
+    eprintln!("fmi2DoStep(0, 100): {verdict} in {seconds:.4} s");
+    assert_eq!(verdict, "ok");
+}
+
+#[test]
+fn a_non_finite_road_input_is_an_error_naming_the_input_not_a_lifted_wheel() {
+    let dir = scratch("fmu_setnan");
+    let fmu = export_fmu("quarter_car", &dir);
+    let out = ok(fmu_check().arg("setnan").arg(&fmu));
+    assert!(out.contains("refused h_road"), "{out}");
+    assert!(
+        out.contains("fmi2SetReal: input road height of channel `road` is not finite"),
+        "{out}"
+    );
+}
+
 /// CSV rows as numbers (header skipped).
 fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));

@@ -180,13 +180,37 @@ fn a_journal_line_of_another_configuration_is_ignored_with_a_note() {
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
     assert!(
-        err.contains("1 journal line(s)") && err.contains("another configuration"),
+        err.contains("1 line(s) in the journals of")
+            && err.contains("another configuration")
+            && err.contains("count as not done"),
         "{err}"
     );
     assert!(err.contains("1 computed now"), "{err}");
     assert!(
         read_tables(&ours) == before,
         "the copied line must not change the tables"
+    );
+}
+
+#[test]
+fn an_unreadable_journal_line_is_reported_as_not_done_not_as_recomputed() {
+    let d = scratch("unreadable").join("s");
+    let o = run(&tiny(&d, "200"));
+    assert!(o.status.success(), "{}", stderr(&o));
+    let journal = d.join("scenarios.jsonl");
+    let mut text = std::fs::read_to_string(&journal).unwrap();
+    text.push_str("{\"config\": not json}\n");
+    std::fs::write(&journal, text).unwrap();
+    // Nothing is missing, so nothing is computed: the note must not claim otherwise.
+    let o = run(&tiny(&d, "200"));
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("0 computed now"), "{err}");
+    assert!(
+        err.contains("1 incomplete or unreadable line(s) in the journals of")
+            && err.contains("scenarios.jsonl and shards/*.jsonl")
+            && !err.contains("recomputed"),
+        "{err}"
     );
 }
 

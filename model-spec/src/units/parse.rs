@@ -465,6 +465,12 @@ fn unknown_help(s: &str) -> String {
         .map(|(n, _, _)| *n)
         .chain(OTHER_BASE.iter().map(|(n, _)| *n))
         .collect();
+    // `s2`, `m3`: a symbol with its power written without `^`.
+    let symbol = s.trim_end_matches(|c: char| c.is_ascii_digit());
+    if symbol.len() < s.len() && known.contains(&symbol) {
+        let power = &s[symbol.len()..];
+        return format!("write a power with `^`: `{symbol}^{power}` (`{s}` is read as one symbol)");
+    }
     if let Some(d) = crate::diag::did_you_mean(s, known.iter().copied()) {
         return d;
     }
@@ -542,6 +548,13 @@ mod tests {
         );
         let e = parse_unit("Nm", &no_names()).unwrap_err();
         assert!(e.help.unwrap().contains("N*m"));
+        let e = parse_unit("m/s2", &no_names()).unwrap_err();
+        assert_eq!(
+            (e.start, e.end, e.message.as_str()),
+            (2, 4, "unknown unit `s2`")
+        );
+        let help = e.help.unwrap();
+        assert!(help.contains("`s^2`") && !help.contains("join"), "{help}");
         let e = parse_unit("m^", &no_names()).unwrap_err();
         assert!(e.message.starts_with("expected an exponent"));
         assert!(parse_unit("((((((((((((((((((m))))))))))))))))))", &no_names()).is_err());

@@ -206,11 +206,13 @@ pub fn header(d: &KernelDesc, c: &Names) -> String {
         (format!("int {p}_params_set_many({p}_params *p, int n, const int index[], const double value[])"), "Set n parameters at once and re-solve the statics once (a set of changes that\n   is only consistent together). On any error *p is unchanged."),
         (format!("int {p}_params_get(const {p}_params *p, int index, double *value)"), "Value of parameter `index`, set or derived."),
         (format!("int {p}_param_index(const char *name)"), "Index of the parameter named `name`, or -1."),
-        (format!("void {p}_equilibrium(const {p}_params *p, {})", array("", "x", &c.constant("N_STATE"), lay.n_state())), "The static equilibrium state (rates zero)."),
+        (format!("int {p}_equilibrium(const {p}_params *p, {})", array("", "x", &c.constant("N_STATE"), lay.n_state())), "The static equilibrium state (rates zero); {BAD} for a null pointer."),
         (format!("const char *{p}_error_message(int code)"), "What an error code means."),
     ];
     for (sig, doc) in protos {
-        let doc = doc.replace("{OK}", &c.constant("OK"));
+        let doc = doc
+            .replace("{OK}", &c.constant("OK"))
+            .replace("{BAD}", &c.constant("E_BAD_ARGUMENT"));
         s.push_str(&format!("/* {doc} */\n{sig};\n\n"));
     }
     for kind in FnKind::ALL {

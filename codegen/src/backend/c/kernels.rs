@@ -54,37 +54,37 @@ pub fn proto(d: &KernelDesc, c: &Names, kind: FnKind) -> Proto {
     let (ret, params, doc, args): (&'static str, String, &'static str, Vec<&'static str>) =
         match kind {
             FnKind::Derivatives => (
-                "void",
+                "int",
                 format!("double t, {x}, {u}, {params_t}, {dx}"),
-                "State derivative dx = f(t, x, u): straight-line code, no heap, no branches.",
+                "State derivative dx = f(t, x, u): straight-line code, no heap, no branches in the\n   arithmetic. Returns the OK code, E_BAD_ARGUMENT for a null pointer, or\n   E_INPUT_NOT_FINITE (dx untouched) when a road input is NaN or infinite.",
                 dynamic,
             ),
             FnKind::Outputs => (
-                "void",
+                "int",
                 format!("double t, {x}, {u}, {params_t}, {y}"),
-                "The named outputs (the *_Y_* indices) at a state.",
+                "The named outputs (the *_Y_* indices) at a state; return codes as derivatives.",
                 dynamic,
             ),
             FnKind::DerivativesOutputs => (
-                "void",
+                "int",
                 format!("double t, {x}, {u}, {params_t}, {dx}, {y}"),
-                "derivatives and outputs in one call, every common subexpression computed once.",
+                "derivatives and outputs in one call, every common subexpression computed once;\n   return codes as derivatives.",
                 dynamic,
             ),
             FnKind::StaticResidual => (
-                "void",
+                "int",
                 format!("{qs}, {params_t}, {}", array("", "r", &nss, lay.n_static())),
                 "Static generalized forces at coordinates q (rates and road zero; unilateral\n   contacts bilateral, travel stops off). Zero at the static equilibrium. With\n   parameters the statics solve for, q and r go on past the coordinates: their values\n   and their conditions.",
                 vec!["q", "p"],
             ),
             FnKind::StaticJacobian => (
-                "void",
+                "int",
                 format!("{qs}, {params_t}, double j[{nss}][{nss}]"),
                 "Jacobian dr/dq of the static residual, row-major.",
                 vec!["q", "p"],
             ),
             FnKind::MassMatrix => (
-                "void",
+                "int",
                 format!("{q}, {params_t}, {}", matrix("mass")),
                 "The mass matrix M(q) of the equations M q'' = Q(q, q', u).",
                 vec!["q", "p"],
@@ -92,11 +92,11 @@ pub fn proto(d: &KernelDesc, c: &Names, kind: FnKind) -> Proto {
             FnKind::Energy => (
                 "double",
                 format!("{x}, {u}, {params_t}"),
-                "Total mechanical energy (J): kinetic, gravitational and elastic.",
+                "Total mechanical energy (J): kinetic, gravitational and elastic; NaN for a null\n   pointer or a non-finite road input.",
                 vec!["x", "u", "p"],
             ),
             FnKind::RideDeflections => (
-                "void",
+                "int",
                 format!(
                     "{q}, {params_t}, {}",
                     array("", "out", &c.constant("N_RIDE"), lay.ride.len())
@@ -105,7 +105,7 @@ pub fn proto(d: &KernelDesc, c: &Names, kind: FnKind) -> Proto {
                 vec!["q", "p", "out"],
             ),
             FnKind::RoadOffsets => (
-                "void",
+                "int",
                 format!(
                     "{params_t}, {}",
                     array("", "out", &c.constant("N_ROAD"), lay.n_road())
@@ -130,6 +130,34 @@ pub fn proto(d: &KernelDesc, c: &Names, kind: FnKind) -> Proto {
     }
 }
 
+/// The pointer arguments of the kernel function of `kind` (those of zero-length arrays left
+/// out: a caller may pass null for them), and whether it reads the road inputs `u`.
+fn pointers(d: &KernelDesc, kind: FnKind) -> (Vec<&'static str>, bool) {
+    let lay = &d.layout;
+    let mut v = match kind {
+        FnKind::Derivatives => vec!["x", "u", "p", "dx"],
+        FnKind::Outputs => vec!["x", "u", "p", "y"],
+        FnKind::DerivativesOutputs => vec!["x", "u", "p", "dx", "y"],
+        FnKind::StaticResidual => vec!["q", "p", "r"],
+        FnKind::StaticJacobian => vec!["q", "p", "j"],
+        FnKind::MassMatrix => vec!["q", "p", "mass"],
+        FnKind::Energy => vec!["x", "u", "p"],
+        FnKind::RideDeflections => vec!["q", "p", "out"],
+        FnKind::RoadOffsets => vec!["p", "out"],
+        FnKind::Contact => vec!["q", "p"],
+    };
+    let empty = |a: &str| match a {
+        "u" => lay.n_input() == 0,
+        "y" => lay.outputs.is_empty(),
+        "out" if kind == FnKind::RideDeflections => lay.ride.is_empty(),
+        "out" => lay.n_road() == 0,
+        _ => false,
+    };
+    v.retain(|a| !empty(a));
+    let reads_u = v.contains(&"u");
+    (v, reads_u)
+}
+
 /// The definition of a kernel function; `first_contact_code`: the error code of wheel 0.
 pub fn definition(d: &KernelDesc, c: &Names, f: &Function, first_contact_code: usize) -> String {
     let lay = &d.layout;
@@ -139,6 +167,28 @@ pub fn definition(d: &KernelDesc, c: &Names, f: &Function, first_contact_code: u
     let mut s = format!("{}\n{{\n", p.signature());
     for a in &p.args {
         s.push_str(&format!("    (void){a};\n"));
+    }
+    // Arguments are checked before anything is read; the arithmetic stays branch-free.
+    let (ptrs, reads_u) = pointers(d, f.kind);
+    let (fail_null, fail_input) = match p.ret {
+        "double" => ("NAN".to_string(), "NAN".to_string()),
+        _ => (
+            c.constant("E_BAD_ARGUMENT"),
+            c.constant("E_INPUT_NOT_FINITE"),
+        ),
+    };
+    if p.public && !ptrs.is_empty() {
+        let cond: Vec<String> = ptrs.iter().map(|a| format!("!{a}")).collect();
+        s.push_str(&format!(
+            "    if ({}) return {fail_null};\n",
+            cond.join(" || ")
+        ));
+        if reads_u {
+            s.push_str(&format!(
+                "    {{\n        int i;\n        for (i = 0; i < {}; i++)\n            if (!isfinite(u[i])) return {fail_input};\n    }}\n",
+                c.constant("N_INPUT")
+            ));
+        }
     }
     let reads = f.kind.reads();
     s.push_str(&pr.body(reads, "    "));
@@ -159,8 +209,8 @@ pub fn definition(d: &KernelDesc, c: &Names, f: &Function, first_contact_code: u
             )),
         }
     }
-    if f.kind == FnKind::Contact {
-        tail = "    return 0;\n".into();
+    if f.kind == FnKind::Contact || (p.ret == "int" && tail.is_empty()) {
+        tail = format!("    return {};\n", c.constant("OK"));
     }
     debug_assert!(reads != Reads::Params || f.block.leaf_vars.is_empty());
     s.push_str(&tail);

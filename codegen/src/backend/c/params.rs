@@ -10,7 +10,7 @@ use crate::kernel::{KernelDesc, Reads};
 pub const FIRST_CHECK_CODE: usize = 16;
 
 /// The general error codes: `(constant suffix, value, message)`.
-pub const GENERAL_ERRORS: [(&str, usize, &str); 8] = [
+pub const GENERAL_ERRORS: [(&str, usize, &str); 9] = [
     ("OK", 0, "no error"),
     ("E_UNKNOWN_PARAM", 1, "unknown parameter"),
     ("E_DERIVED_PARAM", 2, "parameter is derived from others and cannot be set"),
@@ -19,6 +19,7 @@ pub const GENERAL_ERRORS: [(&str, usize, &str); 8] = [
     ("E_STATICS_NO_CONVERGENCE", 5, "no static equilibrium: Newton iteration did not converge"),
     ("E_STATICS_NOT_FINITE", 6, "no static equilibrium: residual became non-finite"),
     ("E_BAD_ARGUMENT", 7, "null pointer or negative count"),
+    ("E_INPUT_NOT_FINITE", 8, "a road input is not finite (a broken signal, not a wheel in the air)"),
 ];
 
 /// The message of every check, in code order: each bound, then each wheel's contact.
@@ -237,9 +238,10 @@ fn public(d: &KernelDesc, c: &Names) -> String {
         c.constant("N_PARAM")
     ));
     s.push_str(&format!(
-        "void {p}_equilibrium(const {p}_params *p, {})\n{{\n    int k;\n    for (k = 0; k < {}; k++) x[k] = p->equilibrium[k];\n}}\n\n",
+        "int {p}_equilibrium(const {p}_params *p, {})\n{{\n    int k;\n    if (!p || !x) return {bad};\n    for (k = 0; k < {}; k++) x[k] = p->equilibrium[k];\n    return {ok};\n}}\n\n",
         array("", "x", &c.constant("N_STATE"), lay.n_state()),
-        c.constant("N_STATE")
+        c.constant("N_STATE"),
+        bad = c.constant("E_BAD_ARGUMENT"),
     ));
     // Error messages.
     s.push_str(&format!(

@@ -87,6 +87,7 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         .map(|l| lay.params[l.param].name.as_str())
         .collect();
     let level_list = str_array(&level_names);
+    let content_hash = crate::kernel::identity::content_hash(d);
     let ops_lit = index(st.derivatives_kernel_ops);
     let fused_lit = index(st.fused_kernel_ops);
     let stats_doc = format!(
@@ -100,6 +101,9 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         pub const NAME: &str = #model_name;
         /// What the model is and assumes (the spec's `model.doc`).
         pub const DOC: &str = #model_doc;
+        /// The model's identity by content: a hash of its kernel description and its
+        /// parameter defaults (a study never reuses a result of another hash).
+        pub const CONTENT_HASH: &str = #content_hash;
         /// Number of generalized coordinates.
         pub const N_COORD: usize = #n_lit;
         /// Number of static unknowns: the coordinates, then the parameters the statics

@@ -137,6 +137,62 @@ fn methods(d: &KernelDesc) -> TokenStream {
 
             #validate
         }
+
+        /// The kernel ABI's defaults (`ModelAbi::defaults`): the spec's values, derived
+        /// values, cache and statics into `values` (`Values` as doubles) and the static
+        /// equilibrium into `equilibrium`; the Newton iterations.
+        fn abi_defaults(
+            values: &mut [f64],
+            equilibrium: &mut [f64],
+        ) -> Result<usize, ::vdyn_model::ParamError> {
+            abi_store(&Params::new(), values, equilibrium)
+        }
+
+        /// The kernel ABI's refresh (`ModelAbi::refresh`): from the set parameters in
+        /// `values`, the derived values, cache and statics, in place, and the static
+        /// equilibrium; on an error both buffers are left as they were.
+        fn abi_refresh(
+            values: &mut [f64],
+            equilibrium: &mut [f64],
+        ) -> Result<usize, ::vdyn_model::ParamError> {
+            abi_sizes(values, equilibrium)?;
+            // SAFETY: `Values` is `repr(C)` with only `f64` fields, as many as `values`
+            // holds (checked), and a slice of `f64` is aligned for it.
+            let v = unsafe { ::core::ptr::read(values.as_ptr().cast::<Values>()) };
+            let mut p = Params {
+                values: v,
+                equilibrium: [f64::NAN; N_STATE],
+                iterations: 0,
+            };
+            p.refresh()?;
+            abi_store(&p, values, equilibrium)
+        }
+
+        /// Both buffers have this model's sizes.
+        fn abi_sizes(values: &[f64], equilibrium: &[f64]) -> Result<(), ::vdyn_model::ParamError> {
+            if values.len() == ::vdyn_model::abi::n_values::<Kernel>() && equilibrium.len() == N_STATE {
+                Ok(())
+            } else {
+                Err(::vdyn_model::ParamError::Invalid(
+                    "kernel ABI: a parameter buffer does not have the model's size",
+                ))
+            }
+        }
+
+        /// `p`'s values and equilibrium into the buffers.
+        fn abi_store(
+            p: &Params,
+            values: &mut [f64],
+            equilibrium: &mut [f64],
+        ) -> Result<usize, ::vdyn_model::ParamError> {
+            abi_sizes(values, equilibrium)?;
+            // SAFETY: as in `abi_refresh`.
+            unsafe { ::core::ptr::write(values.as_mut_ptr().cast::<Values>(), p.values) };
+            for (e, x) in equilibrium.iter_mut().zip(p.equilibrium.iter()) {
+                *e = *x;
+            }
+            Ok(p.iterations)
+        }
     }
 }
 

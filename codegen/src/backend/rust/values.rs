@@ -44,7 +44,10 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         /// and the cache of parameter-only work, in the scalar `R` (`f64`, or lanes of
         /// independent parameter sets). Kept consistent by [`Params`]; gather lanes with
         /// [`Values::gather`].
+        ///
+        /// `repr(C)` with every field an `R`: the kernel ABI reads it as `N` consecutive `R`s.
         #[derive(Clone, Copy, Debug, PartialEq)]
+        #[repr(C)]
         pub struct Values<R = f64> {
             #(#fields)*
         }

@@ -424,3 +424,93 @@ fn invalid_configurations_are_rejected_with_the_setting_named() {
         assert!(err.contains(needle), "`{err}` should name `{needle}`");
     }
 }
+
+/// Rewrite every journal line of `model` in `dir` as if an earlier build of it (content
+/// hash `hash`) had computed it, and `study.json`'s record of its hash likewise: what a
+/// spec edit and a rebuild leave behind.
+fn as_if_computed_by_another_build(dir: &Path, model: &str, hash: &str) {
+    let journal = dir.join(JOURNAL_FILE);
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let mut out = String::new();
+    for line in text.lines() {
+        let mut v: serde_json::Value = serde_json::from_str(line).unwrap();
+        if v["key"]["model"] == model {
+            v["model_hash"] = hash.into();
+        }
+        out.push_str(&v.to_string());
+        out.push('\n');
+    }
+    std::fs::write(&journal, out).unwrap();
+    let study = dir.join("study.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&study).unwrap()).unwrap();
+    assert!(
+        v["model_hashes"][model].is_string(),
+        "study.json records the hash"
+    );
+    v["model_hashes"][model] = hash.into();
+    std::fs::write(&study, v.to_string()).unwrap();
+}
+
+#[test]
+fn a_changed_model_is_recomputed_and_an_unchanged_one_reused() {
+    let c = tiny();
+    let (d, fresh) = (scratch("changed"), scratch("changed-fresh"));
+    let first = run_and_write(&d, &c, &opts(2));
+    assert_eq!(first.computed, 8);
+    // Every journal line carries its model's content hash and the line format.
+    let journal = std::fs::read_to_string(d.join(JOURNAL_FILE)).unwrap();
+    for line in journal.lines() {
+        let v: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert_eq!(v["format"], vdyn_study::identity::JOURNAL_FORMAT);
+        assert_eq!(v["model_hash"].as_str().map(str::len), Some(16));
+    }
+    let leaf = vdyn_study::LEAF_MODEL;
+    as_if_computed_by_another_build(&d, leaf, "0123456789abcdef");
+    let again = run_and_write(&d, &c, &opts(2));
+    // The leaf's 4 scenarios again, the air model's 4 reused.
+    assert_eq!((again.computed, again.reused), (4, 4));
+    assert_eq!(again.changed_lines.get(leaf), Some(&4));
+    assert_eq!(again.changed_models.len(), 1);
+    assert_eq!(again.changed_models[0].0, leaf);
+    assert_eq!(
+        again.changed_models[0].1.as_deref(),
+        Some("0123456789abcdef")
+    );
+    // The tables are those of a fresh study: the old lines were not used.
+    run_and_write(&fresh, &c, &opts(1));
+    assert_same_files(&d, &fresh);
+    // study.json records the hashes now, so the next run reuses everything.
+    let third = run_and_write(&d, &c, &opts(2));
+    assert_eq!((third.computed, third.reused), (0, 8));
+    assert!(third.changed_models.is_empty());
+}
+
+#[test]
+fn a_shard_refuses_a_study_whose_model_changed_naming_it() {
+    let c = tiny();
+    let d = scratch("changed-shard");
+    let shard = |k| {
+        let dir = StudyDir::open_shard(&d, format!("{k}/2").parse().unwrap()).unwrap();
+        engine::run::<Paper>(&dir, &c, &opts(1), &Quiet)
+    };
+    let first = shard(1).unwrap();
+    assert_eq!(first.computed, 4);
+    let air = vdyn_study::AIR_MODEL;
+    let path = d.join("study.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    v["model_hashes"][air] = "fedcba9876543210".into();
+    std::fs::write(&path, v.to_string()).unwrap();
+    let Err(e) = shard(2) else {
+        panic!("a shard of a changed model must be refused");
+    };
+    let msg = e.to_string();
+    assert!(
+        matches!(e, StudyError::ModelChanged(_))
+            && msg.contains(air)
+            && msg.contains("fedcba9876543210")
+            && msg.contains("2/2"),
+        "{msg}"
+    );
+}

@@ -10,7 +10,9 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use vdyn_integrate::Rk4;
+use vdyn_lanes::timing::lane_call;
 use vdyn_lanes::Isa;
+use vdyn_model::abi::value_words;
 use vdyn_model::{LaneModel, Model, Vector};
 use vdyn_study::{budget, check_model, sig, AxleMeter, Num, ScenarioKey, StudyConfig};
 
@@ -36,11 +38,8 @@ impl Spread {
         }
     }
 
-    fn json(&self) -> String {
-        format!(
-            "{{\"median\": {}, \"min\": {}, \"max\": {}}}",
-            self.median, self.min, self.max
-        )
+    fn json(&self) -> serde_json::Value {
+        serde_json::json!({"median": self.median, "min": self.min, "max": self.max})
     }
 }
 
@@ -193,7 +192,8 @@ fn bench<M: LaneModel>(calls: u64, steps: u64, repeats: usize) -> Result<Row, Cl
     for _ in 0..repeats {
         rows[0].push(scalar_calls::<M>(&p, calls));
         let lane_calls = (calls / isa.lanes() as u64).max(1);
-        rows[1].push(vdyn_lanes::timing::lane_call::<M>(isa, &p, lane_calls) * 1e9);
+        let (values, x0) = (value_words::<M>(&p), M::equilibrium(&p));
+        rows[1].push(lane_call(M::abi(), isa, values, x0.as_ref(), lane_calls) * 1e9);
         rows[2].push(rk4_steps::<M>(&p, steps));
         rows[3].push(study_loop::<M>(&c, &p)?);
         rows[4].push(batched_loop::<M>(&c, isa)?);
@@ -245,8 +245,10 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
         rows.push(r);
     }
     if a.json {
-        let objects: Vec<String> = rows.iter().map(json).collect();
-        println!("[\n{}\n]", objects.join(",\n"));
+        let rows: Vec<serde_json::Value> = rows.iter().map(json).collect();
+        let text = serde_json::to_string_pretty(&rows)
+            .map_err(|e| CliError::Usage(format!("cannot write the results as JSON: {e}")))?;
+        println!("{text}");
     } else {
         println!(
             "(median of {} runs, [smallest–largest]; 1 RK4 step = 4 calls; the study loop adds the road, outputs and statistics; per lane: the time of one call in {} lanes of {}, divided by the lanes)",
@@ -294,24 +296,25 @@ fn print_row(r: &Row, header: bool, _repeats: usize) {
     );
 }
 
-fn json(r: &Row) -> String {
-    format!(
-        "  {{\"model\": \"{}\", \"states\": {}, \"ops\": {}, \"isa\": \"{}\", \"lanes\": {}, \"ns_per_call\": {}, \"ns_per_lane_call\": {}, \"rk4_steps_per_s\": {}, \"study_steps_per_s\": {}, \"study_steps_per_s_batched\": {}, \"sim_s_per_wall_s_per_core\": {}, \"spread\": {{\"ns_per_call\": {}, \"ns_per_lane_call\": {}, \"rk4_steps_per_s\": {}, \"study_steps_per_s\": {}, \"study_steps_per_s_batched\": {}}}}}",
-        r.name,
-        r.states,
-        r.ops,
-        r.isa,
-        r.lanes,
-        r.ns_per_call.median,
-        r.ns_per_lane_call.median,
-        r.rk4_steps_per_s.median,
-        r.study_steps_per_s.median,
-        r.study_steps_per_s_batched.median,
-        r.study_steps_per_s_batched.median * r.dt,
-        r.ns_per_call.json(),
-        r.ns_per_lane_call.json(),
-        r.rk4_steps_per_s.json(),
-        r.study_steps_per_s.json(),
-        r.study_steps_per_s_batched.json()
-    )
+fn json(r: &Row) -> serde_json::Value {
+    serde_json::json!({
+        "model": r.name,
+        "states": r.states,
+        "ops": r.ops,
+        "isa": r.isa,
+        "lanes": r.lanes,
+        "ns_per_call": r.ns_per_call.median,
+        "ns_per_lane_call": r.ns_per_lane_call.median,
+        "rk4_steps_per_s": r.rk4_steps_per_s.median,
+        "study_steps_per_s": r.study_steps_per_s.median,
+        "study_steps_per_s_batched": r.study_steps_per_s_batched.median,
+        "sim_s_per_wall_s_per_core": r.study_steps_per_s_batched.median * r.dt,
+        "spread": {
+            "ns_per_call": r.ns_per_call.json(),
+            "ns_per_lane_call": r.ns_per_lane_call.json(),
+            "rk4_steps_per_s": r.rk4_steps_per_s.json(),
+            "study_steps_per_s": r.study_steps_per_s.json(),
+            "study_steps_per_s_batched": r.study_steps_per_s_batched.json(),
+        },
+    })
 }

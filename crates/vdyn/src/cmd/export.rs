@@ -2,13 +2,15 @@
 //! (Model Exchange and Co-Simulation), generated from the model's shipped spec.
 //!
 //! The spec is read from the source tree this binary was built from (`model-spec/specs/`)
-//! and must still describe the compiled-in model; a spec that fails to generate prints its
+//! and must still describe the compiled-in model (the same content hash, else the export is
+//! refused naming both); a spec that fails to generate prints its
 //! located errors and nothing is written. Files are written atomically.
 
 use std::path::{Path, PathBuf};
 
 use clap::{Args, ValueEnum};
 use vdyn_codegen::export::{self, fmu, ExportError};
+use vdyn_codegen::kernel::identity::content_hash;
 use vdyn_codegen::kernel::KernelDesc;
 use vdyn_model::Model;
 
@@ -40,33 +42,28 @@ pub struct ExportArgs {
     pub out: Option<PathBuf>,
 }
 
-/// Names that must agree between the spec on disk and the compiled-in model.
-fn signature<M: Model>() -> (Vec<String>, Vec<String>) {
-    let own = |v: &[&str]| v.iter().map(|s| s.to_string()).collect();
-    (own(M::coordinate_names()), own(M::output_names()))
-}
-
-fn describe(model: &str) -> Result<KernelDesc, CliError> {
-    let compiled = vdyn_kernels::with_model!(model, |M| signature::<M>()).ok_or_else(|| {
-        CliError::Usage(format!(
-            "unknown model `{model}` (compiled in: {})",
-            vdyn_kernels::MODEL_NAMES.join(", ")
-        ))
-    })?;
+/// The description of the compiled-in model `model`, generated from its spec on disk and
+/// refused unless it is the same model: equal content hashes (the kernel description and
+/// every default), so an export is always of the model this binary runs.
+fn describe(model: &str) -> Result<(KernelDesc, &'static str), CliError> {
+    let compiled =
+        vdyn_kernels::with_model!(model, |M| <M as Model>::CONTENT_HASH).ok_or_else(|| {
+            CliError::Usage(format!(
+                "unknown model `{model}` (compiled in: {})",
+                vdyn_kernels::MODEL_NAMES.join(", ")
+            ))
+        })?;
     let spec = Path::new(SPEC_DIR).join(format!("{model}.toml"));
     let d = export::describe(&spec).map_err(|e| failed(model, e))?;
-    let on_disk = (
-        d.layout.coords.iter().map(|c| c.name.clone()).collect(),
-        d.layout.outputs.iter().map(|o| o.name.clone()).collect(),
-    );
+    let on_disk = content_hash(&d);
     if on_disk != compiled {
         return Err(CliError::Usage(format!(
-            "{} no longer describes the compiled-in model `{model}` (its coordinates or outputs \
-             changed): rebuild vdyn",
+            "{} no longer describes the compiled-in model `{model}` (content hash {on_disk} on \
+             disk, {compiled} compiled in): rebuild vdyn, or export the spec with vdyn-gen",
             spec.display()
         )));
     }
-    Ok(d)
+    Ok((d, compiled))
 }
 
 /// An export error as a command error; a spec's located errors are printed first.
@@ -85,7 +82,8 @@ fn failed(model: &str, e: ExportError) -> CliError {
 
 /// Run `vdyn export`.
 pub fn run(a: &ExportArgs) -> Result<(), CliError> {
-    let d = describe(&a.model)?;
+    let (d, hash) = describe(&a.model)?;
+    eprintln!("exporting `{}` (content hash {hash})", a.model);
     match a.lang {
         Lang::C => {
             let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("."));

@@ -1,7 +1,7 @@
-//! `vdyn models`: the compiled-in models.
+//! `vdyn models`: the compiled-in models, read from their kernel ABI tables.
 
 use serde::Serialize;
-use vdyn_model::Model;
+use vdyn_model::ModelAbi;
 
 use crate::error::CliError;
 
@@ -24,27 +24,30 @@ pub struct ModelInfo {
     pub outputs: Vec<&'static str>,
     /// Parameters (set and derived).
     pub parameters: usize,
+    /// Operations per derivatives call.
+    pub ops: usize,
+    /// The model's identity by content (what a study keys its results on).
+    pub content_hash: &'static str,
 }
 
-fn info<M: Model>() -> ModelInfo {
+fn info(m: &ModelAbi) -> ModelInfo {
     ModelInfo {
-        name: M::NAME,
-        coordinates: M::N_COORD,
-        states: M::N_STATE,
-        road_channels: M::N_ROAD,
-        wheels: M::wheels().len(),
-        axles: M::axles().to_vec(),
-        outputs: M::output_names().to_vec(),
-        parameters: M::param_info().len(),
+        name: m.name,
+        coordinates: m.n_coord,
+        states: m.n_state,
+        road_channels: m.n_road,
+        wheels: m.wheels.len(),
+        axles: m.axles.to_vec(),
+        outputs: m.outputs.to_vec(),
+        parameters: m.params.len(),
+        ops: m.ops,
+        content_hash: m.content_hash,
     }
 }
 
 /// Every compiled-in model.
 pub fn all() -> Vec<ModelInfo> {
-    vdyn_kernels::MODEL_NAMES
-        .iter()
-        .filter_map(|&n| vdyn_kernels::with_model!(n, |M| info::<M>()))
-        .collect()
+    vdyn_kernels::MODELS.iter().map(|m| info(m)).collect()
 }
 
 /// Run `vdyn models`.
@@ -56,19 +59,27 @@ pub fn run(json: bool) -> Result<(), CliError> {
         println!("{text}");
         return Ok(());
     }
+    let width = models
+        .iter()
+        .map(|m| m.name.len())
+        .max()
+        .unwrap_or(5)
+        .max(5);
     println!(
-        "{:<32} {:>11} {:>6} {:>6} {:>6} {:>7}  axles",
-        "model", "coordinates", "states", "roads", "wheels", "outputs"
+        "{:<width$} {:>11} {:>6} {:>6} {:>6} {:>7} {:>5} {:>16}  axles",
+        "model", "coordinates", "states", "roads", "wheels", "outputs", "ops", "content hash"
     );
     for m in &models {
         println!(
-            "{:<32} {:>11} {:>6} {:>6} {:>6} {:>7}  {}",
+            "{:<width$} {:>11} {:>6} {:>6} {:>6} {:>7} {:>5} {:>16}  {}",
             m.name,
             m.coordinates,
             m.states,
             m.road_channels,
             m.wheels,
             m.outputs.len(),
+            m.ops,
+            m.content_hash,
             m.axles.join(",")
         );
     }

@@ -119,6 +119,7 @@ pub fn execute(
     let outcome = outcome?;
     let compute_s = t0.elapsed().as_secs_f64();
     if let Some(shard) = a.shard {
+        journal_notes(&dir, &outcome);
         return Ok(shard_summary(&dir, shard, &outcome, compute_s));
     }
     let files = write(&dir, &outcome)?;
@@ -131,19 +132,7 @@ pub fn execute(
         outcome.failures.iter().filter(|f| !f.out_of_range).count(),
         outcome.missing.len()
     );
-    if outcome.ignored_lines > 0 {
-        eprintln!(
-            "note: {} incomplete journal line(s) from an interrupted run were ignored and recomputed",
-            outcome.ignored_lines
-        );
-    }
-    if outcome.foreign_lines > 0 {
-        eprintln!(
-            "note: {} journal line(s) in {} were written by another configuration (or before lines carried one) and were ignored; their scenarios were computed from this configuration",
-            outcome.foreign_lines,
-            dir.file(vdyn_study::JOURNAL_FILE).display()
-        );
-    }
+    journal_notes(&dir, &outcome);
     for f in &files {
         eprintln!("wrote {}", f.display());
     }
@@ -176,6 +165,35 @@ pub fn execute(
 
 /// What a shard did. A shard writes no tables; it succeeds when its part is done, failed
 /// scenarios included (they are in its journal, and the merge reports them).
+/// What the run found in the directory's journals and did not use, and why.
+fn journal_notes(dir: &StudyDir, outcome: &Outcome) {
+    let journals = format!(
+        "the journals of {} ({} and {}/*.jsonl)",
+        dir.path().display(),
+        vdyn_study::JOURNAL_FILE,
+        vdyn_study::SHARDS_DIR
+    );
+    if outcome.ignored_lines > 0 {
+        eprintln!(
+            "note: {} incomplete or unreadable line(s) in {journals} (a run interrupted while writing?) were ignored: their scenarios count as not done",
+            outcome.ignored_lines
+        );
+    }
+    if outcome.foreign_lines > 0 {
+        eprintln!(
+            "note: {} line(s) in {journals} were written by another configuration (or before lines carried one) and were ignored: their scenarios count as not done",
+            outcome.foreign_lines
+        );
+    }
+    for (model, old, new) in &outcome.changed_models {
+        let lines = outcome.changed_lines.get(model).copied().unwrap_or(0);
+        eprintln!(
+            "note: model `{model}` changed since this study last ran (content hash {} → {new}): its {lines} earlier result(s) were not used and its scenarios count as not done",
+            old.as_deref().unwrap_or("not recorded")
+        );
+    }
+}
+
 fn shard_summary(
     dir: &StudyDir,
     shard: vdyn_study::Shard,

@@ -2,11 +2,20 @@
 //!
 //! Code that runs in lanes implements [`LaneTask`]: one method generic over the lane type.
 //! [`run`] calls it with 8 lanes of AVX-512F, 4 lanes of AVX2 or one lane of the portable
-//! [`Lanes`] reference, inside a `#[target_feature]` function so that the whole task
-//! (kernels are `#[inline(always)]`) is compiled for that instruction set. Every choice gives
-//! the same bits in every lane.
+//! [`Lanes`] reference, inside a `#[target_feature]` function so that the whole task is
+//! compiled for that instruction set. Every choice gives the same bits in every lane.
+//!
+//! The x86 lane types are private to this crate: they exist only inside the dispatched
+//! functions, after the CPU was checked. The kernel ABI's lane entry points
+//! ([`crate::abi::LaneFns`]) are the other place they are used, behind `unsafe` functions
+//! whose callers check the instruction set first.
+//!
+//! Without the `std` feature the CPU cannot be asked: only [`Isa::Single`] is available.
 
-use vdyn_model::{Lanes, Real};
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod x86;
+
+use crate::{Lanes, Real};
 
 /// The instruction set lanes run on.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -35,13 +44,13 @@ impl Isa {
     /// True when this CPU runs it.
     pub fn available(self) -> bool {
         match self {
-            #[cfg(target_arch = "x86_64")]
+            #[cfg(all(target_arch = "x86_64", feature = "std"))]
             Isa::Avx512 => std::is_x86_feature_detected!("avx512f"),
-            #[cfg(target_arch = "x86_64")]
+            #[cfg(all(target_arch = "x86_64", feature = "std"))]
             Isa::Avx2 => {
                 std::is_x86_feature_detected!("avx2") && std::is_x86_feature_detected!("fma")
             }
-            #[cfg(not(target_arch = "x86_64"))]
+            #[cfg(not(all(target_arch = "x86_64", feature = "std")))]
             Isa::Avx512 | Isa::Avx2 => false,
             Isa::Single => true,
         }
@@ -99,11 +108,11 @@ pub fn run<T: LaneTask>(isa: Isa, task: T) -> T::Output {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f")]
 unsafe fn run_avx512<T: LaneTask>(task: T) -> T::Output {
-    task.run::<crate::x86::F64x8>()
+    task.run::<x86::F64x8>()
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn run_avx2<T: LaneTask>(task: T) -> T::Output {
-    task.run::<crate::x86::F64x4>()
+    task.run::<x86::F64x4>()
 }

@@ -2,18 +2,18 @@
 //!
 //! Every operation is the IEEE operation lane by lane, and the elementary functions are
 //! vdyn's [`elementary`] ones written over [`Simd`], so each lane holds the bits the
-//! portable [`vdyn_model::Lanes`] reference computes.
+//! portable [`crate::Lanes`] reference computes.
 //!
 //! Safety: the methods execute AVX2 + FMA / AVX-512F instructions. The types are private to this
 //! crate and only ever created inside the `#[target_feature]` functions of
-//! [`crate::dispatch`], which run after the CPU was checked to support the instructions.
+//! [`crate::isa`], which run after the CPU was checked to support the instructions.
 
 use core::arch::x86_64::*;
 use core::fmt;
 use core::ops::{Add, Div, Mul, Neg, Sub};
 
-use vdyn_model::math::{self, elementary, simd::Simd};
-use vdyn_model::Real;
+use crate::math::{self, elementary, simd::Simd};
+use crate::Real;
 
 /// Sign bit of an `f64`.
 const SIGN: u64 = 1 << 63;
