@@ -351,7 +351,6 @@ unsafe fn call<M: LaneModel, R: Real>(
         let v = &*v.cast::<M::Values<R>>();
         match what {
             Call::Derivatives => M::derivatives_in(t, x, u, v, &mut *dx.cast::<M::StateOf<R>>()),
-            Call::Outputs => M::outputs_in(t, x, u, v, &mut *y.cast::<M::OutputOf<R>>()),
             Call::Both => M::derivatives_outputs_in(
                 t,
                 x,
@@ -368,29 +367,70 @@ unsafe fn call<M: LaneModel, R: Real>(
 #[derive(Clone, Copy)]
 enum Call {
     Derivatives,
-    Outputs,
     Both,
 }
 
-macro_rules! scalar_entry {
-    ($name:ident, $what:expr) => {
-        unsafe extern "C" fn $name<M: LaneModel>(
-            t: f64,
-            x: *const f64,
-            u: *const f64,
-            v: *const f64,
-            dx: *mut f64,
-            y: *mut f64,
-        ) {
-            // SAFETY: the `ScalarFn` contract.
-            unsafe { call::<M, f64>(t, x, u, v, dx, y, $what) }
-        }
-    };
+unsafe extern "C" fn scalar_derivatives<M: LaneModel>(
+    t: f64,
+    x: *const f64,
+    u: *const f64,
+    v: *const f64,
+    dx: *mut f64,
+    _y: *mut f64,
+) {
+    // SAFETY: the `ScalarFn` contract; the buffers are the types they are cast to (the
+    // `LaneModel` contract).
+    unsafe {
+        M::derivatives_f64(
+            t,
+            &*x.cast::<M::StateOf<f64>>(),
+            &*u.cast::<M::InputOf<f64>>(),
+            &*v.cast::<M::Values<f64>>(),
+            &mut *dx.cast::<M::StateOf<f64>>(),
+        );
+    }
 }
 
-scalar_entry!(scalar_derivatives, Call::Derivatives);
-scalar_entry!(scalar_outputs, Call::Outputs);
-scalar_entry!(scalar_derivatives_outputs, Call::Both);
+unsafe extern "C" fn scalar_outputs<M: LaneModel>(
+    t: f64,
+    x: *const f64,
+    u: *const f64,
+    v: *const f64,
+    _dx: *mut f64,
+    y: *mut f64,
+) {
+    // SAFETY: as in `scalar_derivatives`.
+    unsafe {
+        M::outputs_f64(
+            t,
+            &*x.cast::<M::StateOf<f64>>(),
+            &*u.cast::<M::InputOf<f64>>(),
+            &*v.cast::<M::Values<f64>>(),
+            &mut *y.cast::<M::OutputOf<f64>>(),
+        );
+    }
+}
+
+unsafe extern "C" fn scalar_derivatives_outputs<M: LaneModel>(
+    t: f64,
+    x: *const f64,
+    u: *const f64,
+    v: *const f64,
+    dx: *mut f64,
+    y: *mut f64,
+) {
+    // SAFETY: as in `scalar_derivatives`.
+    unsafe {
+        M::derivatives_outputs_f64(
+            t,
+            &*x.cast::<M::StateOf<f64>>(),
+            &*u.cast::<M::InputOf<f64>>(),
+            &*v.cast::<M::Values<f64>>(),
+            &mut *dx.cast::<M::StateOf<f64>>(),
+            &mut *y.cast::<M::OutputOf<f64>>(),
+        );
+    }
+}
 
 unsafe extern "C" fn scalar_mass_matrix<M: LaneModel>(x: *const f64, v: *const f64, out: *mut f64) {
     // SAFETY: the `ScalarFns::mass_matrix` contract: `n_state`, `n_values` and `n_coord²`

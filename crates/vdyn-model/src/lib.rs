@@ -288,13 +288,33 @@ pub unsafe trait LaneModel: Model {
         v: &Self::Values<R>,
         dx: &mut Self::StateOf<R>,
     );
-    /// [`Model::outputs`] in `R`.
-    fn outputs_in<R: Real>(
-        t: R,
-        x: &Self::StateOf<R>,
-        u: &Self::InputOf<R>,
-        v: &Self::Values<R>,
-        y: &mut Self::OutputOf<R>,
+    /// [`Model::derivatives`] from kernel values, in `f64`: the one compiled copy of the
+    /// scalar body (not inlined), which the `Model` method and the ABI's scalar entry point
+    /// both call.
+    fn derivatives_f64(
+        t: f64,
+        x: &Self::StateOf<f64>,
+        u: &Self::InputOf<f64>,
+        v: &Self::Values<f64>,
+        dx: &mut Self::StateOf<f64>,
+    );
+    /// [`Model::outputs`] from kernel values, in `f64` (as [`LaneModel::derivatives_f64`]).
+    fn outputs_f64(
+        t: f64,
+        x: &Self::StateOf<f64>,
+        u: &Self::InputOf<f64>,
+        v: &Self::Values<f64>,
+        y: &mut Self::OutputOf<f64>,
+    );
+    /// [`Model::derivatives_outputs`] from kernel values, in `f64` (as
+    /// [`LaneModel::derivatives_f64`]).
+    fn derivatives_outputs_f64(
+        t: f64,
+        x: &Self::StateOf<f64>,
+        u: &Self::InputOf<f64>,
+        v: &Self::Values<f64>,
+        dx: &mut Self::StateOf<f64>,
+        y: &mut Self::OutputOf<f64>,
     );
     /// [`Model::mass_matrix`] from kernel values: `x` holds a state (`N_STATE`), `out`
     /// receives `N_COORD²` entries row-major.

@@ -70,15 +70,16 @@ pub fn items() -> TokenStream {
                     *d = *s;
                 }
             }
-            // Not `#[inline]`: the scalar bodies are compiled once, in this module's crate.
+            // The scalar bodies are compiled once, in this module's crate (`*_f64`, not
+            // `#[inline]`), shared with the ABI's scalar entry points.
             fn derivatives(t: f64, x: &State, u: &Input, p: &Params, dx: &mut State) {
-                derivatives(t, x, u, &p.values, dx)
+                <Kernel as ::vdyn_model::LaneModel>::derivatives_f64(t, x, u, &p.values, dx)
             }
             fn outputs(t: f64, x: &State, u: &Input, p: &Params, y: &mut Output) {
-                outputs(t, x, u, &p.values, y)
+                <Kernel as ::vdyn_model::LaneModel>::outputs_f64(t, x, u, &p.values, y)
             }
             fn derivatives_outputs(t: f64, x: &State, u: &Input, p: &Params, dx: &mut State, y: &mut Output) {
-                derivatives_outputs(t, x, u, &p.values, dx, y)
+                <Kernel as ::vdyn_model::LaneModel>::derivatives_outputs_f64(t, x, u, &p.values, dx, y)
             }
             fn mass_matrix(x: &State, p: &Params, out: &mut [f64]) {
                 <Kernel as ::vdyn_model::LaneModel>::mass_matrix_in(x, &p.values, out)
@@ -109,13 +110,18 @@ pub fn items() -> TokenStream {
                 }
             }
             fn energy_in(x: &State, u: &Input, v: &Values) -> f64 { energy(x, u, v) }
+            fn derivatives_f64(t: f64, x: &State, u: &Input, v: &Values, dx: &mut State) {
+                derivatives(t, x, u, v, dx)
+            }
+            fn outputs_f64(t: f64, x: &State, u: &Input, v: &Values, y: &mut Output) {
+                outputs(t, x, u, v, y)
+            }
+            fn derivatives_outputs_f64(t: f64, x: &State, u: &Input, v: &Values, dx: &mut State, y: &mut Output) {
+                derivatives_outputs(t, x, u, v, dx, y)
+            }
             #[inline(always)]
             fn derivatives_in<R: Real>(t: R, x: &State<R>, u: &Input<R>, v: &Values<R>, dx: &mut State<R>) {
                 derivatives(t, x, u, v, dx)
-            }
-            #[inline(always)]
-            fn outputs_in<R: Real>(t: R, x: &State<R>, u: &Input<R>, v: &Values<R>, y: &mut Output<R>) {
-                outputs(t, x, u, v, y)
             }
             #[inline(always)]
             fn derivatives_outputs_in<R: Real>(
