@@ -182,10 +182,6 @@ impl SizeMismatch {
     }
 }
 
-fn check_len(buffer: &'static str, len: usize, expected: usize) -> Result<(), SizeMismatch> {
-    SizeMismatch::check(buffer, len, expected)
-}
-
 impl ModelAbi {
     /// Number of inputs `[heights, rates]`.
     pub fn n_input(&self) -> usize {
@@ -209,14 +205,14 @@ impl ModelAbi {
         dx: Option<&[f64]>,
         y: Option<&[f64]>,
     ) -> Result<(), SizeMismatch> {
-        check_len("x", x.len(), self.n_state)?;
-        check_len("u", u.len(), self.n_input())?;
-        check_len("v", v.len(), self.n_values)?;
+        SizeMismatch::check("x", x.len(), self.n_state)?;
+        SizeMismatch::check("u", u.len(), self.n_input())?;
+        SizeMismatch::check("v", v.len(), self.n_values)?;
         if let Some(dx) = dx {
-            check_len("dx", dx.len(), self.n_state)?;
+            SizeMismatch::check("dx", dx.len(), self.n_state)?;
         }
         if let Some(y) = y {
-            check_len("y", y.len(), self.n_output)?;
+            SizeMismatch::check("y", y.len(), self.n_output)?;
         }
         Ok(())
     }
@@ -296,9 +292,9 @@ impl ModelAbi {
 
     /// The mass matrix at the coordinates of `x`, row-major into `out` (`n_coord²`).
     pub fn mass_matrix(&self, x: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), SizeMismatch> {
-        check_len("x", x.len(), self.n_state)?;
-        check_len("v", v.len(), self.n_values)?;
-        check_len("out", out.len(), self.n_coord * self.n_coord)?;
+        SizeMismatch::check("x", x.len(), self.n_state)?;
+        SizeMismatch::check("v", v.len(), self.n_values)?;
+        SizeMismatch::check("out", out.len(), self.n_coord * self.n_coord)?;
         // SAFETY: every buffer has the model's size (checked).
         unsafe { (self.scalar.mass_matrix)(x.as_ptr(), v.as_ptr(), out.as_mut_ptr()) };
         Ok(())

@@ -249,14 +249,9 @@ pub fn run<R: Registry>(
     } else {
         stored_study(dir, &config)?
     };
-    let changed: Vec<(String, Option<String>, String)> = stored
+    let changed = stored
         .as_ref()
-        .map(|s| {
-            changed_models(s, &hashes)
-                .into_iter()
-                .map(|(m, old, new)| (m.to_string(), old.map(str::to_string), new.to_string()))
-                .collect()
-        })
+        .map(|s| changed_models(s, &hashes))
         .unwrap_or_default();
     let recorded_change = changed.iter().find(|(_, old, _)| old.is_some());
     if let (Some(shard), Some((model, Some(old), new))) = (dir.shard(), recorded_change) {

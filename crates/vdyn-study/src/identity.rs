@@ -32,19 +32,13 @@ pub struct StoredStudy {
 
 /// The models whose hash in `stored` differs from `current` (or is missing there), with
 /// both hashes (`None`: not stored), in name order.
-pub fn changed_models<'a>(
-    stored: &'a ModelHashes,
-    current: &'a ModelHashes,
-) -> Vec<(&'a str, Option<&'a str>, &'a str)> {
+pub fn changed_models(
+    stored: &ModelHashes,
+    current: &ModelHashes,
+) -> Vec<(String, Option<String>, String)> {
     current
         .iter()
         .filter(|(name, hash)| stored.get(*name) != Some(hash))
-        .map(|(name, hash)| {
-            (
-                name.as_str(),
-                stored.get(name).map(String::as_str),
-                hash.as_str(),
-            )
-        })
+        .map(|(name, hash)| (name.clone(), stored.get(name).cloned(), hash.clone()))
         .collect()
 }
