@@ -1,5 +1,5 @@
 //! Compile every spec shipped in `model-spec/specs` into a kernel module in `OUT_DIR`, with
-//! the index `models.rs`: the modules, `MODEL_NAMES`, the registry `Models` and `with_model!`.
+//! the index `models.rs`: the modules, `MODEL_NAMES`, `MODELS` and `with_model!`.
 
 fn main() {
     let built = vdyn_codegen::Builder::new()

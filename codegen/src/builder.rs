@@ -1,5 +1,5 @@
 //! The `build.rs` front, prost-build style: compile spec files into `OUT_DIR`, one module
-//! file each, and an index that declares the modules and a model registry.
+//! file each, and an index that declares the modules and lists their kernel ABI tables.
 //!
 //! ```no_run
 //! // build.rs, in `fn main`:
@@ -13,12 +13,13 @@
 //! }
 //! // src/lib.rs
 //! // include!(concat!(env!("OUT_DIR"), "/models.rs"));
-//! // ... then `crate::quarter_car::Kernel`, `crate::MODEL_NAMES`, `crate::Models`.
+//! // ... then `crate::quarter_car::Kernel`, `crate::MODEL_NAMES`, `crate::MODELS`.
 //! ```
 //! The index ([`Builder::index_file`], default `models.rs`) holds one `pub mod <model>` per
-//! spec, `MODEL_NAMES`, `MODELS` (every model's kernel ABI table), a unit struct ([`Builder::registry`], default `Models`) implementing
-//! `vdyn_model::Registry`, and, when asked for, a `#[macro_export]` dispatch macro (the
-//! index must then be included at the crate root). Each spec and every file it includes is
+//! spec, `MODEL_NAMES`, `MODELS` (every model's kernel ABI table: what runs models by value,
+//! e.g. `vdyn_study::Catalog::new(MODELS)`), and, when asked for, a `#[macro_export]`
+//! dispatch macro for code generic over the `Model` traits (the index must then be included
+//! at the crate root). Each spec and every file it includes is
 //! reported with `cargo:rerun-if-changed`, each warning of a spec with `cargo:warning=`.
 //! A spec may include files in its own directory or below;
 //! [`Builder::allow_includes_outside_spec_dir`] lifts that. A [`BuildError`] displays (and
@@ -41,7 +42,6 @@ pub struct Builder {
     out_dir: Option<PathBuf>,
     load: LoadOptions,
     index_file: String,
-    registry: String,
     dispatch_macro: Option<String>,
 }
 
@@ -53,7 +53,6 @@ impl Default for Builder {
             out_dir: None,
             load: LoadOptions::default(),
             index_file: "models.rs".into(),
-            registry: "Models".into(),
             dispatch_macro: None,
         }
     }
@@ -113,12 +112,6 @@ impl Builder {
     /// The index's file name in the output directory (default `models.rs`).
     pub fn index_file(mut self, name: impl Into<String>) -> Self {
         self.index_file = name.into();
-        self
-    }
-
-    /// The name of the registry type the index declares (default `Models`).
-    pub fn registry(mut self, name: impl Into<String>) -> Self {
-        self.registry = name.into();
         self
     }
 
@@ -202,7 +195,7 @@ impl Builder {
         }
     }
 
-    /// The index: module declarations, names, the registry and the dispatch macro.
+    /// The index: module declarations, names, the ABI tables and the dispatch macro.
     /// `include_dir` is the explicit output directory (modules are included from
     /// `$OUT_DIR` otherwise).
     fn index(&self, models: &[(PathBuf, Generated)], include_dir: Option<&Path>) -> String {
@@ -235,15 +228,6 @@ impl Builder {
         });
         let names: Vec<&str> = models.iter().map(|(_, g)| g.name.as_str()).collect();
         let count = proc_macro2::Literal::usize_unsuffixed(names.len());
-        let registry = format_ident!("{}", self.registry);
-        let arms = names.iter().map(|n| {
-            let m = crate::backend::rust::ident(n);
-            quote!(#n => ::core::option::Option::Some(task.run::<#m::Kernel>()),)
-        });
-        let registry_doc = format!(
-            "Every model compiled by this crate's build script ({}), as a [`::vdyn_model::Registry`]: pass it to code generic over `R: Registry` to choose a model by name at run time.",
-            names.join(", ")
-        );
         let abis = names.iter().map(|n| {
             let m = crate::backend::rust::ident(n);
             quote!(&#m::ABI)
@@ -255,29 +239,6 @@ impl Builder {
             /// Every compiled-in model as data (the kernel ABI), in the order of
             /// [`MODEL_NAMES`]: what code that runs models by value takes.
             pub static MODELS: [&::vdyn_model::ModelAbi; #count] = [#(#abis),*];
-
-            #[doc = #registry_doc]
-            #[derive(Clone, Copy, Debug, Default)]
-            pub struct #registry;
-
-            impl ::vdyn_model::Registry for #registry {
-                fn names() -> &'static [&'static str] {
-                    &MODEL_NAMES
-                }
-
-                fn dispatch<T: ::vdyn_model::ModelTask>(
-                    name: &str,
-                    task: T,
-                ) -> ::core::option::Option<T::Output> {
-                    match name {
-                        #(#arms)*
-                        _ => {
-                            let _ = task;
-                            ::core::option::Option::None
-                        }
-                    }
-                }
-            }
         };
         if let Some(mac) = &self.dispatch_macro {
             items.extend(dispatch_macro(mac, &names));
@@ -299,7 +260,7 @@ fn dispatch_macro(name: &str, models: &[&str]) -> TokenStream {
         quote!(#n => { type $M = $crate::#m::Kernel; ::core::option::Option::Some($body) })
     });
     let doc = format!(
-        "Run generic code on the model named at run time: `{name}!(name, |M| f::<M>())` gives `Some(result)`, or `None` for an unknown name. See also the registry type, which does the same as a trait."
+        "Run generic code on the model named at run time: `{name}!(name, |M| f::<M>())` gives `Some(result)`, or `None` for an unknown name."
     );
     quote! {
         #[doc = #doc]

@@ -1,5 +1,5 @@
 //! `Builder` writes, for any set of specs, one module file per model and an index declaring
-//! the modules, `MODEL_NAMES`, the registry and (when asked for) the dispatch macro.
+//! the modules, `MODEL_NAMES`, `MODELS` and (when asked for) the dispatch macro.
 
 use std::path::{Path, PathBuf};
 
@@ -15,13 +15,12 @@ fn temp(name: &str) -> PathBuf {
 }
 
 #[test]
-fn the_index_declares_modules_names_registry_and_macro() {
+fn the_index_declares_modules_names_tables_and_macro() {
     let out = temp("index");
     let built = vdyn_codegen::Builder::new()
         .spec(specs().join("quarter_car.toml"))
         .out_dir(&out)
         .index_file("vehicles.rs")
-        .registry("Fleet")
         .dispatch_macro("with_vehicle")
         .compile()
         .unwrap_or_else(|e| panic!("{e}"));
@@ -33,9 +32,7 @@ fn the_index_declares_modules_names_registry_and_macro() {
         "pub mod quarter_car",
         module.as_str(),
         "pub const MODEL_NAMES: [&str; 1] = [\"quarter_car\"];",
-        "pub struct Fleet;",
-        "impl ::vdyn_model::Registry for Fleet",
-        "::core::option::Option::Some(task.run::<quarter_car::Kernel>())",
+        "pub static MODELS: [&::vdyn_model::ModelAbi; 1] = [&quarter_car::ABI];",
         "macro_rules! with_vehicle",
         "$crate::quarter_car::Kernel",
     ] {
@@ -48,7 +45,7 @@ fn the_index_declares_modules_names_registry_and_macro() {
         .compile()
         .unwrap_or_else(|e| panic!("{e}"));
     let index = std::fs::read_to_string(out.join("models.rs")).unwrap();
-    assert!(index.contains("pub struct Models;") && !index.contains("macro_rules!"));
+    assert!(index.contains("pub static MODELS") && !index.contains("macro_rules!"));
 }
 
 #[test]

@@ -1,5 +1,5 @@
 //! Compile this crate's own specs (every `*.toml` in `specs/`; `specs/parts/` is included by
-//! them) into kernels and the registry `Models`, exactly as `vdyn-kernels` does for the
+//! them) into kernels and their ABI tables `MODELS`, exactly as `vdyn-kernels` does for the
 //! shipped ones.
 
 fn main() {

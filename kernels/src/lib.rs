@@ -5,9 +5,9 @@
 //! Each module exposes constants (`N_COORD`, `COORDINATES`, `OUTPUTS`, ...), a `Params`
 //! struct, the allocation-free `derivatives` and `outputs` functions, the statics support
 //! and a `Kernel` type implementing [`vdyn_model::Model`] and [`vdyn_model::LaneModel`].
-//! [`Models`] is the registry of them all ([`vdyn_model::Registry`]: names and a dispatcher
-//! of [`vdyn_model::ModelTask`]s), for code generic over the models it runs;
-//! [`with_model!`] dispatches a run-time model name to generic code in a closure-like form.
+//! [`MODELS`] lists every model's kernel ABI table ([`vdyn_model::ModelAbi`]): what the study
+//! engine, the command and the tests run, compiled here once; [`with_model!`] dispatches a
+//! run-time model name to generic code over the `Model` traits (tests of the generic kernels).
 //! The index (`models.rs`) is written by `vdyn_codegen::Builder`.
 //!
 //! To read a generated kernel: `cargo run -p vdyn-codegen --bin vdyn-gen -- model-spec/specs/<model>.toml`.

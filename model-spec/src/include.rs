@@ -78,6 +78,8 @@ struct Loader<'c> {
     parts: HashMap<PathBuf, FileId>,
     /// The directory includes must stay in (canonical), unless the options allow any.
     root: Option<PathBuf>,
+    /// The parts library (canonical), when there is one.
+    library: Option<PathBuf>,
     /// That directory as messages show it (relative like the top file's name).
     root_shown: String,
     syntax_errors: bool,
@@ -93,6 +95,7 @@ pub(crate) fn load_all(cx: &mut Ctxt, top: Top) -> (SourceMap, Option<Merged>) {
         stack: Vec::new(),
         seen: HashMap::new(),
         parts: HashMap::new(),
+        library: top.options.library.as_deref().map(canonical),
         root: top
             .base_dir
             .filter(|_| !top.options.includes_outside_spec_dir)
@@ -218,13 +221,27 @@ impl Loader<'_> {
             );
             return None;
         };
-        let disk = dir.join(&name.text);
-        let shown = normalize(
+        let mut disk = dir.join(&name.text);
+        let mut shown = normalize(
             &Path::new(from)
                 .parent()
                 .unwrap_or(Path::new(""))
                 .join(&name.text),
         );
+        // A file found nowhere near the spec comes from the library, when there is one.
+        if !disk.exists() {
+            if let Some(lib) = &self.library {
+                let there = lib.join(&name.text);
+                if there.is_file() {
+                    shown = normalize(&there);
+                    disk = there;
+                }
+            }
+        }
+        let in_library = self
+            .library
+            .as_ref()
+            .is_some_and(|lib| canonical(&disk).starts_with(lib));
         if self.sources.files.len() >= MAX_FILES
             && !(how == Reach::Part && self.parts.contains_key(&canonical(&disk)))
         {
@@ -267,10 +284,11 @@ impl Loader<'_> {
             );
             return None;
         }
-        if self
-            .root
-            .as_ref()
-            .is_some_and(|r| disk.exists() && !c.starts_with(r))
+        if !in_library
+            && self
+                .root
+                .as_ref()
+                .is_some_and(|r| disk.exists() && !c.starts_with(r))
         {
             self.cx.error_help(
                 name.span,

@@ -56,6 +56,10 @@ pub struct LoadOptions {
     /// Allow includes that resolve (symbolic links followed) outside the top spec's directory
     /// tree. Off by default: a spec names files in its own directory or below.
     pub includes_outside_spec_dir: bool,
+    /// A library of specs and parts: an `include` or a `[[use]] part = "NAME"` that names no
+    /// file relative to the file naming it is read from `library/NAME` (e.g. the shipped
+    /// `model-spec/specs`, whose parts are `parts/*.toml`), wherever the spec is.
+    pub library: Option<std::path::PathBuf>,
 }
 
 /// Loads a spec file and everything it includes, with the default [`LoadOptions`].

@@ -308,6 +308,7 @@ fn a_device_is_outside_the_spec_dir_and_not_a_regular_file() {
     // Allowed outside, it is still no regular file (and is not read to the end).
     let anywhere = vdyn_spec::LoadOptions {
         includes_outside_spec_dir: true,
+        ..Default::default()
     };
     let r = vdyn_spec::load_with(&path, &anywhere).unwrap_err();
     assert_eq!(
@@ -354,6 +355,7 @@ fn includes_stay_inside_the_spec_dir_unless_allowed() {
     // The option allows it.
     let anywhere = vdyn_spec::LoadOptions {
         includes_outside_spec_dir: true,
+        ..Default::default()
     };
     let spec = vdyn_spec::load_with(&path, &anywhere).unwrap_or_else(|r| panic!("{r}"));
     assert_eq!(spec.bodies[0].name, "car");

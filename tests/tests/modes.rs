@@ -9,7 +9,7 @@ use vdyn_kernels::{
     quarter_car, tractor_semitrailer_air, tractor_semitrailer_air_4axle, tractor_semitrailer_leaf,
     tractor_semitrailer_leaf_4axle, tractor_semitrailer_leaf_frame_dampers,
 };
-use vdyn_model::Model;
+use vdyn_model::{LaneModel, ParamSet};
 
 fn print_modes(name: &str, modes: &[Mode]) {
     println!("modes of {name}:");
@@ -31,9 +31,9 @@ fn print_modes(name: &str, modes: &[Mode]) {
 
 /// Every mode of a vehicle must have at least 1 % damping: a lightly damped mode makes the
 /// DLC grow with record length (model notes, "a trap in the printed model").
-fn assert_all_damped<M: Model>() {
+fn assert_all_damped<M: LaneModel>() {
     let p = M::default_params();
-    let ms = modes::<M>(&p).expect("modal analysis");
+    let ms = modes(&ParamSet::of::<M>(&p)).expect("modal analysis");
     print_modes(M::NAME, &ms);
     assert_eq!(
         ms.iter().filter(|m| m.damped_hz > 0.0).count() * 2
@@ -105,7 +105,7 @@ fn quarter_car_undamped_frequencies_match_closed_form() {
     let disc = (b * b - 4.0 * ms * mu * ks * kt).sqrt();
     let w_body = ((b - disc) / (2.0 * ms * mu)).sqrt() / (2.0 * PI);
     let w_hop = ((b + disc) / (2.0 * ms * mu)).sqrt() / (2.0 * PI);
-    let found = modes::<quarter_car::Kernel>(&p).unwrap();
+    let found = modes(&ParamSet::of::<quarter_car::Kernel>(&p)).unwrap();
     print_modes("quarter_car (undamped)", &found);
     assert_eq!(found.len(), 2);
     assert!(
@@ -150,7 +150,7 @@ fn quarter_car_damped_modes_match_hand_state_space() {
         .filter(|l| l.im > 0.0)
         .collect();
     hand.sort_by(|x, y| x.norm().total_cmp(&y.norm()));
-    let found = modes::<quarter_car::Kernel>(&p).unwrap();
+    let found = modes(&ParamSet::of::<quarter_car::Kernel>(&p)).unwrap();
     print_modes("quarter_car", &found);
     assert_eq!(found.len(), 2);
     for (m, l) in found.iter().zip(&hand) {

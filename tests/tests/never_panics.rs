@@ -1,6 +1,9 @@
 //! Every spec input ends in a checked model or in located errors, never in a panic: 10 000
 //! generated specs (valid vehicles, and vehicles broken in every position, see
-//! `vdyn_tests::specgen`) through `vdyn_spec::load → assemble → program::lower → check`.
+//! `vdyn_tests::specgen`) through `vdyn_spec::load → assemble → program::lower → check`;
+//! every [`JIT_EVERY`]-th case that passes the checks is also compiled by the JIT, started
+//! from its defaults and stepped ten times (a compiled model stays in memory for the
+//! process, so not every case).
 //!
 //! Reproduce or extend a run with `VDYN_SPECGEN_SEED` (default below), `VDYN_SPECGEN_FIRST`
 //! (first case index, default 0) and `VDYN_SPECGEN_CASES` (default 10 000); each case `i` is
@@ -20,6 +23,9 @@ use vdyn_tests::specgen::{self, Case};
 
 const DEFAULT_SEED: u64 = 0x00ad_5eed;
 const DEFAULT_CASES: u64 = 10_000;
+
+/// Cases `i` with `i % JIT_EVERY == 0` also run the JIT stage.
+const JIT_EVERY: u64 = 20;
 
 /// The seed of case `i` of a run: runs of different seeds share no cases.
 fn case_seed(seed: u64, i: u64) -> u64 {
@@ -81,13 +87,18 @@ fn describe(seed: u64, i: u64, case: &Case) -> String {
 
 /// Runs one case in `dir` (the worker's own directory): from text when it reads no other
 /// file, else from the files written to disk.
-fn run_case(dir: &Path, case: &Case, previous: &mut Vec<PathBuf>) -> Result<Outcome, String> {
+fn run_case(
+    dir: &Path,
+    case: &Case,
+    previous: &mut Vec<PathBuf>,
+    jit: bool,
+) -> Result<Outcome, String> {
     let text = std::str::from_utf8(&case.top).ok();
     match text.filter(|t| case.files.is_empty() && !t.contains("include")) {
-        Some(text) => pipeline::run_text("spec.toml", text, dir),
+        Some(text) => pipeline::run_text("spec.toml", text, dir, jit),
         None => {
             write_case(dir, case, previous).expect("write the case's files");
-            pipeline::run(&dir.join("spec.toml"))
+            pipeline::run(&dir.join("spec.toml"), jit)
         }
     }
 }
@@ -96,6 +107,8 @@ fn run_case(dir: &Path, case: &Case, previous: &mut Vec<PathBuf>) -> Result<Outc
 #[derive(Default)]
 struct Tally {
     generated: u64,
+    /// Generated models the JIT compiled and stepped.
+    jitted: u64,
     stages: BTreeMap<&'static str, u64>,
     messages: BTreeSet<String>,
     failures: Vec<String>,
@@ -110,9 +123,15 @@ fn run_cases(seed: u64, first: u64, end: u64, step: u64, dir: &Path) -> Tally {
     for i in (first..end).step_by(step as usize) {
         let mut rng = ChaCha8Rng::seed_from_u64(case_seed(seed, i));
         let case = specgen::case(&mut rng);
-        let result = catch_unwind(AssertUnwindSafe(|| run_case(dir, &case, &mut previous)));
+        let jit = i % JIT_EVERY == 0;
+        let result = catch_unwind(AssertUnwindSafe(|| {
+            run_case(dir, &case, &mut previous, jit)
+        }));
         match result {
-            Ok(Ok(Outcome::Generated)) => t.generated += 1,
+            Ok(Ok(Outcome::Generated)) => {
+                t.generated += 1;
+                t.jitted += u64::from(jit);
+            }
             Ok(Ok(Outcome::Rejected { stage, first })) => {
                 *t.stages.entry(stage).or_default() += 1;
                 if show {
@@ -173,6 +192,7 @@ fn generated_specs_end_in_a_checked_model_or_located_errors() {
     let mut all = Tally::default();
     for t in tallies {
         all.generated += t.generated;
+        all.jitted += t.jitted;
         for (k, v) in t.stages {
             *all.stages.entry(k).or_default() += v;
         }
@@ -181,8 +201,9 @@ fn generated_specs_end_in_a_checked_model_or_located_errors() {
     }
     let (generated, messages) = (all.generated, &all.messages);
     eprintln!(
-        "{cases} cases on {workers} threads in {:.1} s: {generated} generated, rejected by stage {:?}, {} distinct first messages",
+        "{cases} cases on {workers} threads in {:.1} s: {generated} generated ({} of them compiled by the JIT and stepped), rejected by stage {:?}, {} distinct first messages",
         started.elapsed().as_secs_f64(),
+        all.jitted,
         all.stages,
         messages.len()
     );
@@ -192,6 +213,11 @@ fn generated_specs_end_in_a_checked_model_or_located_errors() {
         assert!(
             generated * 5 >= cases,
             "only {generated} of {cases} generated specs are valid"
+        );
+        assert!(
+            all.jitted * JIT_EVERY * 10 >= generated,
+            "only {} of {generated} generated models ran through the JIT",
+            all.jitted
         );
         assert!(
             messages.len() >= 60,

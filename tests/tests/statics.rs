@@ -7,7 +7,7 @@ use vdyn_kernels::{
     quarter_car, rigid_truck, tractor_semitrailer_air, tractor_semitrailer_air_4axle,
     tractor_semitrailer_leaf, tractor_semitrailer_leaf_4axle,
 };
-use vdyn_model::{Model, Vector};
+use vdyn_model::{LaneModel, Model, ParamSet, Vector};
 
 fn accelerations_vanish<M: Model>() {
     let p = M::default_params();
@@ -108,10 +108,10 @@ fn leaf_hand<M: Model>(p: &M::Params, n: usize) -> (Vec<f64>, f64) {
     (loads, group)
 }
 
-fn leaf_loads_match<M: Model>(n: usize) -> f64 {
+fn leaf_loads_match<M: LaneModel>(n: usize) -> f64 {
     let p = M::default_params();
     let (hand, group) = leaf_hand::<M>(&p, n);
-    let model = static_axle_loads::<M>(&p);
+    let model = static_axle_loads(&ParamSet::of::<M>(&p));
     println!(
         "{} static axle loads [N]: model {model:.1?}\n{:w$}hand  {hand:.1?}",
         M::NAME,
@@ -156,11 +156,11 @@ fn four_equalized_leaf_axles_share_the_load_equally() {
 
 #[test]
 fn total_weight_is_carried_by_the_tires() {
-    fn check<M: Model>(masses: &[&str]) {
+    fn check<M: LaneModel>(masses: &[&str]) {
         let p = M::default_params();
         let g = get::<M>(&p, "g");
         let weight: f64 = masses.iter().map(|n| get::<M>(&p, n)).sum::<f64>() * g;
-        let tires: f64 = static_wheel_loads::<M>(&p).iter().sum();
+        let tires: f64 = static_wheel_loads(&ParamSet::of::<M>(&p)).iter().sum();
         assert!(
             close(tires, weight, 1e-10),
             "{}: tires {tires} N, weight {weight} N",
@@ -200,7 +200,7 @@ fn air_spring_forces<M: Model>(p: &M::Params) -> Vec<f64> {
 /// that share of two springs plus its own weight, and the paper's p0 balances a share with
 /// (p0 - pa)·Ae to within its rounding. Checked at the defaults and after a load change (the
 /// valve relevels), with `air_level` itself not settable.
-fn air_loads_are_levelled<M: Model>(axles: &[&str]) -> f64 {
+fn air_loads_are_levelled<M: LaneModel>(axles: &[&str]) -> f64 {
     let check = |p: &M::Params| {
         let x = M::equilibrium(p);
         let pitch = M::coordinate_names()
@@ -221,7 +221,7 @@ fn air_loads_are_levelled<M: Model>(axles: &[&str]) -> f64 {
         let springs = 2.0 * axles.len() as f64;
         let share = m2 * g * lk2 / (lk2 + mean) / springs;
         let axle_hand = 2.0 * share + get::<M>(p, "mA_t") * g;
-        let loads = static_axle_loads::<M>(p);
+        let loads = static_axle_loads(&ParamSet::of::<M>(p));
         let trailer = &loads[3..];
         assert_eq!(trailer.len(), axles.len());
         for (a, f) in axles.iter().zip(trailer) {

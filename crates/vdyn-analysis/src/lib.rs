@@ -1,11 +1,11 @@
 //! Linear and static analysis of vdyn kernels: linearisation at the static equilibrium,
 //! modes with their damping ratios and dominant coordinates, and static wheel and axle loads.
 //!
-//! Everything here works on any [`vdyn_model::Model`] through its generated functions; it
-//! allocates freely (it is setup work, not a kernel).
+//! Everything here works on any model through its kernel ABI (a [`ParamSet`] of a
+//! [`vdyn_model::ModelAbi`]); it allocates freely (it is setup work, not a kernel).
 
 use nalgebra::{DMatrix, DVector};
-use vdyn_model::{Model, Vector};
+use vdyn_model::ParamSet;
 
 /// Complex numbers of the eigenvalues (`nalgebra`'s, re-exported so callers need no
 /// `nalgebra` dependency).
@@ -15,23 +15,27 @@ pub use nalgebra::Complex;
 ///
 /// The step is `1e-6·max(1, |x_k|)` per component: the kernels are smooth at a static
 /// equilibrium (every tire in contact, every stop open), so the truncation error is of
-/// order `1e-12` relative.
-pub fn linearize<M: Model>(p: &M::Params, x: &M::State) -> DMatrix<f64> {
-    let ns = M::N_STATE;
-    let u = M::Input::zeros();
-    let mut a = DMatrix::zeros(ns, ns);
-    let mut fp = M::State::zeros();
-    let mut fm = M::State::zeros();
+/// order `1e-12` relative. A state of another length than the model's gives NaN.
+pub fn linearize(p: &ParamSet, x: &[f64]) -> DMatrix<f64> {
+    let m = p.model();
+    let ns = m.n_state;
+    let u = vec![0.0; m.n_input()];
+    let mut a = DMatrix::from_element(ns, ns, f64::NAN);
+    let (mut fp, mut fm) = (vec![0.0; ns], vec![0.0; ns]);
+    if x.len() != ns {
+        return a;
+    }
     for k in 0..ns {
-        let h = 1e-6 * x.as_ref()[k].abs().max(1.0);
-        let mut xp = *x;
-        let mut xm = *x;
-        xp.as_mut()[k] += h;
-        xm.as_mut()[k] -= h;
-        M::derivatives(0.0, &xp, &u, p, &mut fp);
-        M::derivatives(0.0, &xm, &u, p, &mut fm);
+        let h = 1e-6 * x[k].abs().max(1.0);
+        let (mut xp, mut xm) = (x.to_vec(), x.to_vec());
+        xp[k] += h;
+        xm[k] -= h;
+        // The sizes are the model's (checked above; `u` and the values are its own).
+        let sized = m.derivatives(0.0, &xp, &u, p.values(), &mut fp).is_ok()
+            && m.derivatives(0.0, &xm, &u, p.values(), &mut fm).is_ok();
+        debug_assert!(sized);
         for i in 0..ns {
-            a[(i, k)] = (fp.as_ref()[i] - fm.as_ref()[i]) / (2.0 * h);
+            a[(i, k)] = (fp[i] - fm[i]) / (2.0 * h);
         }
     }
     a
@@ -115,18 +119,20 @@ struct Linear {
     mass: DMatrix<f64>,
 }
 
-fn at_equilibrium<M: Model>(p: &M::Params) -> Result<Linear, ModalError> {
-    let x = M::equilibrium(p);
-    if x.as_ref().iter().any(|v| !v.is_finite()) {
+fn at_equilibrium(p: &ParamSet) -> Result<Linear, ModalError> {
+    let x = p.equilibrium();
+    if x.iter().any(|v| !v.is_finite()) {
         return Err(ModalError::NoEquilibrium);
     }
-    let a = linearize::<M>(p, &x);
+    let a = linearize(p, x);
     if a.iter().any(|v| !v.is_finite()) {
         return Err(ModalError::NotFinite);
     }
-    let n = M::N_COORD;
+    let n = p.model().n_coord;
     let mut mass = vec![0.0; n * n];
-    M::mass_matrix(&x, p, &mut mass);
+    if p.model().mass_matrix(x, p.values(), &mut mass).is_err() {
+        return Err(ModalError::NotFinite);
+    }
     Ok(Linear {
         a,
         mass: DMatrix::from_row_slice(n, n, &mass),
@@ -136,8 +142,8 @@ fn at_equilibrium<M: Model>(p: &M::Params) -> Result<Linear, ModalError> {
 /// The eigenvalues of the linearised model at the static equilibrium: one member (the upper
 /// half-plane one) of each complex pair, and the real ones. Cheaper than [`modes`] (no mode
 /// shapes); [`mode_of`] gives the shape of one.
-pub fn eigenvalues<M: Model>(p: &M::Params) -> Result<Vec<Complex<f64>>, ModalError> {
-    pair_members(&at_equilibrium::<M>(p)?.a)
+pub fn eigenvalues(p: &ParamSet) -> Result<Vec<Complex<f64>>, ModalError> {
+    pair_members(&at_equilibrium(p)?.a)
 }
 
 fn pair_members(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, ModalError> {
@@ -154,12 +160,8 @@ fn pair_members(a: &DMatrix<f64>) -> Result<Vec<Complex<f64>>, ModalError> {
 }
 
 /// The mode of eigenvalue `lambda` (one of [`eigenvalues`]).
-pub fn mode_of<M: Model>(p: &M::Params, lambda: Complex<f64>) -> Result<Mode, ModalError> {
-    Ok(mode(
-        &at_equilibrium::<M>(p)?,
-        lambda,
-        M::coordinate_names(),
-    ))
+pub fn mode_of(p: &ParamSet, lambda: Complex<f64>) -> Result<Mode, ModalError> {
+    Ok(mode(&at_equilibrium(p)?, lambda, p.model().coordinates))
 }
 
 fn mode(lin: &Linear, lambda: Complex<f64>, names: &'static [&'static str]) -> Mode {
@@ -178,11 +180,11 @@ fn mode(lin: &Linear, lambda: Complex<f64>, names: &'static [&'static str]) -> M
 
 /// Modes at the static equilibrium, sorted by natural frequency. A complex pair is listed
 /// once; real eigenvalues (overdamped or static modes) are listed with damping ratio 1 or -1.
-pub fn modes<M: Model>(p: &M::Params) -> Result<Vec<Mode>, ModalError> {
-    let lin = at_equilibrium::<M>(p)?;
+pub fn modes(p: &ParamSet) -> Result<Vec<Mode>, ModalError> {
+    let lin = at_equilibrium(p)?;
     let mut out: Vec<Mode> = pair_members(&lin.a)?
         .into_iter()
-        .map(|l| mode(&lin, l, M::coordinate_names()))
+        .map(|l| mode(&lin, l, p.model().coordinates))
         .collect();
     out.sort_by(|a, b| a.natural_hz.total_cmp(&b.natural_hz));
     Ok(out)
@@ -232,25 +234,38 @@ fn energy_shares(
     shares
 }
 
-/// Static load (N) of every wheel at the equilibrium, in [`Model::wheels`] order.
-pub fn static_wheel_loads<M: Model>(p: &M::Params) -> Vec<f64> {
-    let x = M::equilibrium(p);
-    let u = M::Input::zeros();
-    let mut y = M::Output::zeros();
-    M::outputs(0.0, &x, &u, p, &mut y);
-    M::wheels()
+/// Static load (N) of every wheel at the equilibrium, in the model's wheel order.
+pub fn static_wheel_loads(p: &ParamSet) -> Vec<f64> {
+    let m = p.model();
+    let y = static_outputs(p);
+    m.wheels
         .iter()
-        .map(|w| y.as_ref()[w.force_output])
+        .map(|w| y.get(w.force_output).copied().unwrap_or(f64::NAN))
         .collect()
 }
 
-/// Static load (N) of every axle (sum of its wheels), in [`Model::axles`] order.
-pub fn static_axle_loads<M: Model>(p: &M::Params) -> Vec<f64> {
-    let wheel = static_wheel_loads::<M>(p);
-    M::axles()
+/// The outputs at the static equilibrium on a flat road (NaN where the equilibrium is
+/// not finite).
+pub fn static_outputs(p: &ParamSet) -> Vec<f64> {
+    let m = p.model();
+    let u = vec![0.0; m.n_input()];
+    let mut y = vec![f64::NAN; m.n_output];
+    // The sizes are the model's: its own parameter set and equilibrium, buffers sized here.
+    let sized = m
+        .outputs(0.0, p.equilibrium(), &u, p.values(), &mut y)
+        .is_ok();
+    debug_assert!(sized);
+    y
+}
+
+/// Static load (N) of every axle (sum of its wheels), in the model's axle order.
+pub fn static_axle_loads(p: &ParamSet) -> Vec<f64> {
+    let m = p.model();
+    let wheel = static_wheel_loads(p);
+    m.axles
         .iter()
         .map(|a| {
-            M::wheels()
+            m.wheels
                 .iter()
                 .zip(&wheel)
                 .filter(|(w, _)| w.axle == *a)

@@ -2,10 +2,9 @@
 
 use core::ops::ControlFlow;
 
-use vdyn_model::Vector;
-
 use crate::error::first_non_finite;
 use crate::ops::lin;
+use crate::state::{assign, State};
 use crate::{IntegrateError, Options, Solution, Stats};
 
 // Dormand & Prince (1980), RK5(4)7M.
@@ -45,13 +44,49 @@ const E7: f64 = -1.0 / 40.0;
 /// Consecutive non-finite trial steps (each 5× shorter) before giving up.
 const MAX_NON_FINITE_TRIES: u32 = 20;
 
-/// The derivative at the end of the last step, reused as the next step's first stage
-/// while the caller continues from exactly that `(t, x)`.
+/// The step-size controller's memory.
 #[derive(Clone, Copy, Debug)]
-struct Fsal<S> {
-    t: f64,
-    x: S,
-    dx: S,
+struct Control {
+    /// Next step proposal; 0 until chosen.
+    h: f64,
+    err_prev: f64,
+    rejected_last: bool,
+}
+
+impl Control {
+    /// Before the first step.
+    const START: Control = Control {
+        h: 0.0,
+        err_prev: 1e-4,
+        rejected_last: false,
+    };
+}
+
+/// The integrator's vectors, made at the first call from the state's length and reused.
+#[derive(Clone, Debug)]
+struct Work<S> {
+    /// The stages `k1 … k7`.
+    k: [S; 7],
+    /// The stage state, then the error estimate.
+    y: S,
+    /// The trial step's end state.
+    x_new: S,
+    /// Where the last step ended and the derivative there (first same as last: the next
+    /// step's first stage while the caller continues from exactly that `(t, x)`).
+    fsal_x: S,
+    fsal_dx: S,
+}
+
+impl<S: State> Work<S> {
+    fn new(x: &S) -> Self {
+        Work {
+            k: core::array::from_fn(|_| x.zeros_like()),
+            y: x.zeros_like(),
+            x_new: x.zeros_like(),
+            fsal_x: x.zeros_like(),
+            fsal_dx: x.zeros_like(),
+        }
+    }
 }
 
 /// Adaptive explicit Runge–Kutta of order 5 with an embedded order-4 error estimate
@@ -63,28 +98,27 @@ struct Fsal<S> {
 /// ([`advance_to`](Self::advance_to), [`solve_at`](Self::solve_at)), not by dense output:
 /// every sample has the full accuracy of a step, at the cost of one shortened step per
 /// sample interval when the natural step is longer. The step size and the FSAL derivative
-/// carry over between calls. Nothing is allocated.
+/// carry over between calls. The stage vectors are made at the first call and reused: no
+/// step allocates.
 #[derive(Clone, Debug)]
-pub struct DormandPrince45<S: Vector> {
+pub struct DormandPrince45<S> {
     opts: Options,
-    /// Next step proposal; 0 until chosen.
-    h: f64,
-    err_prev: f64,
-    rejected_last: bool,
-    fsal: Option<Fsal<S>>,
+    ctl: Control,
+    /// The time of the FSAL derivative in `work`, when there is one.
+    fsal_t: Option<f64>,
+    work: Option<Work<S>>,
     stats: Stats,
 }
 
-impl<S: Vector> DormandPrince45<S> {
+impl<S: State> DormandPrince45<S> {
     /// A new integrator; fails on invalid options.
     pub fn new(opts: Options) -> Result<Self, IntegrateError> {
         opts.validate()?;
         Ok(DormandPrince45 {
             opts,
-            h: 0.0,
-            err_prev: 1e-4,
-            rejected_last: false,
-            fsal: None,
+            ctl: Control::START,
+            fsal_t: None,
+            work: None,
             stats: Stats::default(),
         })
     }
@@ -101,16 +135,14 @@ impl<S: Vector> DormandPrince45<S> {
 
     /// The step size the next step will try (0 before the first step).
     pub fn step_size(&self) -> f64 {
-        self.h
+        self.ctl.h
     }
 
     /// Forget the step size, controller memory, FSAL derivative and statistics: call this
     /// before integrating a different right-hand side.
     pub fn reset(&mut self) {
-        self.h = 0.0;
-        self.err_prev = 1e-4;
-        self.rejected_last = false;
-        self.fsal = None;
+        self.ctl = Control::START;
+        self.fsal_t = None;
         self.stats = Stats::default();
     }
 
@@ -133,52 +165,50 @@ impl<S: Vector> DormandPrince45<S> {
         if t_end == *t {
             return Ok(st);
         }
-        let mut k1 = match &self.fsal {
-            Some(s) if s.t == *t && same_bits(&s.x, x) => s.dx,
-            _ => {
-                let mut k = S::zeros();
-                f(*t, x, &mut k);
-                st.rhs_evals += 1;
-                k
-            }
-        };
+        let w = self.work.get_or_insert_with(|| Work::new(x));
+        let [k1, ..] = &mut w.k;
+        if self.fsal_t == Some(*t) && same_bits(&w.fsal_x, x) {
+            assign(k1, &w.fsal_dx);
+        } else {
+            f(*t, x, k1);
+            st.rhs_evals += 1;
+        }
         if let Some(index) = first_non_finite(k1.as_ref()) {
             self.stats += st;
             return Err(IntegrateError::NonFiniteDerivative { t: *t, index });
         }
-        if self.h <= 0.0 {
-            self.h = match self.opts.h_init {
+        if self.ctl.h <= 0.0 {
+            self.ctl.h = match self.opts.h_init {
                 Some(h) => h,
                 None => {
                     st.rhs_evals += 1;
-                    self.initial_step(&mut f, *t, x, &k1)
+                    initial_step(&self.opts, &mut f, *t, x, w)
                 }
             };
         }
-        let result = self.run(&mut f, t, x, &mut k1, t_end, &mut st);
-        self.fsal = Some(Fsal {
-            t: *t,
-            x: *x,
-            dx: k1,
-        });
+        let result = Self::run(&mut self.ctl, self.opts, &mut f, t, x, w, t_end, &mut st);
+        assign(&mut w.fsal_x, x);
+        let [k1, ..] = &w.k;
+        w.fsal_dx.as_mut().copy_from_slice(k1.as_ref());
+        self.fsal_t = Some(*t);
         self.stats += st;
         result.map(|()| st)
     }
 
     /// The step loop of [`advance_to`](Self::advance_to).
+    #[allow(clippy::too_many_arguments)]
     fn run<F: FnMut(f64, &S, &mut S)>(
-        &mut self,
+        ctl: &mut Control,
+        o: Options,
         f: &mut F,
         t: &mut f64,
         x: &mut S,
-        k1: &mut S,
+        w: &mut Work<S>,
         t_end: f64,
         st: &mut Stats,
     ) -> Result<(), IntegrateError> {
-        let o = self.opts;
         let expo = 0.2 - 0.75 * o.beta;
         let mut non_finite = 0;
-        let (mut x_new, mut k7) = (S::zeros(), S::zeros());
         loop {
             if st.accepted + st.rejected >= o.max_steps {
                 return Err(IntegrateError::TooManySteps {
@@ -186,37 +216,37 @@ impl<S: Vector> DormandPrince45<S> {
                     steps: o.max_steps,
                 });
             }
-            let natural = self.h.min(o.h_max);
+            let natural = ctl.h.min(o.h_max);
             let remaining = t_end - *t;
             let landing = 1.01 * natural >= remaining;
             let h = if landing { remaining } else { natural };
             if h <= 16.0 * f64::EPSILON * t.abs().max(t_end.abs()) && !landing {
                 // Shrinking because trial states were non-finite: say so.
                 return Err(if non_finite > 0 {
-                    non_finite_error(*t + h, &x_new, &k7)
+                    non_finite_error(*t + h, &w.x_new, &w.k[6])
                 } else {
                     IntegrateError::StepSizeUnderflow { t: *t, h }
                 });
             }
-            let err = attempt(f, o, *t, x, k1, h, &mut x_new, &mut k7);
+            let err = attempt(f, o, *t, x, h, w);
             st.rhs_evals += 6;
             if err <= 1.0 {
                 non_finite = 0;
                 st.accepted += 1;
                 *t = if landing { t_end } else { *t + h };
-                *x = x_new;
-                *k1 = k7;
+                assign(x, &w.x_new);
+                w.k.swap(0, 6);
                 let fac11 = err.powf(expo);
-                let fac = (fac11 / self.err_prev.powf(o.beta) / o.safety)
+                let fac = (fac11 / ctl.err_prev.powf(o.beta) / o.safety)
                     .clamp(1.0 / o.fac_max, 1.0 / o.fac_min);
                 let mut h_new = h / fac;
-                if self.rejected_last {
+                if ctl.rejected_last {
                     h_new = h_new.min(h);
                 }
-                self.err_prev = err.max(1e-4);
-                self.rejected_last = false;
+                ctl.err_prev = err.max(1e-4);
+                ctl.rejected_last = false;
                 // A step shortened to land on `t_end` says little about the next one.
-                self.h = if landing && h < natural {
+                ctl.h = if landing && h < natural {
                     h_new.max(natural)
                 } else {
                     h_new
@@ -227,17 +257,17 @@ impl<S: Vector> DormandPrince45<S> {
             } else if err.is_finite() {
                 st.rejected += 1;
                 let fac11 = err.powf(expo);
-                self.h = h / (fac11 / o.safety).min(1.0 / o.fac_min);
-                self.rejected_last = true;
+                ctl.h = h / (fac11 / o.safety).min(1.0 / o.fac_min);
+                ctl.rejected_last = true;
             } else {
                 // Overflow in a too-long step, or a right-hand side that fails beyond here.
                 st.rejected += 1;
                 non_finite += 1;
                 if non_finite > MAX_NON_FINITE_TRIES {
-                    return Err(non_finite_error(*t + h, &x_new, &k7));
+                    return Err(non_finite_error(*t + h, &w.x_new, &w.k[6]));
                 }
-                self.h = h * o.fac_min;
-                self.rejected_last = true;
+                ctl.h = h * o.fac_min;
+                ctl.rejected_last = true;
             }
         }
     }
@@ -292,127 +322,129 @@ impl<S: Vector> DormandPrince45<S> {
         if !(h.is_finite() && h > 0.0) {
             return Err(IntegrateError::InvalidStep { h });
         }
-        let (mut k1, mut x_new, mut k7) = (S::zeros(), S::zeros(), S::zeros());
-        f(t, x, &mut k1);
-        let err = attempt(&mut f, self.opts, t, x, &k1, h, &mut x_new, &mut k7);
+        let w = self.work.get_or_insert_with(|| Work::new(x));
+        f(t, x, &mut w.k[0]);
+        let err = attempt(&mut f, self.opts, t, x, h, w);
         self.stats.accepted += 1;
         self.stats.rhs_evals += 7;
-        if let Some(index) = first_non_finite(x_new.as_ref()) {
+        if let Some(index) = first_non_finite(w.x_new.as_ref()) {
             return Err(IntegrateError::NonFiniteState { t: t + h, index });
         }
-        *x = x_new;
+        assign(x, &w.x_new);
         Ok(err)
     }
+}
 
-    /// Hairer's starting step: from the sizes of `x`, `f(t, x)` and an estimate of the
-    /// second derivative, aiming at a first step just within the tolerance.
-    fn initial_step<F: FnMut(f64, &S, &mut S)>(&self, f: &mut F, t: f64, x: &S, k1: &S) -> f64 {
-        let o = &self.opts;
-        let scaled_rms = |v: &S, scale_by: &S| -> f64 {
-            let sum: f64 = v
-                .as_ref()
-                .iter()
-                .zip(scale_by.as_ref())
-                .map(|(vi, xi)| {
-                    let r = vi / (o.atol + o.rtol * xi.abs());
-                    r * r
-                })
-                .sum();
-            (sum / v.as_ref().len().max(1) as f64).sqrt()
-        };
-        let d0 = scaled_rms(x, x);
-        let d1 = scaled_rms(k1, x);
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-            1e-6
-        } else {
-            0.01 * d0 / d1
-        }
-        .min(o.h_max);
-        let (mut x1, mut k2) = (S::zeros(), S::zeros());
-        lin(&mut x1, x, h0, &[(1.0, k1)]);
-        f(t + h0, &x1, &mut k2);
-        let mut diff = k2;
-        for (d, k) in diff.as_mut().iter_mut().zip(k1.as_ref()) {
-            *d -= k;
-        }
-        let d2 = scaled_rms(&diff, x) / h0;
-        let dm = d1.max(d2);
-        let h1 = if dm.is_nan() || dm <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
-        } else {
-            (0.01 / dm).powf(0.2)
-        };
-        let h = (100.0 * h0).min(h1).min(o.h_max);
-        if h.is_finite() && h > 0.0 {
-            h
-        } else {
-            1e-6_f64.min(o.h_max)
-        }
+/// Hairer's starting step: from the sizes of `x`, `f(t, x)` (in `w.k[0]`) and an estimate
+/// of the second derivative, aiming at a first step just within the tolerance.
+fn initial_step<S: State, F: FnMut(f64, &S, &mut S)>(
+    o: &Options,
+    f: &mut F,
+    t: f64,
+    x: &S,
+    w: &mut Work<S>,
+) -> f64 {
+    let scaled_rms = |v: &S, scale_by: &S| -> f64 {
+        let sum: f64 = v
+            .as_ref()
+            .iter()
+            .zip(scale_by.as_ref())
+            .map(|(vi, xi)| {
+                let r = vi / (o.atol + o.rtol * xi.abs());
+                r * r
+            })
+            .sum();
+        (sum / v.as_ref().len().max(1) as f64).sqrt()
+    };
+    let [k1, k2, ..] = &mut w.k;
+    let d0 = scaled_rms(x, x);
+    let d1 = scaled_rms(k1, x);
+    let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+        1e-6
+    } else {
+        0.01 * d0 / d1
+    }
+    .min(o.h_max);
+    let x1 = &mut w.y;
+    lin(x1, x, h0, &[(1.0, &*k1)]);
+    f(t + h0, x1, k2);
+    for (d, k) in k2.as_mut().iter_mut().zip(k1.as_ref()) {
+        *d -= k;
+    }
+    let d2 = scaled_rms(k2, x) / h0;
+    let dm = d1.max(d2);
+    let h1 = if dm.is_nan() || dm <= 1e-15 {
+        (h0 * 1e-3).max(1e-6)
+    } else {
+        (0.01 / dm).powf(0.2)
+    };
+    let h = (100.0 * h0).min(h1).min(o.h_max);
+    if h.is_finite() && h > 0.0 {
+        h
+    } else {
+        1e-6_f64.min(o.h_max)
     }
 }
 
 /// One Dormand–Prince trial step from `(t, x)` with first stage `k1`: writes the fifth-order
 /// solution to `x_new` and `f(t + h, x_new)` to `k7`, and returns the error norm (NaN if
 /// anything became non-finite).
-#[allow(clippy::too_many_arguments)]
 #[inline]
-fn attempt<S: Vector, F: FnMut(f64, &S, &mut S)>(
+fn attempt<S: State, F: FnMut(f64, &S, &mut S)>(
     f: &mut F,
     o: Options,
     t: f64,
     x: &S,
-    k1: &S,
     h: f64,
-    x_new: &mut S,
-    k7: &mut S,
+    w: &mut Work<S>,
 ) -> f64 {
-    let (mut k2, mut k3, mut k4, mut k5, mut k6, mut y) = (
-        S::zeros(),
-        S::zeros(),
-        S::zeros(),
-        S::zeros(),
-        S::zeros(),
-        S::zeros(),
-    );
-    lin(&mut y, x, h, &[(A21, k1)]);
-    f(t + C2 * h, &y, &mut k2);
-    lin(&mut y, x, h, &[(A31, k1), (A32, &k2)]);
-    f(t + C3 * h, &y, &mut k3);
-    lin(&mut y, x, h, &[(A41, k1), (A42, &k2), (A43, &k3)]);
-    f(t + C4 * h, &y, &mut k4);
+    let [k1, k2, k3, k4, k5, k6, k7] = &mut w.k;
+    let (y, x_new) = (&mut w.y, &mut w.x_new);
+    lin(y, x, h, &[(A21, &*k1)]);
+    f(t + C2 * h, y, k2);
+    lin(y, x, h, &[(A31, &*k1), (A32, &*k2)]);
+    f(t + C3 * h, y, k3);
+    lin(y, x, h, &[(A41, &*k1), (A42, &*k2), (A43, &*k3)]);
+    f(t + C4 * h, y, k4);
     lin(
-        &mut y,
+        y,
         x,
         h,
-        &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)],
+        &[(A51, &*k1), (A52, &*k2), (A53, &*k3), (A54, &*k4)],
     );
-    f(t + C5 * h, &y, &mut k5);
+    f(t + C5 * h, y, k5);
     lin(
-        &mut y,
+        y,
         x,
         h,
-        &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+        &[
+            (A61, &*k1),
+            (A62, &*k2),
+            (A63, &*k3),
+            (A64, &*k4),
+            (A65, &*k5),
+        ],
     );
-    f(t + h, &y, &mut k6);
+    f(t + h, y, k6);
     lin(
         x_new,
         x,
         h,
-        &[(B1, k1), (B3, &k3), (B4, &k4), (B5, &k5), (B6, &k6)],
+        &[(B1, &*k1), (B3, &*k3), (B4, &*k4), (B5, &*k5), (B6, &*k6)],
     );
     f(t + h, x_new, k7);
-    // The error estimate h·Σ (b_j − b̂_j)·k_j, in y.
-    lin(
-        &mut y,
-        &S::zeros(),
+    // The error estimate h·Σ (b_j − b̂_j)·k_j, in y (from zero).
+    y.as_mut().fill(0.0);
+    crate::ops::add_terms(
+        y.as_mut(),
         h,
         &[
-            (E1, k1),
-            (E3, &k3),
-            (E4, &k4),
-            (E5, &k5),
-            (E6, &k6),
-            (E7, k7),
+            (E1, &*k1),
+            (E3, &*k3),
+            (E4, &*k4),
+            (E5, &*k5),
+            (E6, &*k6),
+            (E7, &*k7),
         ],
     );
     let mut sum = 0.0;
@@ -424,7 +456,7 @@ fn attempt<S: Vector, F: FnMut(f64, &S, &mut S)>(
 }
 
 /// The error for a trial step to `t` whose state `x` or end derivative `dx` is non-finite.
-fn non_finite_error<S: Vector>(t: f64, x: &S, dx: &S) -> IntegrateError {
+fn non_finite_error<S: State>(t: f64, x: &S, dx: &S) -> IntegrateError {
     match first_non_finite(x.as_ref()) {
         Some(index) => IntegrateError::NonFiniteState { t, index },
         None => IntegrateError::NonFiniteDerivative {
@@ -435,7 +467,7 @@ fn non_finite_error<S: Vector>(t: f64, x: &S, dx: &S) -> IntegrateError {
 }
 
 /// Bitwise equality of two vectors.
-fn same_bits<S: Vector>(a: &S, b: &S) -> bool {
+fn same_bits<S: State>(a: &S, b: &S) -> bool {
     a.as_ref()
         .iter()
         .zip(b.as_ref())

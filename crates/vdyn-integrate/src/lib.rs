@@ -1,8 +1,9 @@
-//! Allocation-free ODE integrators over vdyn's fixed-size states.
+//! Allocation-free ODE integrators over vdyn's states.
 //!
-//! The state type is any [`vdyn_model::Vector`] (in practice `[f64; N]`); the right-hand
-//! side is `FnMut(t, &x, &mut dx)`. Stage vectors are values of the state type on the
-//! stack, so no step allocates.
+//! The state type is any [`State`]: `[f64; N]` for a model compiled into the program, or
+//! `Vec<f64>` for a model known by value (`vdyn_model::ModelAbi`); the right-hand side is
+//! `FnMut(t, &x, &mut dx)`. Each integrator makes its stage vectors at its first step and
+//! reuses them, so no step allocates.
 //!
 //! - [`Rk4`] and [`integrate_fixed`]: classical fourth order, fixed step.
 //! - [`DormandPrince45`]: adaptive 5(4) with FSAL and PI control; steps exactly to
@@ -27,10 +28,12 @@ mod error;
 mod ops;
 mod options;
 mod rk4;
+mod state;
 mod stats;
 
 pub use dopri::DormandPrince45;
 pub use error::IntegrateError;
 pub use options::Options;
 pub use rk4::{integrate_fixed, Rk4};
+pub use state::State;
 pub use stats::{Solution, Stats};

@@ -2,48 +2,49 @@
 
 use core::ops::ControlFlow;
 
-use vdyn_model::Vector;
-
 use crate::error::first_non_finite;
-use crate::ops::lin;
+use crate::ops::{add_terms, lin};
+use crate::state::State;
 use crate::{IntegrateError, Solution, Stats};
 
 /// Classical RK4: four right-hand-side evaluations per step, global error `O(h⁴)`.
-/// Stage vectors live on the stack; nothing is allocated.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct Rk4;
+/// The stage vectors are made at the first step and reused: no step allocates.
+#[derive(Clone, Debug)]
+pub struct Rk4<S> {
+    /// `k1, k2, k3, k4` and the stage state.
+    stages: Option<[S; 5]>,
+}
 
-impl Rk4 {
+impl<S> Default for Rk4<S> {
+    fn default() -> Self {
+        Rk4 { stages: None }
+    }
+}
+
+impl<S: State> Rk4<S> {
     /// A new RK4 stepper.
     pub fn new() -> Self {
-        Rk4
+        Self::default()
     }
 
     /// Advance `x` from `t` to `t + h` in one step. Does not check finiteness (see
     /// [`integrate_fixed`], which does).
     #[inline]
-    pub fn step<S: Vector, F: FnMut(f64, &S, &mut S)>(
-        &mut self,
-        mut f: F,
-        t: f64,
-        x: &mut S,
-        h: f64,
-    ) {
-        let (mut k1, mut k2, mut k3, mut k4, mut y) =
-            (S::zeros(), S::zeros(), S::zeros(), S::zeros(), S::zeros());
-        f(t, x, &mut k1);
-        lin(&mut y, x, 0.5 * h, &[(1.0, &k1)]);
-        f(t + 0.5 * h, &y, &mut k2);
-        lin(&mut y, x, 0.5 * h, &[(1.0, &k2)]);
-        f(t + 0.5 * h, &y, &mut k3);
-        lin(&mut y, x, h, &[(1.0, &k3)]);
-        f(t + h, &y, &mut k4);
-        let x0 = *x;
-        lin(
-            x,
-            &x0,
+    pub fn step<F: FnMut(f64, &S, &mut S)>(&mut self, mut f: F, t: f64, x: &mut S, h: f64) {
+        let [k1, k2, k3, k4, y] = self
+            .stages
+            .get_or_insert_with(|| core::array::from_fn(|_| x.zeros_like()));
+        f(t, x, k1);
+        lin(y, x, 0.5 * h, &[(1.0, &*k1)]);
+        f(t + 0.5 * h, y, k2);
+        lin(y, x, 0.5 * h, &[(1.0, &*k2)]);
+        f(t + 0.5 * h, y, k3);
+        lin(y, x, h, &[(1.0, &*k3)]);
+        f(t + h, y, k4);
+        add_terms(
+            x.as_mut(),
             h / 6.0,
-            &[(1.0, &k1), (2.0, &k2), (2.0, &k3), (1.0, &k4)],
+            &[(1.0, &*k1), (2.0, &*k2), (2.0, &*k3), (1.0, &*k4)],
         );
     }
 }
@@ -63,7 +64,7 @@ pub fn integrate_fixed<S, F, O>(
     mut observer: O,
 ) -> Result<Solution<S>, IntegrateError>
 where
-    S: Vector,
+    S: State,
     F: FnMut(f64, &S, &mut S),
     O: FnMut(f64, &S) -> ControlFlow<()>,
 {

@@ -108,13 +108,16 @@ pub fn run_jobs<J: Job>(
     );
 }
 
-/// The instruction set to run `model` on when `isa` is asked for, and its entry points.
+/// The instruction set to run `model` on when `isa` is asked for, and its entry points: `isa`
+/// or, when this CPU or the model's table lacks it, the widest narrower one both have
+/// (every model has `Single`).
 pub fn lane_fns(model: &ModelAbi, isa: Isa) -> (Isa, LaneFns) {
-    let isa = if isa.available() { isa } else { Isa::best() };
-    match model.lanes(isa) {
-        Some(f) => (isa, *f),
-        None => (Isa::Single, model.single),
-    }
+    Isa::ALL
+        .into_iter()
+        .skip_while(|&i| i != isa)
+        .filter(|i| i.available())
+        .find_map(|i| model.lanes(i).map(|f| (i, *f)))
+        .unwrap_or((Isa::Single, model.single))
 }
 
 /// Steps between two questions to `abort`.

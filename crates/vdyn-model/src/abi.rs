@@ -55,8 +55,39 @@ pub type LaneFn = unsafe extern "C" fn(
     y: *mut f64,
 );
 
-/// A parameter program of the ABI ([`ModelAbi::defaults`], [`ModelAbi::refresh`]).
+/// A parameter program as a plain function ([`ParamFns`]).
 pub type ParamFn = fn(values: &mut [f64], equilibrium: &mut [f64]) -> Result<usize, ParamError>;
+
+/// A model's parameter programs ([`ModelAbi::programs`]): what keeps the kernel values
+/// consistent (derived values, bounds, the cache of parameter-only work, the statics and
+/// the static ride deflections). Generated modules give plain functions ([`ParamFns`]); a
+/// model compiled while the program runs gives its compiled programs.
+pub trait ParamPrograms: Sync + core::fmt::Debug {
+    /// `(values, equilibrium) → iterations`: the spec's defaults with their derived values,
+    /// cache and statics, and the static equilibrium.
+    fn defaults(&self, values: &mut [f64], equilibrium: &mut [f64]) -> Result<usize, ParamError>;
+    /// From the set parameters in `values`: the derived values, cache and statics in place,
+    /// and the static equilibrium; on an error both buffers are left as they were.
+    fn refresh(&self, values: &mut [f64], equilibrium: &mut [f64]) -> Result<usize, ParamError>;
+}
+
+/// [`ParamPrograms`] as two plain functions (what generated modules give).
+#[derive(Clone, Copy, Debug)]
+pub struct ParamFns {
+    /// [`ParamPrograms::defaults`].
+    pub defaults: ParamFn,
+    /// [`ParamPrograms::refresh`].
+    pub refresh: ParamFn,
+}
+
+impl ParamPrograms for ParamFns {
+    fn defaults(&self, values: &mut [f64], equilibrium: &mut [f64]) -> Result<usize, ParamError> {
+        (self.defaults)(values, equilibrium)
+    }
+    fn refresh(&self, values: &mut [f64], equilibrium: &mut [f64]) -> Result<usize, ParamError> {
+        (self.refresh)(values, equilibrium)
+    }
+}
 
 /// The scalar (`f64`) entry points of a model.
 #[derive(Clone, Copy, Debug)]
@@ -78,6 +109,12 @@ pub struct ScalarFns {
     /// # Safety
     /// As [`ScalarFn`].
     pub energy: unsafe extern "C" fn(x: *const f64, u: *const f64, v: *const f64) -> f64,
+    /// `(v, out)`: each road channel's distance behind the front axle's contact point, m
+    /// (`n_road` doubles).
+    ///
+    /// # Safety
+    /// As [`ScalarFn`].
+    pub road_offsets: unsafe extern "C" fn(v: *const f64, out: *mut f64),
 }
 
 /// The entry points of a model in `lanes` lanes of one instruction set.
@@ -128,14 +165,9 @@ pub struct ModelAbi {
     pub axles: &'static [&'static str],
     /// Every parameter, in spec order (the first values of the kernel values).
     pub params: &'static [ParamInfo],
-    /// `(values, equilibrium) → iterations`: the spec's defaults with their derived values,
-    /// cache and statics into `values` (`n_values`), the static equilibrium into
-    /// `equilibrium` (`n_state`).
-    pub defaults: ParamFn,
-    /// `(values, equilibrium) → iterations`: from the set parameters in `values`, their
-    /// derived values, bounds, cache and statics, in place, and the static equilibrium; on
-    /// an error both buffers are unchanged. What [`ParamSet::set`] calls.
-    pub refresh: ParamFn,
+    /// The parameter programs over the kernel values (`n_values`) and the equilibrium
+    /// (`n_state`): what [`ParamSet::new`] and [`ParamSet::set`] call.
+    pub programs: &'static dyn ParamPrograms,
     /// The scalar entry points.
     pub scalar: ScalarFns,
     /// One lane of portable code: runs on every CPU.
@@ -306,6 +338,25 @@ impl ModelAbi {
         // SAFETY: every buffer has the model's size (checked).
         Ok(unsafe { (self.scalar.energy)(x.as_ptr(), u.as_ptr(), v.as_ptr()) })
     }
+
+    /// Each road channel's distance behind the front axle's contact point, m.
+    pub fn road_offsets(&self, v: &[f64], out: &mut [f64]) -> Result<(), SizeMismatch> {
+        SizeMismatch::check("values", v.len(), self.n_values)?;
+        SizeMismatch::check("road offsets", out.len(), self.n_road)?;
+        // SAFETY: both buffers have the model's sizes (checked).
+        unsafe { (self.scalar.road_offsets)(v.as_ptr(), out.as_mut_ptr()) };
+        Ok(())
+    }
+
+    /// Index of parameter `name` in [`ModelAbi::params`] (and in the kernel values).
+    pub fn param_index(&self, name: &str) -> Option<usize> {
+        self.params.iter().position(|p| p.name == name)
+    }
+
+    /// The parameter called `name`.
+    pub fn param(&self, name: &str) -> Option<&'static ParamInfo> {
+        self.params.iter().find(|p| p.name == name)
+    }
 }
 
 /// The kernel values of a parameter set of `M` as doubles: parameters in spec order, ride
@@ -439,6 +490,14 @@ unsafe extern "C" fn scalar_mass_matrix<M: LaneModel>(x: *const f64, v: *const f
     }
 }
 
+unsafe extern "C" fn scalar_road_offsets<M: LaneModel>(v: *const f64, out: *mut f64) {
+    // SAFETY: the `ScalarFns::road_offsets` contract: `n_values` and `n_road` doubles.
+    unsafe {
+        let out = core::slice::from_raw_parts_mut(out, M::N_ROAD);
+        M::road_offsets_in(&*v.cast::<M::Values<f64>>(), out);
+    }
+}
+
 unsafe extern "C" fn scalar_energy<M: LaneModel>(
     x: *const f64,
     u: *const f64,
@@ -462,6 +521,7 @@ pub const fn scalar_fns<M: LaneModel>() -> ScalarFns {
         derivatives_outputs: scalar_derivatives_outputs::<M>,
         mass_matrix: scalar_mass_matrix::<M>,
         energy: scalar_energy::<M>,
+        road_offsets: scalar_road_offsets::<M>,
     }
 }
 
@@ -554,8 +614,19 @@ impl ParamSet {
             equilibrium: vec![0.0; model.n_state],
             iterations: 0,
         };
-        p.iterations = (model.defaults)(&mut p.values, &mut p.equilibrium)?;
+        p.iterations = model.programs.defaults(&mut p.values, &mut p.equilibrium)?;
         Ok(p)
+    }
+
+    /// The parameter set `p` of a model compiled into this program as type `M` (for the
+    /// analyses that take models by value).
+    pub fn of<M: LaneModel>(p: &M::Params) -> Self {
+        ParamSet {
+            model: M::abi(),
+            values: value_words::<M>(p).to_vec(),
+            equilibrium: AsRef::<[f64]>::as_ref(&M::equilibrium(p)).to_vec(),
+            iterations: 0,
+        }
     }
 
     /// The model.
@@ -565,7 +636,7 @@ impl ParamSet {
 
     /// Index of parameter `name` in [`ModelAbi::params`] (and in the kernel values).
     pub fn index(&self, name: &str) -> Option<usize> {
-        self.model.params.iter().position(|p| p.name == name)
+        self.model.param_index(name)
     }
 
     /// Value of a parameter (set or derived) by name.
@@ -586,7 +657,7 @@ impl ParamSet {
         let mut values = self.values.clone();
         values[i] = value;
         let mut equilibrium = self.equilibrium.clone();
-        self.iterations = (self.model.refresh)(&mut values, &mut equilibrium)?;
+        self.iterations = self.model.programs.refresh(&mut values, &mut equilibrium)?;
         self.values = values;
         self.equilibrium = equilibrium;
         Ok(())

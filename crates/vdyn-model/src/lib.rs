@@ -22,7 +22,6 @@ pub mod isa;
 pub mod linalg;
 pub mod math;
 mod real;
-pub mod registry;
 pub mod statics;
 
 pub use abi::ModelAbi;
@@ -30,11 +29,32 @@ pub use abi::ModelAbi;
 pub use abi::ParamSet;
 pub use isa::{Isa, LaneTask};
 pub use real::{Lanes, Real};
-pub use registry::{ModelTask, Registry};
+
+/// A state vector an integrator steps: `[f64; N]` (sized at compile time, on the stack) or,
+/// with `std`, `Vec<f64>` (sized at run time, for models known by value). Integrators make
+/// their stage vectors once, with [`State::zeros_like`], and reuse them.
+pub trait State: Clone + AsRef<[f64]> + AsMut<[f64]> {
+    /// A state of the same length, all zeros.
+    fn zeros_like(&self) -> Self;
+}
+
+impl<const N: usize> State for [f64; N] {
+    #[inline]
+    fn zeros_like(&self) -> Self {
+        [0.0; N]
+    }
+}
+
+#[cfg(feature = "std")]
+impl State for std::vec::Vec<f64> {
+    fn zeros_like(&self) -> Self {
+        std::vec![0.0; self.len()]
+    }
+}
 
 /// A fixed-size vector of `f64`: a state, input or output record.
 pub trait Vector:
-    Copy + Send + Sync + core::fmt::Debug + AsRef<[f64]> + AsMut<[f64]> + 'static
+    State + Copy + Send + Sync + core::fmt::Debug + AsRef<[f64]> + AsMut<[f64]> + 'static
 {
     /// Number of components.
     const LEN: usize;
@@ -154,6 +174,9 @@ pub enum ParamError {
     /// The new parameter set is physically invalid (the message says why).
     Invalid(&'static str),
 }
+
+#[cfg(feature = "std")]
+impl std::error::Error for ParamError {}
 
 impl core::fmt::Display for ParamError {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
@@ -319,6 +342,8 @@ pub unsafe trait LaneModel: Model {
     /// [`Model::mass_matrix`] from kernel values: `x` holds a state (`N_STATE`), `out`
     /// receives `N_COORD²` entries row-major.
     fn mass_matrix_in(x: &[f64], v: &Self::Values<f64>, out: &mut [f64]);
+    /// [`Model::road_offsets`] from kernel values (`out`: `N_ROAD` entries).
+    fn road_offsets_in(v: &Self::Values<f64>, out: &mut [f64]);
     /// [`Model::energy`] from kernel values.
     fn energy_in(x: &Self::StateOf<f64>, u: &Self::InputOf<f64>, v: &Self::Values<f64>) -> f64;
     /// The model as data: the kernel ABI table ([`abi::ModelAbi`]).

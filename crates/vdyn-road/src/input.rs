@@ -1,6 +1,6 @@
 //! The road as a model input: each channel reads its track delayed by its axle position.
 
-use vdyn_model::{Model, Track};
+use vdyn_model::{ParamSet, Track};
 
 use crate::error::finite;
 use crate::{Cursor, Profile, Road, RoadError};
@@ -62,16 +62,15 @@ impl RoadInput {
         })
     }
 
-    /// A road input for model `M`: offsets from [`Model::road_offsets`], tracks from
-    /// [`Model::road_channels`].
-    pub fn for_model<M: Model>(
-        road: Road,
-        speed: f64,
-        params: &M::Params,
-    ) -> Result<Self, RoadError> {
-        let mut offsets = vec![0.0; M::N_ROAD];
-        M::road_offsets(params, &mut offsets);
-        let tracks = M::road_channels().iter().map(|c| c.track).collect();
+    /// A road input for the model of parameter set `p`: offsets from its kernel
+    /// ([`vdyn_model::ModelAbi::road_offsets`]), tracks from its road channels.
+    pub fn for_model(road: Road, speed: f64, p: &ParamSet) -> Result<Self, RoadError> {
+        let model = p.model();
+        let mut offsets = vec![0.0; model.n_road];
+        // A parameter set's values have its model's size, and `offsets` is sized here.
+        let sized = model.road_offsets(p.values(), &mut offsets).is_ok();
+        debug_assert!(sized, "a ParamSet's values have its model's size");
+        let tracks = model.roads.iter().map(|c| c.track).collect();
         Self::new(road, speed, offsets, tracks)
     }
 

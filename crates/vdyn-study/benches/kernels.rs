@@ -9,28 +9,34 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use vdyn_integrate::Rk4;
-use vdyn_model::{Model, Vector};
-use vdyn_study::{check_rk4_step, run_scenario, scenarios, StudyConfig, Variants};
+use vdyn_model::{ModelAbi, ParamSet};
+use vdyn_study::{check_rk4_step, run_scenario, scenarios, Catalog, StudyConfig, Variants};
 
-fn per_model<M: Model>(c: &mut Criterion) {
-    let p = M::default_params();
-    let x = M::equilibrium(&p);
-    let u = M::Input::zeros();
-    let mut g = c.benchmark_group(M::NAME);
+fn per_model(c: &mut Criterion, m: &'static ModelAbi) {
+    let Ok(p) = ParamSet::new(m) else {
+        return;
+    };
+    let x = p.equilibrium().to_vec();
+    let u = vec![0.0; m.n_input()];
+    let v = p.values();
+    let mut g = c.benchmark_group(m.name);
     g.throughput(Throughput::Elements(1));
     g.bench_function("derivatives", |b| {
-        let mut dx = M::State::zeros();
+        let mut dx = vec![0.0; m.n_state];
         b.iter(|| {
-            M::derivatives(0.0, black_box(&x), black_box(&u), &p, &mut dx);
-            black_box(&dx);
+            let r = m.derivatives(0.0, black_box(&x), black_box(&u), v, &mut dx);
+            black_box((&dx, r.is_ok()));
         })
     });
     g.bench_function("rk4_step_1ms", |b| {
         let mut rk = Rk4::new();
-        let mut s = x;
+        let mut s = x.clone();
         b.iter(|| {
             rk.step(
-                |t, x, dx| M::derivatives(t, x, &u, &p, dx),
+                |t, x, dx| {
+                    let r = m.derivatives(t, x, &u, v, dx);
+                    black_box(r.is_ok());
+                },
                 0.0,
                 &mut s,
                 1e-3,
@@ -39,18 +45,21 @@ fn per_model<M: Model>(c: &mut Criterion) {
         })
     });
     g.bench_function("rk4_step_check", |b| {
-        b.iter(|| black_box(check_rk4_step::<M>(black_box(&p), &[], 1e-3)))
+        b.iter(|| black_box(check_rk4_step(black_box(&p), &[], 1e-3)))
     });
     g.finish();
 }
 
 fn kernels(c: &mut Criterion) {
-    for name in vdyn_kernels::MODEL_NAMES {
-        vdyn_kernels::with_model!(name, |M| per_model::<M>(c));
+    for m in vdyn_kernels::MODELS {
+        per_model(c, m);
     }
 }
 
 fn scenario(c: &mut Criterion) {
+    let Ok(catalog) = Catalog::new(vdyn_kernels::MODELS) else {
+        return;
+    };
     let cfg = StudyConfig {
         roads: vec!["C".into()],
         speeds_kmh: vec![80.0],
@@ -62,14 +71,12 @@ fn scenario(c: &mut Criterion) {
     let mut g = c.benchmark_group("scenario_200m_80kmh");
     g.sample_size(10);
     g.throughput(Throughput::Elements(1));
-    let Ok(variants) = Variants::of::<vdyn_kernels::Models>(&cfg) else {
+    let Ok(variants) = Variants::of(&catalog, &cfg) else {
         return;
     };
     for key in scenarios(&cfg, &variants) {
         g.bench_function(key.model.as_str(), |b| {
-            b.iter(|| {
-                black_box(run_scenario::<vdyn_kernels::Models>(&cfg, &key).map(|r| r.samples))
-            })
+            b.iter(|| black_box(run_scenario(&catalog, &cfg, &key).map(|r| r.samples)))
         });
     }
     g.finish();

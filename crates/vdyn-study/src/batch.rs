@@ -10,8 +10,7 @@
 use std::ops::ControlFlow;
 
 use vdyn_lanes::{run_jobs, End, Isa, Job};
-use vdyn_model::abi::value_words;
-use vdyn_model::{LaneModel, Model, ModelAbi};
+use vdyn_model::{ModelAbi, ParamSet};
 use vdyn_road::{Cursor, RoadInput};
 
 use crate::config::{parse_road, StudyConfig};
@@ -23,15 +22,15 @@ use crate::record::ScenarioRecord;
 use crate::simulate::{fade_in, state_error, RunawayLimit};
 use crate::stability::check_rk4_step;
 
-/// The ISO road of scenario `key` as an input of `M`.
-pub fn road_input<M: Model>(
+/// The ISO road of scenario `key` as an input of the model of `p`.
+pub fn road_input(
     c: &StudyConfig,
     key: &ScenarioKey,
-    p: &M::Params,
+    p: &ParamSet,
 ) -> Result<RoadInput, ConfigError> {
     let class = parse_road(&key.road)?;
     let road = c.road_spec(class, key.seed).generate()?;
-    Ok(RoadInput::for_model::<M>(road, key.speed_kmh / 3.6, p)?)
+    Ok(RoadInput::for_model(road, key.speed_kmh / 3.6, p)?)
 }
 
 /// One RK4 scenario as a lane job: everything the lanes need, as values.
@@ -56,29 +55,30 @@ pub(crate) struct ScenarioJob<'k> {
 }
 
 impl<'k> ScenarioJob<'k> {
-    /// Prepare scenario `key` of `c` for model `M`: parameters with the overrides, the
+    /// Prepare scenario `key` of `c` for `model`: parameters with the overrides, the
     /// stability check of the step, the road, the meter.
-    pub(crate) fn new<M: LaneModel>(
+    pub(crate) fn new(
+        model: &'static ModelAbi,
         c: &StudyConfig,
         key: &'k ScenarioKey,
     ) -> Result<Self, SimError> {
         let overrides = c.overrides_of(key);
-        let params = build_params::<M>(&overrides)?;
-        check_rk4_step::<M>(&params, &overrides, c.dt_s)?;
+        let params = build_params(model, &overrides)?;
+        check_rk4_step(&params, &overrides, c.dt_s)?;
         let s = c.sim_settings(key.speed_kmh)?;
-        let road = road_input::<M>(c, key, &params)?;
-        if road.channels() != M::N_ROAD {
+        let road = road_input(c, key, &params)?;
+        if road.channels() != model.n_road {
             return Err(SimError::Channels {
                 road: road.channels(),
-                model: M::N_ROAD,
+                model: model.n_road,
             });
         }
-        let start = M::equilibrium(&params).as_ref().to_vec();
+        let start = params.equilibrium().to_vec();
         if start.iter().any(|v| !v.is_finite()) {
             return Err(SimError::NoEquilibrium);
         }
         let mut limits = start.clone();
-        let units = M::coordinate_units();
+        let units = model.coordinate_units;
         for (i, l) in limits.iter_mut().enumerate() {
             *l = match units.get(i) {
                 Some(u) => s.runaway_limit.for_unit(u),
@@ -86,11 +86,11 @@ impl<'k> ScenarioJob<'k> {
             };
         }
         let (transient, record) = (s.transient_steps(), s.record_steps());
-        let meter = AxleMeter::new::<M>(&params, record, c.batches)?;
+        let meter = AxleMeter::new(&params, record, c.batches)?;
         Ok(ScenarioJob {
             key,
-            model: M::abi(),
-            values: value_words::<M>(&params).to_vec(),
+            model,
+            values: params.values().to_vec(),
             cursors: road.cursors(),
             road,
             ramp_s: s.ramp_s,
@@ -173,32 +173,37 @@ impl Job for ScenarioJob<'_> {
     }
 }
 
-/// The record of scenario `key` of `c` from one RK4 run in a lane, or why it has none.
-pub(crate) fn run_one<M: LaneModel>(
+/// The record of scenario `key` of `c` from one RK4 run of `model` in a lane, or why it
+/// has none.
+pub(crate) fn run_one(
+    model: &'static ModelAbi,
     c: &StudyConfig,
     key: &ScenarioKey,
     isa: Isa,
 ) -> Result<ScenarioRecord, SimError> {
     let mut out = None;
-    run_in_lanes::<M>(
+    run_in_lanes(
+        model,
         c,
-        std::iter::once(key),
+        &mut std::iter::once(key),
         isa,
         &mut |_, r| out = Some(r),
         &|| false,
     );
+    // A scenario that cannot start is handed on at once, so the one key always has a result.
     out.unwrap_or(Err(SimError::NotRun))
 }
 
-/// Run the scenarios `keys` (all of model `M`) of `c` in lanes, handing each record (or
+/// Run the scenarios `keys` (all of `model`) of `c` in lanes, handing each record (or
 /// error) to `done` as it ends. Keys are taken from the iterator as lanes free up, so the
 /// iterator may be shared with other threads and stop early. A diverged scenario's error is
 /// handed on as it is (the study engine classifies it, re-running with finer steps). Once
 /// `abort` says yes (it is asked every few thousand steps), the running scenarios are
 /// dropped unfinished: nothing is handed on for them.
-pub fn run_in_lanes<'k, M: LaneModel>(
+pub fn run_in_lanes<'k>(
+    model: &'static ModelAbi,
     c: &StudyConfig,
-    keys: impl Iterator<Item = &'k ScenarioKey>,
+    keys: &mut dyn Iterator<Item = &'k ScenarioKey>,
     isa: Isa,
     done: &mut dyn FnMut(&'k ScenarioKey, Result<ScenarioRecord, SimError>),
     abort: &dyn Fn() -> bool,
@@ -206,7 +211,7 @@ pub fn run_in_lanes<'k, M: LaneModel>(
     let samples = |key: &ScenarioKey| c.record_steps(key.speed_kmh);
     // Scenarios that cannot start are reported at once; the rest become jobs.
     let done = std::cell::RefCell::new(done);
-    let mut jobs = keys.filter_map(|key| match ScenarioJob::new::<M>(c, key) {
+    let mut jobs = keys.filter_map(|key| match ScenarioJob::new(model, c, key) {
         Ok(job) => Some(job),
         Err(e) => {
             (done.borrow_mut())(key, Err(e));
@@ -220,16 +225,5 @@ pub fn run_in_lanes<'k, M: LaneModel>(
             (done.borrow_mut())(key, r);
         }
     };
-    run_scenario_jobs(M::abi(), isa, &mut jobs, &mut finish, abort);
-}
-
-/// [`run_jobs`] of scenario jobs: one instantiation of the lane runner for every model.
-fn run_scenario_jobs<'k>(
-    model: &ModelAbi,
-    isa: Isa,
-    jobs: &mut dyn Iterator<Item = ScenarioJob<'k>>,
-    finish: &mut dyn FnMut(ScenarioJob<'k>, End),
-    abort: &dyn Fn() -> bool,
-) {
-    run_jobs(model, isa, jobs, finish, abort);
+    run_jobs(model, isa, &mut jobs, &mut finish, abort);
 }

@@ -18,12 +18,14 @@
 
 use std::path::Path;
 
-use vdyn_model::{Model, Registry};
+use vdyn_model::ParamSet;
+
+use crate::models::Catalog;
 
 use crate::config::StudyConfig;
 use crate::error::ConfigError;
 use crate::key::ScenarioKey;
-use crate::models::{lookup, model_axles};
+use crate::models::model_axles;
 use crate::num::{sig, Num};
 use crate::probe::step_cost;
 use crate::simulate::{Integrator, SimSettings};
@@ -180,21 +182,25 @@ fn result_bytes(axles: usize, batches: usize) -> f64 {
 }
 
 /// The largest axle count of the models of `c`.
-fn max_axles<R: Registry>(c: &StudyConfig) -> Result<usize, ConfigError> {
+fn max_axles(catalog: &Catalog, c: &StudyConfig) -> Result<usize, ConfigError> {
     let mut n = 0;
     for m in &c.models {
-        n = n.max(model_axles::<R>(m)?.len());
+        n = n.max(model_axles(catalog, m)?.len());
     }
     Ok(n)
 }
 
 /// Refuse a study of `c`'s models, roads and speeds with `seeds` seeds whose results alone
 /// cannot fit in memory; checked before the list of seeds is built.
-pub fn check_scenario_count<R: Registry>(c: &StudyConfig, seeds: u64) -> Result<(), ConfigError> {
+pub fn check_scenario_count(
+    catalog: &Catalog,
+    c: &StudyConfig,
+    seeds: u64,
+) -> Result<(), ConfigError> {
     let Some(available) = available_memory() else {
         return Ok(());
     };
-    let per = result_bytes(max_axles::<R>(c)?, c.batches);
+    let per = result_bytes(max_axles(catalog, c)?, c.batches);
     let variants = c.variants.len().max(1);
     let shape = (c.models.len() * variants * c.roads.len() * c.speeds_kmh.len()) as f64;
     let n = shape * seeds as f64;
@@ -218,7 +224,8 @@ pub fn check_scenario_count<R: Registry>(c: &StudyConfig, seeds: u64) -> Result<
 }
 
 /// The estimated cost of computing `todo` (scenarios of `c`) on `threads` threads.
-pub fn study_estimate<R: Registry>(
+pub fn study_estimate(
+    catalog: &Catalog,
     c: &StudyConfig,
     todo: &[&ScenarioKey],
     threads: usize,
@@ -241,7 +248,7 @@ pub fn study_estimate<R: Registry>(
     };
     let probe = c.sim_settings(first.speed_kmh)?;
     for m in &c.models {
-        let cost = lookup::<R>(m)?.step_cost(c, &probe)?;
+        let cost = catalog.get(m)?.step_cost(c, &probe)?;
         let Some(cost) = cost else { continue };
         costs.push(cost);
         for k in todo.iter().filter(|k| &k.model == m) {
@@ -259,7 +266,7 @@ pub fn study_estimate<R: Registry>(
         })
         .map(|s| s.samples as f64)
         .fold(0.0, f64::max);
-    let axles = max_axles::<R>(c)?;
+    let axles = max_axles(catalog, c)?;
     let memory_bytes = threads as f64 * (ROAD_BYTES_PER_SAMPLE * samples + STACK_BYTES)
         + todo.len() as f64 * result_bytes(axles, c.batches);
     Ok(Estimate {
@@ -277,14 +284,14 @@ pub fn study_estimate<R: Registry>(
 /// The estimated cost of one run of `M` with parameters `p` and settings `s` that keeps
 /// `bytes_per_sample` bytes of every recorded sample in memory and writes
 /// `disk_per_sample` bytes of it to a file.
-pub fn run_estimate<M: Model>(
-    p: &M::Params,
+pub fn run_estimate(
+    p: &ParamSet,
     s: &SimSettings,
     bytes_per_sample: f64,
     disk_per_sample: f64,
 ) -> Estimate {
     let steps = (s.transient_steps() + s.record_steps()) as f64;
-    let step_s = step_cost::<M>(p, s).unwrap_or(0.0);
+    let step_s = step_cost(p, s).unwrap_or(0.0);
     Estimate {
         scenarios: 1,
         threads: 1,

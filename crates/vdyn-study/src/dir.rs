@@ -9,13 +9,13 @@
 //! only to its own.
 //!
 //! ```no_run
-//! use vdyn_kernels::Models;
-//! use vdyn_study::{engine, write_tables, StudyConfig, StudyDir};
+//! use vdyn_study::{engine, write_tables, Catalog, StudyConfig, StudyDir};
 //!
+//! let catalog = Catalog::new(vdyn_kernels::MODELS)?;
 //! let dir = StudyDir::open("out")?;          // created; refused while another run holds it
 //! let config = StudyConfig::default();
-//! let outcome = engine::run::<Models>(&dir, &config, &Default::default(), &engine::Quiet)?;
-//! write_tables::<Models>(&dir, &outcome)?;    // each file replaced atomically
+//! let outcome = engine::run(&catalog, &dir, &config, &Default::default(), &engine::Quiet)?;
+//! write_tables(&catalog, &dir, &outcome)?;    // each file replaced atomically
 //! # Ok::<(), vdyn_study::StudyError>(())
 //! ```
 

@@ -31,7 +31,7 @@ use crate::error::{ConfigError, ModelChanged, StudyError};
 use crate::identity::{changed_models, ModelHashes, StoredStudy};
 use crate::journal::{self, Journal, Loaded, ModelHashCounts};
 use crate::key::ScenarioKey;
-use crate::models::lookup;
+use crate::models::Catalog;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
 use crate::scenario::scenarios;
 use crate::simulate::Integrator;
@@ -39,7 +39,6 @@ use crate::validate::check_rk4_steps;
 use crate::variants::Variants;
 use crate::verdict::{classify_first, run_and_classify};
 use vdyn_lanes::Isa;
-use vdyn_model::Registry;
 
 pub use crate::dir::{JOURNAL_FILE, STUDY_FILE};
 
@@ -166,12 +165,12 @@ fn start_over(
     write_study(dir, config, hashes)
 }
 
-/// The content hash of every model of `config`, from registry `R`.
-fn model_hashes<R: Registry>(config: &StudyConfig) -> Result<ModelHashes, ConfigError> {
+/// The content hash of every model of `config`, from `catalog`.
+fn model_hashes(catalog: &Catalog, config: &StudyConfig) -> Result<ModelHashes, ConfigError> {
     config
         .models
         .iter()
-        .map(|m| Ok((m.clone(), lookup::<R>(m)?.content_hash().to_string())))
+        .map(|m| Ok((m.clone(), catalog.get(m)?.content_hash().to_string())))
         .collect()
 }
 
@@ -219,21 +218,21 @@ fn by_id(loaded: Loaded) -> HashMap<String, JournalLine> {
     done
 }
 
-/// Run (or resume) the study `config` of the models of registry `R` (e.g.
-/// `vdyn_kernels::Models`, or the type `vdyn_codegen::Builder` generated for a crate's own
-/// specs) in `dir`. Nothing in `dir` changes before the
-/// configuration is validated (the RK4 step against every model's stability limit
+/// Run (or resume) the study `config` of the models of `catalog` (e.g.
+/// `vdyn_kernels::MODELS`, or the `MODELS` `vdyn_codegen::Builder` generated for a crate's
+/// own specs) in `dir`. Nothing in `dir` changes before the configuration is validated (the RK4 step against every model's stability limit
 /// included), compared with the stored one, and the work it asks for is estimated and
 /// found to fit in memory and in `opts.max_wall_s` ([`budget`]).
-pub fn run<R: Registry>(
+pub fn run(
+    catalog: &Catalog,
     dir: &StudyDir,
     config: &StudyConfig,
     opts: &RunOptions<'_>,
     progress: &dyn Progress,
 ) -> Result<Outcome, StudyError> {
     let mut config = config.clone();
-    config.validate::<R>()?;
-    check_rk4_steps::<R>(&config)?;
+    config.validate(catalog)?;
+    check_rk4_steps(catalog, &config)?;
     let fingerprint = config.fingerprint();
     let journal_path = dir.journal_path();
     if let (Some(shard), true) = (dir.shard(), opts.fresh) {
@@ -243,7 +242,7 @@ pub fn run<R: Registry>(
     }
     // Held until the configuration is stored: concurrent shards agree on one.
     let config_lock = dir.config_lock()?;
-    let hashes = model_hashes::<R>(&config)?;
+    let hashes = model_hashes(catalog, &config)?;
     let stored = if opts.fresh {
         None
     } else {
@@ -276,7 +275,7 @@ pub fn run<R: Registry>(
     let changed_lines = loaded.all.changed.clone();
     let (complete_len, truncated_tail) = (loaded.own_len, loaded.own_truncated);
     let done = by_id(loaded.all);
-    let variants = Variants::of::<R>(&config)?;
+    let variants = Variants::of(catalog, &config)?;
     let mut all = scenarios(&config, &variants);
     if let Some(shard) = dir.shard() {
         all = all
@@ -292,7 +291,7 @@ pub fn run<R: Registry>(
         missing.truncate(n);
     }
     let threads = opts.threads.unwrap_or_else(rayon::current_num_threads);
-    let estimate = budget::study_estimate::<R>(&config, &missing, threads)?;
+    let estimate = budget::study_estimate(catalog, &config, &missing, threads)?;
     budget::check(&estimate, Some(dir.path()), opts.max_wall_s)?;
     progress.estimated(&estimate);
     if !resumable {
@@ -335,11 +334,19 @@ pub fn run<R: Registry>(
     let isa = opts.isa.unwrap_or_else(Isa::best);
     let work = || -> Result<(), StudyError> {
         if config.integrator == Integrator::Rk4 {
-            lanes_by_model::<R>(&config, &missing, estimate.threads, isa, &go_on, &emit)?;
+            lanes_by_model(
+                catalog,
+                &config,
+                &missing,
+                estimate.threads,
+                isa,
+                &go_on,
+                &emit,
+            )?;
         } else {
             missing.par_iter().with_max_len(1).for_each(|key| {
                 if go_on() {
-                    emit(key, run_and_classify::<R>(&config, key));
+                    emit(key, run_and_classify(catalog, &config, key));
                 }
             });
         }
@@ -398,7 +405,8 @@ pub fn run<R: Registry>(
 /// once as its lanes hold; a lane that finishes takes the next scenario. Every scenario's
 /// numbers are those it has alone (see `vdyn-lanes`), so neither the thread count nor the
 /// company of a scenario changes the results.
-fn lanes_by_model<R: Registry>(
+fn lanes_by_model(
+    catalog: &Catalog,
     config: &StudyConfig,
     missing: &[&ScenarioKey],
     threads: usize,
@@ -417,7 +425,7 @@ fn lanes_by_model<R: Registry>(
         .map(|&m| {
             let keys: Vec<&ScenarioKey> =
                 missing.iter().copied().filter(|k| k.model == m).collect();
-            Ok((lookup::<R>(m)?, keys, AtomicUsize::new(0)))
+            Ok((catalog.get(m)?, keys, AtomicUsize::new(0)))
         })
         .collect::<Result<Vec<_>, ConfigError>>()?;
     rayon::scope(|s| {
@@ -431,7 +439,7 @@ fn lanes_by_model<R: Registry>(
                         keys.get(next.fetch_add(1, Ordering::SeqCst)).copied()
                     });
                     let mut done = |key: &ScenarioKey, first| {
-                        emit(key, classify_first::<R>(config, key, first));
+                        emit(key, classify_first(catalog, config, key, first));
                     };
                     model.run_lanes(config, &mut take, isa, &mut done, &|| !go_on());
                 }

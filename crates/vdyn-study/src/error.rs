@@ -33,6 +33,15 @@ pub enum ConfigError {
         /// The models searched, comma separated.
         models: String,
     },
+    /// A model whose own spec defaults fail (a model compiled at run time; a compiled-in
+    /// model's defaults are checked when it is built).
+    #[error("model `{model}` cannot start from its spec defaults: {reason}")]
+    BadDefaults {
+        /// Model name.
+        model: String,
+        /// Why.
+        reason: String,
+    },
     /// A parameter override that a model refused.
     #[error("cannot set `{name}` = {value} in model `{model}` (spec default {default}): {reason}")]
     BadParam {

@@ -1,12 +1,14 @@
 //! The paper's dynamic-load study as a library (Ha et al. 2022, Sections 3 and 5), for the
-//! models of any [`vdyn_model::Registry`]: `vdyn_kernels::Models` (the shipped specs) or the
-//! registry `vdyn_codegen::Builder` generates for a crate's own specs. Every entry point that
-//! takes a model by name is generic over the registry `R`; one module dispatches the name.
+//! models of any [`Catalog`] of models given by value ([`vdyn_model::ModelAbi`]):
+//! `vdyn_kernels::MODELS` (the shipped specs), the list `vdyn_codegen::Builder` generates
+//! for a crate's own specs, or models compiled while the program runs. Every entry point that
+//! takes a model by name looks it up in the catalog it is given; nothing is generic over
+//! models, so the engine is compiled once whatever the models.
 //!
 //! - [`StudyConfig`]: models × road classes × speeds × seeds and every numerical setting,
 //!   the ΔDLC [`Pair`] (baseline and variant); [`StudyConfig::default`] is the paper's
 //!   design. Stored as `study.json`.
-//! - [`simulate()`]: one run of any [`vdyn_model::Model`] on any [`RoadSource`] (an ISO 8608
+//! - [`simulate()`]: one run of any model (a [`vdyn_model::ParamSet`]) on any [`RoadSource`] (an ISO 8608
 //!   road, a [`Sinusoid`], a [`CosineBump`]): start at the static equilibrium, fade the road
 //!   in, discard a transient, hand every recorded step to a [`Recorder`]; divergence
 //!   (non-finite state, a coordinate beyond the runaway bound) stops it with the time and
@@ -28,13 +30,13 @@
 //!   and DLC, `sensitivity.csv`.
 //!
 //! ```no_run
-//! use vdyn_study::{engine, write_tables, StudyConfig, StudyDir};
+//! use vdyn_study::{engine, write_tables, Catalog, StudyConfig, StudyDir};
 //!
+//! let catalog = Catalog::new(vdyn_kernels::MODELS)?;
 //! let config = StudyConfig::default();
 //! let dir = StudyDir::open("out")?;
-//! let outcome =
-//!     engine::run::<vdyn_kernels::Models>(&dir, &config, &Default::default(), &engine::Quiet)?;
-//! let tables = write_tables::<vdyn_kernels::Models>(&dir, &outcome)?;
+//! let outcome = engine::run(&catalog, &dir, &config, &Default::default(), &engine::Quiet)?;
+//! let tables = write_tables(&catalog, &dir, &outcome)?;
 //! # Ok::<(), vdyn_study::StudyError>(())
 //! ```
 #![warn(missing_docs)]
@@ -90,6 +92,7 @@ pub use meter::{AxleMeter, AxleResult};
 pub use modal::Decay;
 pub use models::{
     axle_force_trace, check_model, model_axles, run_scenario, run_scenario_on, slowest_decay,
+    Catalog, StudyModel,
 };
 pub use num::{sig, Num};
 pub use output::{

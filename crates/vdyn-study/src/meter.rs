@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use vdyn_dlc::BatchStats;
-use vdyn_model::Model;
+use vdyn_model::ParamSet;
 
 use crate::error::SimError;
 use crate::simulate::Recorder;
@@ -48,18 +48,18 @@ pub struct AxleMeter {
 }
 
 impl AxleMeter {
-    /// A meter for every axle of `M` over a record of `n_samples`, in `n_batches` batches.
-    pub fn new<M: Model>(
-        p: &M::Params,
-        n_samples: u64,
-        n_batches: usize,
-    ) -> Result<Self, SimError> {
-        let loads = vdyn_analysis::static_axle_loads::<M>(p);
-        let axles = M::axles()
+    /// A meter for every axle of the model of `p` over a record of `n_samples`, in
+    /// `n_batches` batches.
+    pub fn new(p: &ParamSet, n_samples: u64, n_batches: usize) -> Result<Self, SimError> {
+        let model = p.model();
+        let loads = vdyn_analysis::static_axle_loads(p);
+        let axles = model
+            .axles
             .iter()
             .zip(loads)
             .map(|(&name, f_static)| {
-                let wheels = M::wheels()
+                let wheels = model
+                    .wheels
                     .iter()
                     .filter(|w| w.axle == name)
                     .map(|w| w.force_output)
@@ -80,7 +80,7 @@ impl AxleMeter {
         self.samples
     }
 
-    /// The results per axle, in [`Model::axles`] order. Fails if any is not finite.
+    /// The results per axle, in the model's axle order. Fails if any is not finite.
     pub fn results(&self) -> Result<Vec<AxleResult>, SimError> {
         self.axles
             .iter()
@@ -113,10 +113,10 @@ impl AxleMeter {
     }
 }
 
-impl<M: Model> Recorder<M> for AxleMeter {
+impl Recorder for AxleMeter {
     #[inline]
-    fn record(&mut self, _t: f64, _x: &M::State, _u: &M::Input, y: &M::Output) {
-        self.record_outputs(y.as_ref());
+    fn record(&mut self, _t: f64, _x: &[f64], _u: &[f64], y: &[f64]) {
+        self.record_outputs(y);
     }
 }
 

@@ -1,6 +1,6 @@
 //! The slowest decaying mode of a model: how long a transient must be discarded.
 
-use vdyn_model::Model;
+use vdyn_model::ModelAbi;
 
 use crate::error::ConfigError;
 use crate::params::{build_params, Override};
@@ -22,9 +22,12 @@ pub struct Decay {
 
 /// The slowest decaying mode of `M` with `overrides` applied, at its static equilibrium;
 /// `None` if the modal analysis fails.
-pub(crate) fn slowest<M: Model>(overrides: &[Override]) -> Result<Option<Decay>, ConfigError> {
-    let p = build_params::<M>(overrides)?;
-    let Ok(modes) = vdyn_analysis::modes::<M>(&p) else {
+pub(crate) fn slowest(
+    model: &'static ModelAbi,
+    overrides: &[Override],
+) -> Result<Option<Decay>, ConfigError> {
+    let p = build_params(model, overrides)?;
+    let Ok(modes) = vdyn_analysis::modes(&p) else {
         return Ok(None);
     };
     Ok(modes
@@ -40,7 +43,7 @@ pub(crate) fn slowest<M: Model>(overrides: &[Override]) -> Result<Option<Decay>,
         })
         .max_by(|a, b| a.0.total_cmp(&b.0))
         .map(|(tau_s, m)| Decay {
-            model: M::NAME.to_string(),
+            model: model.name.to_string(),
             tau_s,
             natural_hz: m.natural_hz,
             damping_ratio: m.damping_ratio,

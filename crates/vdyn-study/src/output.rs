@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use vdyn_model::Registry;
+use crate::models::Catalog;
 
 use crate::config::Pair;
 use crate::config::StudyConfig;
@@ -85,8 +85,9 @@ fn transient_warning(c: &StudyConfig, d: &Decay) -> String {
 /// The rows of `o`, the slowest mode of each model and the warnings about the settings.
 type Computed = (Vec<DlcRow>, Vec<DeltaRow>, Vec<Decay>, Vec<String>);
 
-/// [`Tables::also`] of `o` (registry `R`), the pair's rows being `delta`.
-fn also_compared<R: Registry>(
+/// [`Tables::also`] of `o` (`catalog`), the pair's rows being `delta`.
+fn also_compared(
+    catalog: &Catalog,
     o: &Outcome,
     delta: &[DeltaRow],
 ) -> Result<Vec<Compared>, StudyError> {
@@ -96,14 +97,14 @@ fn also_compared<R: Registry>(
     };
     let mut out = vec![Compared {
         pair: pair.clone(),
-        doc: model_doc::<R>(&pair.baseline)?,
+        doc: model_doc(catalog, &pair.baseline)?,
         rows: delta.to_vec(),
     }];
     for m in &c.models {
         if *m == pair.baseline || *m == pair.variant {
             continue;
         }
-        let axles = model_axles::<R>(m)?;
+        let axles = model_axles(catalog, m)?;
         if !c.compare_axles.iter().all(|a| axles.contains(a)) {
             continue;
         }
@@ -114,7 +115,7 @@ fn also_compared<R: Registry>(
         let rows = pair_rows(c, &other, &o.variants, &o.records);
         out.push(Compared {
             pair: other,
-            doc: model_doc::<R>(m)?,
+            doc: model_doc(catalog, m)?,
             rows,
         });
     }
@@ -124,15 +125,15 @@ fn also_compared<R: Registry>(
     Ok(out)
 }
 
-/// The tables of `o` (models of registry `R`).
-fn tables<R: Registry>(o: &Outcome) -> Result<Computed, StudyError> {
+/// The tables of `o` (models of `catalog`).
+fn tables(catalog: &Catalog, o: &Outcome) -> Result<Computed, StudyError> {
     let c = &o.config;
     let dlc = dlc_rows(c, &o.variants, &o.records);
     let delta = delta_rows(c, &o.variants, &o.records);
     let mut decays = Vec::new();
     let mut warnings = Vec::new();
     for m in &c.models {
-        if let Some(d) = slowest_decay::<R>(m, &c.overrides)? {
+        if let Some(d) = slowest_decay(catalog, m, &c.overrides)? {
             if c.transient_s < MIN_TRANSIENT_DECAYS * d.tau_s {
                 warnings.push(transient_warning(c, &d));
             }
@@ -174,12 +175,13 @@ pub struct SensitivityTables {
 
 /// Compute the sensitivity of `o` (run with the variants of `plan`) and write `dlc.csv`,
 /// `delta_dlc.csv`, `sensitivity.csv` and `report.md` into `dir`, each replaced atomically.
-pub fn write_sensitivity<R: Registry>(
+pub fn write_sensitivity(
+    catalog: &Catalog,
     dir: &StudyDir,
     o: &Outcome,
     plan: &Plan,
 ) -> Result<SensitivityTables, StudyError> {
-    let (dlc, delta, decays, warnings) = tables::<R>(o)?;
+    let (dlc, delta, decays, warnings) = tables(catalog, o)?;
     let rows = sensitivity_rows(o, plan);
     let report = sensitivity_md(o, plan, &rows, &decays);
     let files = write_files(
@@ -207,10 +209,10 @@ pub fn write_sensitivity<R: Registry>(
 
 /// Compute the tables of `o` and write `dlc.csv`, `delta_dlc.csv` and `report.md` into its
 /// directory `dir`, each replaced atomically. The files depend only on the configuration
-/// and the journal; the models are those of registry `R`.
-pub fn write_tables<R: Registry>(dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
-    let (dlc, delta, decays, warnings) = tables::<R>(o)?;
-    let also = also_compared::<R>(o, &delta)?;
+/// and the journal; the models are those of `catalog`.
+pub fn write_tables(catalog: &Catalog, dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
+    let (dlc, delta, decays, warnings) = tables(catalog, o)?;
+    let also = also_compared(catalog, o, &delta)?;
     let report = report_md(o, &dlc, &delta, &also, &decays);
     let files = write_files(dir, o, &dlc, &delta, [("report.md", report)])?;
     Ok(Tables {

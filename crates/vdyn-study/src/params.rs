@@ -1,7 +1,7 @@
 //! Parameter overrides: `--set name=value`, applied to every model that has the parameter.
 
 use vdyn_model::statics::StaticsError;
-use vdyn_model::{Model, ParamError};
+use vdyn_model::{ModelAbi, ParamError, ParamSet};
 
 use crate::error::ConfigError;
 use crate::num::{sig, Num};
@@ -27,41 +27,54 @@ impl std::str::FromStr for Override {
     }
 }
 
-/// The default parameters of `M` with every override that `M` has applied, in order.
-/// Overrides of parameters `M` does not have are skipped (another model of the study has
-/// them; [`check_overrides`] makes sure of that).
-pub fn build_params<M: Model>(overrides: &[Override]) -> Result<M::Params, ConfigError> {
-    let mut p = M::default_params();
+/// The spec defaults of `model` with every override that it has applied, in order.
+/// Overrides of parameters the model does not have are skipped (another model of the study
+/// has them; [`check_overrides`] makes sure of that).
+pub fn build_params(
+    model: &'static ModelAbi,
+    overrides: &[Override],
+) -> Result<ParamSet, ConfigError> {
+    let mut p = defaults(model)?;
     for o in overrides {
-        if M::get_param(&p, &o.name).is_some() {
-            M::set_param(&mut p, &o.name, o.value).map_err(|e| ConfigError::BadParam {
-                model: M::NAME.to_string(),
+        if p.get(&o.name).is_some() {
+            p.set(&o.name, o.value).map_err(|e| ConfigError::BadParam {
+                model: model.name.to_string(),
                 name: o.name.clone(),
-                value: format!("{} {}", Num(o.value), unit::<M>(&o.name)),
-                default: M::get_param(&M::default_params(), &o.name)
-                    .map(|d| format!("{} {}", Num(d), unit::<M>(&o.name)))
+                value: format!("{} {}", Num(o.value), unit(model, &o.name)),
+                default: default_value(model, &o.name)
+                    .map(|d| format!("{} {}", Num(d), unit(model, &o.name)))
                     .unwrap_or_default(),
-                reason: refusal::<M>(&e),
+                reason: refusal(model, &e),
             })?;
         }
     }
     Ok(p)
 }
 
-/// The spec's unit of parameter `name` of `M` (empty when it has none).
-fn unit<M: Model>(name: &str) -> &'static str {
-    M::param_info()
-        .iter()
-        .find(|i| i.name == name)
-        .map_or("", |i| i.unit)
+/// The spec defaults of `model`.
+pub fn defaults(model: &'static ModelAbi) -> Result<ParamSet, ConfigError> {
+    ParamSet::new(model).map_err(|e| ConfigError::BadDefaults {
+        model: model.name.to_string(),
+        reason: refusal(model, &e),
+    })
 }
 
-/// Why `M` refused a value, with coordinates named rather than numbered.
-fn refusal<M: Model>(e: &ParamError) -> String {
+/// The spec default of parameter `name` of `model`.
+fn default_value(model: &'static ModelAbi, name: &str) -> Option<f64> {
+    ParamSet::new(model).ok()?.get(name)
+}
+
+/// The spec's unit of parameter `name` of `model` (empty when it has none).
+fn unit(model: &ModelAbi, name: &str) -> &'static str {
+    model.param(name).map_or("", |i| i.unit)
+}
+
+/// Why `model` refused a value, with coordinates named rather than numbered.
+fn refusal(model: &ModelAbi, e: &ParamError) -> String {
     match e {
         ParamError::Statics(StaticsError::Singular { coordinate }) => format!(
             "with it the statics fail: the stiffness matrix is singular where the elimination reached coordinate `{}` (with this value some coordinate has no usable stiffness path to the ground: a zero rate, or a rate so far from the others that they vanish beside it)",
-            M::coordinate_names().get(*coordinate).copied().unwrap_or("?")
+            model.coordinates.get(*coordinate).copied().unwrap_or("?")
         ),
         ParamError::Statics(StaticsError::NotFinite) => {
             "with it the statics fail: the static forces overflow (they are not finite)".into()
@@ -74,13 +87,13 @@ fn refusal<M: Model>(e: &ParamError) -> String {
 /// How far an override is from the spec default when it is suspicious (at least 100 times
 /// larger or smaller, or of the other sign): `` `mA_t` = 0.75 kg is 0.001 × its spec default
 /// 750 kg``. A unit slip (tonnes for kilograms, kN for N) shows this way.
-pub fn unusual_override<M: Model>(o: &Override) -> Option<String> {
-    let default = M::get_param(&M::default_params(), &o.name)?;
+pub fn unusual_override(model: &'static ModelAbi, o: &Override) -> Option<String> {
+    let default = default_value(model, &o.name)?;
     let ratio = o.value / default;
     if default == 0.0 || !ratio.is_finite() || (0.01..=100.0).contains(&ratio) {
         return None;
     }
-    let unit = unit::<M>(&o.name);
+    let unit = unit(model, &o.name);
     Some(format!(
         "`{}` = {} {unit} is {} × its spec default {} {unit}",
         o.name,
@@ -90,14 +103,17 @@ pub fn unusual_override<M: Model>(o: &Override) -> Option<String> {
     ))
 }
 
-/// [`unusual_override`] of every override `M` has.
-pub fn unusual_overrides<M: Model>(overrides: &[Override]) -> Vec<String> {
-    overrides.iter().filter_map(unusual_override::<M>).collect()
+/// [`unusual_override`] of every override `model` has.
+pub fn unusual_overrides(model: &'static ModelAbi, overrides: &[Override]) -> Vec<String> {
+    overrides
+        .iter()
+        .filter_map(|o| unusual_override(model, o))
+        .collect()
 }
 
-/// True when model `M` has a parameter called `name`.
-pub fn has_param<M: Model>(name: &str) -> bool {
-    M::get_param(&M::default_params(), name).is_some()
+/// True when `model` has a parameter called `name`.
+pub fn has_param(model: &ModelAbi, name: &str) -> bool {
+    model.param_index(name).is_some()
 }
 
 /// `Ok(())` when no parameter is overridden twice (two values for one parameter would

@@ -3,7 +3,7 @@
 
 use std::time::Instant;
 
-use vdyn_model::Model;
+use vdyn_model::ParamSet;
 
 use crate::meter::AxleMeter;
 use crate::simulate::{simulate, SimSettings};
@@ -14,18 +14,18 @@ const PROBE_SAMPLES: f64 = 1000.0;
 
 /// The measured time of one sample of `M` with parameters `p` under the integrator and
 /// step of `run`, s; `None` when the probe run fails (the run itself then reports why).
-pub(crate) fn step_cost<M: Model>(p: &M::Params, run: &SimSettings) -> Option<f64> {
+pub(crate) fn step_cost(p: &ParamSet, run: &SimSettings) -> Option<f64> {
     let s = SimSettings {
         ramp_s: 0.0,
         transient_s: 0.0,
         record_s: PROBE_SAMPLES * run.dt,
         ..*run
     };
-    let road = Flat(M::N_ROAD);
+    let road = Flat(p.model().n_road);
     let probe = || {
-        let mut meter = AxleMeter::new::<M>(p, s.record_steps(), 2).ok()?;
+        let mut meter = AxleMeter::new(p, s.record_steps(), 2).ok()?;
         let t0 = Instant::now();
-        let stats = simulate::<M, _, _>(p, &road, &s, &mut meter).ok()?;
+        let stats = simulate(p, &road, &s, &mut meter).ok()?;
         Some(t0.elapsed().as_secs_f64() / stats.steps.max(1) as f64)
     };
     Some(probe()?.min(probe()?))

@@ -1,6 +1,6 @@
 //! One scenario of a study: a model on one road realisation at one speed.
 
-use vdyn_model::Model;
+use vdyn_model::{ModelAbi, ParamSet};
 
 use crate::batch::road_input;
 use crate::config::StudyConfig;
@@ -43,27 +43,28 @@ pub fn scenarios(c: &StudyConfig, variants: &Variants) -> Vec<ScenarioKey> {
 /// Run scenario `key` of configuration `c` with any recorder (the recorded window is the
 /// configured record after the transient). An RK4 step beyond the stability limit of the
 /// linearised model is refused before integrating.
-pub fn run_with<M: Model, O: Recorder<M> + ?Sized>(
+pub fn run_with<O: Recorder + ?Sized>(
     c: &StudyConfig,
     key: &ScenarioKey,
-    p: &M::Params,
+    p: &ParamSet,
     recorder: &mut O,
 ) -> Result<RunStats, SimError> {
     if c.integrator == Integrator::Rk4 {
-        check_rk4_step::<M>(p, &c.overrides_of(key), c.dt_s)?;
+        check_rk4_step(p, &c.overrides_of(key), c.dt_s)?;
     }
-    let road = road_input::<M>(c, key, p)?;
+    let road = road_input(c, key, p)?;
     let s = c.sim_settings(key.speed_kmh)?;
-    simulate::<M, _, _>(p, &road, &s, recorder)
+    simulate(p, &road, &s, recorder)
 }
 
-/// The axle results of scenario `key` of `c` for `M`, run scalar (any integrator).
-pub(crate) fn run_typed<M: Model>(
+/// The axle results of scenario `key` of `c` for `model`, run scalar (any integrator).
+pub(crate) fn run_scalar(
+    model: &'static ModelAbi,
     c: &StudyConfig,
     key: &ScenarioKey,
 ) -> Result<Vec<AxleResult>, SimError> {
-    let p = build_params::<M>(&c.overrides_of(key))?;
-    let mut meter = AxleMeter::new::<M>(&p, c.record_steps(key.speed_kmh), c.batches)?;
-    run_with::<M, _>(c, key, &p, &mut meter)?;
+    let p = build_params(model, &c.overrides_of(key))?;
+    let mut meter = AxleMeter::new(&p, c.record_steps(key.speed_kmh), c.batches)?;
+    run_with(c, key, &p, &mut meter)?;
     meter.results()
 }

@@ -18,14 +18,13 @@
 
 use std::collections::HashMap;
 
+use crate::models::Catalog;
 use vdyn_dlc::{delta_dlc_pct, mean_estimate, Estimate};
-use vdyn_model::Registry;
 
 use crate::config::StudyConfig;
 use crate::engine::Outcome;
 use crate::error::ConfigError;
 use crate::meter::AxleResult;
-use crate::models::lookup;
 use crate::num::Num;
 use crate::params::Override;
 use crate::record::ScenarioRecord;
@@ -141,12 +140,13 @@ impl Plan {
     }
 }
 
-/// The sensitivity plan of `c` (its models, overrides and integrator) for registry `R`:
+/// The sensitivity plan of `c` (its models, overrides and integrator) for `catalog`:
 /// every ranged parameter of the models (unless `only`) and every request, each at most
 /// once (a request's ends replace the spec's range). A request naming no parameter of the
 /// models is an error; an end a model refuses, or whose RK4 step is unstable, leaves the
 /// parameter out with the reason.
-pub fn plan<R: Registry>(
+pub fn plan(
+    catalog: &Catalog,
     c: &StudyConfig,
     requests: &[ParamRequest],
     only: bool,
@@ -154,7 +154,7 @@ pub fn plan<R: Registry>(
     let tables = c
         .models
         .iter()
-        .map(|m| Ok((m.clone(), lookup::<R>(m)?)))
+        .map(|m| Ok((m.clone(), catalog.get(m)?)))
         .collect::<Result<Vec<_>, ConfigError>>()?;
     // The candidates: (name, ends or None for the spec range), in first-seen order.
     let mut wanted: Vec<(String, Option<[f64; 2]>)> = Vec::new();

@@ -1,6 +1,6 @@
-//! The simulation core: one run of any [`Model`] on any [`RoadSource`].
+//! The simulation core: one run of any model (a [`ParamSet`]) on any [`RoadSource`].
 //!
-//! The run starts at `M::equilibrium(p)` at `t = 0` with the road faded in over `ramp_s`
+//! The run starts at the static equilibrium `p.equilibrium()` at `t = 0` with the road faded in over `ramp_s`
 //! (heights times `r(t) = ½(1 − cos(πt/ramp_s))`, rates `r·ḣ + ṙ·h`), integrates with a
 //! fixed step (RK4) or to a fixed sample grid (DP45), discards `transient_s`, then hands
 //! every step of the next `record_s` to a [`Recorder`]. After every step the state is
@@ -12,7 +12,7 @@ use core::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 use vdyn_integrate::{DormandPrince45, IntegrateError, Options, Rk4};
-use vdyn_model::{Model, Vector};
+use vdyn_model::{ModelAbi, ParamSet};
 
 use crate::error::{ConfigError, SimError};
 use crate::num::Num;
@@ -158,10 +158,11 @@ impl SimSettings {
 }
 
 /// Receives every recorded step.
-pub trait Recorder<M: Model> {
-    /// One recorded step: time, state, road input and outputs at that time. Must not
-    /// allocate in steady operation.
-    fn record(&mut self, t: f64, x: &M::State, u: &M::Input, y: &M::Output);
+pub trait Recorder {
+    /// One recorded step: time, state, road input and outputs at that time (the model's
+    /// buffers: `n_state`, `2·n_road`, `n_output` values). Must not allocate in steady
+    /// operation.
+    fn record(&mut self, t: f64, x: &[f64], u: &[f64], y: &[f64]);
 }
 
 /// Work done by a run.
@@ -190,37 +191,27 @@ pub fn ramp(t: f64, ramp_s: f64) -> (f64, f64) {
 
 /// The road input with fade-in, cached for the last time asked (RK4 asks twice at the
 /// midpoint, and the outputs ask at the end of the step).
-struct Drive<'a, M: Model, R: ?Sized> {
+struct Drive<'a, R: ?Sized> {
     road: &'a R,
+    n_road: usize,
     ramp_s: f64,
     t: f64,
-    u: M::Input,
+    u: Vec<f64>,
 }
 
-impl<M: Model, R: RoadSource + ?Sized> Drive<'_, M, R> {
+impl<R: RoadSource + ?Sized> Drive<'_, R> {
     #[inline]
-    fn input(&mut self, t: f64) -> &M::Input {
+    fn input(&mut self, t: f64) -> &[f64] {
         if t.to_bits() != self.t.to_bits() {
             self.t = t;
-            road_input_at::<M>(self.road, self.ramp_s, t, self.u.as_mut());
+            self.road.fill(t, &mut self.u);
+            fade_in(self.n_road, self.ramp_s, t, &mut self.u);
         }
         &self.u
     }
 }
 
-/// The input of `M` at `t`: the road's heights and rates, faded in over `ramp_s`.
-#[inline]
-pub(crate) fn road_input_at<M: Model>(
-    road: &(impl RoadSource + ?Sized),
-    ramp_s: f64,
-    t: f64,
-    u: &mut [f64],
-) {
-    road.fill(t, u);
-    fade_in(M::N_ROAD, ramp_s, t, u);
-}
-
-/// Heights and rates `u` of `M` at `t` faded in over `ramp_s`: heights times `r(t)`,
+/// Heights and rates `u` of a model with `n_road` channels at `t` faded in over `ramp_s`: heights times `r(t)`,
 /// rates `r·ḣ + ṙ·h`.
 #[inline]
 pub(crate) fn fade_in(n_road: usize, ramp_s: f64, t: f64, u: &mut [f64]) {
@@ -236,28 +227,27 @@ pub(crate) fn fade_in(n_road: usize, ramp_s: f64, t: f64, u: &mut [f64]) {
 
 /// The state check after every step.
 #[inline]
-fn check<M: Model>(
+fn check(
+    model: &ModelAbi,
     t: f64,
-    x: &M::State,
-    x_eq: &M::State,
+    x: &[f64],
+    x_eq: &[f64],
     limit: RunawayLimit,
 ) -> Result<(), SimError> {
-    let (x, x_eq) = (x.as_ref(), x_eq.as_ref());
-    let units = M::coordinate_units();
     let mut inside = true;
-    for ((a, b), unit) in x.iter().zip(x_eq).zip(units) {
+    for ((a, b), unit) in x.iter().zip(x_eq).zip(model.coordinate_units) {
         // `!(d <= bound)` also catches NaN.
         inside &= (a - b).abs() <= limit.for_unit(unit);
     }
-    for v in &x[M::N_COORD..] {
+    for v in x.get(model.n_coord..).unwrap_or_default() {
         inside &= v.is_finite();
     }
     if inside {
         return Ok(());
     }
     Err(state_error(
-        M::coordinate_names(),
-        M::coordinate_units(),
+        model.coordinates,
+        model.coordinate_units,
         t,
         x,
         x_eq,
@@ -305,33 +295,43 @@ pub(crate) fn state_error(
     }
 }
 
-enum Stepper<S: Vector> {
-    Rk4(Rk4),
-    Dp45(Box<DormandPrince45<S>>),
+/// The integrator of a run, with its stage vectors.
+enum Stepper {
+    Rk4(Rk4<Vec<f64>>),
+    Dp45(Box<DormandPrince45<Vec<f64>>>),
 }
 
-/// Simulate `M` with parameters `p` on `road`: see the module documentation. Returns the
-/// work done; the recorder holds the results.
-pub fn simulate<M, R, O>(
-    p: &M::Params,
+/// `dx = f(t, x, u)` of `model` (NaN when a buffer has the wrong size, which the integrator
+/// then reports as a non-finite derivative: the buffers here are the model's own).
+#[inline]
+fn derivatives(model: &ModelAbi, t: f64, x: &[f64], u: &[f64], v: &[f64], dx: &mut [f64]) {
+    if model.derivatives(t, x, u, v, dx).is_err() {
+        dx.fill(f64::NAN);
+    }
+}
+
+/// Simulate the model of `p` on `road`: see the module documentation. Returns the work
+/// done; the recorder holds the results.
+pub fn simulate<R, O>(
+    p: &ParamSet,
     road: &R,
     s: &SimSettings,
     recorder: &mut O,
 ) -> Result<RunStats, SimError>
 where
-    M: Model,
     R: RoadSource + ?Sized,
-    O: Recorder<M> + ?Sized,
+    O: Recorder + ?Sized,
 {
     s.validate()?;
-    if road.channels() != M::N_ROAD {
+    let model = p.model();
+    if road.channels() != model.n_road {
         return Err(SimError::Channels {
             road: road.channels(),
-            model: M::N_ROAD,
+            model: model.n_road,
         });
     }
-    let x_eq = M::equilibrium(p);
-    if x_eq.as_ref().iter().any(|v| !v.is_finite()) {
+    let x_eq = p.equilibrium();
+    if x_eq.iter().any(|v| !v.is_finite()) {
         return Err(SimError::NoEquilibrium);
     }
     let mut stepper = match s.integrator {
@@ -340,16 +340,18 @@ where
             Options::with_tolerances(rtol, atol),
         )?)),
     };
-    let mut drive = Drive::<M, R> {
+    let mut drive = Drive {
         road,
+        n_road: model.n_road,
         ramp_s: s.ramp_s,
         t: f64::NAN,
-        u: M::Input::zeros(),
+        u: vec![0.0; model.n_input()],
     };
     let (k0, n) = (s.transient_steps(), s.record_steps());
     let dt = s.dt;
-    let mut x = x_eq;
-    let mut y = M::Output::zeros();
+    let v = p.values();
+    let mut x = x_eq.to_vec();
+    let mut y = vec![0.0; model.n_output];
     let mut stats = RunStats::default();
     let mut t_dp = 0.0;
     for k in 1..=k0 + n {
@@ -357,7 +359,7 @@ where
         match &mut stepper {
             Stepper::Rk4(rk) => {
                 rk.step(
-                    |t, x, dx| M::derivatives(t, x, drive.input(t), p, dx),
+                    |t, x, dx| derivatives(model, t, x, drive.input(t), v, dx),
                     (k - 1) as f64 * dt,
                     &mut x,
                     dt,
@@ -367,20 +369,22 @@ where
             Stepper::Dp45(dp) => {
                 let st = dp
                     .advance_to(
-                        |t, x, dx| M::derivatives(t, x, drive.input(t), p, dx),
+                        |t, x, dx| derivatives(model, t, x, drive.input(t), v, dx),
                         &mut t_dp,
                         &mut x,
                         t,
                     )
-                    .map_err(|e| integrate_error::<M>(e, &x, &x_eq, s.runaway_limit))?;
+                    .map_err(|e| integrate_error(model, e, &x, x_eq, s.runaway_limit))?;
                 stats.rhs_evals += st.rhs_evals;
             }
         }
         stats.steps += 1;
-        check::<M>(t, &x, &x_eq, s.runaway_limit)?;
+        check(model, t, &x, x_eq, s.runaway_limit)?;
         if k > k0 {
             let u = drive.input(t);
-            M::outputs(t, &x, u, p, &mut y);
+            if model.outputs(t, &x, u, v, &mut y).is_err() {
+                y.fill(f64::NAN);
+            }
             recorder.record(t, &x, u, &y);
             stats.samples += 1;
         }
@@ -389,15 +393,16 @@ where
 }
 
 /// An integrator failure, named by the state where it happened when that is informative.
-fn integrate_error<M: Model>(
+fn integrate_error(
+    model: &ModelAbi,
     e: IntegrateError,
-    x: &M::State,
-    x_eq: &M::State,
+    x: &[f64],
+    x_eq: &[f64],
     limit: RunawayLimit,
 ) -> SimError {
     match e {
         IntegrateError::NonFiniteState { t, .. }
-        | IntegrateError::NonFiniteDerivative { t, .. } => match check::<M>(t, x, x_eq, limit) {
+        | IntegrateError::NonFiniteDerivative { t, .. } => match check(model, t, x, x_eq, limit) {
             Err(err) => err,
             Ok(()) => SimError::Integrate(e),
         },

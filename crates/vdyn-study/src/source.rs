@@ -6,7 +6,7 @@
 
 use core::f64::consts::TAU;
 
-use vdyn_model::Model;
+use vdyn_model::ParamSet;
 use vdyn_road::RoadInput;
 
 use crate::error::ConfigError;
@@ -32,10 +32,13 @@ impl RoadSource for RoadInput {
     }
 }
 
-/// The road channel offsets of `M` (m behind the front axle's contact point).
-pub fn model_offsets<M: Model>(p: &M::Params) -> Vec<f64> {
-    let mut off = vec![0.0; M::N_ROAD];
-    M::road_offsets(p, &mut off);
+/// The road channel offsets of the model of `p` (m behind the front axle's contact point).
+pub fn model_offsets(p: &ParamSet) -> Vec<f64> {
+    let model = p.model();
+    let mut off = vec![0.0; model.n_road];
+    // A parameter set's values have its model's size, and `off` is sized here.
+    let sized = model.road_offsets(p.values(), &mut off).is_ok();
+    debug_assert!(sized);
     off
 }
 

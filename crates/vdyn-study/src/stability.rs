@@ -10,7 +10,7 @@
 //! matter; only its oscillation counts (its eigenvalue is taken on the imaginary axis).
 
 use vdyn_analysis::{Complex, Mode};
-use vdyn_model::Model;
+use vdyn_model::ParamSet;
 
 use crate::error::ConfigError;
 use crate::num::{sig, Num};
@@ -76,8 +76,8 @@ const STEP_SLACK: f64 = 1.0 + 1e-9;
 /// The RK4 step limit of `M` with parameters `p`; `None` when no mode limits the step or
 /// the modal analysis cannot run (a run then goes ahead, and a divergence is classified by
 /// re-running with finer steps).
-pub fn rk4_limit<M: Model>(p: &M::Params) -> Option<StepLimit> {
-    let eig = vdyn_analysis::eigenvalues::<M>(p).ok()?;
+pub fn rk4_limit(p: &ParamSet) -> Option<StepLimit> {
+    let eig = vdyn_analysis::eigenvalues(p).ok()?;
     let steps_s: Vec<f64> = eig.iter().map(|&l| rk4_max_step(l)).collect();
     let (i, &max_step_s) = steps_s
         .iter()
@@ -86,7 +86,7 @@ pub fn rk4_limit<M: Model>(p: &M::Params) -> Option<StepLimit> {
     if !max_step_s.is_finite() {
         return None;
     }
-    let mode = vdyn_analysis::mode_of::<M>(p, eig[i]).ok()?;
+    let mode = vdyn_analysis::mode_of(p, eig[i]).ok()?;
     Some(StepLimit {
         max_step_s,
         mode,
@@ -110,20 +110,17 @@ pub fn round_step_below(x: f64) -> f64 {
 
 /// Refuse an RK4 step `dt` that is beyond the stability limit of `M` with parameters `p`
 /// (`overrides` applied), naming the mode, its frequency and the largest stable step.
-pub fn check_rk4_step<M: Model>(
-    p: &M::Params,
-    overrides: &[Override],
-    dt: f64,
-) -> Result<(), ConfigError> {
-    let Some(limit) = rk4_limit::<M>(p) else {
+pub fn check_rk4_step(p: &ParamSet, overrides: &[Override], dt: f64) -> Result<(), ConfigError> {
+    let Some(limit) = rk4_limit(p) else {
         return Ok(());
     };
     if dt <= limit.max_step_s * STEP_SLACK {
         return Ok(());
     }
-    let unusual = unusual_overrides::<M>(overrides);
+    let model = p.model();
+    let unusual = unusual_overrides(model, overrides);
     let defaults = (!overrides.is_empty())
-        .then(|| rk4_limit::<M>(&M::default_params()).map(|l| l.max_step_s))
+        .then(|| rk4_limit(&ParamSet::new(model).ok()?).map(|l| l.max_step_s))
         .flatten();
     let mut hint = String::new();
     if !unusual.is_empty() {
@@ -139,7 +136,7 @@ pub fn check_rk4_step<M: Model>(
         ));
     }
     Err(ConfigError::UnstableStep {
-        model: M::NAME.to_string(),
+        model: model.name.to_string(),
         dt,
         max_step_s: sig(limit.max_step_s, 3),
         mode: describe(&limit.mode),

@@ -1,7 +1,7 @@
 //! Time series recorders: the dynamic tire force of chosen axles, and every named output,
 //! both as deviations from their static values.
 
-use vdyn_model::{Model, Vector};
+use vdyn_model::{ModelAbi, ParamSet};
 
 use crate::batch::road_input;
 use crate::config::StudyConfig;
@@ -11,11 +11,8 @@ use crate::params::build_params;
 use crate::simulate::{simulate, Recorder};
 
 /// The static outputs of `M`: the outputs at the equilibrium on a flat road.
-pub fn static_outputs<M: Model>(p: &M::Params) -> Vec<f64> {
-    let x = M::equilibrium(p);
-    let mut y = M::Output::zeros();
-    M::outputs(0.0, &x, &M::Input::zeros(), p, &mut y);
-    y.as_ref().to_vec()
+pub fn static_outputs(p: &ParamSet) -> Vec<f64> {
+    vdyn_analysis::static_outputs(p)
 }
 
 /// Records `F − F_static` of chosen axles (sum of their wheels' tire forces), every step.
@@ -32,12 +29,14 @@ pub struct AxleTrace {
 impl AxleTrace {
     /// A trace of `axles` (by name) with room for `capacity` samples; `None` if `M` lacks
     /// one of them.
-    pub fn new<M: Model>(p: &M::Params, axles: &[String], capacity: usize) -> Option<Self> {
-        let y0 = static_outputs::<M>(p);
+    pub fn new(p: &ParamSet, axles: &[String], capacity: usize) -> Option<Self> {
+        let y0 = static_outputs(p);
         let mut wheels = Vec::new();
         let mut statics = Vec::new();
         for a in axles {
-            let w: Vec<usize> = M::wheels()
+            let w: Vec<usize> = p
+                .model()
+                .wheels
                 .iter()
                 .filter(|w| w.axle == a.as_str())
                 .map(|w| w.force_output)
@@ -57,9 +56,8 @@ impl AxleTrace {
     }
 }
 
-impl<M: Model> Recorder<M> for AxleTrace {
-    fn record(&mut self, t: f64, _x: &M::State, _u: &M::Input, y: &M::Output) {
-        let y = y.as_ref();
+impl Recorder for AxleTrace {
+    fn record(&mut self, t: f64, _x: &[f64], _u: &[f64], y: &[f64]) {
         self.t.push(t);
         for ((w, f0), out) in self.wheels.iter().zip(&self.statics).zip(&mut self.force) {
             out.push(w.iter().map(|&i| y[i]).sum::<f64>() - f0);
@@ -69,23 +67,24 @@ impl<M: Model> Recorder<M> for AxleTrace {
 
 /// The dynamic tire force of `axles` of `M` in scenario `key` over the first `window_s`
 /// seconds after the transient (at most one road period).
-pub(crate) fn trace_typed<M: Model>(
+pub(crate) fn trace(
+    model: &'static ModelAbi,
     c: &StudyConfig,
     key: &ScenarioKey,
     axles: &[String],
     window_s: f64,
 ) -> Result<AxleTrace, SimError> {
-    let p = build_params::<M>(&c.overrides_of(key))?;
-    let road = road_input::<M>(c, key, &p)?;
+    let p = build_params(model, &c.overrides_of(key))?;
+    let road = road_input(c, key, &p)?;
     let mut s = c.sim_settings(key.speed_kmh)?;
     s.record_s = window_s.min(s.record_s);
-    let mut tr = AxleTrace::new::<M>(&p, axles, s.record_steps() as usize).ok_or_else(|| {
+    let mut tr = AxleTrace::new(&p, axles, s.record_steps() as usize).ok_or_else(|| {
         ConfigError::Inconsistent(format!(
             "model `{}` lacks one of the axles {}",
-            M::NAME,
+            model.name,
             axles.join(", ")
         ))
     })?;
-    simulate::<M, _, _>(&p, &road, &s, &mut tr)?;
+    simulate(&p, &road, &s, &mut tr)?;
     Ok(tr)
 }

@@ -1,38 +1,37 @@
-//! Checking a configuration against the models of a registry: every model compiled in, the
+//! Checking a configuration against the models of a catalog: every model known, the
 //! overrides, the ΔDLC pair and its axles, the RK4 step.
 
-use vdyn_model::Registry;
+use crate::models::Catalog;
 
 use crate::config::StudyConfig;
 use crate::error::ConfigError;
-use crate::models::lookup;
 use crate::params::Override;
 use crate::simulate::Integrator;
 use crate::values::no_duplicates;
 use crate::variants::{label, Variants};
 
 impl StudyConfig {
-    /// Check every setting, with the models looked up in registry `R`; on success the road
+    /// Check every setting, with the models looked up in `catalog`; on success the road
     /// classes are canonical upper-case letters. The ΔDLC pair must be two different models
     /// of the study, and both must have every compared axle.
-    pub fn validate<R: Registry>(&mut self) -> Result<(), ConfigError> {
+    pub fn validate(&mut self, catalog: &Catalog) -> Result<(), ConfigError> {
         if self.models.is_empty() {
             return Err(ConfigError::Empty("models"));
         }
         for m in &self.models {
-            lookup::<R>(m)?;
+            catalog.get(m)?;
         }
         no_duplicates("model", &self.models)?;
         crate::params::no_duplicate_overrides(&self.overrides)?;
         self.validate_settings()?;
-        check_overrides::<R>(&self.models, &self.overrides)?;
+        check_overrides(catalog, &self.models, &self.overrides)?;
         for v in &self.variants {
             if v.is_empty() {
                 continue;
             }
             let mut all = self.overrides.clone();
             all.extend(v.iter().cloned());
-            check_overrides::<R>(&self.models, &all)?;
+            check_overrides(catalog, &self.models, &all)?;
         }
         no_duplicates(
             "parameter variant",
@@ -42,7 +41,7 @@ impl StudyConfig {
             return Ok(());
         };
         for (role, m) in [("baseline", &pair.baseline), ("variant", &pair.variant)] {
-            lookup::<R>(m)?;
+            catalog.get(m)?;
             if !self.models.contains(m) {
                 return Err(ConfigError::Inconsistent(format!(
                     "the ΔDLC {role} `{m}` is not one of the study's models ({}): add it to the models (--models) or compare two of them",
@@ -58,7 +57,7 @@ impl StudyConfig {
         }
         for a in &self.compare_axles {
             for m in [&pair.baseline, &pair.variant] {
-                if !lookup::<R>(m)?.axles().contains(&a.as_str()) {
+                if !catalog.get(m)?.axles().contains(&a.as_str()) {
                     return Err(ConfigError::Inconsistent(format!(
                         "model `{m}` has no axle `{a}` to compare"
                     )));
@@ -69,15 +68,16 @@ impl StudyConfig {
     }
 }
 
-/// Check every override: each must name a parameter of at least one of `models` (of registry
-/// `R`), and each model must accept the values it has parameters for.
-pub fn check_overrides<R: Registry>(
+/// Check every override: each must name a parameter of at least one of `models` (of
+/// `catalog`), and each model must accept the values it has parameters for.
+pub fn check_overrides(
+    catalog: &Catalog,
     models: &[String],
     overrides: &[Override],
 ) -> Result<(), ConfigError> {
     let tables = models
         .iter()
-        .map(|m| lookup::<R>(m))
+        .map(|m| catalog.get(m))
         .collect::<Result<Vec<_>, _>>()?;
     for o in overrides {
         if !tables.iter().any(|t| t.has_param(&o.name)) {
@@ -95,13 +95,13 @@ pub fn check_overrides<R: Registry>(
 
 /// Check the RK4 step of every model of a study in each of its parameter variants (nothing
 /// to check for DP45, whose step control keeps it stable).
-pub fn check_rk4_steps<R: Registry>(c: &StudyConfig) -> Result<(), ConfigError> {
+pub fn check_rk4_steps(catalog: &Catalog, c: &StudyConfig) -> Result<(), ConfigError> {
     if c.integrator != Integrator::Rk4 {
         return Ok(());
     }
-    let variants = Variants::of::<R>(c)?;
+    let variants = Variants::of(catalog, c)?;
     for m in &c.models {
-        let t = lookup::<R>(m)?;
+        let t = catalog.get(m)?;
         for k in 0..variants.len() {
             if variants.repeats(m, k) {
                 continue;

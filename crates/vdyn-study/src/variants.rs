@@ -1,6 +1,6 @@
 //! Parameter variants of a study ([`crate::StudyConfig::variants`]): a sweep's grid points or a
 //! sensitivity's perturbations, each a list of overrides, resolved per model against a
-//! registry so that a model runs only the variants that change its parameters.
+//! catalog so that a model runs only the variants that change its parameters.
 
 use crate::error::ConfigError;
 use crate::num::Num;
@@ -19,7 +19,7 @@ pub struct Variants {
 impl Variants {
     /// The variants `list` (the configuration's; empty: one, the nominal) for models that
     /// have the parameters `has(model, name)` says, in the order of `models`. Resolved
-    /// against a registry by `Variants::of` (in `models.rs`).
+    /// against a catalog by `Variants::of` (in `models.rs`).
     pub(crate) fn resolve(
         list: &[Vec<Override>],
         models: &[String],

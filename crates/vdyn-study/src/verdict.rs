@@ -13,7 +13,7 @@
 //! - anything else after the finest run is a numerical failure, with every attempt named
 //!   and a finer step suggested.
 
-use vdyn_model::Registry;
+use crate::models::Catalog;
 
 use crate::config::StudyConfig;
 use crate::error::SimError;
@@ -116,15 +116,16 @@ fn listed(attempts: &[Attempt]) -> String {
 
 /// Simulate scenario `key` of `c`, re-running a diverged run with finer steps, and classify
 /// the outcome (see the module documentation) as its journal line.
-pub fn run_and_classify<R: Registry>(c: &StudyConfig, key: &ScenarioKey) -> JournalLine {
+pub fn run_and_classify(catalog: &Catalog, c: &StudyConfig, key: &ScenarioKey) -> JournalLine {
     classify(c, key, |cfg| {
-        run_scenario::<R>(cfg, key).map_err(|e| *e.source)
+        run_scenario(catalog, cfg, key).map_err(|e| *e.source)
     })
 }
 
 /// Classify scenario `key` of `c` from the result of its first run, re-running a diverged
 /// run with finer steps ([`run_scenario`]).
-pub(crate) fn classify_first<R: Registry>(
+pub(crate) fn classify_first(
+    catalog: &Catalog,
     c: &StudyConfig,
     key: &ScenarioKey,
     first: Result<ScenarioRecord, SimError>,
@@ -132,7 +133,7 @@ pub(crate) fn classify_first<R: Registry>(
     let mut first = Some(first);
     classify(c, key, |cfg| match first.take() {
         Some(r) => r,
-        None => run_scenario::<R>(cfg, key).map_err(|e| *e.source),
+        None => run_scenario(catalog, cfg, key).map_err(|e| *e.source),
     })
 }
 

@@ -5,8 +5,7 @@
 //! whole number of periods the sampled standard deviation of a sinusoid is its amplitude
 //! over √2, so DLC = |F|/(√2·F_static).
 
-use vdyn_kernels::quarter_car::Kernel as Qc;
-use vdyn_model::Model;
+use vdyn_model::ParamSet;
 use vdyn_study::{model_offsets, simulate, AxleMeter, Integrator, SimSettings, Sinusoid};
 
 /// A complex number, enough for a 2×2 solve.
@@ -46,12 +45,13 @@ impl C {
     }
 }
 
-fn param(p: &<Qc as Model>::Params, name: &str) -> f64 {
-    Qc::get_param(p, name).unwrap_or_else(|| panic!("quarter car has `{name}`"))
+fn param(p: &ParamSet, name: &str) -> f64 {
+    p.get(name)
+        .unwrap_or_else(|| panic!("quarter car has `{name}`"))
 }
 
 /// |F_dyn|/|H| at angular frequency w.
-fn force_gain(p: &<Qc as Model>::Params, w: f64) -> f64 {
+fn force_gain(p: &ParamSet, w: f64) -> f64 {
     let (ms, mu, ks, cs, kt, ct) = (
         param(p, "ms"),
         param(p, "mu"),
@@ -73,13 +73,13 @@ fn force_gain(p: &<Qc as Model>::Params, w: f64) -> f64 {
 
 #[test]
 fn quarter_car_dlc_matches_the_frequency_response() {
-    let p = Qc::default_params();
-    let f_static = vdyn_analysis::static_axle_loads::<Qc>(&p)[0];
+    let p = ParamSet::new(&vdyn_kernels::quarter_car::ABI).unwrap();
+    let f_static = vdyn_analysis::static_axle_loads(&p)[0];
     let speed = 20.0;
     let amplitude = 1e-3;
     // 1 Hz (near body bounce), 2 and 5 Hz, 12.5 Hz (wheel hop): whole periods of 1 ms steps.
     for wavelength in [20.0, 10.0, 4.0, 1.6] {
-        let road = Sinusoid::new(amplitude, wavelength, speed, model_offsets::<Qc>(&p)).unwrap();
+        let road = Sinusoid::new(amplitude, wavelength, speed, model_offsets(&p)).unwrap();
         let f_hz = road.frequency_hz();
         let periods = 20.0;
         let s = SimSettings {
@@ -90,8 +90,8 @@ fn quarter_car_dlc_matches_the_frequency_response() {
             record_s: periods / f_hz,
             runaway_limit: vdyn_study::RunawayLimit::default(),
         };
-        let mut meter = AxleMeter::new::<Qc>(&p, s.record_steps(), 20).unwrap();
-        simulate::<Qc, _, _>(&p, &road, &s, &mut meter).unwrap();
+        let mut meter = AxleMeter::new(&p, s.record_steps(), 20).unwrap();
+        simulate(&p, &road, &s, &mut meter).unwrap();
         let r = &meter.results().unwrap()[0];
         let expected = force_gain(&p, 2.0 * std::f64::consts::PI * f_hz) * amplitude
             / (2f64.sqrt() * f_static);

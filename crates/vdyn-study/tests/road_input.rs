@@ -1,27 +1,31 @@
 //! The road input of a real kernel: channel offsets from the kernel, delays, and the
 //! fade-in seen by the model (heights times r(t), rates by the product rule).
 
-use vdyn_kernels::tractor_semitrailer_leaf::Kernel as Leaf;
-use vdyn_model::{Model, Track};
+use vdyn_model::{ModelAbi, ParamSet, Track};
 use vdyn_road::{RoadClass, RoadInput};
 use vdyn_study::{model_offsets, ramp, simulate, Integrator, Recorder, SimSettings, StudyConfig};
 
+/// The leaf vehicle.
+const LEAF: &ModelAbi = &vdyn_kernels::tractor_semitrailer_leaf::ABI;
+
 #[test]
 fn road_input_for_the_leaf_kernel_uses_its_offsets() {
-    let p = Leaf::default_params();
+    let p = ParamSet::new(LEAF).unwrap();
     let c = StudyConfig::default();
     let road = c.road_spec(RoadClass::C, 3).generate().unwrap();
     let v = 60.0 / 3.6;
-    let input = RoadInput::for_model::<Leaf>(road.clone(), v, &p).unwrap();
-    let offsets = model_offsets::<Leaf>(&p);
+    let input = RoadInput::for_model(road.clone(), v, &p).unwrap();
+    let offsets = model_offsets(&p);
     assert_eq!(input.offsets(), offsets.as_slice());
-    assert_eq!(input.channels(), Leaf::N_ROAD);
+    assert_eq!(input.channels(), LEAF.n_road);
     // Per axle (through its wheels' channels): one offset, increasing front to rear, the
     // front axle at 0.
-    let per_axle: Vec<f64> = Leaf::axles()
+    let per_axle: Vec<f64> = LEAF
+        .axles
         .iter()
         .map(|a| {
-            let chans: Vec<usize> = Leaf::wheels()
+            let chans: Vec<usize> = LEAF
+                .wheels
                 .iter()
                 .filter(|w| w.axle == *a)
                 .map(|w| w.road)
@@ -41,27 +45,26 @@ fn road_input_for_the_leaf_kernel_uses_its_offsets() {
     let mut u = [0.0; 24];
     let t = 7.3;
     input.fill(t, &mut u);
-    for (i, ch) in Leaf::road_channels().iter().enumerate() {
+    for (i, ch) in LEAF.roads.iter().enumerate() {
         let prof = match ch.track {
             Track::Left => &road.left,
             Track::Right => &road.right,
         };
         let x = v * t - offsets[i];
         assert_eq!(u[i], prof.height(x));
-        assert!((u[Leaf::N_ROAD + i] - v * prof.slope(x)).abs() < 1e-12);
+        assert!((u[LEAF.n_road + i] - v * prof.slope(x)).abs() < 1e-12);
     }
     // The rear axle meets at t + Δ/v what the front axle met at t.
-    let last = Leaf::wheels().last().unwrap().road;
+    let last = LEAF.wheels.last().unwrap().road;
     let mut later = [0.0; 24];
     input.fill(t + offsets[last] / v, &mut later);
     assert!((later[last] - u[0]).abs() < 1e-12);
 }
 
 struct Inputs(Vec<(f64, f64, f64)>);
-impl<M: Model> Recorder<M> for Inputs {
-    fn record(&mut self, t: f64, _x: &M::State, u: &M::Input, _y: &M::Output) {
-        let u = u.as_ref();
-        self.0.push((t, u[0], u[M::N_ROAD]));
+impl Recorder for Inputs {
+    fn record(&mut self, t: f64, _x: &[f64], u: &[f64], _y: &[f64]) {
+        self.0.push((t, u[0], u[u.len() / 2]));
     }
 }
 
@@ -75,10 +78,10 @@ fn the_fade_in_scales_heights_and_rates_consistently() {
     assert!((rd - (ramp(0.5 + h, 2.0).0 - ramp(0.5 - h, 2.0).0) / (2.0 * h)).abs() < 1e-8);
     assert!((r - 0.5 * (1.0 - (std::f64::consts::PI * 0.25).cos())).abs() < 1e-15);
     // Record the input the model sees from the start: the rate is d/dt of the height.
-    let p = Leaf::default_params();
+    let p = ParamSet::new(LEAF).unwrap();
     let c = StudyConfig::default();
     let road = c.road_spec(RoadClass::D, 1).generate().unwrap();
-    let input = RoadInput::for_model::<Leaf>(road, 2.0, &p).unwrap();
+    let input = RoadInput::for_model(road, 2.0, &p).unwrap();
     let s = SimSettings {
         dt: 1e-3,
         integrator: Integrator::Rk4,
@@ -88,13 +91,13 @@ fn the_fade_in_scales_heights_and_rates_consistently() {
         runaway_limit: vdyn_study::RunawayLimit::default(),
     };
     let mut rec = Inputs(Vec::new());
-    simulate::<Leaf, _, _>(&p, &input, &s, &mut rec).unwrap();
+    simulate(&p, &input, &s, &mut rec).unwrap();
     let mut raw = [0.0; 24];
     for &(t, h, hd) in &rec.0 {
         input.fill(t, &mut raw);
         let (r, rd) = ramp(t, 2.0);
         assert_eq!(h, r * raw[0]);
-        assert!((hd - (r * raw[Leaf::N_ROAD] + rd * raw[0])).abs() < 1e-15);
+        assert!((hd - (r * raw[LEAF.n_road] + rd * raw[0])).abs() < 1e-15);
     }
     assert!(rec.0.iter().any(|r| r.1 != 0.0));
     for w in rec.0.windows(3) {

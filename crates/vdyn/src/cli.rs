@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
+pub use crate::catalog::SpecArgs;
+
 /// vdyn: heavy-vehicle vertical dynamics. Runs the dynamic-load study of Ha et al. (2022),
 /// single simulations, the bump validation and benchmarks on the compiled-in models.
 #[derive(Debug, Parser)]
@@ -165,9 +167,13 @@ pub struct StudyArgs {
     /// Output directory (created; an existing study there is resumed).
     #[arg(long, default_value = "study")]
     pub out: PathBuf,
-    /// Models, comma separated.
-    #[arg(long, value_delimiter = ',', default_values_t = [vdyn_study::LEAF_MODEL.to_string(), vdyn_study::AIR_MODEL.to_string()])]
-    pub models: Vec<String>,
+    /// Models, comma separated (default: the paper's two vehicles, or with --spec the
+    /// specs' models).
+    #[arg(long, value_delimiter = ',')]
+    pub models: Option<Vec<String>>,
+    /// Specs compiled while the command runs.
+    #[command(flatten)]
+    pub spec: SpecArgs,
     /// ISO 8608 road classes, comma separated.
     #[arg(long, value_delimiter = ',', default_value = "A,B,C,D,E,F")]
     pub roads: Vec<String>,
@@ -262,9 +268,12 @@ pub struct SensitivityArgs {
 /// `vdyn simulate`.
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
-    /// Model name (see `vdyn models`).
+    /// Model name (see `vdyn models`; default with one --spec: its model).
     #[arg(long)]
-    pub model: String,
+    pub model: Option<String>,
+    /// Specs compiled while the command runs.
+    #[command(flatten)]
+    pub spec: SpecArgs,
     /// ISO 8608 road class.
     #[arg(long)]
     pub road: String,
@@ -291,9 +300,13 @@ pub struct SimulateArgs {
 /// `vdyn bump`.
 #[derive(Debug, Args)]
 pub struct BumpArgs {
-    /// Model name; it needs the outputs xi4, xi4_minus_z4, z4_acc and an axle "4".
-    #[arg(long, default_value = vdyn_study::AIR_MODEL)]
-    pub model: String,
+    /// Model name; it needs the outputs xi4, xi4_minus_z4, z4_acc and an axle "4" (default:
+    /// the paper's air-sprung vehicle, or with one --spec its model).
+    #[arg(long)]
+    pub model: Option<String>,
+    /// Specs compiled while the command runs.
+    #[command(flatten)]
+    pub spec: SpecArgs,
     /// Speeds in km/h, comma separated.
     #[arg(
         long,
@@ -331,14 +344,20 @@ pub struct ModelsArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Specs compiled while the command runs (listed with the compiled-in models).
+    #[command(flatten)]
+    pub spec: SpecArgs,
 }
 
 /// `vdyn bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
-    /// Only this model (default: every compiled-in model).
+    /// Only this model (default: every compiled-in model, or with --spec the specs' models).
     #[arg(long)]
     pub model: Option<String>,
+    /// Specs compiled while the command runs.
+    #[command(flatten)]
+    pub spec: SpecArgs,
     /// `derivatives` calls to time per model.
     #[arg(long, default_value_t = 1_000_000, value_parser = whole::<u64>)]
     pub calls: u64,

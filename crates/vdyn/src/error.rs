@@ -51,6 +51,9 @@ pub enum CliError {
         /// What is wrong.
         message: String,
     },
+    /// A spec file with errors: its located report (file, line, column), printed as it is.
+    #[error("{0}")]
+    Spec(String),
     /// A command-line value that clap cannot check.
     #[error("{0}")]
     Usage(String),

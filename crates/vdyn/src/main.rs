@@ -5,6 +5,7 @@
 //! scenarios failed (listed on stderr and in report.md, left out of the tables).
 #![warn(missing_docs)]
 
+mod catalog;
 mod cli;
 mod cmd;
 mod error;
@@ -18,6 +19,7 @@ use std::process::ExitCode;
 use clap::Parser;
 
 use crate::cli::{Cli, Command};
+use crate::error::CliError;
 
 /// How a successful command ended.
 pub enum ExitStatus {
@@ -34,7 +36,7 @@ fn main() -> ExitCode {
         Command::Sensitivity(a) => cmd::sensitivity::run(a),
         Command::Simulate(a) => cmd::simulate::run(a).map(|()| ExitStatus::Success),
         Command::Bump(a) => cmd::bump::run(a).map(|()| ExitStatus::Success),
-        Command::Models(a) => cmd::models::run(a.json).map(|()| ExitStatus::Success),
+        Command::Models(a) => cmd::models::run(a).map(|()| ExitStatus::Success),
         Command::Bench(a) => cmd::bench::run(a).map(|()| ExitStatus::Success),
         Command::Export(a) => cmd::export::run(a).map(|()| ExitStatus::Success),
         Command::Slurm(a) => {
@@ -46,6 +48,10 @@ fn main() -> ExitCode {
     match result {
         Ok(ExitStatus::Success) => ExitCode::SUCCESS,
         Ok(ExitStatus::ScenariosFailed) => ExitCode::from(3),
+        Err(CliError::Spec(report)) => {
+            eprint!("{report}");
+            ExitCode::FAILURE
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::FAILURE

@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use vdyn_model::Model;
+use vdyn_model::ModelAbi;
 use vdyn_study::{build_params, ramp, road_input, ScenarioKey, StudyConfig, AIR_MODEL};
 use vdyn_tests::embed::{fmpy_python, workspace};
 
@@ -168,11 +168,17 @@ fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
 
 /// The road table `time, h…, hd…` the model sees in `vdyn simulate`: the scenario's ISO road
 /// with the fade-in, every `TABLE_DT` up to `stop`.
-fn road_table<M: Model>(c: &StudyConfig, key: &ScenarioKey, stop: f64, path: &Path) {
-    let p = build_params::<M>(&[]).unwrap();
-    let road = road_input::<M>(c, key, &p).unwrap();
+fn road_table(
+    model: &'static ModelAbi,
+    c: &StudyConfig,
+    key: &ScenarioKey,
+    stop: f64,
+    path: &Path,
+) {
+    let p = build_params(model, &[]).unwrap();
+    let road = road_input(c, key, &p).unwrap();
     let names: Vec<String> = vdyn_codegen::export::describe(
-        &workspace().join(format!("model-spec/specs/{}.toml", M::NAME)),
+        &workspace().join(format!("model-spec/specs/{}.toml", model.name)),
     )
     .unwrap()
     .layout
@@ -187,7 +193,7 @@ fn road_table<M: Model>(c: &StudyConfig, key: &ScenarioKey, stop: f64, path: &Pa
         }
     }
     s.push('\n');
-    let nr = M::N_ROAD;
+    let nr = model.n_road;
     let mut u = vec![0.0; 2 * nr];
     let steps = (stop / TABLE_DT).round() as usize;
     for i in 0..=steps {
@@ -207,17 +213,18 @@ fn road_table<M: Model>(c: &StudyConfig, key: &ScenarioKey, stop: f64, path: &Pa
     std::fs::write(path, s).unwrap();
 }
 
-fn tire_outputs<M: Model>() -> Vec<String> {
-    M::wheels()
+fn tire_outputs(model: &ModelAbi) -> Vec<String> {
+    model
+        .wheels
         .iter()
-        .map(|w| M::output_names()[w.force_output].to_string())
+        .map(|w| model.outputs[w.force_output].to_string())
         .collect()
 }
 
 /// The largest difference of every tire force between the FMU (simulated by FMPy as `kind`)
 /// and `vdyn simulate`, relative to the force's standard deviation, worst first.
 fn agreement(sc: &Scenario, fmu: &Path, dir: &Path) -> Vec<(&'static str, f64)> {
-    type M = vdyn_kernels::tractor_semitrailer_air::Kernel;
+    let model = &vdyn_kernels::tractor_semitrailer_air::ABI;
     let sim = dir.join(format!("{}_simulate.csv", sc.name));
     let num = |v: f64| format!("{v}");
     ok(vdyn()
@@ -259,8 +266,8 @@ fn agreement(sc: &Scenario, fmu: &Path, dir: &Path) -> Vec<(&'static str, f64)> 
     };
     let stop = TRANSIENT_S + sc.length_m / (sc.speed_kmh / 3.6);
     let table = dir.join(format!("{}_road.csv", sc.name));
-    road_table::<M>(&c, &key, stop + 0.01, &table);
-    let tires = tire_outputs::<M>();
+    road_table(model, &c, &key, stop + 0.01, &table);
+    let tires = tire_outputs(model);
     let (header, reference) = read_csv(&sim);
     let mut worst_of = Vec::new();
     for &kind in sc.kinds {

@@ -5,9 +5,9 @@
 //! `cargo run --release -- OUT` writes `OUT/dlc.csv`, `OUT/delta_dlc.csv` and
 //! `OUT/report.md`, and prints the ΔDLC table.
 
-use vdyn_study::{engine, write_tables, Pair, StudyConfig, StudyDir};
+use vdyn_study::{engine, write_tables, Catalog, Pair, StudyConfig, StudyDir};
 
-// The kernels and the registry `Models` that build.rs compiled from specs/.
+// The kernels and their ABI tables `MODELS` that build.rs compiled from specs/.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -27,9 +27,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         compare_axles: vec!["1".into()],
         ..StudyConfig::default()
     };
+    let catalog = Catalog::new(MODELS)?;
     let dir = StudyDir::open(&out)?;
-    let outcome = engine::run::<Models>(&dir, &config, &Default::default(), &engine::Quiet)?;
-    let tables = write_tables::<Models>(&dir, &outcome)?;
+    let outcome = engine::run(&catalog, &dir, &config, &Default::default(), &engine::Quiet)?;
+    let tables = write_tables(&catalog, &dir, &outcome)?;
     println!("road,speed_kmh,dlc_leaf,dlc_air,delta_pct");
     for r in &tables.delta {
         println!(

@@ -26,8 +26,10 @@ pub fn items() -> TokenStream {
             wheels: &WHEELS,
             axles: &AXLES,
             params: &PARAMS,
-            defaults: abi_defaults,
-            refresh: abi_refresh,
+            programs: &::vdyn_model::abi::ParamFns {
+                defaults: abi_defaults,
+                refresh: abi_refresh,
+            },
             scalar: ::vdyn_model::abi::scalar_fns::<Kernel>(),
             single: ::vdyn_model::abi::single_lane_fns::<Kernel>(),
             avx2: ::vdyn_model::abi::lane_fns::<Kernel>(::vdyn_model::Isa::Avx2),
@@ -64,11 +66,7 @@ pub fn items() -> TokenStream {
             fn set_param(p: &mut Params, name: &str, value: f64) -> Result<(), ::vdyn_model::ParamError> { p.set(name, value) }
             fn equilibrium(p: &Params) -> State { p.equilibrium() }
             fn road_offsets(p: &Params, out: &mut [f64]) {
-                let mut o = [0.0; N_ROAD];
-                road_offsets(&p.values, &mut o);
-                for (d, s) in out.iter_mut().zip(o.iter()) {
-                    *d = *s;
-                }
+                <Kernel as ::vdyn_model::LaneModel>::road_offsets_in(&p.values, out)
             }
             // The scalar bodies are compiled once, in this module's crate (`*_f64`, not
             // `#[inline]`), shared with the ABI's scalar entry points.
@@ -110,6 +108,13 @@ pub fn items() -> TokenStream {
                 }
             }
             fn energy_in(x: &State, u: &Input, v: &Values) -> f64 { energy(x, u, v) }
+            fn road_offsets_in(v: &Values, out: &mut [f64]) {
+                let mut o = [0.0; N_ROAD];
+                road_offsets(v, &mut o);
+                for (d, s) in out.iter_mut().zip(o.iter()) {
+                    *d = *s;
+                }
+            }
             fn derivatives_f64(t: f64, x: &State, u: &Input, v: &Values, dx: &mut State) {
                 derivatives(t, x, u, v, dx)
             }

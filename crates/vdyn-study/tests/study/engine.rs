@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use crate::common::Paper;
+use crate::common::paper;
 use vdyn_study::engine::{self, Progress, Quiet, RunOptions, JOURNAL_FILE};
 use vdyn_study::{write_tables, Pair, ScenarioKey, StudyConfig, StudyDir, StudyError};
 
@@ -36,13 +36,13 @@ const OUTPUTS: [&str; 3] = ["dlc.csv", "delta_dlc.csv", "report.md"];
 
 fn run_and_write(dir: &Path, c: &StudyConfig, o: &RunOptions<'_>) -> engine::Outcome {
     let dir = StudyDir::open(dir).unwrap();
-    let out = engine::run::<Paper>(&dir, c, o, &Quiet).unwrap();
-    write_tables::<Paper>(&dir, &out).unwrap();
+    let out = engine::run(&paper(), &dir, c, o, &Quiet).unwrap();
+    write_tables(&paper(), &dir, &out).unwrap();
     out
 }
 
 fn run(dir: &Path, c: &StudyConfig, o: &RunOptions<'_>) -> Result<engine::Outcome, StudyError> {
-    engine::run::<Paper>(&StudyDir::open(dir)?, c, o, &Quiet)
+    engine::run(&paper(), &StudyDir::open(dir)?, c, o, &Quiet)
 }
 
 fn assert_same_files(a: &Path, b: &Path) {
@@ -140,7 +140,14 @@ fn interrupted_then_resumed_equals_straight() {
         cancel: Some(&flag),
         ..RunOptions::default()
     };
-    let first = engine::run::<Paper>(&StudyDir::open(&resumed).unwrap(), &c, &o, &cancel).unwrap();
+    let first = engine::run(
+        &paper(),
+        &StudyDir::open(&resumed).unwrap(),
+        &c,
+        &o,
+        &cancel,
+    )
+    .unwrap();
     assert!(
         first.computed >= 3 && first.computed < 8,
         "{}",
@@ -257,10 +264,13 @@ fn an_rk4_step_beyond_the_stability_limit_is_refused_naming_the_mode() {
         .and_then(|s| s.split_whitespace().next())
         .and_then(|s| s.parse().ok())
         .expect("a suggested step");
-    vdyn_study::check_rk4_steps::<Paper>(&StudyConfig {
-        dt_s: step,
-        ..tonnes
-    })
+    vdyn_study::check_rk4_steps(
+        &paper(),
+        &StudyConfig {
+            dt_s: step,
+            ..tonnes
+        },
+    )
     .unwrap();
 }
 
@@ -492,7 +502,7 @@ fn a_shard_refuses_a_study_whose_model_changed_naming_it() {
     let d = scratch("changed-shard");
     let shard = |k| {
         let dir = StudyDir::open_shard(&d, format!("{k}/2").parse().unwrap()).unwrap();
-        engine::run::<Paper>(&dir, &c, &opts(1), &Quiet)
+        engine::run(&paper(), &dir, &c, &opts(1), &Quiet)
     };
     let first = shard(1).unwrap();
     assert_eq!(first.computed, 4);

@@ -1,5 +1,4 @@
-//! The study's tests that run models by name, in one test binary: each binary that runs the
-//! study instantiates its code for every model of its registry, so they share one.
+//! The study's tests that run models by name, in one test binary.
 
 mod common;
 mod engine;

@@ -2,7 +2,7 @@
 //! same DLCs on road D at 80 km/h (DLC 0.36–0.60, stop contact and tire lift-off on the
 //! tractor tandem): measured ≤ 5e-6 relative.
 
-use crate::common::Paper;
+use crate::common::paper;
 use vdyn_study::{run_scenario, scenarios, Integrator, StudyConfig, Variants};
 
 #[test]
@@ -21,9 +21,9 @@ fn rk4_at_one_millisecond_agrees_with_dp45() {
         },
         ..base.clone()
     };
-    for key in scenarios(&base, &Variants::of::<Paper>(&base).unwrap()) {
-        let a = run_scenario::<Paper>(&base, &key).unwrap();
-        let b = run_scenario::<Paper>(&dp, &key).unwrap();
+    for key in scenarios(&base, &Variants::of(&paper(), &base).unwrap()) {
+        let a = run_scenario(&paper(), &base, &key).unwrap();
+        let b = run_scenario(&paper(), &dp, &key).unwrap();
         for (x, y) in a.axles.iter().zip(&b.axles) {
             let rel = (x.dlc - y.dlc).abs() / y.dlc;
             println!(

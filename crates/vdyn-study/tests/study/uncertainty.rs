@@ -2,7 +2,7 @@
 //! why batch means are conservative for one-period records (phases drop out of a whole
 //! period of a linear response to a fixed-amplitude sinusoid sum).
 
-use crate::common::Paper;
+use crate::common::paper;
 use vdyn_study::{delta_rows, dlc_rows, run_scenario, scenarios, Pair, StudyConfig, Variants};
 
 fn sd(v: &[f64]) -> f64 {
@@ -20,10 +20,10 @@ fn several_seeds_use_the_scatter_over_seeds() {
         transient_s: 5.0,
         ..StudyConfig::default()
     };
-    let variants = Variants::of::<Paper>(&c).unwrap();
+    let variants = Variants::of(&paper(), &c).unwrap();
     let records: Vec<_> = scenarios(&c, &variants)
         .iter()
-        .map(|k| run_scenario::<Paper>(&c, k).unwrap())
+        .map(|k| run_scenario(&paper(), &c, k).unwrap())
         .collect();
     let rows = dlc_rows(&c, &variants, &records);
     let pair = Pair::paper();

@@ -12,9 +12,8 @@ use std::time::Instant;
 use vdyn_integrate::Rk4;
 use vdyn_lanes::timing::lane_call;
 use vdyn_lanes::Isa;
-use vdyn_model::abi::value_words;
-use vdyn_model::{LaneModel, Model, Vector};
-use vdyn_study::{budget, check_model, sig, AxleMeter, Num, ScenarioKey, StudyConfig};
+use vdyn_model::{ModelAbi, ParamSet};
+use vdyn_study::{budget, build_params, sig, AxleMeter, Catalog, Num, ScenarioKey, StudyConfig};
 
 use crate::cli::BenchArgs;
 use crate::error::CliError;
@@ -45,6 +44,10 @@ impl Spread {
 
 struct Row {
     name: &'static str,
+    /// `compiled` or `jit`.
+    kernel: &'static str,
+    /// Reading, generating and compiling the spec, ms (JIT models).
+    compile_ms: Option<f64>,
     states: usize,
     ops: usize,
     lanes: usize,
@@ -59,9 +62,9 @@ struct Row {
 
 /// The study-loop configuration of a bench of `steps` steps per scenario: road C at
 /// 60 km/h, long enough for the steps.
-fn loop_config<M: Model>(steps: u64) -> StudyConfig {
+fn loop_config(model: &ModelAbi, steps: u64) -> StudyConfig {
     StudyConfig {
-        models: vec![M::NAME.into()],
+        models: vec![model.name.into()],
         pair: None,
         roads: vec!["C".into()],
         speeds_kmh: vec![60.0],
@@ -73,13 +76,15 @@ fn loop_config<M: Model>(steps: u64) -> StudyConfig {
 }
 
 /// Refuse a bench whose settings are invalid or that would run longer than `max_wall_s`.
-fn check_bench<M: Model>(
+fn check_bench(
+    catalog: &Catalog,
+    model: &'static ModelAbi,
     calls: u64,
     steps: u64,
     repeats: usize,
     max_wall_s: f64,
 ) -> Result<(), CliError> {
-    let mut c = loop_config::<M>(steps);
+    let mut c = loop_config(model, steps);
     let longest = vdyn_road::MAX_SAMPLES as f64 * c.dx_m;
     if c.length_m > longest {
         return Err(CliError::Usage(format!(
@@ -89,9 +94,9 @@ fn check_bench<M: Model>(
             (longest / (1e-3 * 60.0 / 3.6)).floor()
         )));
     }
-    c.validate::<vdyn_kernels::Models>()?;
-    let p = M::default_params();
-    let one = budget::run_estimate::<M>(&p, &c.sim_settings(60.0)?, 0.0, 0.0);
+    c.validate(catalog)?;
+    let p = build_params(model, &[])?;
+    let one = budget::run_estimate(&p, &c.sim_settings(60.0)?, 0.0, 0.0);
     // Per repeat: the calls (a quarter step each, scalar and in lanes), the bare RK4 run,
     // the scalar loop and the batched loop (at most 8 lanes, taken as 2 scalar steps each).
     let work =
@@ -100,7 +105,7 @@ fn check_bench<M: Model>(
     if wall_s > max_wall_s {
         return Err(CliError::Usage(format!(
             "--calls {calls} --steps {steps} --repeats {repeats} for `{}` would take ≈ {} ({} µs per step), beyond --max-hours {}: use fewer",
-            M::NAME,
+            model.name,
             budget::duration(wall_s),
             Num(sig(one.step_s * 1e6, 2)),
             Num(max_wall_s / 3600.0)
@@ -109,28 +114,36 @@ fn check_bench<M: Model>(
     Ok(())
 }
 
-fn scalar_calls<M: Model>(p: &M::Params, calls: u64) -> f64 {
-    let x0 = M::equilibrium(p);
-    let u = M::Input::zeros();
-    let mut dx = M::State::zeros();
-    let mut x = x0;
+/// ns per scalar `derivatives` call through the kernel ABI.
+fn scalar_calls(p: &ParamSet, calls: u64) -> f64 {
+    let m = p.model();
+    let x0 = p.equilibrium();
+    let u = vec![0.0; m.n_input()];
+    let mut dx = vec![0.0; m.n_state];
+    let mut x = x0.to_vec();
     let t0 = Instant::now();
     for k in 0..calls {
-        x.as_mut()[0] = x0.as_ref()[0] + (k & 7) as f64 * 1e-9;
-        M::derivatives(0.0, black_box(&x), &u, p, &mut dx);
-        black_box(&dx);
+        x[0] = x0[0] + (k & 7) as f64 * 1e-9;
+        let r = m.derivatives(0.0, black_box(&x), &u, p.values(), &mut dx);
+        black_box((&dx, r.is_ok()));
     }
     t0.elapsed().as_secs_f64() * 1e9 / calls.max(1) as f64
 }
 
-fn rk4_steps<M: Model>(p: &M::Params, steps: u64) -> f64 {
-    let u = M::Input::zeros();
+/// RK4 steps per second of the bare scalar model (zero input).
+fn rk4_steps(p: &ParamSet, steps: u64) -> f64 {
+    let m = p.model();
+    let u = vec![0.0; m.n_input()];
     let mut rk = Rk4::new();
-    let mut x = M::equilibrium(p);
+    let mut x = p.equilibrium().to_vec();
     let t0 = Instant::now();
     for k in 0..steps {
         rk.step(
-            |t, x, dx| M::derivatives(t, x, &u, p, dx),
+            |t, x, dx| {
+                if m.derivatives(t, x, &u, p.values(), dx).is_err() {
+                    dx.fill(f64::NAN);
+                }
+            },
             k as f64 * 1e-3,
             &mut x,
             1e-3,
@@ -140,9 +153,9 @@ fn rk4_steps<M: Model>(p: &M::Params, steps: u64) -> f64 {
     steps as f64 / t0.elapsed().as_secs_f64()
 }
 
-fn key<M: Model>(seed: u64) -> ScenarioKey {
+fn key(model: &ModelAbi, seed: u64) -> ScenarioKey {
     ScenarioKey {
-        model: M::NAME.into(),
+        model: model.name.into(),
         road: "C".into(),
         speed_kmh: 60.0,
         seed,
@@ -151,23 +164,24 @@ fn key<M: Model>(seed: u64) -> ScenarioKey {
 }
 
 /// Steps per second of the scalar study loop.
-fn study_loop<M: Model>(c: &StudyConfig, p: &M::Params) -> Result<f64, CliError> {
-    let k = key::<M>(1);
+fn study_loop(c: &StudyConfig, p: &ParamSet) -> Result<f64, CliError> {
+    let k = key(p.model(), 1);
     let fail = |source| vdyn_study::ScenarioError::new(k.clone(), source);
-    let mut meter = AxleMeter::new::<M>(p, c.record_steps(60.0), 20).map_err(fail)?;
+    let mut meter = AxleMeter::new(p, c.record_steps(60.0), 20).map_err(fail)?;
     let t0 = Instant::now();
-    let st = vdyn_study::run_with::<M, _>(c, &k, p, &mut meter).map_err(fail)?;
+    let st = vdyn_study::run_with(c, &k, p, &mut meter).map_err(fail)?;
     Ok(st.steps as f64 / t0.elapsed().as_secs_f64())
 }
 
 /// Steps per second of the study loop in lanes: one scenario per lane (road seeds 1..=L).
-fn batched_loop<M: LaneModel>(c: &StudyConfig, isa: Isa) -> Result<f64, CliError> {
-    let keys: Vec<ScenarioKey> = (1..=isa.lanes() as u64).map(key::<M>).collect();
+fn batched_loop(model: &'static ModelAbi, c: &StudyConfig, isa: Isa) -> Result<f64, CliError> {
+    let keys: Vec<ScenarioKey> = (1..=isa.lanes() as u64).map(|s| key(model, s)).collect();
     let mut first_error = None;
     let t0 = Instant::now();
-    vdyn_study::run_in_lanes::<M>(
+    vdyn_study::run_in_lanes(
+        model,
         c,
-        keys.iter(),
+        &mut keys.iter(),
         isa,
         &mut |k, r| {
             if let Err(e) = r {
@@ -184,25 +198,36 @@ fn batched_loop<M: LaneModel>(c: &StudyConfig, isa: Isa) -> Result<f64, CliError
     Ok(steps / wall)
 }
 
-fn bench<M: LaneModel>(calls: u64, steps: u64, repeats: usize) -> Result<Row, CliError> {
-    let p = M::default_params();
-    let c = loop_config::<M>(steps);
-    let isa = Isa::best();
+fn bench(
+    model: &'static ModelAbi,
+    compile_ms: Option<f64>,
+    calls: u64,
+    steps: u64,
+    repeats: usize,
+) -> Result<Row, CliError> {
+    let p = build_params(model, &[])?;
+    let c = loop_config(model, steps);
+    let isa = vdyn_lanes::runner::lane_fns(model, Isa::best()).0;
     let mut rows: [Vec<f64>; 5] = Default::default();
     for _ in 0..repeats {
-        rows[0].push(scalar_calls::<M>(&p, calls));
+        rows[0].push(scalar_calls(&p, calls));
         let lane_calls = (calls / isa.lanes() as u64).max(1);
-        let (values, x0) = (value_words::<M>(&p), M::equilibrium(&p));
-        rows[1].push(lane_call(M::abi(), isa, values, x0.as_ref(), lane_calls) * 1e9);
-        rows[2].push(rk4_steps::<M>(&p, steps));
-        rows[3].push(study_loop::<M>(&c, &p)?);
-        rows[4].push(batched_loop::<M>(&c, isa)?);
+        rows[1].push(lane_call(model, isa, p.values(), p.equilibrium(), lane_calls) * 1e9);
+        rows[2].push(rk4_steps(&p, steps));
+        rows[3].push(study_loop(&c, &p)?);
+        rows[4].push(batched_loop(model, &c, isa)?);
     }
     let [a, b, r, s, l] = rows;
     Ok(Row {
-        name: M::NAME,
-        states: M::N_STATE,
-        ops: M::OPS,
+        name: model.name,
+        kernel: if compile_ms.is_some() {
+            "jit"
+        } else {
+            "compiled"
+        },
+        compile_ms,
+        states: model.n_state,
+        ops: model.ops,
         lanes: isa.lanes(),
         isa: isa.name(),
         ns_per_call: Spread::of(a),
@@ -216,29 +241,46 @@ fn bench<M: LaneModel>(calls: u64, steps: u64, repeats: usize) -> Result<Row, Cl
 
 /// Run `vdyn bench`.
 pub fn run(a: &BenchArgs) -> Result<(), CliError> {
-    let names: Vec<&str> = match &a.model {
-        Some(m) => {
-            check_model::<vdyn_kernels::Models>(m)?;
-            vec![m.as_str()]
+    let built = crate::catalog::with_specs(&a.spec)?;
+    let catalog = &built.catalog;
+    // With --spec: each spec's model, after the compiled-in model of its name when there
+    // is one (the JIT's cost as a ratio in one run).
+    let compiled = crate::catalog::shipped()?;
+    let mut models: Vec<(&'static ModelAbi, Option<f64>)> = Vec::new();
+    for (m, ms) in built.from_specs.iter().zip(&built.compile_ms) {
+        if a.model.as_deref().is_some_and(|n| n != m.name) {
+            continue;
         }
-        None => vdyn_kernels::MODEL_NAMES.to_vec(),
-    };
+        if let Ok(c) = compiled.get(m.name) {
+            models.push((c.0, None));
+        }
+        models.push((m, Some(*ms)));
+    }
+    if built.from_specs.is_empty() || (models.is_empty() && a.model.is_some()) {
+        models = match &a.model {
+            Some(m) => vec![(catalog.get(m)?.0, None)],
+            None => catalog.models().iter().map(|m| (*m, None)).collect(),
+        };
+    }
     if a.calls == 0 || a.steps == 0 || a.repeats == 0 {
         return Err(CliError::Usage(
             "--calls, --steps and --repeats must be at least 1".into(),
         ));
     }
     let max_wall_s = max_hours_s(a.max_hours)?;
-    for &n in &names {
-        vdyn_kernels::with_model!(n, |M| check_bench::<M>(
-            a.calls, a.steps, a.repeats, max_wall_s
-        ))
-        .unwrap_or(Ok(()))?;
+    for &(m, _) in &models {
+        check_bench(
+            &Catalog::new([m])?,
+            m,
+            a.calls,
+            a.steps,
+            a.repeats,
+            max_wall_s,
+        )?;
     }
     let mut rows = Vec::new();
-    for n in names {
-        let r = vdyn_kernels::with_model!(n, |M| bench::<M>(a.calls, a.steps, a.repeats))
-            .ok_or_else(|| CliError::Usage(format!("unknown model `{n}`")))??;
+    for (m, ms) in models {
+        let r = bench(m, ms, a.calls, a.steps, a.repeats)?;
         if !a.json {
             print_row(&r, rows.is_empty(), a.repeats);
         }
@@ -263,8 +305,9 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
 fn print_row(r: &Row, header: bool, _repeats: usize) {
     if header {
         println!(
-            "{:<30} {:>6} {:>5} {:>18} {:>18} {:>22} {:>22} {:>22}",
+            "{:<30} {:>8} {:>6} {:>5} {:>18} {:>18} {:>22} {:>22} {:>22}",
             "model",
+            "kernel",
             "states",
             "ops",
             "ns/call",
@@ -284,8 +327,9 @@ fn print_row(r: &Row, header: bool, _repeats: usize) {
         )
     };
     println!(
-        "{:<30} {:>6} {:>5} {:>18} {:>18} {:>22} {:>22} {:>22}",
+        "{:<30} {:>8} {:>6} {:>5} {:>18} {:>18} {:>22} {:>22} {:>22}",
         r.name,
+        r.kernel,
         r.states,
         r.ops,
         s(&r.ns_per_call, 1),
@@ -299,6 +343,8 @@ fn print_row(r: &Row, header: bool, _repeats: usize) {
 fn json(r: &Row) -> serde_json::Value {
     serde_json::json!({
         "model": r.name,
+        "kernel": r.kernel,
+        "compile_ms": r.compile_ms,
         "states": r.states,
         "ops": r.ops,
         "isa": r.isa,

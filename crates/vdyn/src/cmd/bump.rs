@@ -12,11 +12,10 @@
 
 use std::fmt::Write as _;
 
-use vdyn_model::Model;
+use vdyn_model::ModelAbi;
 use vdyn_study::{
-    atomic, budget, build_params, check_model, check_rk4_step, model_offsets, simulate,
-    static_outputs, CosineBump, Integrator, Recorder, ScenarioError, ScenarioKey, SimSettings,
-    StudyError,
+    atomic, budget, build_params, check_rk4_step, model_offsets, simulate, static_outputs,
+    CosineBump, Integrator, Recorder, ScenarioError, ScenarioKey, SimSettings, StudyError,
 };
 
 use crate::cli::BumpArgs;
@@ -36,47 +35,50 @@ struct Collect {
     series: Series,
 }
 
-impl<M: Model> Recorder<M> for Collect {
-    fn record(&mut self, t: f64, _x: &M::State, _u: &M::Input, y: &M::Output) {
+impl Recorder for Collect {
+    fn record(&mut self, t: f64, _x: &[f64], _u: &[f64], y: &[f64]) {
         let tr = t - self.t_axle4;
         if tr < -self.before {
             return;
         }
         self.series.t.push(tr);
         for k in 0..3 {
-            self.series.ch[k].push(y.as_ref()[self.idx[k]] - self.statics[k]);
+            self.series.ch[k].push(y[self.idx[k]] - self.statics[k]);
         }
     }
 }
 
-fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError> {
+/// The bump crossing of `model` at `speed_kmh`.
+fn cross(model: &'static ModelAbi, a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError> {
     let overrides = overrides(&a.sim)?;
-    let p = build_params::<M>(&overrides)?;
+    let p = build_params(model, &overrides)?;
     if integrator(&a.sim) == Integrator::Rk4 {
-        check_rk4_step::<M>(&p, &overrides, a.sim.dt)?;
+        check_rk4_step(&p, &overrides, a.sim.dt)?;
     }
     let missing = |what: String| {
         CliError::Usage(format!(
             "model `{}` cannot run the bump scenario: it has no {what}",
-            M::NAME
+            model.name
         ))
     };
     let mut idx = [0; 3];
     for (k, name) in CHANNELS.iter().enumerate() {
-        idx[k] = M::output_names()
+        idx[k] = model
+            .outputs
             .iter()
             .position(|n| n == name)
             .ok_or_else(|| missing(format!("output `{name}`")))?;
     }
-    let wheel = M::wheels()
+    let wheel = model
+        .wheels
         .iter()
         .find(|w| w.axle == "4")
         .ok_or_else(|| missing("axle `4`".into()))?;
-    let offsets = model_offsets::<M>(&p);
+    let offsets = model_offsets(&p);
     let v = speed_kmh / 3.6;
     let t_axle4 = LEAD_S + offsets[wheel.road] / v;
     let bump = CosineBump::new(a.height, a.bump_length, v * LEAD_S, v, offsets)?;
-    let y0 = static_outputs::<M>(&p);
+    let y0 = static_outputs(&p);
     let s = SimSettings {
         dt: a.sim.dt,
         integrator: integrator(&a.sim),
@@ -91,7 +93,7 @@ fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError>
     s.validate()?;
     // Kept in memory: time and three channels per sample.
     budget::check(
-        &budget::run_estimate::<M>(&p, &s, 32.0, 0.0),
+        &budget::run_estimate(&p, &s, 32.0, 0.0),
         None,
         Some(max_wall_s(&a.sim)?),
     )?;
@@ -105,9 +107,9 @@ fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError>
             ..Series::default()
         },
     };
-    simulate::<M, _, _>(&p, &bump, &s, &mut rec).map_err(|source| {
+    simulate(&p, &bump, &s, &mut rec).map_err(|source| {
         let key = ScenarioKey {
-            model: M::NAME.to_string(),
+            model: model.name.to_string(),
             road: format!("bump {} m × {} m", a.height, a.bump_length),
             speed_kmh,
             seed: 0,
@@ -119,7 +121,6 @@ fn run_typed<M: Model>(a: &BumpArgs, speed_kmh: f64) -> Result<Series, CliError>
 }
 
 fn check_args(a: &BumpArgs) -> Result<(), CliError> {
-    check_model::<vdyn_kernels::Models>(&a.model)?;
     check_out_file(&a.out, "bump.csv")?;
     if a.speeds.is_empty() {
         return Err(CliError::Usage("--speeds is empty".into()));
@@ -174,6 +175,8 @@ fn peak(v: &[f64]) -> (f64, f64) {
 
 /// Run `vdyn bump`.
 pub fn run(a: &BumpArgs) -> Result<(), CliError> {
+    let models = crate::catalog::with_specs(&a.spec)?;
+    let model = models.pick(a.model.as_deref(), Some(vdyn_study::AIR_MODEL))?;
     check_args(a)?;
     let measured = match &a.measured {
         Some(p) => Some(measured::read(p)?),
@@ -181,9 +184,7 @@ pub fn run(a: &BumpArgs) -> Result<(), CliError> {
     };
     let mut series = Vec::new();
     for &v in &a.speeds {
-        let s = vdyn_kernels::with_model!(a.model.as_str(), |M| run_typed::<M>(a, v))
-            .ok_or_else(|| CliError::Usage(format!("unknown model `{}`", a.model)))??;
-        series.push(s);
+        series.push(cross(model, a, v)?);
     }
     atomic::write(&a.out, csv(&series).as_bytes()).map_err(|source| StudyError::Write {
         path: a.out.clone(),
@@ -191,7 +192,7 @@ pub fn run(a: &BumpArgs) -> Result<(), CliError> {
     })?;
     println!(
         "bump {} m high, {} m long, model {}; deviations from static, t = 0 when axle 4 reaches the bump",
-        a.height, a.bump_length, a.model
+        a.height, a.bump_length, model.name
     );
     println!("\n| speed (km/h) | ξ4 min / max (mm) | ξ4−z4 min / max (mm) | z̈4 min / max (m/s²) |");
     println!("| ---: | ---: | ---: | ---: |");

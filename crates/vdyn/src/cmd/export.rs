@@ -12,7 +12,6 @@ use clap::{Args, ValueEnum};
 use vdyn_codegen::export::{self, fmu, ExportError};
 use vdyn_codegen::kernel::identity::content_hash;
 use vdyn_codegen::kernel::KernelDesc;
-use vdyn_model::Model;
 
 use crate::error::CliError;
 
@@ -46,13 +45,7 @@ pub struct ExportArgs {
 /// refused unless it is the same model: equal content hashes (the kernel description and
 /// every default), so an export is always of the model this binary runs.
 fn describe(model: &str) -> Result<(KernelDesc, &'static str), CliError> {
-    let compiled =
-        vdyn_kernels::with_model!(model, |M| <M as Model>::CONTENT_HASH).ok_or_else(|| {
-            CliError::Usage(format!(
-                "unknown model `{model}` (compiled in: {})",
-                vdyn_kernels::MODEL_NAMES.join(", ")
-            ))
-        })?;
+    let compiled = crate::catalog::shipped()?.get(model)?.content_hash();
     let spec = Path::new(SPEC_DIR).join(format!("{model}.toml"));
     let d = export::describe(&spec).map_err(|e| failed(model, e))?;
     let on_disk = content_hash(&d);

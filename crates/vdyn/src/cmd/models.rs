@@ -1,8 +1,11 @@
-//! `vdyn models`: the compiled-in models, read from their kernel ABI tables.
+//! `vdyn models`: the compiled-in models and those of `--spec` files, read from their kernel
+//! ABI tables.
 
 use serde::Serialize;
 use vdyn_model::ModelAbi;
 
+use crate::catalog::SpecArgs;
+use crate::cli::ModelsArgs;
 use crate::error::CliError;
 
 /// What `vdyn models --json` prints for each model.
@@ -28,9 +31,11 @@ pub struct ModelInfo {
     pub ops: usize,
     /// The model's identity by content (what a study keys its results on).
     pub content_hash: &'static str,
+    /// Where it comes from: `compiled in`, or the spec file compiled by this command.
+    pub source: String,
 }
 
-fn info(m: &ModelAbi) -> ModelInfo {
+fn info(m: &ModelAbi, source: String) -> ModelInfo {
     ModelInfo {
         name: m.name,
         coordinates: m.n_coord,
@@ -42,17 +47,30 @@ fn info(m: &ModelAbi) -> ModelInfo {
         parameters: m.params.len(),
         ops: m.ops,
         content_hash: m.content_hash,
+        source,
     }
 }
 
-/// Every compiled-in model.
-pub fn all() -> Vec<ModelInfo> {
-    vdyn_kernels::MODELS.iter().map(|m| info(m)).collect()
+/// Every model of the catalog of `specs`.
+pub fn all(specs: &SpecArgs) -> Result<Vec<ModelInfo>, CliError> {
+    let built = crate::catalog::with_specs(specs)?;
+    Ok(built
+        .catalog
+        .models()
+        .iter()
+        .map(|m| {
+            let source = match built.from_specs.iter().position(|s| std::ptr::eq(*s, *m)) {
+                Some(i) => specs.specs[i].display().to_string(),
+                None => "compiled in".to_string(),
+            };
+            info(m, source)
+        })
+        .collect())
 }
 
 /// Run `vdyn models`.
-pub fn run(json: bool) -> Result<(), CliError> {
-    let models = all();
+pub fn run(a: &ModelsArgs) -> Result<(), CliError> {
+    let (json, models) = (a.json, all(&a.spec)?);
     if json {
         let text = serde_json::to_string_pretty(&models)
             .map_err(|e| CliError::Usage(format!("cannot encode JSON: {e}")))?;
@@ -66,12 +84,20 @@ pub fn run(json: bool) -> Result<(), CliError> {
         .unwrap_or(5)
         .max(5);
     println!(
-        "{:<width$} {:>11} {:>6} {:>6} {:>6} {:>7} {:>5} {:>16}  axles",
-        "model", "coordinates", "states", "roads", "wheels", "outputs", "ops", "content hash"
+        "{:<width$} {:>11} {:>6} {:>6} {:>6} {:>7} {:>5} {:>16}  {:<11}  source",
+        "model",
+        "coordinates",
+        "states",
+        "roads",
+        "wheels",
+        "outputs",
+        "ops",
+        "content hash",
+        "axles"
     );
     for m in &models {
         println!(
-            "{:<width$} {:>11} {:>6} {:>6} {:>6} {:>7} {:>5} {:>16}  {}",
+            "{:<width$} {:>11} {:>6} {:>6} {:>6} {:>7} {:>5} {:>16}  {:<11}  {}",
             m.name,
             m.coordinates,
             m.states,
@@ -80,7 +106,8 @@ pub fn run(json: bool) -> Result<(), CliError> {
             m.outputs.len(),
             m.ops,
             m.content_hash,
-            m.axles.join(",")
+            m.axles.join(","),
+            m.source
         );
     }
     Ok(())

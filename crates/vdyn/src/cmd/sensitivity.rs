@@ -4,7 +4,6 @@
 //! and shardable like `vdyn study`), and `sensitivity.csv`, report.md and a tornado chart
 //! rank the parameters by their effect ([`vdyn_study::sensitivity_rows`]).
 
-use vdyn_kernels::Models;
 use vdyn_study::{budget, sensitivity_plan, write_sensitivity};
 
 use crate::cli::SensitivityArgs;
@@ -19,14 +18,16 @@ pub fn run(a: &SensitivityArgs) -> Result<ExitStatus, CliError> {
             "vdyn sensitivity: leave out --sweep: the perturbations are the study's parameter variants (run a sweep with vdyn study)".into(),
         ));
     }
-    let mut c = crate::cmd::study::config(s)?;
+    let models = crate::catalog::with_specs(&s.spec)?;
+    let catalog = &models.catalog;
+    let mut c = crate::cmd::study::config(s, &models)?;
     if c.pair.is_none() {
         return Err(CliError::Usage(format!(
             "vdyn sensitivity ranks parameters by their effect on ΔDLC, which needs a pair: give --baseline and --variant among --models ({})",
             c.models.join(", ")
         )));
     }
-    let plan = sensitivity_plan::<Models>(&c, &a.param, a.only)?;
+    let plan = sensitivity_plan(catalog, &c, &a.param, a.only)?;
     for (name, why) in &plan.skipped {
         eprintln!("note: `{name}` is not perturbed: {why}");
     }
@@ -36,8 +37,8 @@ pub fn run(a: &SensitivityArgs) -> Result<ExitStatus, CliError> {
         ));
     }
     c.variants = plan.variants();
-    budget::check_scenario_count::<Models>(&c, c.seeds.len() as u64)?;
-    c.validate::<Models>()?;
+    budget::check_scenario_count(catalog, &c, c.seeds.len() as u64)?;
+    c.validate(catalog)?;
     eprintln!(
         "sensitivity: {} parameters at both ends of their ranges, {} cells, pair `{}` vs `{}`",
         plan.params.len(),
@@ -45,8 +46,8 @@ pub fn run(a: &SensitivityArgs) -> Result<ExitStatus, CliError> {
         c.pair.as_ref().map_or("", |p| p.baseline.as_str()),
         c.pair.as_ref().map_or("", |p| p.variant.as_str()),
     );
-    crate::cmd::study::execute(s, &c, &|dir, outcome| {
-        let t = write_sensitivity::<Models>(dir, outcome, &plan)?;
+    crate::cmd::study::execute(s, &c, catalog, &|dir, outcome| {
+        let t = write_sensitivity(catalog, dir, outcome, &plan)?;
         for w in &t.tables.warnings {
             eprintln!("warning: {w}");
         }

@@ -10,7 +10,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
-use vdyn_model::Model;
+use vdyn_model::ModelAbi;
 use vdyn_study::{
     atomic, budget, build_params, run_with, static_outputs, Recorder, ScenarioError, ScenarioKey,
     StudyConfig, StudyError,
@@ -30,8 +30,8 @@ struct CsvRecorder<W: Write> {
     error: Option<std::io::Error>,
 }
 
-impl<M: Model, W: Write> Recorder<M> for CsvRecorder<W> {
-    fn record(&mut self, t: f64, _x: &M::State, _u: &M::Input, y: &M::Output) {
+impl<W: Write> Recorder for CsvRecorder<W> {
+    fn record(&mut self, t: f64, _x: &[f64], _u: &[f64], y: &[f64]) {
         if self.skip > 0 {
             self.skip -= 1;
             return;
@@ -42,7 +42,7 @@ impl<M: Model, W: Write> Recorder<M> for CsvRecorder<W> {
         }
         self.line.clear();
         let _ = write!(self.line, "{t:.6}");
-        for (v, v0) in y.as_ref().iter().zip(&self.statics) {
+        for (v, v0) in y.iter().zip(&self.statics) {
             let _ = write!(self.line, ",{}", v - v0);
         }
         self.line.push('\n');
@@ -52,10 +52,10 @@ impl<M: Model, W: Write> Recorder<M> for CsvRecorder<W> {
     }
 }
 
-/// The CSV header of model `M`.
-pub fn header<M: Model>() -> String {
+/// The CSV header of `model`.
+pub fn header(model: &ModelAbi) -> String {
     let mut h = String::from("t");
-    for n in M::output_names() {
+    for n in model.outputs {
         let _ = write!(h, ",{n}_dev");
     }
     h
@@ -64,16 +64,18 @@ pub fn header<M: Model>() -> String {
 /// Bytes of one written number, for the size estimate of the file.
 const NUMBER_BYTES: f64 = 20.0;
 
-fn run_typed<M: Model>(
+/// Write the CSV of scenario `key` of `model`; the rows written.
+fn write_series(
+    model: &'static ModelAbi,
     c: &StudyConfig,
     key: &ScenarioKey,
     a: &SimulateArgs,
 ) -> Result<u64, CliError> {
-    let p = build_params::<M>(&c.overrides)?;
+    let p = build_params(model, &c.overrides)?;
     let s = c.sim_settings(key.speed_kmh)?;
     // Every N-th sample, each a line of numbers.
-    let line_bytes = (M::N_OUTPUT + 1) as f64 * NUMBER_BYTES / a.every as f64;
-    let estimate = budget::run_estimate::<M>(&p, &s, 0.0, line_bytes);
+    let line_bytes = (model.n_output + 1) as f64 * NUMBER_BYTES / a.every as f64;
+    let estimate = budget::run_estimate(&p, &s, 0.0, line_bytes);
     let dir = a.out.parent().unwrap_or(Path::new("."));
     budget::check(&estimate, Some(dir), Some(max_wall_s(&a.sim)?))?;
     if estimate.wall_s > budget::ANNOUNCE_S {
@@ -85,12 +87,12 @@ fn run_typed<M: Model>(
             out: BufWriter::new(File::create(tmp)?),
             every: a.every,
             skip: 0,
-            statics: static_outputs::<M>(&p),
+            statics: static_outputs(&p),
             line: String::new(),
             error: None,
         };
-        writeln!(rec.out, "{}", header::<M>())?;
-        match run_with::<M, _>(c, key, &p, &mut rec) {
+        writeln!(rec.out, "{}", header(model))?;
+        match run_with(c, key, &p, &mut rec) {
             Ok(stats) => {
                 if let Some(e) = rec.error {
                     return Err(e);
@@ -137,8 +139,10 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
             a.speed
         )));
     }
+    let models = crate::catalog::with_specs(&a.spec)?;
+    let model = models.pick(a.model.as_deref(), None)?;
     let mut c = StudyConfig {
-        models: vec![a.model.clone()],
+        models: vec![model.name.to_string()],
         roads: vec![a.road.clone()],
         speeds_kmh: vec![a.speed],
         seeds: vec![a.seed],
@@ -148,7 +152,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     };
     apply_road(&mut c, &a.road_opts)?;
     apply_sim(&mut c, &a.sim)?;
-    c.validate::<vdyn_kernels::Models>()?;
+    c.validate(&models.catalog)?;
     let key = ScenarioKey {
         model: c.models[0].clone(),
         road: c.roads[0].clone(),
@@ -156,8 +160,7 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         seed: a.seed,
         overrides: Vec::new(),
     };
-    let rows = vdyn_kernels::with_model!(key.model.as_str(), |M| run_typed::<M>(&c, &key, a))
-        .ok_or_else(|| CliError::Usage(format!("unknown model `{}`", key.model)))??;
+    let rows = write_series(model, &c, &key, a)?;
     eprintln!(
         "wrote {} ({rows} rows: t, then every output as deviation from static; {key})",
         a.out.display()

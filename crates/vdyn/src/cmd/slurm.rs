@@ -47,9 +47,10 @@ pub fn run(a: &SlurmArgs, argv: &[OsString]) -> Result<(), CliError> {
     if a.cpus_per_task == 0 {
         return Err(CliError::Usage("--cpus-per-task must be at least 1".into()));
     }
-    let c = crate::cmd::study::config(s)?;
-    check_rk4_steps::<vdyn_kernels::Models>(&c)?;
-    let total = scenarios(&c, &Variants::of::<vdyn_kernels::Models>(&c)?).len();
+    let models = crate::catalog::with_specs(&s.spec)?;
+    let c = crate::cmd::study::config(s, &models)?;
+    check_rk4_steps(&models.catalog, &c)?;
+    let total = scenarios(&c, &Variants::of(&models.catalog, &c)?).len();
     if a.shards == 0 || a.shards > total {
         return Err(CliError::Usage(format!(
             "--shards {}: the study has {total} scenarios, so use 1 to {total} shards",

@@ -3,19 +3,23 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use vdyn_kernels::Models;
 use vdyn_study::engine::{self, Outcome, RunOptions};
-use vdyn_study::{budget, grid, write_tables, Pair, StudyConfig, StudyDir, AIR_MODEL, LEAF_MODEL};
+use vdyn_study::{
+    budget, grid, write_tables, Catalog, Pair, StudyConfig, StudyDir, AIR_MODEL, LEAF_MODEL,
+};
 
+use crate::catalog::Models;
 use crate::cli::{LanesArg, StudyArgs};
 use crate::error::CliError;
 use crate::progress::Bar;
 use crate::settings::{apply_road, apply_sim, max_wall_s};
 use crate::ExitStatus;
 
-/// The configuration of the flags. The number of seeds is checked against the memory
-/// before their list is built.
-pub fn config(a: &StudyArgs) -> Result<StudyConfig, CliError> {
+/// The configuration of the flags, checked against the models of `catalog`. The number of
+/// seeds is checked against the memory before their list is built.
+pub fn config(a: &StudyArgs, models: &Models) -> Result<StudyConfig, CliError> {
+    let catalog = &models.catalog;
+    let studied = studied_models(a, models);
     if a.seeds == 0 {
         return Err(CliError::Usage("--seeds must be at least 1".into()));
     }
@@ -33,33 +37,47 @@ pub fn config(a: &StudyArgs) -> Result<StudyConfig, CliError> {
         ));
     }
     let mut c = StudyConfig {
-        models: a.models.clone(),
+        models: studied.clone(),
         roads: a.roads.clone(),
         speeds_kmh: a.speeds.clone(),
         seeds: vec![a.seed],
         batches: a.batches,
-        pair: pair(a),
+        pair: pair(a, &studied),
         compare_axles: a.axles.clone(),
         ..StudyConfig::default()
     };
     apply_road(&mut c, &a.road)?;
     apply_sim(&mut c, &a.sim)?;
     c.variants = grid(&a.sweep)?;
-    budget::check_scenario_count::<Models>(&c, a.seeds)?;
+    budget::check_scenario_count(catalog, &c, a.seeds)?;
     c.seeds = (a.seed..=last).collect();
-    c.validate::<Models>()?;
+    c.validate(catalog)?;
     Ok(c)
+}
+
+/// The models of the flags: --models, else the specs' models when --spec is given, else
+/// the paper's two vehicles.
+fn studied_models(a: &StudyArgs, models: &Models) -> Vec<String> {
+    match &a.models {
+        Some(m) => m.clone(),
+        None if !models.from_specs.is_empty() => models
+            .from_specs
+            .iter()
+            .map(|m| m.name.to_string())
+            .collect(),
+        None => vec![LEAF_MODEL.to_string(), AIR_MODEL.to_string()],
+    }
 }
 
 /// The ΔDLC pair of the flags: --baseline (--leaf) and --variant (--air), a side not given
 /// being the paper's; with neither given, the paper's pair when both its vehicles are
 /// studied, else none. The configuration's check refuses a pair outside --models.
-fn pair(a: &StudyArgs) -> Option<Pair> {
+fn pair(a: &StudyArgs, models: &[String]) -> Option<Pair> {
     let baseline = a.baseline.clone().or_else(|| a.leaf.clone());
     let variant = a.variant.clone().or_else(|| a.air.clone());
     if baseline.is_none() && variant.is_none() {
         let paper = Pair::paper();
-        let studied = |m: &String| a.models.contains(m);
+        let studied = |m: &String| models.contains(m);
         return (studied(&paper.baseline) && studied(&paper.variant)).then_some(paper);
     }
     Some(Pair {
@@ -70,15 +88,17 @@ fn pair(a: &StudyArgs) -> Option<Pair> {
 
 /// Run the study and write its tables and plots.
 pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
-    let c = config(a)?;
-    execute(a, &c, &|dir, outcome| {
-        let tables = write_tables::<Models>(dir, outcome)?;
+    let models = crate::catalog::with_specs(&a.spec)?;
+    let catalog = &models.catalog;
+    let c = config(a, &models)?;
+    execute(a, &c, catalog, &|dir, outcome| {
+        let tables = write_tables(catalog, dir, outcome)?;
         for w in &tables.warnings {
             eprintln!("warning: {w}");
         }
         let mut files = tables.files.clone();
         if !a.no_plots {
-            files.extend(crate::plots::study_plots(dir, outcome, &tables)?);
+            files.extend(crate::plots::study_plots(catalog, dir, outcome, &tables)?);
         }
         Ok(files)
     })
@@ -87,11 +107,13 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
 /// Writes a finished (or partly finished) study's files, returning their paths.
 pub type WriteFiles<'a> = &'a dyn Fn(&StudyDir, &Outcome) -> Result<Vec<PathBuf>, CliError>;
 
-/// Run (or resume) the study `c` with the run flags of `a` (directory, shard, threads,
-/// lanes, limit), write its files with `write` (not for a shard) and say what was done.
+/// Run (or resume) the study `c` of models in `catalog` with the run flags of `a`
+/// (directory, shard, threads, lanes, limit), write its files with `write` (not for a shard)
+/// and say what was done.
 pub fn execute(
     a: &StudyArgs,
     c: &StudyConfig,
+    catalog: &Catalog,
     write: WriteFiles<'_>,
 ) -> Result<ExitStatus, CliError> {
     let t0 = Instant::now();
@@ -114,7 +136,7 @@ pub fn execute(
             dir.path().display()
         );
     }
-    let outcome = engine::run::<Models>(&dir, c, &opts, &bar);
+    let outcome = engine::run(catalog, &dir, c, &opts, &bar);
     bar.finish();
     let outcome = outcome?;
     let compute_s = t0.elapsed().as_secs_f64();

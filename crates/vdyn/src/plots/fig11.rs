@@ -5,7 +5,7 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use vdyn_study::engine::Outcome;
-use vdyn_study::{axle_force_trace, AxleTrace, ScenarioKey};
+use vdyn_study::{axle_force_trace, AxleTrace, Catalog, ScenarioKey};
 
 use super::{compared_models, model_label, titled, DrawResult, Figure, FONT};
 use crate::error::CliError;
@@ -25,7 +25,7 @@ const COLORS: [RGBColor; 2] = [RGBColor(214, 39, 40), RGBColor(31, 119, 180)];
 impl AxleForces {
     /// Simulate the window for each compared model (two short runs); `None` when the study
     /// has no model or road.
-    pub fn compute(o: &Outcome) -> Result<Option<Self>, CliError> {
+    pub fn compute(catalog: &Catalog, o: &Outcome) -> Result<Option<Self>, CliError> {
         let c = &o.config;
         let (Some(road), Some(&speed), Some(&seed)) = (
             c.roads.first(),
@@ -43,7 +43,7 @@ impl AxleForces {
                 seed,
                 overrides: o.variants.of_model(&m, 0).to_vec(),
             };
-            let tr = axle_force_trace::<vdyn_kernels::Models>(c, &key, &c.compare_axles, WINDOW_S)?;
+            let tr = axle_force_trace(catalog, c, &key, &c.compare_axles, WINDOW_S)?;
             traces.push((model_label(o, &m), tr));
         }
         Ok(Some(AxleForces {

@@ -26,7 +26,7 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use vdyn_study::engine::Outcome;
-use vdyn_study::{Pair, SensitivityRow, StudyDir, Tables};
+use vdyn_study::{Catalog, Pair, SensitivityRow, StudyDir, Tables};
 
 use crate::error::CliError;
 
@@ -129,7 +129,12 @@ pub fn compared_models(o: &Outcome) -> Vec<String> {
 }
 
 /// Draw every figure of a finished study into its directory.
-pub fn study_plots(dir: &StudyDir, o: &Outcome, t: &Tables) -> Result<Vec<PathBuf>, CliError> {
+pub fn study_plots(
+    catalog: &Catalog,
+    dir: &StudyDir,
+    o: &Outcome,
+    t: &Tables,
+) -> Result<Vec<PathBuf>, CliError> {
     let mut files = Vec::new();
     if !t.dlc.is_empty() {
         files.extend(render(
@@ -145,7 +150,7 @@ pub fn study_plots(dir: &StudyDir, o: &Outcome, t: &Tables) -> Result<Vec<PathBu
             "fig13_delta_dlc_map",
         )?);
     }
-    if let Some(fig) = fig11::AxleForces::compute(o)? {
+    if let Some(fig) = fig11::AxleForces::compute(catalog, o)? {
         files.extend(render(&fig, dir, "fig11_axle_forces")?);
     }
     Ok(files)

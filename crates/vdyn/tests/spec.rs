@@ -1,0 +1,172 @@
+//! `--spec FILE`: a spec compiled while the command runs, with no rebuild. A study of a shipped
+//! spec given as a file writes the compiled-in model's tables byte for byte (the JIT gives
+//! the compiled kernels' bits); after a parameter edit in a copy of the specs, the same study
+//! directory recomputes the edited model's scenarios and reuses the other's.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+
+use common::{scratch, stderr, vdyn};
+
+/// A copy of the shipped specs (with their parts) in `dir`.
+fn copy_specs(dir: &Path) -> PathBuf {
+    let from = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../model-spec/specs");
+    let to = dir.join("specs");
+    for sub in ["", "parts"] {
+        std::fs::create_dir_all(to.join(sub)).unwrap();
+        for e in std::fs::read_dir(from.join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            if p.extension().is_some_and(|x| x == "toml") {
+                std::fs::copy(&p, to.join(sub).join(p.file_name().unwrap())).unwrap();
+            }
+        }
+    }
+    to
+}
+
+/// A one-cell study of both semi-trailers into `out`, with `extra` flags.
+fn study(out: &Path, extra: &[&str]) -> (String, String) {
+    let mut args = vec![
+        "study",
+        "--out",
+        out.to_str().unwrap(),
+        "--roads",
+        "C",
+        "--speeds",
+        "60,80",
+        "--length",
+        "300",
+        "--transient",
+        "5",
+        "--no-plots",
+        "--no-progress",
+    ];
+    args.extend_from_slice(extra);
+    let o = vdyn(&args);
+    let err = stderr(&o);
+    assert!(o.status.success(), "vdyn {args:?}: {err}");
+    let dlc = std::fs::read_to_string(out.join("dlc.csv")).unwrap();
+    (dlc, err)
+}
+
+/// The lines of `csv` for `model`.
+fn rows<'a>(csv: &'a str, model: &str) -> Vec<&'a str> {
+    csv.lines()
+        .filter(|l| l.split(',').next() == Some(model))
+        .collect()
+}
+
+#[test]
+fn a_spec_file_runs_at_once_and_an_edit_recomputes_only_its_model() {
+    let d = scratch("spec");
+    let specs = copy_specs(&d);
+    let (air, leaf) = (
+        specs.join("tractor_semitrailer_air.toml"),
+        specs.join("tractor_semitrailer_leaf.toml"),
+    );
+    // In the default study's order: leaf, then air.
+    let spec_flags = [
+        "--spec",
+        leaf.to_str().unwrap(),
+        "--spec",
+        air.to_str().unwrap(),
+    ];
+    // The compiled-in models, then the same specs compiled at run time: the same bytes.
+    let (compiled, _) = study(&d.join("compiled"), &[]);
+    let (jit, _) = study(&d.join("jit"), &spec_flags);
+    assert_eq!(
+        jit, compiled,
+        "the JIT's tables differ from the compiled kernels'"
+    );
+    // Edit one parameter of the air springs in the copy; resume the JIT study.
+    let part = specs.join("parts/air_springs.toml");
+    let text = std::fs::read_to_string(&part).unwrap();
+    let edited = text.replacen("beta = { value = 1.8,", "beta = { value = 1.9,", 1);
+    assert_ne!(edited, text, "the part sets beta = 1.8");
+    std::fs::write(&part, edited).unwrap();
+    let (after, err) = study(&d.join("jit"), &spec_flags);
+    assert!(
+        err.contains("model `tractor_semitrailer_air` changed since this study last ran"),
+        "{err}"
+    );
+    assert!(err.contains("2 computed now"), "{err}");
+    assert!(err.contains("2 from earlier runs"), "{err}");
+    assert!(
+        !err.contains("model `tractor_semitrailer_leaf` changed"),
+        "{err}"
+    );
+    let (leaf_name, air_name) = ("tractor_semitrailer_leaf", "tractor_semitrailer_air");
+    assert_eq!(rows(&after, leaf_name), rows(&compiled, leaf_name));
+    assert_ne!(rows(&after, air_name), rows(&compiled, air_name));
+    // `vdyn models --spec` lists the edited model with its new hash and its file.
+    let o = vdyn(&["models", "--json", "--spec", air.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let m = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == air_name)
+        .unwrap();
+    assert!(m["source"]
+        .as_str()
+        .unwrap()
+        .ends_with("tractor_semitrailer_air.toml"));
+    let compiled_hash = vdyn_kernels::tractor_semitrailer_air::CONTENT_HASH;
+    assert_ne!(m["content_hash"].as_str().unwrap(), compiled_hash);
+}
+
+#[test]
+fn a_broken_spec_is_a_located_error() {
+    let d = scratch("spec-broken");
+    let f = d.join("broken.toml");
+    std::fs::write(&f, "[model]\nname = \"x\"\ndoc = \"d\"\ngravity = \"g\"\n[params]\ng = { value = 9.81, unit = \"m/s^2\", source = \"assumed\", note = \"n\" }\n[bodies.b]\nmass = \"m_missing\"\n").unwrap();
+    let o = vdyn(&["models", "--spec", f.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("broken.toml:"), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    let missing = d.join("no_such.toml");
+    let o = vdyn(&["models", "--spec", missing.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no_such.toml"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_spec_anywhere_uses_the_shipped_parts() {
+    // The shipped air vehicle alone in a directory of its own: its parts come from the
+    // library, and it is the compiled-in model.
+    let d = scratch("spec-library");
+    let from = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../model-spec/specs/tractor_semitrailer_air.toml");
+    let alone = d.join("my_air.toml");
+    std::fs::copy(from, &alone).unwrap();
+    let o = vdyn(&["models", "--json", "--spec", alone.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let m = v
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["name"] == "tractor_semitrailer_air")
+        .unwrap();
+    assert_eq!(
+        m["content_hash"].as_str().unwrap(),
+        vdyn_kernels::tractor_semitrailer_air::CONTENT_HASH
+    );
+    // A part in no directory is an error naming it.
+    let text = std::fs::read_to_string(&alone).unwrap();
+    std::fs::write(
+        &alone,
+        text.replacen("parts/air_springs.toml", "parts/no_such_part.toml", 1),
+    )
+    .unwrap();
+    let o = vdyn(&["models", "--spec", alone.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("no_such_part.toml") && err.contains("my_air.toml:"),
+        "{err}"
+    );
+}
