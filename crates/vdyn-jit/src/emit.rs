@@ -3,17 +3,20 @@
 //! with them every rounding) are those of the Rust and C kernels.
 //!
 //! A block is emitted at one [`Flavor`]: scalar `f64` with products and sums rounded
-//! separately and the platform's libm (the scalar kernel), or lanes — `f64` or `f64x2`
-//! values — with fused multiply-adds and vdyn's own elementary functions (the lane
-//! kernels). Leaves are loaded from the function's argument pointers at `index · stride`
-//! bytes, the stride being 8 bytes times the lanes of the buffers (component-major, as the
-//! kernel ABI lays lanes out).
+//! separately and the platform's libm (the scalar kernel), or lanes — one `f64`, one
+//! `f64x2`, or four lanes as a pair of `f64x2` — with fused multiply-adds and vdyn's own
+//! elementary functions (the lane kernels; four lanes call them four at a time). Leaves are
+//! loaded from the function's argument pointers at `index · stride` bytes, the stride being
+//! 8 bytes times the lanes of the buffers (component-major, as the kernel ABI lays lanes
+//! out).
 
 use std::cell::RefCell;
 use std::collections::HashMap;
 
 use cranelift_codegen::ir::condcodes::FloatCC;
-use cranelift_codegen::ir::{types, FuncRef, InstBuilder, MemFlagsData, Type, Value};
+use cranelift_codegen::ir::{
+    types, FuncRef, InstBuilder, MemFlagsData, StackSlotData, StackSlotKind, Type, Value,
+};
 use cranelift_frontend::FunctionBuilder;
 use vdyn_codegen::backend::infix::{self, Call, Fusable, Op, Spelling};
 use vdyn_codegen::ir::{Leaf, Unary};
@@ -24,7 +27,7 @@ use crate::shims::{self, Math};
 /// How a block is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Flavor {
-    /// Doubles per value: 1 (`f64`) or 2 (`f64x2`).
+    /// Lanes per value: 1 (`f64`), 2 (`f64x2`) or 4 (two `f64x2`).
     pub width: u8,
     /// `a·b ± c` rounded once (lanes) or twice (the scalar kernel).
     pub fused: bool,
@@ -40,22 +43,38 @@ impl Flavor {
         math: Math::Libm,
     };
 
-    /// The Cranelift type of a value.
+    /// The Cranelift type of (each half of) a value.
     pub fn ty(self) -> Type {
-        if self.width == 2 {
-            types::F64X2
-        } else {
+        if self.width == 1 {
             types::F64
+        } else {
+            types::F64X2
+        }
+    }
+
+    /// Cranelift values per value: 2 for four lanes, else 1.
+    pub fn halves(self) -> usize {
+        if self.width == 4 {
+            2
+        } else {
+            1
         }
     }
 }
+
+/// A value of a block: one Cranelift value, or two halves of four lanes (the second is the
+/// first when there is one).
+pub(crate) type V = [Value; 2];
+
+/// Bytes from one half of four lanes to the other.
+const HALF: i32 = 16;
 
 /// Where a block's leaves are: the argument pointers (each may be absent when the function
 /// does not read it) and the byte stride between components.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Frame {
     /// Time: a value of the flavor's type.
-    pub t: Option<Value>,
+    pub t: Option<V>,
     /// The state `x = [q, q̇]` (dynamic reads) or the static unknowns `q` (static reads).
     pub x: Option<Value>,
     /// The input `u = [h, ḣ]`.
@@ -126,8 +145,8 @@ pub(crate) struct Emitter<'a, 'b> {
     flavor: Flavor,
     sizes: Sizes,
     imports: &'a Imports,
-    vars: RefCell<Vec<Option<Value>>>,
-    leaves: RefCell<HashMap<Leaf, Value>>,
+    vars: RefCell<Vec<Option<V>>>,
+    leaves: RefCell<HashMap<Leaf, V>>,
     error: RefCell<Option<Unsupported>>,
 }
 
@@ -152,7 +171,7 @@ impl<'a, 'b> Emitter<'a, 'b> {
     }
 
     /// The block's statements, then its results (one value per root).
-    pub fn block(&self, block: &Block) -> Result<Vec<Value>, Unsupported> {
+    pub fn block(&self, block: &Block) -> Result<Vec<V>, Unsupported> {
         *self.vars.borrow_mut() = vec![None; block.vars.len()];
         self.leaves.borrow_mut().clear();
         for s in &block.stmts {
@@ -184,22 +203,66 @@ impl<'a, 'b> Emitter<'a, 'b> {
     }
 
     /// Load component `index` of the buffer at `base`.
-    pub fn load(&self, base: Value, index: usize) -> Value {
+    pub fn load(&self, base: Value, index: usize) -> V {
         let offset = self.offset(index);
         let ty = self.flavor.ty();
-        self.b
-            .borrow_mut()
+        let mut b = self.b.borrow_mut();
+        let lo = b.ins().load(ty, MemFlagsData::trusted(), base, offset);
+        if self.flavor.halves() == 1 {
+            return [lo, lo];
+        }
+        let hi = b
             .ins()
-            .load(ty, MemFlagsData::trusted(), base, offset)
+            .load(ty, MemFlagsData::trusted(), base, offset + HALF);
+        [lo, hi]
     }
 
     /// Store `value` as component `index` of the buffer at `base`.
-    pub fn store(&self, base: Value, index: usize, value: Value) {
+    pub fn store(&self, base: Value, index: usize, value: V) {
         let offset = self.offset(index);
-        self.b
-            .borrow_mut()
-            .ins()
-            .store(MemFlagsData::trusted(), value, base, offset);
+        let mut b = self.b.borrow_mut();
+        b.ins()
+            .store(MemFlagsData::trusted(), value[0], base, offset);
+        if self.flavor.halves() == 2 {
+            b.ins()
+                .store(MemFlagsData::trusted(), value[1], base, offset + HALF);
+        }
+    }
+
+    /// `f` on each half.
+    fn each(&self, a: V, f: impl Fn(&mut FunctionBuilder<'_>, Value) -> Value) -> V {
+        let mut b = self.b.borrow_mut();
+        let lo = f(&mut b, a[0]);
+        if self.flavor.halves() == 1 {
+            return [lo, lo];
+        }
+        [lo, f(&mut b, a[1])]
+    }
+
+    /// `f` on each pair of halves.
+    fn each2(&self, a: V, c: V, f: impl Fn(&mut FunctionBuilder<'_>, Value, Value) -> Value) -> V {
+        let mut b = self.b.borrow_mut();
+        let lo = f(&mut b, a[0], c[0]);
+        if self.flavor.halves() == 1 {
+            return [lo, lo];
+        }
+        [lo, f(&mut b, a[1], c[1])]
+    }
+
+    /// `f` on each triple of halves.
+    fn each3(
+        &self,
+        a: V,
+        c: V,
+        d: V,
+        f: impl Fn(&mut FunctionBuilder<'_>, Value, Value, Value) -> Value,
+    ) -> V {
+        let mut b = self.b.borrow_mut();
+        let lo = f(&mut b, a[0], c[0], d[0]);
+        if self.flavor.halves() == 1 {
+            return [lo, lo];
+        }
+        [lo, f(&mut b, a[1], c[1], d[1])]
     }
 
     fn offset(&self, index: usize) -> i32 {
@@ -216,7 +279,7 @@ impl<'a, 'b> Emitter<'a, 'b> {
         self.error.borrow_mut().get_or_insert(Unsupported(why));
     }
 
-    fn set_var(&self, i: usize, v: Value) {
+    fn set_var(&self, i: usize, v: V) {
         if let Some(slot) = self.vars.borrow_mut().get_mut(i) {
             *slot = Some(v);
         } else {
@@ -225,14 +288,15 @@ impl<'a, 'b> Emitter<'a, 'b> {
     }
 
     /// A constant of the flavor's type.
-    fn splat(&self, c: f64) -> Value {
+    fn splat(&self, c: f64) -> V {
         let mut b = self.b.borrow_mut();
         let s = b.ins().f64const(c);
-        if self.flavor.width == 2 {
-            b.ins().splat(types::F64X2, s)
-        } else {
+        let v = if self.flavor.width == 1 {
             s
-        }
+        } else {
+            b.ins().splat(types::F64X2, s)
+        };
+        [v, v]
     }
 
     /// A pointer argument the block needs.
@@ -245,7 +309,7 @@ impl<'a, 'b> Emitter<'a, 'b> {
         p
     }
 
-    fn read(&self, l: Leaf) -> Value {
+    fn read(&self, l: Leaf) -> V {
         if let Some(&v) = self.leaves.borrow().get(&l) {
             return v;
         }
@@ -286,78 +350,119 @@ impl<'a, 'b> Emitter<'a, 'b> {
         value
     }
 
-    /// Call the shim `symbol` on `args`, lane by lane for vectors.
-    fn call_shim(&self, symbol: &'static str, args: &[Value]) -> Value {
+    /// Call the shim `symbol` on `args`, lane by lane for vectors; four lanes call the
+    /// four-lane shim `wide` on a stack buffer when there is one.
+    fn call_shim(&self, symbol: &'static str, wide: Option<&'static str>, args: &[V]) -> V {
+        if self.flavor.width == 4 {
+            if let Some(f) = wide.and_then(|w| self.imports.get(w)) {
+                return self.call_wide(f, args);
+            }
+        }
         let Some(f) = self.imports.get(symbol) else {
             self.fail(format!("the elementary function {symbol} is not imported"));
             return self.splat(f64::NAN);
         };
         let mut b = self.b.borrow_mut();
         if self.flavor.width == 1 {
-            let call = b.ins().call(f, args);
-            return b.inst_results(call)[0];
-        }
-        let mut out = b.ins().f64const(0.0);
-        out = b.ins().splat(types::F64X2, out);
-        for lane in 0..2u8 {
-            let lane_args: Vec<Value> =
-                args.iter().map(|&a| b.ins().extractlane(a, lane)).collect();
-            let call = b.ins().call(f, &lane_args);
+            let a: Vec<Value> = args.iter().map(|a| a[0]).collect();
+            let call = b.ins().call(f, &a);
             let r = b.inst_results(call)[0];
-            out = b.ins().insertlane(out, r, lane);
+            return [r, r];
+        }
+        let mut out = [args[0][0], args[0][1]];
+        for (h, o) in out.iter_mut().enumerate().take(self.flavor.halves()) {
+            for lane in 0..2u8 {
+                let lane_args: Vec<Value> = args
+                    .iter()
+                    .map(|a| b.ins().extractlane(a[h], lane))
+                    .collect();
+                let call = b.ins().call(f, &lane_args);
+                let r = b.inst_results(call)[0];
+                *o = b.ins().insertlane(*o, r, lane);
+            }
+        }
+        if self.flavor.halves() == 1 {
+            out[1] = out[0];
         }
         out
     }
 
+    /// Four lanes through a four-lane shim `f(x, y…)` that works in place on 32-byte
+    /// buffers: the result is read back from the first.
+    fn call_wide(&self, f: FuncRef, args: &[V]) -> V {
+        let mut b = self.b.borrow_mut();
+        let flags = MemFlagsData::trusted();
+        let mut ptrs = Vec::new();
+        for a in args {
+            // 32 bytes, aligned to 16 (2⁴) for the f64x2 halves.
+            let slot =
+                b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 32, 4));
+            let p = b.ins().stack_addr(types::I64, slot, 0);
+            b.ins().store(flags, a[0], p, 0);
+            b.ins().store(flags, a[1], p, HALF);
+            ptrs.push(p);
+        }
+        b.ins().call(f, &ptrs);
+        let lo = b.ins().load(types::F64X2, flags, ptrs[0], 0);
+        let hi = b.ins().load(types::F64X2, flags, ptrs[0], HALF);
+        [lo, hi]
+    }
+
     /// `x^n` by repeated squaring, as `vdyn_model::math::powi` (the same products).
-    fn powi(&self, x: Value, n: i32) -> Value {
+    fn powi(&self, x: V, n: i32) -> V {
         let mut result = self.splat(1.0);
         let mut base = x;
         let mut k = n.unsigned_abs();
-        let mut b = self.b.borrow_mut();
         while k > 0 {
             if k & 1 == 1 {
-                result = b.ins().fmul(result, base);
+                result = self.each2(result, base, |b, r, x| b.ins().fmul(r, x));
             }
             k >>= 1;
             if k > 0 {
-                base = b.ins().fmul(base, base);
+                base = self.each2(base, base, |b, x, y| b.ins().fmul(x, y));
             }
         }
-        drop(b);
         if n < 0 {
             let one = self.splat(1.0);
-            self.b.borrow_mut().ins().fdiv(one, result)
+            self.each2(one, result, |b, o, r| b.ins().fdiv(o, r))
         } else {
             result
         }
     }
 
     /// `t` where `a > b`, else `e` (false for NaN).
-    fn choose_gt(&self, a: Value, b_: Value, t: Value, e: Value) -> Value {
-        let mut b = self.b.borrow_mut();
-        let c = b.ins().fcmp(FloatCC::GreaterThan, a, b_);
-        if self.flavor.width == 1 {
-            b.ins().select(c, t, e)
-        } else {
-            let mask = b.ins().bitcast(types::F64X2, MemFlagsData::new(), c);
-            b.ins().bitselect(mask, t, e)
-        }
+    fn choose_gt(&self, a: V, b_: V, t: V, e: V) -> V {
+        let scalar = self.flavor.width == 1;
+        let mask = self.each2(a, b_, |b, x, y| {
+            let c = b.ins().fcmp(FloatCC::GreaterThan, x, y);
+            if scalar {
+                c
+            } else {
+                b.ins().bitcast(types::F64X2, MemFlagsData::new(), c)
+            }
+        });
+        self.each3(mask, t, e, |b, m, t, e| {
+            if scalar {
+                b.ins().select(m, t, e)
+            } else {
+                b.ins().bitselect(m, t, e)
+            }
+        })
     }
 }
 
 impl Spelling for Emitter<'_, '_> {
-    type Out = Value;
+    type Out = V;
 
-    fn constant(&self, v: f64) -> Value {
+    fn constant(&self, v: f64) -> V {
         self.splat(v)
     }
 
-    fn leaf(&self, l: Leaf) -> Value {
+    fn leaf(&self, l: Leaf) -> V {
         self.read(l)
     }
 
-    fn var(&self, i: usize) -> Value {
+    fn var(&self, i: usize) -> V {
         let v = self.vars.borrow().get(i).copied().flatten();
         v.unwrap_or_else(|| {
             self.fail(format!("statement {i} read before it is defined"));
@@ -365,33 +470,32 @@ impl Spelling for Emitter<'_, '_> {
         })
     }
 
-    fn cache(&self, k: usize) -> Value {
+    fn cache(&self, k: usize) -> V {
         self.load(self.frame.v, self.sizes.cache(k))
     }
 
-    fn infix(&self, op: Op, operands: Vec<Value>) -> Value {
+    fn infix(&self, op: Op, operands: Vec<V>) -> V {
         let mut it = operands.into_iter();
         let Some(mut acc) = it.next() else {
             self.fail("an operator without operands".into());
             return self.splat(f64::NAN);
         };
-        let mut b = self.b.borrow_mut();
         for x in it {
-            acc = match op {
-                Op::Add => b.ins().fadd(acc, x),
-                Op::Sub => b.ins().fsub(acc, x),
-                Op::Mul => b.ins().fmul(acc, x),
-                Op::Div => b.ins().fdiv(acc, x),
-            };
+            acc = self.each2(acc, x, |b, a, x| match op {
+                Op::Add => b.ins().fadd(a, x),
+                Op::Sub => b.ins().fsub(a, x),
+                Op::Mul => b.ins().fmul(a, x),
+                Op::Div => b.ins().fdiv(a, x),
+            });
         }
         acc
     }
 
-    fn neg(&self, a: Value) -> Value {
-        self.b.borrow_mut().ins().fneg(a)
+    fn neg(&self, a: V) -> V {
+        self.each(a, |b, a| b.ins().fneg(a))
     }
 
-    fn call(&self, f: Call, args: Vec<Value>) -> Value {
+    fn call(&self, f: Call, args: Vec<V>) -> V {
         let arg = |i: usize| {
             args.get(i).copied().unwrap_or_else(|| {
                 self.fail(format!("{f:?} without argument {i}"));
@@ -399,8 +503,8 @@ impl Spelling for Emitter<'_, '_> {
             })
         };
         match f {
-            Call::Unary(Unary::Sqrt) => self.b.borrow_mut().ins().sqrt(arg(0)),
-            Call::Unary(Unary::Abs) => self.b.borrow_mut().ins().fabs(arg(0)),
+            Call::Unary(Unary::Sqrt) => self.each(arg(0), |b, a| b.ins().sqrt(a)),
+            Call::Unary(Unary::Abs) => self.each(arg(0), |b, a| b.ins().fabs(a)),
             Call::Unary(Unary::Sign) => {
                 // `math::sign`: select(x > 0, 1, select(x < 0, -1, 0)).
                 let x = arg(0);
@@ -409,7 +513,7 @@ impl Spelling for Emitter<'_, '_> {
                 self.choose_gt(x, zero, one, negative)
             }
             Call::Unary(u) => match shims::unary(u, self.flavor.math) {
-                Some(s) => self.call_shim(s.symbol, &[arg(0)]),
+                Some(s) => self.call_shim(s.symbol, s.wide, &[arg(0)]),
                 None => {
                     self.fail(format!("no implementation of {}", u.name()));
                     self.splat(f64::NAN)
@@ -418,30 +522,29 @@ impl Spelling for Emitter<'_, '_> {
             Call::Powi(n) => self.powi(arg(0), n),
             Call::Powf => {
                 let s = shims::powf(self.flavor.math);
-                self.call_shim(s.symbol, &[arg(0), arg(1)])
+                self.call_shim(s.symbol, s.wide, &[arg(0), arg(1)])
             }
         }
     }
 
-    fn select_gt(&self, a: Value, b: Value, t: Value, e: Value) -> Value {
+    fn select_gt(&self, a: V, b: V, t: V, e: V) -> V {
         self.choose_gt(a, b, t, e)
     }
 
-    fn fused(&self, kind: Fusable, a: &Value, b: &Value, c: &Value) -> Option<Value> {
+    fn fused(&self, kind: Fusable, a: &V, b: &V, c: &V) -> Option<V> {
         if !self.flavor.fused {
             return None;
         }
-        let mut bd = self.b.borrow_mut();
-        Some(match kind {
-            Fusable::MulAdd => bd.ins().fma(*a, *b, *c),
+        Some(self.each3(*a, *b, *c, |bd, a, b, c| match kind {
+            Fusable::MulAdd => bd.ins().fma(a, b, c),
             Fusable::MulSub => {
-                let nc = bd.ins().fneg(*c);
-                bd.ins().fma(*a, *b, nc)
+                let nc = bd.ins().fneg(c);
+                bd.ins().fma(a, b, nc)
             }
             Fusable::NegMulAdd => {
-                let na = bd.ins().fneg(*a);
-                bd.ins().fma(na, *b, *c)
+                let na = bd.ins().fneg(a);
+                bd.ins().fma(na, b, c)
             }
-        })
+        }))
     }
 }

@@ -15,7 +15,7 @@ use vdyn_codegen::kernel::{Block, FnKind, KernelDesc, Reads};
 use vdyn_model::abi::{LaneFn, LaneFns, ScalarFn, ScalarFns};
 use vdyn_model::{Isa, ModelAbi, ParamInfo, RoadChannel, Wheel};
 
-use crate::emit::{Emitter, Flavor, Frame, Imports, Sizes, Unsupported};
+use crate::emit::{Emitter, Flavor, Frame, Imports, Sizes, Unsupported, V};
 use crate::params::{BlockFn, Bound, Level, Programs};
 use crate::shims::{self, Math};
 
@@ -117,10 +117,13 @@ impl<'d> Jit<'d> {
         let mut shim_ids = Vec::new();
         for s in &all {
             let mut sig = module.make_signature();
+            let arg = if s.pointers { PTR } else { types::F64 };
             for _ in 0..s.arity {
-                sig.params.push(AbiParam::new(types::F64));
+                sig.params.push(AbiParam::new(arg));
             }
-            sig.returns.push(AbiParam::new(types::F64));
+            if !s.pointers {
+                sig.returns.push(AbiParam::new(types::F64));
+            }
             let id = module
                 .declare_function(s.symbol, Linkage::Import, &sig)
                 .map_err(|e| JitError::Host(e.to_string()))?;
@@ -273,9 +276,17 @@ impl<'d> Jit<'d> {
                     out: Some(ps[1]),
                 },
             };
-            let t = match ptrs.t {
-                Some(Time::Value(t)) => Some(t),
-                Some(Time::At(p)) => Some(b.ins().load(flavor.ty(), MemFlagsData::trusted(), p, 0)),
+            let t: Option<V> = match ptrs.t {
+                Some(Time::Value(t)) => Some([t, t]),
+                Some(Time::At(p)) => {
+                    let lo = b.ins().load(flavor.ty(), MemFlagsData::trusted(), p, 0);
+                    let hi = if flavor.halves() == 2 {
+                        b.ins().load(flavor.ty(), MemFlagsData::trusted(), p, 16)
+                    } else {
+                        lo
+                    };
+                    Some([lo, hi])
+                }
                 None => None,
             };
             for (block, reads, sink) in parts {
@@ -312,7 +323,7 @@ impl<'d> Jit<'d> {
         }
         if matches!(args, Args::Energy) {
             let r = match returned {
-                Some(r) => r,
+                Some([r, _]) => r,
                 None => b.ins().f64const(f64::NAN),
             };
             b.ins().return_(&[r]);
@@ -357,9 +368,9 @@ impl Ptrs {
         &self,
         e: &Emitter<'_, '_>,
         sink: &Sink,
-        values: Vec<Value>,
+        values: Vec<V>,
         n: usize,
-        returned: &mut Option<Value>,
+        returned: &mut Option<V>,
     ) -> Result<(), String> {
         let need = |p: Option<Value>, what: &str| p.ok_or_else(|| format!("no {what} argument"));
         for (k, val) in values.into_iter().enumerate() {
@@ -427,8 +438,8 @@ pub(crate) fn compile(desc: &KernelDesc) -> Result<&'static ModelAbi, JitError> 
     };
     let single = kernels(&mut jit, Args::Lanes, lane, 1)?;
     let avx2 = if Isa::Avx2.available() {
-        let pair = Flavor { width: 2, ..lane };
-        Some(kernels(&mut jit, Args::Lanes, pair, 4)?)
+        let four = Flavor { width: 4, ..lane };
+        Some(kernels(&mut jit, Args::Lanes, four, 4)?)
     } else {
         None
     };

@@ -9,6 +9,8 @@
 //! rounded, a sign mask and two selects: the same bits either way).
 
 use vdyn_model::func::Unary;
+#[cfg(target_arch = "x86_64")]
+use vdyn_model::isa::four_lanes;
 use vdyn_model::{Lanes, Real};
 
 /// Which implementation of the elementary functions a kernel calls.
@@ -25,8 +27,13 @@ pub(crate) enum Math {
 pub(crate) struct Shim {
     /// The symbol JIT code imports.
     pub symbol: &'static str,
-    /// Arguments (1 or 2 doubles; one double returned).
+    /// Arguments: 1 or 2 doubles, one double returned; or, for a four-lane shim
+    /// ([`Shim::pointers`]), 1 or 2 pointers to four doubles, the result in the first.
     pub arity: usize,
+    /// A four-lane shim: arguments are pointers to 32-byte buffers.
+    pub pointers: bool,
+    /// The four-lane shim of the same function, when this CPU has one.
+    pub wide: Option<&'static str>,
     /// The implementation.
     pub address: *const u8,
 }
@@ -51,7 +58,7 @@ fn hardware_fma() -> bool {
 }
 
 macro_rules! shims {
-    ($($variant:ident: $method:ident, $libm:ident, $lanes:ident, $lanes_fma:ident;)*) => {
+    ($($variant:ident: $method:ident, $libm:ident, $lanes:ident, $lanes_fma:ident, $four:ident;)*) => {
         $(
             extern "C" fn $libm(x: f64) -> f64 {
                 <f64 as Real>::$method(x)
@@ -65,6 +72,13 @@ macro_rules! shims {
             extern "C" fn $lanes_fma(x: f64) -> f64 {
                 <Lanes<1> as Real>::$method(lane(x)).0[0]
             }
+            /// Four lanes at `x`, in place, with AVX2 (the compiled AVX2 kernels' code).
+            #[cfg(target_arch = "x86_64")]
+            extern "C" fn $four(x: *mut f64) {
+                // SAFETY: registered only where the CPU has AVX2 and FMA
+                // (`hardware_fma`); JIT code passes a 32-byte buffer.
+                unsafe { four_lanes::unary(Unary::$variant, &mut *x.cast::<[f64; 4]>()) }
+            }
         )*
 
         /// The shim of one-argument function `f` in `math`, or `None` when it is emitted
@@ -76,11 +90,15 @@ macro_rules! shims {
                     (Unary::$variant, Math::Libm) => Some(Shim {
                         symbol: stringify!($libm),
                         arity: 1,
+                        pointers: false,
+                        wide: None,
                         address: $libm as *const u8,
                     }),
                     (Unary::$variant, Math::Lanes) => Some(Shim {
                         symbol: stringify!($lanes),
                         arity: 1,
+                        pointers: false,
+                        wide: fma.then_some(stringify!($four)),
                         address: lane_address($lanes as *const u8, fma, {
                             #[cfg(target_arch = "x86_64")]
                             { $lanes_fma as *const u8 }
@@ -93,6 +111,31 @@ macro_rules! shims {
             }
         }
 
+        /// The four-lane shims (where this CPU has AVX2 and FMA).
+        fn wide_shims() -> Vec<Shim> {
+            let mut v = Vec::new();
+            #[cfg(target_arch = "x86_64")]
+            if hardware_fma() {
+                $(
+                    v.push(Shim {
+                        symbol: stringify!($four),
+                        arity: 1,
+                        pointers: true,
+                        wide: None,
+                        address: $four as *const u8,
+                    });
+                )*
+                v.push(Shim {
+                    symbol: "vdyn_jit_lane4_powf",
+                    arity: 2,
+                    pointers: true,
+                    wide: None,
+                    address: vdyn_jit_lane4_powf as *const u8,
+                });
+            }
+            v
+        }
+
         /// Every shim (the JIT's symbol table).
         pub(crate) fn all() -> Vec<Shim> {
             let mut v = Vec::new();
@@ -102,6 +145,7 @@ macro_rules! shims {
             )*
             v.push(powf(Math::Libm));
             v.push(powf(Math::Lanes));
+            v.extend(wide_shims());
             v
         }
     };
@@ -117,14 +161,21 @@ fn lane_address(portable: *const u8, fma: bool, with_fma: *const u8) -> *const u
 }
 
 shims! {
-    Sin: sin, vdyn_jit_sin, vdyn_jit_lane_sin, lane_sin_fma;
-    Cos: cos, vdyn_jit_cos, vdyn_jit_lane_cos, lane_cos_fma;
-    Tan: tan, vdyn_jit_tan, vdyn_jit_lane_tan, lane_tan_fma;
-    Asin: asin, vdyn_jit_asin, vdyn_jit_lane_asin, lane_asin_fma;
-    Acos: acos, vdyn_jit_acos, vdyn_jit_lane_acos, lane_acos_fma;
-    Atan: atan, vdyn_jit_atan, vdyn_jit_lane_atan, lane_atan_fma;
-    Exp: exp, vdyn_jit_exp, vdyn_jit_lane_exp, lane_exp_fma;
-    Ln: ln, vdyn_jit_ln, vdyn_jit_lane_ln, lane_ln_fma;
+    Sin: sin, vdyn_jit_sin, vdyn_jit_lane_sin, lane_sin_fma, vdyn_jit_lane4_sin;
+    Cos: cos, vdyn_jit_cos, vdyn_jit_lane_cos, lane_cos_fma, vdyn_jit_lane4_cos;
+    Tan: tan, vdyn_jit_tan, vdyn_jit_lane_tan, lane_tan_fma, vdyn_jit_lane4_tan;
+    Asin: asin, vdyn_jit_asin, vdyn_jit_lane_asin, lane_asin_fma, vdyn_jit_lane4_asin;
+    Acos: acos, vdyn_jit_acos, vdyn_jit_lane_acos, lane_acos_fma, vdyn_jit_lane4_acos;
+    Atan: atan, vdyn_jit_atan, vdyn_jit_lane_atan, lane_atan_fma, vdyn_jit_lane4_atan;
+    Exp: exp, vdyn_jit_exp, vdyn_jit_lane_exp, lane_exp_fma, vdyn_jit_lane4_exp;
+    Ln: ln, vdyn_jit_ln, vdyn_jit_lane_ln, lane_ln_fma, vdyn_jit_lane4_ln;
+}
+
+/// `x^y` on four lanes at `x` and `y`, into `x`, with AVX2.
+#[cfg(target_arch = "x86_64")]
+extern "C" fn vdyn_jit_lane4_powf(x: *mut f64, y: *mut f64) {
+    // SAFETY: as the four-lane unary shims.
+    unsafe { four_lanes::powf(&mut *x.cast::<[f64; 4]>(), &*y.cast::<[f64; 4]>()) }
 }
 
 extern "C" fn vdyn_jit_powf(x: f64, y: f64) -> f64 {
@@ -148,11 +199,15 @@ pub(crate) fn powf(math: Math) -> Shim {
         Math::Libm => Shim {
             symbol: "vdyn_jit_powf",
             arity: 2,
+            pointers: false,
+            wide: None,
             address: vdyn_jit_powf as *const u8,
         },
         Math::Lanes => Shim {
             symbol: "vdyn_jit_lane_powf",
             arity: 2,
+            pointers: false,
+            wide: hardware_fma().then_some("vdyn_jit_lane4_powf"),
             address: lane_address(vdyn_jit_lane_powf as *const u8, hardware_fma(), {
                 #[cfg(target_arch = "x86_64")]
                 {
@@ -202,7 +257,11 @@ mod tests {
                 assert_eq!(p.to_bits(), vdyn_jit_lane_powf(x.abs(), 1.3).to_bits());
             }
         }
-        let names: Vec<_> = all().iter().map(|s| s.symbol).collect();
+        let names: Vec<_> = all()
+            .iter()
+            .filter(|s| !s.pointers)
+            .map(|s| s.symbol)
+            .collect();
         assert_eq!(names.len(), 18);
         assert!(unary(Unary::Sqrt, Math::Libm).is_none());
     }

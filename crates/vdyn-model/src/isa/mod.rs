@@ -116,3 +116,49 @@ unsafe fn run_avx512<T: LaneTask>(task: T) -> T::Output {
 unsafe fn run_avx2<T: LaneTask>(task: T) -> T::Output {
     task.run::<x86::F64x4>()
 }
+
+/// The lane kernels' elementary functions on four lanes at once, with AVX2 and FMA: the bits
+/// of the compiled AVX2 kernels (and so of every lane type), for code that computes lanes
+/// itself and calls out for these functions (a JIT).
+#[cfg(target_arch = "x86_64")]
+pub mod four_lanes {
+    use super::x86::F64x4;
+    use crate::func::Unary;
+    use crate::Real;
+
+    /// `f` on the four lanes of `x`, in place.
+    ///
+    /// # Safety
+    /// The CPU runs AVX2 and FMA.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn unary(f: Unary, x: &mut [f64; 4]) {
+        let v = <F64x4 as Real>::from_fn(|i| x[i]);
+        let r = match f {
+            Unary::Sin => v.sin(),
+            Unary::Cos => v.cos(),
+            Unary::Tan => v.tan(),
+            Unary::Asin => v.asin(),
+            Unary::Acos => v.acos(),
+            Unary::Atan => v.atan(),
+            Unary::Sqrt => v.sqrt(),
+            Unary::Exp => v.exp(),
+            Unary::Ln => v.ln(),
+            Unary::Abs => v.abs(),
+            Unary::Sign => v.sign(),
+        };
+        r.store(x);
+    }
+
+    /// `x^y` on four lanes, into `x`.
+    ///
+    /// # Safety
+    /// The CPU runs AVX2 and FMA.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn powf(x: &mut [f64; 4], y: &[f64; 4]) {
+        let (a, b) = (
+            <F64x4 as Real>::from_fn(|i| x[i]),
+            <F64x4 as Real>::from_fn(|i| y[i]),
+        );
+        a.powf(b).store(x);
+    }
+}
