@@ -39,7 +39,7 @@ pub use vdyn_spec::LoadOptions;
 pub use module::JitError;
 
 /// A model compiled while the program runs, with what it cost.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Compiled {
     /// The model.
     pub model: &'static ModelAbi,
@@ -47,6 +47,8 @@ pub struct Compiled {
     pub generate_s: f64,
     /// Compiling the description to machine code, s.
     pub compile_s: f64,
+    /// The spec's warnings, rendered with their locations (empty when there are none).
+    pub warnings: String,
 }
 
 /// Read, check, generate and compile the spec at `path` (includes and parts resolved as
@@ -58,17 +60,22 @@ pub fn compile_file(path: &Path) -> Result<&'static ModelAbi, JitError> {
 /// [`compile_file`] with the spec's load options (e.g. a parts library), timed.
 pub fn compile_file_with(path: &Path, options: &LoadOptions) -> Result<Compiled, JitError> {
     let t0 = Instant::now();
-    let desc = vdyn_spec::load_with(path, options)
+    let described = vdyn_spec::load_with(path, options)
         .and_then(|spec| vdyn_codegen::describe(&spec))
-        .map(|d| d.desc)
         .map_err(|r| JitError::Spec(r.to_string()))?;
     let generate_s = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let model = compile(&desc)?;
+    let model = compile(&described.desc)?;
+    let warnings = if described.warnings.diagnostics.is_empty() {
+        String::new()
+    } else {
+        described.warnings.to_string()
+    };
     Ok(Compiled {
         model,
         generate_s,
         compile_s: t1.elapsed().as_secs_f64(),
+        warnings,
     })
 }
 

@@ -3,7 +3,7 @@
 //! eigenvalues, the limiting mode's shape), and scenarios per second of a short study scenario (200 m at 80 km/h, 1 s
 //! transient: 10 000 recorded steps with road, outputs and DLC statistics).
 //!
-//! `cargo bench -p vdyn-study --bench kernels`
+//! `cargo bench -p vdyn-study --features bench --bench kernels`
 
 use std::hint::black_box;
 

@@ -3,7 +3,7 @@
 //! directory) against a plain `std::fs::write`, and appending one journal line with its
 //! fsync. On the file system of `std::env::temp_dir()`.
 //!
-//! `cargo bench -p vdyn-study --bench study_dir`
+//! `cargo bench -p vdyn-study --features bench --bench study_dir`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use vdyn_study::journal::Journal;

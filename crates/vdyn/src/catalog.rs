@@ -43,20 +43,30 @@ pub fn shipped() -> Result<Catalog, CliError> {
     Ok(Catalog::new(vdyn_kernels::MODELS)?)
 }
 
+/// How `--spec` files are read: includes and parts beside the file, then in the library.
+pub fn load_options() -> vdyn_jit::LoadOptions {
+    vdyn_jit::LoadOptions {
+        library: Some(parts_library()),
+        ..Default::default()
+    }
+}
+
+/// Read, check, generate and compile the spec at `path`.
+pub fn compile(path: &std::path::Path) -> Result<vdyn_jit::Compiled, CliError> {
+    vdyn_jit::compile_file_with(path, &load_options()).map_err(|e| match e {
+        vdyn_jit::JitError::Spec(report) => CliError::Spec(report),
+        e => CliError::Usage(format!("--spec {}: {e}", path.display())),
+    })
+}
+
 /// The compiled-in models and those of `specs`.
 pub fn with_specs(specs: &SpecArgs) -> Result<Models, CliError> {
     let mut catalog = shipped()?;
     let mut from_specs: Vec<&'static ModelAbi> = Vec::new();
     let mut compile_ms = Vec::new();
-    let options = vdyn_jit::LoadOptions {
-        library: Some(parts_library()),
-        ..Default::default()
-    };
     for path in &specs.specs {
-        let c = vdyn_jit::compile_file_with(path, &options).map_err(|e| match e {
-            vdyn_jit::JitError::Spec(report) => CliError::Spec(report),
-            e => CliError::Usage(format!("--spec {}: {e}", path.display())),
-        })?;
+        let c = compile(path)?;
+        eprint!("{}", c.warnings);
         let m = c.model;
         if let Some(other) = from_specs.iter().find(|o| o.name == m.name) {
             return Err(CliError::Usage(format!(

@@ -36,11 +36,14 @@ pub enum Command {
     /// The validation scenario (Section 4): a cosine bump under both wheels; ξ4, ξ4−z4
     /// and z̈4, optionally compared with measurements (Pearson r, error of the highest value).
     Bump(BumpArgs),
-    /// The compiled-in models with their coordinate and state counts.
+    /// The compiled-in models (and those of --spec files) with their sizes and content hashes.
     Models(ModelsArgs),
+    /// Check spec files as --spec reads them (located errors and warnings; no build).
+    Check(crate::cmd::check::CheckArgs),
     /// Measure ns per `derivatives` call and RK4 steps per second.
     Bench(BenchArgs),
-    /// A model as C source or an FMI 2.0 FMU (Model Exchange and Co-Simulation).
+    /// A model (compiled in, or a --spec file) as C source or an FMI 2.0 FMU (Model
+    /// Exchange and Co-Simulation).
     Export(crate::cmd::export::ExportArgs),
     /// A study as a Slurm job array: writes OUT/slurm/ with the array (task i computes
     /// --shard i/N), a merge job that runs after every task succeeded, and submit.sh.

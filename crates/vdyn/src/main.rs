@@ -38,6 +38,7 @@ fn main() -> ExitCode {
         Command::Bump(a) => cmd::bump::run(a).map(|()| ExitStatus::Success),
         Command::Models(a) => cmd::models::run(a).map(|()| ExitStatus::Success),
         Command::Bench(a) => cmd::bench::run(a).map(|()| ExitStatus::Success),
+        Command::Check(a) => cmd::check::run(a).map(|()| ExitStatus::Success),
         Command::Export(a) => cmd::export::run(a).map(|()| ExitStatus::Success),
         Command::Slurm(a) => {
             // The study flags as given, for the job scripts (after `vdyn slurm`).

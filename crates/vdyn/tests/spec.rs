@@ -170,3 +170,49 @@ fn a_spec_anywhere_uses_the_shipped_parts() {
         "{err}"
     );
 }
+
+#[test]
+fn check_and_export_take_spec_files() {
+    let d = scratch("spec-check");
+    let qc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../model-spec/specs/quarter_car.toml");
+    let o = vdyn(&["check", qc.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = String::from_utf8_lossy(&o.stdout);
+    let hash = vdyn_kernels::quarter_car::CONTENT_HASH;
+    assert!(
+        out.contains("model `quarter_car`") && out.contains(hash),
+        "{out}"
+    );
+    let o = vdyn(&[
+        "export",
+        "--spec",
+        qc.to_str().unwrap(),
+        "--lang",
+        "c",
+        "--out",
+        d.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stderr(&o).contains(hash), "{}", stderr(&o));
+    // The spec's C is the compiled-in model's C.
+    let by_name = d.join("by_name");
+    let o = vdyn(&[
+        "export",
+        "--model",
+        "quarter_car",
+        "--lang",
+        "c",
+        "--out",
+        by_name.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for f in ["quarter_car.h", "quarter_car.c"] {
+        assert_eq!(
+            std::fs::read(d.join(f)).unwrap(),
+            std::fs::read(by_name.join(f)).unwrap(),
+            "{f}"
+        );
+    }
+    let o = vdyn(&["check"]);
+    assert_eq!(o.status.code(), Some(2), "clap refuses no file");
+}

@@ -1,10 +1,11 @@
-//! `vdyn export`: a compiled-in model as C source (`NAME.h`, `NAME.c`) or as an FMI 2.0 FMU
-//! (Model Exchange and Co-Simulation), generated from the model's shipped spec.
+//! `vdyn export`: a compiled-in model, or the model of a `--spec` file, as C source
+//! (`NAME.h`, `NAME.c`) or as an FMI 2.0 FMU (Model Exchange and Co-Simulation).
 //!
-//! The spec is read from the source tree this binary was built from (`model-spec/specs/`)
-//! and must still describe the compiled-in model (the same content hash, else the export is
-//! refused naming both); a spec that fails to generate prints its
-//! located errors and nothing is written. Files are written atomically.
+//! A compiled-in model's spec is read from the source tree this binary was built from
+//! (`model-spec/specs/`) and must still describe it (the same content hash, else the export
+//! is refused naming both); a `--spec` file is exported as it is (includes and parts as for
+//! `--spec` everywhere). A spec that fails to generate prints its located errors and nothing
+//! is written. Files are written atomically.
 
 use std::path::{Path, PathBuf};
 
@@ -31,8 +32,11 @@ pub enum Lang {
 #[derive(Debug, Args)]
 pub struct ExportArgs {
     /// Model name (see `vdyn models`).
-    #[arg(long)]
-    pub model: String,
+    #[arg(long, required_unless_present = "spec", conflicts_with = "spec")]
+    pub model: Option<String>,
+    /// Export the model of this spec file instead of a compiled-in one.
+    #[arg(long, value_name = "FILE")]
+    pub spec: Option<PathBuf>,
     /// Export format.
     #[arg(long, value_enum)]
     pub lang: Lang,
@@ -73,14 +77,28 @@ fn failed(model: &str, e: ExportError) -> CliError {
     }
 }
 
+/// The description of spec file `path`, read as `--spec` reads it.
+fn describe_file(path: &Path) -> Result<(KernelDesc, String), CliError> {
+    let described = vdyn_spec::load_with(path, &crate::catalog::load_options())
+        .and_then(|spec| vdyn_codegen::describe(&spec))
+        .map_err(|r| CliError::Spec(r.to_string()))?;
+    let hash = content_hash(&described.desc);
+    Ok((described.desc, hash))
+}
+
 /// Run `vdyn export`.
 pub fn run(a: &ExportArgs) -> Result<(), CliError> {
-    let (d, hash) = describe(&a.model)?;
-    eprintln!("exporting `{}` (content hash {hash})", a.model);
+    let (d, hash) = match (&a.spec, &a.model) {
+        (Some(path), _) => describe_file(path)?,
+        (None, Some(model)) => describe(model).map(|(d, h)| (d, h.to_string()))?,
+        (None, None) => return Err(CliError::Usage("give --model NAME or --spec FILE".into())),
+    };
+    let name = d.layout.name.clone();
+    eprintln!("exporting `{name}` (content hash {hash})");
     match a.lang {
         Lang::C => {
             let dir = a.out.clone().unwrap_or_else(|| PathBuf::from("."));
-            for p in export::write_c(&d, &dir).map_err(|e| failed(&a.model, e))? {
+            for p in export::write_c(&d, &dir).map_err(|e| failed(&name, e))? {
                 eprintln!("wrote {}", p.display());
             }
         }
@@ -88,9 +106,9 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
             let path = a
                 .out
                 .clone()
-                .unwrap_or_else(|| PathBuf::from(format!("{}.fmu", a.model)));
-            let built = fmu::write(&d, &path, &fmu::Options::from_env())
-                .map_err(|e| failed(&a.model, e))?;
+                .unwrap_or_else(|| PathBuf::from(format!("{name}.fmu")));
+            let built =
+                fmu::write(&d, &path, &fmu::Options::from_env()).map_err(|e| failed(&name, e))?;
             eprintln!(
                 "wrote {} ({} bytes; Model Exchange and Co-Simulation, GUID {})",
                 path.display(),

@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod bump;
+pub mod check;
 pub mod export;
 pub mod models;
 pub mod sensitivity;
