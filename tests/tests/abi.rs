@@ -69,3 +69,40 @@ fn the_abi_of_every_model_is_its_model_trait() {
         assert_eq!(m.name, n);
     }
 }
+
+#[test]
+fn a_non_finite_road_input_is_an_error_naming_its_channel() {
+    use vdyn_model::abi::CallError;
+    for m in vdyn_kernels::MODELS {
+        let Ok(p) = vdyn_model::ParamSet::new(m) else {
+            panic!("{}: defaults", m.name);
+        };
+        let x = p.equilibrium();
+        let (mut dx, mut y) = (vec![0.0; m.n_state], vec![0.0; m.n_output]);
+        for (k, bad) in [(0, f64::NAN), (m.n_road, f64::INFINITY)] {
+            let mut u = vec![0.0; m.n_input()];
+            u[k] = bad;
+            let v = p.values();
+            let errors = [
+                m.derivatives(0.0, x, &u, v, &mut dx).err(),
+                m.outputs(0.0, x, &u, v, &mut y).err(),
+                m.derivatives_outputs(0.0, x, &u, v, &mut dx, &mut y).err(),
+                m.energy(x, &u, v).err(),
+            ];
+            for e in errors {
+                let Some(CallError::InputNotFinite {
+                    index,
+                    kind,
+                    channel,
+                    ..
+                }) = e
+                else {
+                    panic!("{}: input {k} = {bad} gave {e:?}", m.name);
+                };
+                assert_eq!(index, k);
+                assert_eq!(kind, if k < m.n_road { "height" } else { "rate" });
+                assert_eq!(channel, m.roads[0].name);
+            }
+        }
+    }
+}

@@ -189,6 +189,51 @@ pub struct SizeMismatch {
     pub expected: usize,
 }
 
+/// Why a call through a [`ModelAbi`]'s safe wrappers did not run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CallError {
+    /// A buffer of the wrong length.
+    Size(SizeMismatch),
+    /// A road input that is not finite: an error, not a wheel in the air (the tire laws
+    /// would read a NaN height as lift-off).
+    InputNotFinite {
+        /// Index in the input `[heights, rates]`.
+        index: usize,
+        /// `height` or `rate`.
+        kind: &'static str,
+        /// The road channel's name.
+        channel: &'static str,
+        /// The value.
+        value: f64,
+    },
+}
+
+impl From<SizeMismatch> for CallError {
+    fn from(e: SizeMismatch) -> Self {
+        CallError::Size(e)
+    }
+}
+
+impl core::fmt::Display for CallError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            CallError::Size(e) => e.fmt(f),
+            CallError::InputNotFinite {
+                index,
+                kind,
+                channel,
+                value,
+            } => write!(
+                f,
+                "road input {index} (the {kind} of channel `{channel}`) is {value}: a road input must be finite"
+            ),
+        }
+    }
+}
+
+#[cfg(feature = "std")]
+impl std::error::Error for CallError {}
+
 impl core::fmt::Display for SizeMismatch {
     fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
         write!(
@@ -236,9 +281,27 @@ impl ModelAbi {
         v: &[f64],
         dx: Option<&[f64]>,
         y: Option<&[f64]>,
-    ) -> Result<(), SizeMismatch> {
+    ) -> Result<(), CallError> {
         SizeMismatch::check("x", x.len(), self.n_state)?;
         SizeMismatch::check("u", u.len(), self.n_input())?;
+        // Branch-free over the inputs (vectorised), then the search only when one is bad.
+        let bad = u.iter().fold(false, |bad, h| bad | !h.is_finite());
+        if let Some(index) = bad.then(|| u.iter().position(|h| !h.is_finite())).flatten() {
+            let channel = self
+                .roads
+                .get(index % self.n_road.max(1))
+                .map_or("?", |r| r.name);
+            return Err(CallError::InputNotFinite {
+                index,
+                kind: if index < self.n_road {
+                    "height"
+                } else {
+                    "rate"
+                },
+                channel,
+                value: u[index],
+            });
+        }
         SizeMismatch::check("v", v.len(), self.n_values)?;
         if let Some(dx) = dx {
             SizeMismatch::check("dx", dx.len(), self.n_state)?;
@@ -249,7 +312,8 @@ impl ModelAbi {
         Ok(())
     }
 
-    /// `dx = f(t, x, u)` with kernel values `v`, scalar.
+    /// `dx = f(t, x, u)` with kernel values `v`, scalar. A road input that is not finite is
+    /// an error ([`CallError::InputNotFinite`]), as is a buffer of the wrong length.
     pub fn derivatives(
         &self,
         t: f64,
@@ -257,7 +321,7 @@ impl ModelAbi {
         u: &[f64],
         v: &[f64],
         dx: &mut [f64],
-    ) -> Result<(), SizeMismatch> {
+    ) -> Result<(), CallError> {
         self.check(x, u, v, Some(dx), None)?;
         // SAFETY: every buffer has the model's size (checked); `dx` is exclusive.
         unsafe {
@@ -281,7 +345,7 @@ impl ModelAbi {
         u: &[f64],
         v: &[f64],
         y: &mut [f64],
-    ) -> Result<(), SizeMismatch> {
+    ) -> Result<(), CallError> {
         self.check(x, u, v, None, Some(y))?;
         // SAFETY: as in `derivatives`.
         unsafe {
@@ -306,7 +370,7 @@ impl ModelAbi {
         v: &[f64],
         dx: &mut [f64],
         y: &mut [f64],
-    ) -> Result<(), SizeMismatch> {
+    ) -> Result<(), CallError> {
         self.check(x, u, v, Some(dx), Some(y))?;
         // SAFETY: as in `derivatives`.
         unsafe {
@@ -333,7 +397,7 @@ impl ModelAbi {
     }
 
     /// Total mechanical energy at `(x, u)`, J.
-    pub fn energy(&self, x: &[f64], u: &[f64], v: &[f64]) -> Result<f64, SizeMismatch> {
+    pub fn energy(&self, x: &[f64], u: &[f64], v: &[f64]) -> Result<f64, CallError> {
         self.check(x, u, v, None, None)?;
         // SAFETY: every buffer has the model's size (checked).
         Ok(unsafe { (self.scalar.energy)(x.as_ptr(), u.as_ptr(), v.as_ptr()) })

@@ -143,6 +143,14 @@ pub enum SimError {
     /// A buffer handed to the model's kernel ABI did not have the model's size.
     #[error("kernel ABI: {0}")]
     Abi(String),
+    /// The road source gave a value that is not finite (at time `t`).
+    #[error("at t = {t} s: {message}")]
+    Input {
+        /// Time, s.
+        t: f64,
+        /// Which input and its value.
+        message: String,
+    },
     /// The road source fills a different number of channels than the model has.
     #[error("the road has {road} channels but the model has {model}")]
     Channels {

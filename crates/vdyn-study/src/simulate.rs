@@ -11,7 +11,10 @@
 use core::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
+use std::cell::Cell;
 use vdyn_integrate::{DormandPrince45, IntegrateError, Options, Rk4};
+
+use vdyn_model::abi::CallError;
 use vdyn_model::{ModelAbi, ParamSet};
 
 use crate::error::{ConfigError, SimError};
@@ -301,12 +304,38 @@ enum Stepper {
     Dp45(Box<DormandPrince45<Vec<f64>>>),
 }
 
-/// `dx = f(t, x, u)` of `model` (NaN when a buffer has the wrong size, which the integrator
-/// then reports as a non-finite derivative: the buffers here are the model's own).
+/// `dx = f(t, x, u)` of `model`; a call refused (a road input that is not finite; the
+/// buffers are the model's own) leaves NaN in `dx` and, for the first one, its time and
+/// reason in `refused`, which the step loop reports when the step needed it (an RK4 step
+/// always does; an adaptive step only when it fails).
 #[inline]
-fn derivatives(model: &ModelAbi, t: f64, x: &[f64], u: &[f64], v: &[f64], dx: &mut [f64]) {
-    if model.derivatives(t, x, u, v, dx).is_err() {
+fn derivatives(
+    model: &ModelAbi,
+    t: f64,
+    x: &[f64],
+    u: &[f64],
+    v: &[f64],
+    dx: &mut [f64],
+    refused: &Cell<Option<(f64, CallError)>>,
+) {
+    if let Err(e) = model.derivatives(t, x, u, v, dx) {
         dx.fill(f64::NAN);
+        // The first refusal is the one to report (an adaptive step retries shorter).
+        if refused.get().is_none() {
+            refused.set(Some((t, e)));
+        }
+    }
+}
+
+/// The error of a refused call.
+#[cold]
+fn refusal(t: f64, e: CallError) -> SimError {
+    match e {
+        CallError::Size(e) => SimError::Abi(e.to_string()),
+        e => SimError::Input {
+            t,
+            message: e.to_string(),
+        },
     }
 }
 
@@ -354,12 +383,13 @@ where
     let mut y = vec![0.0; model.n_output];
     let mut stats = RunStats::default();
     let mut t_dp = 0.0;
+    let refused = Cell::new(None);
     for k in 1..=k0 + n {
         let t = k as f64 * dt;
         match &mut stepper {
             Stepper::Rk4(rk) => {
                 rk.step(
-                    |t, x, dx| derivatives(model, t, x, drive.input(t), v, dx),
+                    |t, x, dx| derivatives(model, t, x, drive.input(t), v, dx, &refused),
                     (k - 1) as f64 * dt,
                     &mut x,
                     dt,
@@ -369,21 +399,30 @@ where
             Stepper::Dp45(dp) => {
                 let st = dp
                     .advance_to(
-                        |t, x, dx| derivatives(model, t, x, drive.input(t), v, dx),
+                        |t, x, dx| derivatives(model, t, x, drive.input(t), v, dx, &refused),
                         &mut t_dp,
                         &mut x,
                         t,
                     )
-                    .map_err(|e| integrate_error(model, e, &x, x_eq, s.runaway_limit))?;
+                    .map_err(|e| match refused.take() {
+                        Some((t, r)) => refusal(t, r),
+                        None => integrate_error(model, e, &x, x_eq, s.runaway_limit),
+                    })?;
+                // An accepted step used no refused evaluation: those were of rejected
+                // trials or of the starting step's probe (which looks far ahead).
+                refused.set(None);
                 stats.rhs_evals += st.rhs_evals;
             }
         }
         stats.steps += 1;
+        if let Some((t, r)) = refused.take() {
+            return Err(refusal(t, r));
+        }
         check(model, t, &x, x_eq, s.runaway_limit)?;
         if k > k0 {
             let u = drive.input(t);
-            if model.outputs(t, &x, u, v, &mut y).is_err() {
-                y.fill(f64::NAN);
+            if let Err(e) = model.outputs(t, &x, u, v, &mut y) {
+                return Err(refusal(t, e));
             }
             recorder.record(t, &x, u, &y);
             stats.samples += 1;

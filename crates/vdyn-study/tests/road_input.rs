@@ -110,3 +110,61 @@ fn the_fade_in_scales_heights_and_rates_consistently() {
         );
     }
 }
+
+/// A flat road that turns NaN at `t_bad` in channel `k`.
+struct Broken {
+    n: usize,
+    k: usize,
+    t_bad: f64,
+}
+
+impl vdyn_study::RoadSource for Broken {
+    fn channels(&self) -> usize {
+        self.n
+    }
+    fn fill(&self, t: f64, u: &mut [f64]) {
+        u.fill(0.0);
+        if t >= self.t_bad {
+            u[self.k] = f64::NAN;
+        }
+    }
+}
+
+#[test]
+fn a_non_finite_road_input_stops_the_run_naming_the_channel() {
+    let p = ParamSet::new(LEAF).unwrap();
+    for integrator in [
+        Integrator::Rk4,
+        Integrator::Dp45 {
+            rtol: 1e-6,
+            atol: 1e-9,
+        },
+    ] {
+        let s = SimSettings {
+            dt: 1e-3,
+            integrator,
+            ramp_s: 0.0,
+            transient_s: 0.0,
+            record_s: 1.0,
+            runaway_limit: vdyn_study::RunawayLimit::default(),
+        };
+        let road = Broken {
+            n: LEAF.n_road,
+            k: 2,
+            t_bad: 0.5,
+        };
+        let mut rec = Inputs(Vec::new());
+        let e = simulate(&p, &road, &s, &mut rec).unwrap_err();
+        let msg = e.to_string();
+        let channel = LEAF.roads[2].name;
+        assert!(
+            msg.contains(&format!("the height of channel `{channel}`")) && msg.contains("NaN"),
+            "{integrator:?}: {msg}"
+        );
+        assert!(msg.starts_with("at t = 0.5"), "{integrator:?}: {msg}");
+        assert!(
+            rec.0.len() < 510,
+            "{integrator:?}: recorded past the bad input"
+        );
+    }
+}
