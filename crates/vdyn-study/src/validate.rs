@@ -55,16 +55,27 @@ impl StudyConfig {
                 pair.baseline
             )));
         }
-        for a in &self.compare_axles {
-            for m in [&pair.baseline, &pair.variant] {
-                if !catalog.get(m)?.axles().contains(&a.as_str()) {
-                    return Err(ConfigError::Inconsistent(format!(
-                        "model `{m}` has no axle `{a}` to compare"
-                    )));
-                }
-            }
+        for m in [&pair.baseline, &pair.variant] {
+            self.check_axles(catalog, m)?;
         }
         Ok(())
+    }
+
+    /// Check that model `m` has every compared axle (`compare_axles`), with a hint at its own.
+    pub fn check_axles(&self, catalog: &Catalog, m: &str) -> Result<(), ConfigError> {
+        let axles = catalog.get(m)?.axles();
+        match self
+            .compare_axles
+            .iter()
+            .find(|a| !axles.contains(&a.as_str()))
+        {
+            Some(a) => Err(ConfigError::Inconsistent(format!(
+                "model `{m}` has no axle `{a}` to compare (its axles are {}): give the compared axles with --axles, e.g. --axles {}",
+                axles.join(", "),
+                axles.join(",")
+            ))),
+            None => Ok(()),
+        }
     }
 }
 

@@ -50,6 +50,17 @@ fn study(out: &Path, extra: &[&str]) -> (String, String) {
     (dlc, err)
 }
 
+/// The entry of model `name` in `vdyn models --json --spec spec`.
+fn listed(spec: &Path, name: &str) -> serde_json::Value {
+    let o = vdyn(&["models", "--json", "--spec", spec.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let found = v
+        .as_array()
+        .and_then(|a| a.iter().find(|m| m["name"] == name).cloned());
+    found.unwrap_or_else(|| panic!("`{name}` is not listed"))
+}
+
 /// The lines of `csv` for `model`.
 fn rows<'a>(csv: &'a str, model: &str) -> Vec<&'a str> {
     csv.lines()
@@ -100,15 +111,7 @@ fn a_spec_file_runs_at_once_and_an_edit_recomputes_only_its_model() {
     assert_eq!(rows(&after, leaf_name), rows(&compiled, leaf_name));
     assert_ne!(rows(&after, air_name), rows(&compiled, air_name));
     // `vdyn models --spec` lists the edited model with its new hash and its file.
-    let o = vdyn(&["models", "--json", "--spec", air.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let m = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|m| m["name"] == air_name)
-        .unwrap();
+    let m = listed(&air, air_name);
     assert!(m["source"]
         .as_str()
         .unwrap()
@@ -142,15 +145,7 @@ fn a_spec_anywhere_uses_the_shipped_parts() {
         .join("../../model-spec/specs/tractor_semitrailer_air.toml");
     let alone = d.join("my_air.toml");
     std::fs::copy(from, &alone).unwrap();
-    let o = vdyn(&["models", "--json", "--spec", alone.to_str().unwrap()]);
-    assert!(o.status.success(), "{}", stderr(&o));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let m = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|m| m["name"] == "tractor_semitrailer_air")
-        .unwrap();
+    let m = listed(&alone, "tractor_semitrailer_air");
     assert_eq!(
         m["content_hash"].as_str().unwrap(),
         vdyn_kernels::tractor_semitrailer_air::CONTENT_HASH
@@ -215,4 +210,48 @@ fn check_and_export_take_spec_files() {
     }
     let o = vdyn(&["check"]);
     assert_eq!(o.status.code(), Some(2), "clap refuses no file");
+}
+
+#[test]
+fn the_rigid_truck_runs_from_its_file_and_the_default_axles_get_a_hint() {
+    let d = scratch("spec-truck");
+    let truck =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../model-spec/specs/rigid_truck.toml");
+    let base = [
+        "study",
+        "--spec",
+        truck.to_str().unwrap(),
+        "--roads",
+        "C",
+        "--speeds",
+        "60",
+        "--length",
+        "300",
+        "--no-progress",
+        "--out",
+    ];
+    // The default compared axles are the semi-trailer's 4, 5, 6: refused before any work,
+    // naming the truck's.
+    let out = d.join("default");
+    let mut args = base.to_vec();
+    args.push(out.to_str().unwrap());
+    let o = vdyn(&args);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(
+        err.contains("its axles are 1, 2, 3") && err.contains("--axles 1,2,3"),
+        "{err}"
+    );
+    assert!(
+        !out.join("scenarios.jsonl").exists(),
+        "nothing was computed"
+    );
+    let out = d.join("axles");
+    let mut args = base.to_vec();
+    args.extend_from_slice(&[out.to_str().unwrap(), "--axles", "1,2,3"]);
+    let o = vdyn(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let dlc = std::fs::read_to_string(out.join("dlc.csv")).unwrap();
+    assert_eq!(rows(&dlc, "rigid_truck").len(), 3);
+    assert!(out.join("fig11_axle_forces.svg").is_file());
 }

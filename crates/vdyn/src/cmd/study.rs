@@ -91,6 +91,12 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
     let models = crate::catalog::with_specs(&a.spec)?;
     let catalog = &models.catalog;
     let c = config(a, &models)?;
+    if !a.no_plots && c.pair.is_none() {
+        // The figures show the compared axles of every model.
+        for m in &c.models {
+            c.check_axles(catalog, m)?;
+        }
+    }
     execute(a, &c, catalog, &|dir, outcome| {
         let tables = write_tables(catalog, dir, outcome)?;
         for w in &tables.warnings {
