@@ -30,7 +30,7 @@ fuzz_target!(|data: &[u8]| {
             let _ = std::fs::write(&p, bytes);
         }
     }
-    if let Err(broken) = vdyn_tests::pipeline::run(&dir.join("spec.toml")) {
+    if let Err(broken) = vdyn_tests::pipeline::run(&dir.join("spec.toml"), false) {
         panic!("{broken}\nmutations: {:?}", case.mutations);
     }
 });

@@ -11,7 +11,7 @@ fuzz_target!(|data: &[u8]| {
     std::fs::create_dir_all(&dir).expect("create the fuzz directory");
     let path = dir.join("spec.toml");
     std::fs::write(&path, data).expect("write the spec");
-    if let Err(broken) = vdyn_tests::pipeline::run(&path) {
+    if let Err(broken) = vdyn_tests::pipeline::run(&path, false) {
         panic!("{broken}");
     }
 });
