@@ -10,10 +10,7 @@ use crate::key::ScenarioKey;
 use crate::params::build_params;
 use crate::simulate::{simulate, Recorder};
 
-/// The static outputs of `M`: the outputs at the equilibrium on a flat road.
-pub fn static_outputs(p: &ParamSet) -> Vec<f64> {
-    vdyn_analysis::static_outputs(p)
-}
+pub use vdyn_analysis::static_outputs;
 
 /// Records `F − F_static` of chosen axles (sum of their wheels' tire forces), every step.
 #[derive(Clone, Debug)]
