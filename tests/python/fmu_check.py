@@ -11,6 +11,15 @@
         sets the first input of an initialized Co-Simulation instance to NaN; prints
         `refused NAME` (the status was fmi2Error) or `accepted NAME`.
 
+    fmu_check.py offsets FMU
+        prints `NAME VALUE` for each road_offset_* variable of an initialized Co-Simulation
+        instance, in full precision.
+
+    fmu_check.py rebuild FMU DIR
+        extracts FMU into DIR, removes its binaries and builds this platform's binary from
+        the sources its model description lists (fmpy.build.build_platform_binary, CMake);
+        prints the binaries then in DIR.
+
     fmu_check.py simulate FMU ModelExchange|CoSimulation INPUT.csv OUT.csv STOP INTERVAL NAME...
         fmpy.simulate_fmu from 0 to STOP, recording every INTERVAL seconds, with the inputs of
         INPUT.csv (a header `time,<input>...`, linearly interpolated by FMPy); writes
@@ -27,6 +36,7 @@ continuous-time model should do them:
   more than 9 inputs, so the buffer is sized to the inputs.
 """
 
+import os
 import sys
 import time
 
@@ -144,6 +154,37 @@ def dostep(path, h):
     return 0
 
 
+def offsets(path):
+    md, fmu = _initialized_slave(path, "offsets")
+    for v in md.modelVariables:
+        if v.name.startswith("road_offset_"):
+            (value,) = fmu.getReal([v.valueReference])
+            print(f"{v.name} {value!r}")
+    fmu.freeInstance()
+    return 0
+
+
+def rebuild(path, out):
+    import pathlib
+    import shutil
+    import zipfile
+
+    from fmpy.build import build_platform_binary
+
+    # FMPy's `cmake` dependency installs its command beside this interpreter.
+    os.environ["PATH"] = os.path.dirname(sys.executable) + os.pathsep + os.environ.get("PATH", "")
+    out = pathlib.Path(out)
+    shutil.rmtree(out, ignore_errors=True)
+    with zipfile.ZipFile(path) as z:
+        z.extractall(out)
+    shutil.rmtree(out / "binaries")
+    build_platform_binary(out)
+    for f in sorted((out / "binaries").rglob("*")):
+        if f.is_file():
+            print(f.relative_to(out))
+    return 0
+
+
 def main(argv):
     if len(argv) >= 2 and argv[0] == "validate":
         return validate(argv[1:])
@@ -151,6 +192,10 @@ def main(argv):
         return setnan(argv[1])
     if len(argv) == 3 and argv[0] == "dostep":
         return dostep(argv[1], argv[2])
+    if len(argv) == 2 and argv[0] == "offsets":
+        return offsets(argv[1])
+    if len(argv) == 3 and argv[0] == "rebuild":
+        return rebuild(argv[1], argv[2])
     if len(argv) >= 8 and argv[0] == "simulate":
         return simulate(argv[1], argv[2], argv[3], argv[4], argv[5], argv[6], argv[7:])
     print(__doc__, file=sys.stderr)

@@ -15,7 +15,9 @@ Prints the Rust kernel module generated from SPEC.toml (formatted).
 --emit rust    the Rust module (to --out FILE, or standard output).
 --emit c       NAME.h and NAME.c into the directory --out DIR (default: .).
 --emit fmu     an FMI 2.0 FMU (Model Exchange and Co-Simulation) to --out FILE.fmu (default:
-               NAME.fmu), compiled with $CC (default: cc).
+               NAME.fmu), with its C sources, a linux64 binary compiled with $CC (default:
+               cc) and a win64 one with $VDYN_WIN64_CC (default: x86_64-w64-mingw32-gcc,
+               when installed).
 A spec that fails to generate prints its located errors and writes nothing.";
 
 /// What to produce.
@@ -143,7 +145,15 @@ fn run(spec: &std::path::Path, mode: Mode, out: Option<PathBuf>) -> Result<(), E
             let d = describe(spec)?;
             let path = out.unwrap_or_else(|| PathBuf::from(format!("{}.fmu", d.layout.name)));
             let built = fmu::write(&d, &path, &fmu::Options::from_env())?;
-            eprintln!("wrote {} ({} bytes)", path.display(), built.bytes);
+            eprintln!(
+                "wrote {} ({} bytes; binaries for {})",
+                path.display(),
+                built.bytes,
+                built.platforms.join(", ")
+            );
+            for s in &built.skipped {
+                eprintln!("note: no binary for {s}");
+            }
         }
     }
     Ok(())

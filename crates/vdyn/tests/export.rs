@@ -2,7 +2,10 @@
 //! validation; the air vehicle's FMU, simulated by FMPy (Model Exchange with FMPy's own
 //! solver, and Co-Simulation) on the road of a `vdyn simulate` run, gives that run's tire
 //! forces within 0.1 % of their standard deviation; a spec that fails to generate writes
-//! nothing.
+//! nothing. The FMU is portable: its linux64 binary loads on glibc 2.17 and later, its win64
+//! DLL exports every FMI 2.0 function, its units have base units, its road offsets are
+//! read-only parameters, and with its binaries removed it is rebuilt from its own sources
+//! (by FMPy, with CMake) and simulates to the same result.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -87,6 +90,196 @@ fn fmu_check() -> Command {
     let mut c = Command::new(fmpy_python());
     c.arg(workspace().join("tests/python/fmu_check.py"));
     c
+}
+
+/// Every function of FMI 2.0 Model Exchange and Co-Simulation.
+const FMI2_FUNCTIONS: &[&str] = &[
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// The FMU's files, extracted into `dir` (by Python's zipfile, through FMPy's interpreter).
+fn extract(fmu: &Path, dir: &Path) {
+    let _ = std::fs::remove_dir_all(dir);
+    ok(Command::new(fmpy_python())
+        .args([
+            "-c",
+            "import sys, zipfile; zipfile.ZipFile(sys.argv[1]).extractall(sys.argv[2])",
+        ])
+        .arg(fmu)
+        .arg(dir));
+}
+
+/// The highest `GLIBC_x.y.z` version `lib` needs, from its dynamic symbol table.
+fn glibc_needed(lib: &Path) -> Vec<u32> {
+    let table = ok(Command::new("objdump").arg("-T").arg(lib));
+    table
+        .split(|c: char| c.is_whitespace() || c == '(' || c == ')')
+        .filter_map(|w| w.strip_prefix("GLIBC_"))
+        .filter_map(|v| v.split('.').map(|p| p.parse::<u32>().ok()).collect())
+        .max()
+        .unwrap_or_default()
+}
+
+#[test]
+fn the_fmu_holds_sources_and_binaries_for_linux_and_windows() {
+    let dir = scratch("fmu_platforms");
+    let fmu = export_fmu(AIR_MODEL, &dir);
+    let files = dir.join("files");
+    extract(&fmu, &files);
+    let id = AIR_MODEL;
+    let xml = std::fs::read_to_string(files.join("modelDescription.xml")).unwrap();
+    for source in [format!("{id}.c"), format!("{id}_fmi2.c")] {
+        assert!(files.join("sources").join(&source).is_file(), "{source}");
+        assert!(
+            xml.contains(&format!("<File name=\"{source}\"/>")),
+            "{source} not listed"
+        );
+    }
+    assert!(files.join(format!("sources/{id}.h")).is_file());
+
+    let so = files.join(format!("binaries/linux64/{id}.so"));
+    let needed = glibc_needed(&so);
+    eprintln!("linux64: needs glibc {needed:?}");
+    assert!(
+        !needed.is_empty() && needed <= vec![2, 17],
+        "needs glibc {needed:?}"
+    );
+
+    let dll = files.join(format!("binaries/win64/{id}.dll"));
+    assert!(
+        dll.is_file(),
+        "no win64 binary (is gcc-mingw-w64-x86-64 installed?)"
+    );
+    let exports = ok(Command::new("x86_64-w64-mingw32-objdump")
+        .arg("-p")
+        .arg(&dll));
+    let missing: Vec<&&str> = FMI2_FUNCTIONS
+        .iter()
+        .filter(|f| !exports.split_whitespace().any(|w| w == **f))
+        .collect();
+    assert!(missing.is_empty(), "win64 DLL does not export {missing:?}");
+    // It needs the system's C runtime only, no MinGW DLL.
+    let needs: Vec<&str> = exports
+        .lines()
+        .filter_map(|l| l.trim().strip_prefix("DLL Name: "))
+        .collect();
+    eprintln!(
+        "win64: exports all {} FMI 2.0 functions; needs {needs:?}",
+        FMI2_FUNCTIONS.len()
+    );
+    for dll in &needs {
+        let dll = dll.to_ascii_lowercase();
+        assert!(
+            dll == "kernel32.dll" || dll == "msvcrt.dll" || dll.starts_with("api-ms-win-crt-"),
+            "needs {dll}"
+        );
+    }
+}
+
+#[test]
+fn units_have_base_units_and_road_offsets_are_read_only_parameters() {
+    let dir = scratch("fmu_units_offsets");
+    let fmu = export_fmu(AIR_MODEL, &dir);
+    let files = dir.join("files");
+    extract(&fmu, &files);
+    let xml = std::fs::read_to_string(files.join("modelDescription.xml")).unwrap();
+    assert!(
+        xml.contains("<Unit name=\"N/m\">\n      <BaseUnit kg=\"1\" s=\"-2\"/>"),
+        "{xml}"
+    );
+    assert!(
+        xml.contains("<Unit name=\"kg*m^2\">\n      <BaseUnit kg=\"1\" m=\"2\"/>"),
+        "{xml}"
+    );
+    let model = &vdyn_kernels::tractor_semitrailer_air::ABI;
+    let p = build_params(model, &[]).unwrap();
+    let mut expected = vec![0.0; model.n_road];
+    model.road_offsets(p.values(), &mut expected).unwrap();
+    let out = ok(fmu_check().arg("offsets").arg(&fmu));
+    let got: Vec<(String, f64)> = out
+        .lines()
+        .filter_map(|l| {
+            let (name, v) = l.split_once(' ')?;
+            Some((name.to_string(), v.parse().ok()?))
+        })
+        .collect();
+    assert_eq!(got.len(), model.n_road, "{out}");
+    for ((name, v), e) in got.iter().zip(&expected) {
+        assert_eq!(v, e, "{name}");
+        let decl = xml
+            .split("<ScalarVariable ")
+            .find(|d| d.contains(&format!("name=\"{name}\"")))
+            .unwrap_or_else(|| panic!("{name} not declared"));
+        assert!(decl.contains("causality=\"calculatedParameter\""), "{decl}");
+        assert!(decl.contains("behind the front axle"), "{decl}");
+    }
+    assert!(expected.iter().any(|&o| o > 5.0), "{expected:?}");
+}
+
+#[test]
+fn the_fmu_rebuilt_from_its_sources_gives_the_same_result() {
+    let dir = scratch("fmu_rebuild");
+    let fmu = export_fmu(AIR_MODEL, &dir);
+    let rebuilt = dir.join("rebuilt");
+    let out = ok(fmu_check().arg("rebuild").arg(&fmu).arg(&rebuilt));
+    assert!(
+        out.contains(&format!("binaries/linux64/{AIR_MODEL}.so")),
+        "{out}"
+    );
+    let scenario = Scenario {
+        kinds: &["ModelExchange"],
+        ..LONG_WAVE_ROAD
+    };
+    for (kind, worst) in agreement(&scenario, &rebuilt, &dir) {
+        eprintln!(
+            "rebuilt FMU {kind}: worst tire force {:.4} % of its sd",
+            100.0 * worst
+        );
+        assert!(worst < 1e-3, "rebuilt FMU {kind}: {:.4} %", 100.0 * worst);
+    }
 }
 
 #[test]

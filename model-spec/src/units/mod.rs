@@ -22,7 +22,7 @@ mod show;
 
 pub use crate::roles::Role;
 pub(crate) use check::check;
-pub use dim::{Dim, Exponent, Rational};
+pub use dim::{Dim, Exponent, Rational, BASE};
 pub use parse::{no_names, parse_unit, Names, Unit, UnitError};
 pub(crate) use plausible::warn;
 

@@ -1,5 +1,6 @@
-//! The FMU's shared library: the generated C compiled with the system C compiler in a
-//! scratch directory that is removed afterwards.
+//! The FMU's shared libraries: the generated C compiled, for each platform, in a scratch
+//! directory that is removed afterwards: `linux64` (or `darwin64`) with the system C
+//! compiler, `win64` cross-compiled with MinGW-w64 when it is installed.
 
 use std::io::ErrorKind;
 use std::path::{Path, PathBuf};
@@ -12,44 +13,89 @@ use crate::export::ExportError;
 /// How to compile.
 #[derive(Clone, Debug)]
 pub struct Options {
-    /// The C compiler command.
+    /// The C compiler command for this platform's binary.
     pub compiler: String,
+    /// The MinGW-w64 cross compiler for the `win64` binary; `None`: no `win64` binary.
+    pub win64_compiler: Option<String>,
 }
 
+/// The MinGW-w64 cross compiler Debian's `gcc-mingw-w64-x86-64` package installs.
+pub const MINGW: &str = "x86_64-w64-mingw32-gcc";
+
 impl Options {
-    /// `$CC`, else `cc`.
+    /// `$CC`, else `cc`; for `win64`, `$VDYN_WIN64_CC` (empty: none), else [`MINGW`].
     pub fn from_env() -> Self {
+        let win64_compiler = match std::env::var("VDYN_WIN64_CC") {
+            Ok(cc) if cc.trim().is_empty() => None,
+            Ok(cc) => Some(cc),
+            Err(_) => Some(MINGW.into()),
+        };
         Options {
             compiler: std::env::var("CC")
                 .ok()
                 .filter(|s| !s.trim().is_empty())
                 .unwrap_or_else(|| "cc".into()),
+            win64_compiler,
         }
     }
 }
 
-/// Where an FMU keeps this platform's binary.
+/// A platform an FMU holds a binary for.
+#[derive(Clone, Debug)]
 pub struct Platform {
-    /// The FMI 2.0 platform directory (`linux64`, `darwin64`).
+    /// The FMI 2.0 platform directory (`linux64`, `darwin64`, `win64`).
     pub dir: &'static str,
     /// The library's file extension.
     pub extension: &'static str,
+    /// The compiler command.
+    pub compiler: String,
+    /// Flags besides [`EXACT_FLAGS`], before the sources.
+    flags: &'static [&'static str],
+    /// Flags after the sources (libraries).
+    libs: &'static [&'static str],
 }
 
-/// This platform, or why no FMU binary can be built here.
-pub fn platform() -> Result<Platform, ExportError> {
-    match (std::env::consts::OS, cfg!(target_pointer_width = "64")) {
-        ("linux", true) => Ok(Platform {
-            dir: "linux64",
-            extension: "so",
-        }),
-        ("macos", true) => Ok(Platform {
-            dir: "darwin64",
-            extension: "dylib",
-        }),
-        (os, _) => Err(ExportError::Model(format!(
-            "FMU binaries are built on 64-bit Linux and macOS only, not on {os}"
-        ))),
+impl Platform {
+    /// This machine's platform, compiled with `opts.compiler`, or why no FMU binary can be
+    /// built here.
+    pub fn native(opts: &Options) -> Result<Platform, ExportError> {
+        let (dir, extension) = match (std::env::consts::OS, cfg!(target_pointer_width = "64")) {
+            ("linux", true) => ("linux64", "so"),
+            ("macos", true) => ("darwin64", "dylib"),
+            (os, _) => {
+                return Err(ExportError::Model(format!(
+                    "FMU binaries are built on 64-bit Linux and macOS only, not on {os}"
+                )))
+            }
+        };
+        Ok(Platform {
+            dir,
+            extension,
+            compiler: opts.compiler.clone(),
+            // See `GLIBC_COMPAT` (the FMU module): loadable on glibc before 2.29.
+            flags: &["-std=c99", "-fPIC", "-shared", "-DVDYN_OLD_GLIBC"],
+            libs: &["-lm"],
+        })
+    }
+
+    /// 64-bit Windows, cross-compiled by `compiler` (MinGW-w64): a DLL that needs only the
+    /// system's C runtime (`msvcrt.dll`; libgcc linked in), without a link timestamp and at
+    /// the default image base (not one hashed from the scratch directory's name), so the
+    /// same model gives the same bytes.
+    pub fn win64(compiler: &str) -> Platform {
+        Platform {
+            dir: "win64",
+            extension: "dll",
+            compiler: compiler.into(),
+            flags: &[
+                "-std=c99",
+                "-shared",
+                "-static-libgcc",
+                "-Wl,--no-insert-timestamp",
+                "-Wl,--disable-auto-image-base",
+            ],
+            libs: &["-lm"],
+        }
     }
 }
 
@@ -77,9 +123,9 @@ impl Drop for Scratch {
 }
 
 /// Write `files` into a scratch directory, compile `sources` of them into the shared
-/// library `NAME.so`, and return its bytes.
+/// library `NAME.EXT` of `platform`, and return its bytes.
 pub fn shared_library(
-    opts: &Options,
+    platform: &Platform,
     name: &str,
     files: &[(String, &str)],
     sources: &[String],
@@ -89,31 +135,32 @@ pub fn shared_library(
         let p = scratch.0.join(file);
         std::fs::write(&p, text).map_err(|e| ExportError::io(&p, e))?;
     }
-    let lib = scratch.0.join(format!("{name}.so"));
-    compile(opts, &scratch.0, sources, &lib)?;
+    let lib = scratch.0.join(format!("{name}.{}", platform.extension));
+    compile(platform, &scratch.0, sources, &lib)?;
     std::fs::read(&lib).map_err(|e| ExportError::io(&lib, e))
 }
 
-fn compile(opts: &Options, dir: &Path, sources: &[String], lib: &Path) -> Result<(), ExportError> {
+fn compile(p: &Platform, dir: &Path, sources: &[String], lib: &Path) -> Result<(), ExportError> {
     let failed = |message: String| ExportError::Compiler {
-        compiler: opts.compiler.clone(),
+        compiler: p.compiler.clone(),
         message,
     };
-    let out = Command::new(&opts.compiler)
+    let out = Command::new(&p.compiler)
         .current_dir(dir)
-        .args(["-std=c99", "-fPIC", "-shared"])
+        .args(p.flags)
         .args(EXACT_FLAGS)
         .args(sources)
         .arg("-o")
         .arg(lib)
-        .arg("-lm")
+        .args(p.libs)
         .output()
         .map_err(|e| match e.kind() {
-            ErrorKind::NotFound => failed(
-                "not found; an FMU needs a C compiler for its binary: install one (e.g. the \
-                 `gcc` package) or name it in $CC"
-                    .into(),
-            ),
+            ErrorKind::NotFound => failed(format!(
+                "not found; the FMU's {} binary needs it: install it (for linux64 e.g. the \
+                 `gcc` package, for win64 Debian's `gcc-mingw-w64-x86-64`) or name another \
+                 in $CC (linux64) or $VDYN_WIN64_CC (win64; empty for none)",
+                p.dir
+            )),
             _ => failed(format!("cannot run: {e}")),
         })?;
     if !out.status.success() {
@@ -124,4 +171,12 @@ fn compile(opts: &Options, dir: &Path, sources: &[String], lib: &Path) -> Result
         )));
     }
     Ok(())
+}
+
+/// True when `compiler` can be run (`--version` succeeds).
+pub fn available(compiler: &str) -> bool {
+    Command::new(compiler)
+        .arg("--version")
+        .output()
+        .is_ok_and(|o| o.status.success())
 }

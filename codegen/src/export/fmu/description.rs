@@ -31,6 +31,28 @@ fn num(v: f64) -> String {
     format!("{v:?}")
 }
 
+/// The `<BaseUnit>` attributes of a unit (its SI base exponents and factor), e.g.
+/// ` kg="1" s="-2"` for `N/m`; `None` when the unit has an exponent FMI cannot write (a
+/// fraction, or one that depends on a parameter). `rad` is dimensionless (SI), so `rad/s`
+/// has the base unit of `1/s`.
+pub fn base_unit(unit: &str) -> Option<String> {
+    let parsed = vdyn_spec::units::parse_unit(unit, &vdyn_spec::units::no_names()).ok()?;
+    let mut attrs = String::new();
+    for (symbol, e) in vdyn_spec::units::BASE.iter().zip(&parsed.dim.0) {
+        let e = e.as_constant()?;
+        if !e.is_integer() {
+            return None;
+        }
+        if !e.is_zero() {
+            let _ = write!(attrs, " {symbol}=\"{}\"", e.value() as i64);
+        }
+    }
+    if parsed.scale != 1.0 {
+        let _ = write!(attrs, " factor=\"{}\"", num(parsed.scale));
+    }
+    Some(attrs)
+}
+
 /// A GUID derived from the description itself, so the same model gives the same GUID and a
 /// changed model a new one.
 pub fn guid(body: &str) -> String {
@@ -68,7 +90,18 @@ pub fn description(d: &KernelDesc, v: &Variables, sources: &[String]) -> (String
         .collect();
     body.push_str("  <UnitDefinitions>\n");
     for u in units {
-        let _ = writeln!(body, "    <Unit name=\"{}\"/>", escape(u));
+        match base_unit(u) {
+            Some(base) => {
+                let _ = writeln!(
+                    body,
+                    "    <Unit name=\"{}\">\n      <BaseUnit{base}/>\n    </Unit>",
+                    escape(u)
+                );
+            }
+            None => {
+                let _ = writeln!(body, "    <Unit name=\"{}\"/>", escape(u));
+            }
+        }
     }
     body.push_str("  </UnitDefinitions>\n");
     let _ = writeln!(
@@ -80,7 +113,9 @@ pub fn description(d: &KernelDesc, v: &Variables, sources: &[String]) -> (String
     for (vr, x) in v.vars.iter().enumerate() {
         let (causality, variability, initial) = match x.kind {
             Kind::Param | Kind::Step => ("parameter", "fixed", Some("exact")),
-            Kind::Calculated => ("calculatedParameter", "fixed", Some("calculated")),
+            Kind::Calculated | Kind::RoadOffset => {
+                ("calculatedParameter", "fixed", Some("calculated"))
+            }
             Kind::Input => ("input", "continuous", None),
             Kind::Output => ("output", "continuous", None),
             Kind::State | Kind::Acceleration => ("local", "continuous", None),
@@ -132,7 +167,11 @@ pub fn description(d: &KernelDesc, v: &Variables, sources: &[String]) -> (String
         .filter(|(_, x)| {
             matches!(
                 x.kind,
-                Kind::Calculated | Kind::Output | Kind::State | Kind::Acceleration
+                Kind::Calculated
+                    | Kind::RoadOffset
+                    | Kind::Output
+                    | Kind::State
+                    | Kind::Acceleration
             )
         })
         .map(|(vr, _)| vr)
@@ -162,5 +201,34 @@ mod tests {
         assert_eq!(g.len(), 38);
         assert_eq!(g, guid("x"));
         assert_ne!(g, guid("y"));
+    }
+
+    #[test]
+    fn base_units_are_the_si_exponents_and_factor() {
+        assert_eq!(base_unit("N/m").as_deref(), Some(" kg=\"1\" s=\"-2\""));
+        assert_eq!(base_unit("N*s/m").as_deref(), Some(" kg=\"1\" s=\"-1\""));
+        assert_eq!(base_unit("kg*m^2").as_deref(), Some(" kg=\"1\" m=\"2\""));
+        assert_eq!(
+            base_unit("Pa").as_deref(),
+            Some(" kg=\"1\" m=\"-1\" s=\"-2\"")
+        );
+        assert_eq!(base_unit("m/s^2").as_deref(), Some(" m=\"1\" s=\"-2\""));
+        assert_eq!(
+            base_unit("N*m/rad").as_deref(),
+            Some(" kg=\"1\" m=\"2\" s=\"-2\"")
+        );
+        assert_eq!(
+            base_unit("mm").as_deref(),
+            Some(" m=\"1\" factor=\"0.001\"")
+        );
+        assert_eq!(
+            base_unit("kN").as_deref(),
+            Some(" kg=\"1\" m=\"1\" s=\"-2\" factor=\"1000.0\"")
+        );
+        assert_eq!(base_unit("1").as_deref(), Some(""));
+        // A fractional and a parameter's exponent have no FMI base unit.
+        assert_eq!(base_unit("m^0.5"), None);
+        assert_eq!(base_unit("N*(s/m)^beta"), None);
+        assert_eq!(base_unit("not a unit"), None);
     }
 }

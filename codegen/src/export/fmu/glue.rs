@@ -20,6 +20,7 @@ pub fn source(d: &KernelDesc, v: &Variables, guid: &str) -> String {
         .replace("{VR_OUTPUTS}", &v.outputs.to_string())
         .replace("{VR_STATES}", &v.states.to_string())
         .replace("{VR_ACC}", &v.accelerations.to_string())
+        .replace("{VR_OFFSETS}", &v.offsets.to_string())
         .replace("{VR_END}", &v.vars.len().to_string())
         .replace("{STEP_DEFAULT}", &float(STEP_DEFAULT))
         .replace("{p}", &c.lower)

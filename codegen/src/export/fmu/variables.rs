@@ -3,10 +3,13 @@
 //!
 //! Value references, in order: the parameters (spec order; derived ones are calculated
 //! parameters), the Co-Simulation step, the inputs (road heights, then their rates), the
-//! outputs, the states `x = [q, q̇]`, then the accelerations `q̈`. The rate `q̇ₖ` is
-//! `der(qₖ)` and itself a state, whose derivative is `der(qₖ,2)`.
+//! outputs, the states `x = [q, q̇]`, the accelerations `q̈`, then the road channels'
+//! offsets (read-only). The rate `q̇ₖ` is `der(qₖ)` and itself a state, whose derivative is
+//! `der(qₖ,2)`.
 
 use std::collections::HashSet;
+
+use vdyn_spec::Track;
 
 use crate::kernel::KernelDesc;
 
@@ -32,6 +35,9 @@ pub enum Kind {
     State,
     /// An acceleration `q̈ₖ = dx[N_COORD + k]`.
     Acceleration,
+    /// Where a road channel's contact sits behind the front axle's (a calculated parameter:
+    /// a co-simulation feeds channel `k` the road at `s − road_offset_k`).
+    RoadOffset,
 }
 
 /// One scalar variable.
@@ -65,6 +71,8 @@ pub struct Variables {
     pub states: usize,
     /// First acceleration.
     pub accelerations: usize,
+    /// First road offset.
+    pub offsets: usize,
 }
 
 /// The unit of a rate of something in `unit`.
@@ -168,6 +176,26 @@ impl Variables {
             v.derivative_of = Some(states + n + k);
             vars.push(v);
         }
+        let offsets = vars.len();
+        for r in &lay.roads {
+            vars.push(var(
+                format!("road_offset_{}", r.ident),
+                Kind::RoadOffset,
+                "m".into(),
+                format!(
+                    "distance of channel {}'s contact behind the front axle's, in the {} wheel \
+                     path: h_{} is that path's road at s - road_offset_{} when the front axle \
+                     is at s",
+                    r.name,
+                    match r.track {
+                        Track::Left => "left",
+                        Track::Right => "right",
+                    },
+                    r.ident,
+                    r.ident
+                ),
+            ));
+        }
         let mut seen = HashSet::new();
         for v in &vars {
             if !seen.insert(v.name.as_str()) {
@@ -184,6 +212,7 @@ impl Variables {
             outputs,
             states,
             accelerations,
+            offsets,
         })
     }
 }

@@ -24,7 +24,9 @@ const SPEC_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../model-spec/sp
 pub enum Lang {
     /// `NAME.h` and `NAME.c`: self-contained C99.
     C,
-    /// An FMI 2.0 FMU (Model Exchange and Co-Simulation), compiled with $CC (default cc).
+    /// An FMI 2.0 FMU (Model Exchange and Co-Simulation) with its C sources, a linux64 binary
+    /// (compiled with $CC, default cc) and a win64 one (with $VDYN_WIN64_CC, default
+    /// x86_64-w64-mingw32-gcc, when installed).
     Fmu,
 }
 
@@ -110,11 +112,15 @@ pub fn run(a: &ExportArgs) -> Result<(), CliError> {
             let built =
                 fmu::write(&d, &path, &fmu::Options::from_env()).map_err(|e| failed(&name, e))?;
             eprintln!(
-                "wrote {} ({} bytes; Model Exchange and Co-Simulation, GUID {})",
+                "wrote {} ({} bytes; Model Exchange and Co-Simulation; binaries for {}; GUID {})",
                 path.display(),
                 built.bytes,
+                built.platforms.join(", "),
                 built.guid
             );
+            for s in &built.skipped {
+                eprintln!("note: no binary for {s}");
+            }
         }
     }
     Ok(())
