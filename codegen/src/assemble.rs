@@ -38,39 +38,72 @@ pub struct Bound {
     pub what: String,
     /// Its value (parameters only).
     pub value: Id,
-    /// True: must be > 0; false: must be >= 0.
-    pub strict: bool,
+    /// The rule it keeps.
+    pub rule: BoundRule,
     /// The spec entry it comes from.
     pub span: Span,
 }
 
-impl Bound {
-    fn positive(what: String, value: Id, span: Span) -> Self {
-        Bound {
-            what,
-            value,
-            strict: true,
-            span,
+/// What a bounded quantity must be.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BoundRule {
+    /// `> 0`.
+    Positive,
+    /// `>= 0`.
+    NonNegative,
+    /// `>= floor`, with the floor as a message writes it.
+    AtLeast(f64, &'static str),
+}
+
+impl BoundRule {
+    /// The comparison `v ⋈ floor` as `(strict, floor)`: `v > floor` when strict, else
+    /// `v >= floor`. Every backend prints this one comparison.
+    pub fn comparison(self) -> (bool, f64) {
+        match self {
+            BoundRule::Positive => (true, 0.0),
+            BoundRule::NonNegative => (false, 0.0),
+            BoundRule::AtLeast(floor, _) => (false, floor),
         }
     }
 
-    fn non_negative(what: String, value: Id, span: Span) -> Self {
+    /// True when `v` keeps the rule (false for NaN).
+    pub fn holds(self, v: f64) -> bool {
+        match self.comparison() {
+            (true, floor) => v > floor,
+            (false, floor) => v >= floor,
+        }
+    }
+
+    /// The rule as a message ends: "positive", "at least 1 g (0.001 kg)".
+    pub fn text(self) -> String {
+        match self {
+            BoundRule::Positive => "positive".into(),
+            BoundRule::NonNegative => "non-negative".into(),
+            BoundRule::AtLeast(_, floor) => format!("at least {floor}"),
+        }
+    }
+}
+
+/// The least mass of a body: a gram. Below it no vehicle part exists, and the kernels'
+/// divisions by it give numbers without meaning (a 1e-320 kg wheel: NaN at equilibrium).
+pub const LEAST_MASS_KG: f64 = 1e-3;
+
+/// The least pitch or roll inertia of a body: a gram-metre².
+pub const LEAST_INERTIA_KG_M2: f64 = 1e-3;
+
+impl Bound {
+    fn new(what: String, value: Id, rule: BoundRule, span: Span) -> Self {
         Bound {
             what,
             value,
-            strict: false,
+            rule,
             span,
         }
     }
 
     /// The message when the bound is broken.
     pub fn message(&self) -> String {
-        let rule = if self.strict {
-            "positive"
-        } else {
-            "non-negative"
-        };
-        format!("{} must be {rule}", self.what)
+        format!("{} must be {}", self.what, self.rule.text())
     }
 }
 
@@ -598,9 +631,10 @@ impl<'s> Cx<'s> {
                 ..
             } = body;
             let m = self.lower_params(&mass.node);
-            positive.push(Bound::positive(
+            positive.push(Bound::new(
                 format!("mass of body `{}`", body.name),
                 m,
+                BoundRule::AtLeast(LEAST_MASS_KG, "1 g (0.001 kg)"),
                 body.span,
             ));
             let what = format!("body `{}`", body.name);
@@ -623,9 +657,10 @@ impl<'s> Cx<'s> {
             for (pose, inertia) in [(Pose::Pitch, pitch_inertia), (Pose::Roll, roll_inertia)] {
                 if let Some(i) = inertia {
                     let ival = self.lower_params(&i.node);
-                    positive.push(Bound::positive(
+                    positive.push(Bound::new(
                         format!("{} inertia of body `{}`", pose_name(pose), body.name),
                         ival,
+                        BoundRule::AtLeast(LEAST_INERTIA_KG_M2, "1 g*m^2 (0.001 kg*m^2)"),
                         body.span,
                     ));
                     match self.pose(b, pose) {
@@ -664,10 +699,10 @@ impl<'s> Cx<'s> {
                 let what = format!("argument `{}` of element `{}`", arg.key(), el.name);
                 match arg.schema().bound {
                     Some(ArgBound::Positive) => {
-                        positive.push(Bound::positive(what, value, expr.span))
+                        positive.push(Bound::new(what, value, BoundRule::Positive, expr.span))
                     }
                     Some(ArgBound::NonNegative) => {
-                        positive.push(Bound::non_negative(what, value, expr.span))
+                        positive.push(Bound::new(what, value, BoundRule::NonNegative, expr.span))
                     }
                     None => {}
                 }

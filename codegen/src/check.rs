@@ -42,8 +42,12 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
                 Leaf::Param(i) => params[i as usize],
                 _ => f64::NAN,
             });
-            let ok = if b.strict { v > 0.0 } else { v >= 0.0 };
-            (!ok).then(|| Diagnostic::error(b.span, format!("{}, got {v}", b.message())))
+            (!b.rule.holds(v)).then(|| {
+                Diagnostic::error(
+                    b.span,
+                    format!("{}, got {}", b.message(), vdyn_spec::units::show_number(v)),
+                )
+            })
         })
         .collect();
     if !bounds.is_empty() {

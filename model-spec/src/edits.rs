@@ -66,6 +66,13 @@ pub(crate) fn remove_and_replace<E: EntryLike>(
     editable: impl Fn(&E) -> bool,
 ) {
     let can = |e: &E, by: FileId| e.table().span.file != by && editable(e);
+    // What was removed and replaced, and where: a second edit of one entry names the first.
+    let mut removed: Vec<(Section, &str, Span)> = Vec::new();
+    let twice = |done: &[(Section, &str, Span)], section: Section, name: &str| {
+        done.iter()
+            .find(|(s, n, _)| *s == section && *n == name)
+            .map(|(_, _, at)| sources.location(*at))
+    };
     for (file, r) in removals {
         let found = entries.iter().position(|e| {
             e.section() == r.section
@@ -75,6 +82,15 @@ pub(crate) fn remove_and_replace<E: EntryLike>(
         match found {
             Some(i) => {
                 entries.remove(i);
+                removed.push((r.section, r.name.text.as_str(), r.name.span));
+            }
+            None if twice(&removed, r.section, &r.name.text).is_some() => {
+                cx.error_help(
+                    r.name.span,
+                    format!("[[{}]] `{}` is removed twice", r.section.key(), r.name.text),
+                    twice(&removed, r.section, &r.name.text)
+                        .map(|at| format!("it is already removed at {at}; delete this removal")),
+                );
             }
             None => {
                 let names: Vec<String> = entries
@@ -106,6 +122,7 @@ pub(crate) fn remove_and_replace<E: EntryLike>(
             }
         }
     }
+    let mut replaced: Vec<(Section, String, Span)> = Vec::new();
     let mut i = 0;
     while i < entries.len() {
         let Some(replace) = take_replace(cx, entries[i].table_mut()) else {
@@ -123,12 +140,38 @@ pub(crate) fn remove_and_replace<E: EntryLike>(
             .position(|e| e.section() == section && can(e, file) && entry_name(e.table()) == name);
         match target {
             Some(t) => {
+                replaced.push((
+                    section,
+                    name.clone().unwrap_or_default(),
+                    entries[i].table().span,
+                ));
                 let replacing = entries.remove(i);
                 let t = if t > i { t - 1 } else { t };
                 entries[t] = replacing;
                 if t >= i {
                     i += 1;
                 }
+            }
+            None if replaced
+                .iter()
+                .any(|(s, n, _)| *s == section && Some(n) == name.as_ref()) =>
+            {
+                let first = replaced
+                    .iter()
+                    .find(|(s, n, _)| *s == section && Some(n) == name.as_ref())
+                    .map(|(_, _, at)| sources.location(*at));
+                cx.error_help(
+                    entries[i].table().span,
+                    format!(
+                        "[[{}]] `{}` is replaced twice",
+                        section.key(),
+                        name.clone().unwrap_or_default()
+                    ),
+                    first.map(|at| {
+                        format!("it is already replaced by the entry at {at}; keep one of the two")
+                    }),
+                );
+                i += 1;
             }
             None => {
                 cx.error_help(

@@ -193,6 +193,9 @@ fn run(top: include::Top) -> Result<Spec, Report> {
     }
     let mut spec = spec;
     units::warn(&mut cx, &spec, &spec.param_values(), &dims);
+    if cx.has_errors() {
+        return fail(cx, &sources);
+    }
     spec.warnings = cx.take_warnings();
     Ok(spec)
 }

@@ -230,6 +230,23 @@ fn overriding_removing_and_replacing() {
         r.contains("has `replace = true`, but there is no included one"),
         "{r}"
     );
+    // Removing or replacing one entry twice names the first edit, not "not there".
+    let r = d.fail(&format!(
+        "{CAR}\n[remove]\nelement = [\"front_spring_1\", \"front_spring_1\"]\n"
+    ));
+    assert!(
+        r.contains("error: [[element]] `front_spring_1` is removed twice"),
+        "{r}"
+    );
+    assert!(r.contains("it is already removed at "), "{r}");
+    assert!(!r.contains("no included"), "{r}");
+    let replacement = "[[element]]\nname = \"rear_spring_1\"\nreplace = true\nlaw = \"damper\"\nbetween = [\"rear_hub_1\", \"rear_seat_1\"]\nc = \"2000\"\n";
+    let r = d.fail(&format!("{CAR}\n{replacement}\n{replacement}"));
+    assert!(
+        r.contains("error: [[element]] `rear_spring_1` is replaced twice"),
+        "{r}"
+    );
+    assert!(r.contains("it is already replaced by the entry at "), "{r}");
 }
 
 #[test]

@@ -83,6 +83,19 @@ fn unit_strings_that_do_not_parse_are_located() {
     let text = with(BASE, "unit = \"N/m\"", "unit = \"Nm\"");
     let r = errors(&text);
     assert!(r.contains("join units with `*`"), "{r}");
+    // `m/s2`: the fix is a power, not a product.
+    let text = with(BASE, "unit = \"N/m\"", "unit = \"N/s2\"");
+    let r = errors(&text);
+    assert!(r.contains("write a power with `^`: `s^2`"), "{r}");
+    // A 10 KB unit string is not repeated whole in the message.
+    let long = "N/m*".repeat(2500) + "x";
+    let r = errors(&with(BASE, "unit = \"N/m\"", &format!("unit = \"{long}\"")));
+    let header = r.lines().next().unwrap_or_default();
+    assert!(
+        header.contains("N/m*N/m*N/m*N/m*N/m*N/m*N/m*N/m*N/m*N/m*… (10001 characters)"),
+        "{header}"
+    );
+    assert!(header.len() < 200, "{header}");
 }
 
 #[test]
@@ -221,6 +234,41 @@ fn implausible_values_are_warnings_naming_the_likely_slip() {
         rendered.starts_with("warning: mass of body `car`"),
         "{rendered}"
     );
+}
+
+#[test]
+fn values_off_by_orders_of_magnitude_are_errors_shown_short() {
+    // A wheel of 1e-320 kg: far below any wheel; the number is shown in exponent form.
+    let text = with(
+        BASE,
+        "value = 250, unit = \"kg\"",
+        "value = 1e-320, unit = \"kg\"",
+    );
+    let r = errors(&text);
+    assert!(
+        r.contains("error: mass of body `car` is 1e-320 kg, more than a thousand times outside the typical 20 to 3000 kg of an unsprung mass"),
+        "{r}"
+    );
+    assert!(r.len() < 600, "{r}");
+    // 0.01 kg (10 g) for a wheel: 2000 times below its range's 20 kg, an error too; the
+    // warning's boundary is kept at 1000: 0.025 kg (25 g) is a warning.
+    assert!(errors(&with(
+        BASE,
+        "value = 250, unit = \"kg\"",
+        "value = 0.01, unit = \"kg\""
+    ))
+    .contains("more than a thousand times outside"));
+    let spec = load_str(
+        "w.toml",
+        &with(
+            BASE,
+            "value = 250, unit = \"kg\"",
+            "value = 0.025, unit = \"kg\"",
+        ),
+        None,
+    )
+    .unwrap_or_else(|r| panic!("{r}"));
+    assert_eq!(spec.warnings.len(), 1, "{:?}", spec.warnings);
 }
 
 #[test]

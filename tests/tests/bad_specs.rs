@@ -152,11 +152,12 @@ fn include_of_a_device() {
 
 #[test]
 fn a_huge_spring_rate_names_the_parameter() {
-    // Used to say "coordinate `wheel.z` has no stiffness path to the ground".
+    // Used to say "coordinate `wheel.z` has no stiffness path to the ground", then that the
+    // statics are ill-conditioned; now refused where the rate is used, as no vehicle has it.
     assert_error(
         "huge_rate.toml",
-        "12:1",
-        "parameter `ks` = 1e308 N/m makes the statics ill-conditioned: a stiffness of 2e5 is lost in the rounding of one of 1e308",
+        "42:5",
+        "argument `k` of spring `spring` is 1e308 N/m, more than a thousand times outside the typical 1000 to 100000000 N/m of a suspension spring rate",
     );
 }
 
@@ -172,11 +173,12 @@ fn the_acceleration_of_a_road_is_not_an_input() {
 
 #[test]
 fn overflowing_static_forces_name_the_parameters() {
-    // Used to be an unlocated "check parameters that divide".
+    // Used to be an unlocated "check parameters that divide", then the overflowing static
+    // force; now refused at the gravity's line, as no vehicle has it.
     assert_error(
         "overflow.toml",
         "9:1",
-        "the static force on coordinate `sprung.z` is -inf at the free configuration: an operation on `g` = 1e308 m/s^2, `ms` = 4e2 kg overflows or divides by zero",
+        "gravity `g` is 1e308 m/s^2, more than a thousand times outside the typical 9.7 to 9.9 m/s^2",
     );
 }
 

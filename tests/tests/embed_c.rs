@@ -202,6 +202,16 @@ fn check_model<M: Model>(spec: &Path, dir: &Path) -> usize {
     assert!(code >= 16, "{}: code {code}", M::NAME);
     bits_equal(&format!("{} kept", M::NAME), before.as_ref(), &eq);
     assert_eq!(h.ask(&format!("M {code}")), why);
+    // A positive mass far below any vehicle part (1e-300 kg: its divisions poison every
+    // number) is refused the same way by both, as below a gram.
+    let Err(ParamError::Invalid(tiny)) = M::set_param(&mut p, mass.name, 1e-300) else {
+        panic!("{}: {} = 1e-300 kg was accepted", M::NAME, mass.name)
+    };
+    assert!(tiny.ends_with("must be at least 1 g (0.001 kg)"), "{tiny}");
+    let (code, eq) = parse(&h.ask(&format!("P {i} {}", hex(1e-300))));
+    assert!(code >= 16, "{}: 1e-300 kg: C code {code}", M::NAME);
+    bits_equal(&format!("{} kept", M::NAME), before.as_ref(), &eq);
+    assert_eq!(h.ask(&format!("M {code}")), tiny);
     assert_eq!(h.ask("M 1"), ParamError::Unknown.to_string());
     let (code, _) = parse(&h.ask(&format!("P 99999 {}", hex(1.0))));
     assert_eq!(code, 1, "unknown index");

@@ -11,6 +11,7 @@
 use vdyn_spec::{ParamValue, Provenance, Spec, Track};
 
 use super::names::Namespace;
+use crate::assemble::BoundRule;
 use crate::ir::Id;
 use crate::program::Program;
 
@@ -126,14 +127,14 @@ pub struct WheelSlot {
     pub force_output: usize,
 }
 
-/// A check a parameter set must pass: a value that must be positive (strict) or
-/// non-negative, and the message when it is not.
+/// A check a parameter set must pass: a value that must keep a rule (positive,
+/// non-negative, at least a floor), and the message when it does not.
 #[derive(Clone, Debug)]
 pub struct BoundSlot {
     /// The message when the bound is broken.
     pub message: String,
-    /// `> 0` when true, `>= 0` otherwise.
-    pub strict: bool,
+    /// The rule.
+    pub rule: BoundRule,
 }
 
 /// The layout of one model.
@@ -258,7 +259,7 @@ impl Layout {
                 .iter()
                 .map(|b| BoundSlot {
                     message: b.message(),
-                    strict: b.strict,
+                    rule: b.rule,
                 })
                 .collect(),
             levels,

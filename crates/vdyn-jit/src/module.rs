@@ -517,7 +517,7 @@ pub(crate) fn compile(desc: &KernelDesc) -> Result<&'static ModelAbi, JitError> 
             .iter()
             .map(|b| Bound {
                 message: leak(&b.message),
-                strict: b.strict,
+                rule: b.rule,
             })
             .collect(),
         levels: lay

@@ -4,6 +4,7 @@
 //! again when the statics solved for parameters, the contact check and the static ride
 //! deflections.
 
+use vdyn_codegen::assemble::BoundRule;
 use vdyn_model::abi::ParamPrograms;
 use vdyn_model::statics::newton_in;
 use vdyn_model::ParamError;
@@ -11,11 +12,12 @@ use vdyn_model::ParamError;
 /// `(q, v, out)`: a compiled parameter-program block.
 pub(crate) type BlockFn = unsafe extern "C" fn(q: *const f64, v: *mut f64, out: *mut f64);
 
-/// A bound on a parameter set: a value that must be positive (or non-negative).
+/// A bound on a parameter set: a value that must keep a rule (positive, non-negative, at
+/// least a floor).
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Bound {
     pub message: &'static str,
-    pub strict: bool,
+    pub rule: BoundRule,
 }
 
 /// A levelling unknown: parameter `param` (index in the values) is the unknown times `scale`.
@@ -68,8 +70,7 @@ impl Programs {
             (self.bound_values)(core::ptr::null(), v.as_mut_ptr(), out.as_mut_ptr());
         }
         for (b, x) in self.bounds.iter().zip(&out) {
-            let holds = if b.strict { *x > 0.0 } else { *x >= 0.0 };
-            if !holds {
+            if !b.rule.holds(*x) {
                 return Err(ParamError::Invalid(b.message));
             }
         }

@@ -58,6 +58,17 @@ fn unit_sub_span(sources: &SourceMap, span: Span, text: &str, start: usize, end:
     }
 }
 
+/// A unit string as a message quotes it: whole when short, else its start and its length
+/// (a 10 KB unit is not repeated in the error's header; the source line shows where).
+fn shown(text: &str) -> String {
+    const MOST: usize = 60;
+    if text.chars().count() <= MOST {
+        return text.to_string();
+    }
+    let start: String = text.chars().take(40).collect();
+    format!("{start}… ({} characters)", text.chars().count())
+}
+
 fn unit_error(
     cx: &mut Ctxt,
     sources: &SourceMap,
@@ -69,7 +80,7 @@ fn unit_error(
     cx.once_per_span(
         Diagnostic::error(
             unit_sub_span(sources, span, text, e.start, e.end),
-            format!("unit `{text}` of {what}: {}", e.message),
+            format!("unit `{}` of {what}: {}", shown(text), e.message),
         )
         .with_help_opt(e.help),
     );
@@ -93,7 +104,9 @@ fn not_si(cx: &mut Ctxt, span: Span, text: &str, what: &str, unit: &Unit, value:
         Diagnostic::error(
             span,
             format!(
-                "unit `{text}` of {what} is not an SI unit: 1 {text} is {} {si_unit}",
+                "unit `{}` of {what} is not an SI unit: 1 {} is {} {si_unit}",
+                shown(text),
+                shown(text),
                 unit.scale
             ),
         )

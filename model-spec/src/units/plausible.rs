@@ -1,6 +1,8 @@
-//! Plausibility warnings: a value whose unit is right but which lies outside the typical
-//! range of its role (an axle mass of 0.6 "kg" is probably 0.6 t). The ranges are data, in
-//! `plausible.toml`; a warning never fails a build.
+//! Plausibility checks: a value whose unit is right but which lies outside the typical
+//! range of its role (an axle mass of 0.6 "kg" is probably 0.6 t) is warned about; one off
+//! by more than [`ERROR_FACTOR`] (three orders of magnitude: a wheel of 1e-320 kg, a spring
+//! of 3 N/m) is an error, since no vehicle has it and its numbers would mean nothing. The
+//! ranges are data, in `plausible.toml`.
 
 use std::collections::{HashMap, HashSet};
 use std::sync::OnceLock;
@@ -16,6 +18,21 @@ use crate::laws::EndsSyntax;
 use super::check::Dims;
 use super::parse::{no_names, parse_unit};
 use crate::roles::Role;
+
+/// A value below `min / ERROR_FACTOR` or above `max · ERROR_FACTOR` of its role is an
+/// error, not a warning.
+pub const ERROR_FACTOR: f64 = 1000.0;
+
+/// A number as a message shows it: plain when it reads well, else in exponent form (a
+/// subnormal 1e-320 is not printed as 320 zeros).
+pub fn show_number(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || (1e-4..1e9).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
 
 /// The typical range of one role.
 #[derive(Clone, Debug, Deserialize)]
@@ -35,7 +52,8 @@ fn ranges() -> &'static Result<HashMap<String, Range>, String> {
     RANGES.get_or_init(|| toml::from_str(include_str!("plausible.toml")).map_err(|e| e.to_string()))
 }
 
-/// Records a warning for every value outside its role's range.
+/// Records a warning for every value outside its role's range, an error for one far
+/// outside (see [`ERROR_FACTOR`]).
 pub(crate) fn warn(cx: &mut Ctxt, spec: &Spec, values: &[f64], dims: &Dims) {
     let table = match ranges() {
         Ok(t) => t,
@@ -154,7 +172,8 @@ impl Warner<'_, '_> {
         self.check(role, eval(&e.node, self.values), e.span, what);
     }
 
-    /// Records a warning when `v` is outside the range of `role`.
+    /// Records a warning when `v` is outside the range of `role`, an error when it is off by
+    /// more than [`ERROR_FACTOR`].
     fn check(&mut self, role: Role, v: f64, span: Span, what: &str) {
         let Some(r) = self.table.get(role.key()) else {
             self.cx.warn(Diagnostic::warning(
@@ -170,13 +189,24 @@ impl Warner<'_, '_> {
             return;
         }
         let u = &r.unit;
-        let mut d = Diagnostic::warning(
-            span,
-            format!(
-                "{what} is {v} {u}, outside the typical {} to {} {u} of {}",
-                r.min, r.max, r.what
-            ),
+        let far = v.abs() < r.min / ERROR_FACTOR || v.abs() > r.max * ERROR_FACTOR;
+        let message = format!(
+            "{what} is {} {u}, {} the typical {} to {} {u} of {}",
+            show_number(v),
+            if far {
+                "more than a thousand times outside"
+            } else {
+                "outside"
+            },
+            show_number(r.min),
+            show_number(r.max),
+            r.what
         );
+        let mut d = if far {
+            Diagnostic::error(span, message)
+        } else {
+            Diagnostic::warning(span, message)
+        };
         let slip = r.slips.iter().find_map(|s| {
             let scale = parse_unit(s, &no_names()).ok()?.scale;
             (r.min..=r.max)
@@ -185,8 +215,11 @@ impl Warner<'_, '_> {
         });
         d.help = Some(match slip {
             Some((s, meant)) => format!(
-                "probably written in {s}: {v} {s} = {meant} {u}; vdyn reads values in SI units"
+                "probably written in {s}: {} {s} = {} {u}; vdyn reads values in SI units",
+                show_number(v),
+                show_number(meant)
             ),
+            None if far => "check the value and its unit; no vehicle has it".into(),
             None => "check the value and its unit; this is a warning only".into(),
         });
         self.cx.once_per_span(d);
@@ -196,6 +229,15 @@ impl Warner<'_, '_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn numbers_show_short() {
+        assert_eq!(show_number(1e-320), "1e-320");
+        assert_eq!(show_number(313700.0), "313700");
+        assert_eq!(show_number(0.0001), "0.0001");
+        assert_eq!(show_number(2.5e12), "2.5e12");
+        assert_eq!(show_number(0.0), "0");
+    }
 
     #[test]
     fn every_role_has_a_range_in_its_unit() {

@@ -97,9 +97,11 @@ fn validate(d: &KernelDesc, c: &Names) -> String {
     program(c, doc, ("int", "validate", "const "), &pr, |results| {
         let mut s = String::new();
         for (k, (e, b)) in results.iter().zip(&lay.bounds).enumerate() {
-            let op = if b.strict { ">" } else { ">=" };
+            let (strict, floor) = b.rule.comparison();
+            let op = if strict { ">" } else { ">=" };
             s.push_str(&format!(
-                "    if (!({e} {op} 0.0)) return {}; /* {} */\n",
+                "    if (!({e} {op} {})) return {}; /* {} */\n",
+                super::expr::float(floor),
                 FIRST_CHECK_CODE + k,
                 super::text::comment(&b.message)
             ));

@@ -278,10 +278,12 @@ fn validate(d: &KernelDesc) -> TokenStream {
     let stmts = pr.stmts();
     let checks = pr.results().into_iter().zip(&lay.bounds).map(|(e, b)| {
         let msg = &b.message;
-        if b.strict {
-            quote!(if !(#e > 0.0) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
+        let (strict, floor) = b.rule.comparison();
+        let floor = proc_macro2::Literal::f64_unsuffixed(floor);
+        if strict {
+            quote!(if !(#e > #floor) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
         } else {
-            quote!(if !(#e >= 0.0) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
+            quote!(if !(#e >= #floor) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
         }
     });
     quote! {
