@@ -1,5 +1,5 @@
 //! Tables of results: DLC per model, road, speed and axle (pooled over seeds), and the
-//! paired air-vs-leaf ΔDLC (Eq. 24).
+//! paired ΔDLC (Eq. 24) of the study's baseline and variant model.
 
 use vdyn_dlc::{delta_dlc_pct, mean_estimate, paired_delta, Estimate};
 
@@ -34,22 +34,28 @@ pub struct DlcRow {
     pub seeds: usize,
 }
 
-/// ΔDLC of one axle at one road class and speed.
+/// ΔDLC of one axle at one road class and speed: the baseline model against the variant
+/// model (the paper's pair: leaf against air springs).
 #[derive(Clone, Debug, PartialEq)]
 pub struct DeltaRow {
     /// Parameter variant (index into [`Variants`]; 0 in a study without variants).
     pub variant: usize,
+    /// The baseline model's name ([`Pair::baseline`]).
+    pub baseline_model: String,
+    /// The variant model's name ([`Pair::variant`]).
+    pub variant_model: String,
     /// Axle name.
     pub axle: String,
     /// Road class letter.
     pub road: String,
     /// Speed, km/h.
     pub speed_kmh: f64,
-    /// Leaf-spring DLC (mean over seeds).
-    pub dlc_leaf: f64,
-    /// Air-spring DLC (mean over seeds).
-    pub dlc_air: f64,
-    /// `(leaf − air)/leaf·100` of the two DLCs above.
+    /// The baseline model's DLC (mean over seeds).
+    pub dlc_baseline: f64,
+    /// The variant model's DLC (mean over seeds).
+    pub dlc_variant: f64,
+    /// `(baseline − variant)/baseline·100` of the two DLCs above: positive when the variant
+    /// model loads the road less.
     pub delta_pct: f64,
     /// Its standard error (percentage points): one seed, from the batch DLCs paired batch
     /// by batch on the same road; several seeds, from the DLCs paired seed by seed.
@@ -223,11 +229,11 @@ fn delta_rows_of(
     for axle in &c.compare_axles {
         for r in &c.roads {
             for &v in &c.speeds_kmh {
-                let leaf = group(c, records, baseline, r, v);
-                let air = group(c, records, variant, r, v);
+                let base = group(c, records, baseline, r, v);
+                let var = group(c, records, variant, r, v);
                 let mut pairs = Vec::new();
-                for l in &leaf {
-                    let Some(a) = air.iter().find(|a| a.key.seed == l.key.seed) else {
+                for l in &base {
+                    let Some(a) = var.iter().find(|a| a.key.seed == l.key.seed) else {
                         continue;
                     };
                     if let (Some(la), Some(aa)) = (l.axle(axle), a.axle(axle)) {
@@ -246,19 +252,21 @@ fn delta_rows_of(
                     }
                 };
                 let Ok(se) = se else { continue };
-                let dlc_leaf = mean(pairs.iter().map(|(l, _)| l.dlc));
-                let dlc_air = mean(pairs.iter().map(|(_, a)| a.dlc));
-                let delta = delta_dlc_pct(dlc_leaf, dlc_air);
+                let dlc_baseline = mean(pairs.iter().map(|(l, _)| l.dlc));
+                let dlc_variant = mean(pairs.iter().map(|(_, a)| a.dlc));
+                let delta = delta_dlc_pct(dlc_baseline, dlc_variant);
                 if !(delta.is_finite() && se.stderr.is_finite()) {
                     continue;
                 }
                 out.push(DeltaRow {
                     variant: k,
+                    baseline_model: baseline.0.to_string(),
+                    variant_model: variant.0.to_string(),
                     axle: axle.clone(),
                     road: r.clone(),
                     speed_kmh: v,
-                    dlc_leaf,
-                    dlc_air,
+                    dlc_baseline,
+                    dlc_variant,
                     delta_pct: delta,
                     delta_stderr_pct: se.stderr,
                     seeds: pairs.len(),

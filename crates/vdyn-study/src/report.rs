@@ -472,7 +472,110 @@ pub fn sensitivity_md(
     s
 }
 
-/// The text of `report.md`.
+/// What report.md and the figures call the two models of `pair`: "leaf" and "air" for the
+/// paper's pair ([`Pair::paper`]), else the models' names.
+pub fn pair_labels(pair: &Pair) -> [&str; 2] {
+    if *pair == Pair::paper() {
+        ["leaf", "air"]
+    } else {
+        [pair.baseline.as_str(), pair.variant.as_str()]
+    }
+}
+
+/// The first sentence of a spec's `doc`: up to the first full stop outside parentheses
+/// that ends the text or is followed by a space and a capital letter ("Ha et al. (2022)"
+/// and "(Eqs. A7, A10)" do not end one); the whole text if it has none.
+pub fn first_sentence(doc: &str) -> &str {
+    let doc = doc.trim();
+    let mut depth = 0usize;
+    for (i, ch) in doc.char_indices() {
+        match ch {
+            '(' | '[' => depth += 1,
+            ')' | ']' => depth = depth.saturating_sub(1),
+            '.' if depth == 0 => {
+                let mut rest = doc[i + 1..].chars();
+                match (rest.next(), rest.next()) {
+                    (None, _) => return doc,
+                    (Some(' '), Some(c)) if c.is_uppercase() => return &doc[..=i],
+                    _ => {}
+                }
+            }
+            _ => {}
+        }
+    }
+    doc
+}
+
+/// The line of the report's list of models: `model`, its role, and the first sentence of
+/// its spec's `doc` (`docs`: model name and doc) when known.
+fn model_line(s: &mut String, role: &str, model: &str, docs: &[(&str, &str)]) {
+    let doc = docs
+        .iter()
+        .find(|(m, _)| *m == model)
+        .map(|(_, d)| first_sentence(d))
+        .filter(|d| !d.is_empty());
+    match doc {
+        Some(d) => {
+            let _ = writeln!(s, "- {role}`{model}`: {d}");
+        }
+        None => {
+            let _ = writeln!(s, "- {role}`{model}`");
+        }
+    }
+}
+
+/// The report's title and opening paragraph: what was compared, by name (the paper's
+/// leaf/air wording only for the paper's pair), and the models, each with the first
+/// sentence of its spec's `doc`.
+fn opening(s: &mut String, o: &Outcome, docs: &[(&str, &str)]) {
+    let c = &o.config;
+    let finished = format!(
+        "{} of {} scenarios finished.",
+        o.records.len(),
+        o.records.len() + o.failures.len() + o.missing.len()
+    );
+    let dlc = "DLC is the **standard deviation** of the axle's tire force over its static load";
+    match &c.pair {
+        Some(pair) if *pair == Pair::paper() => {
+            let _ = writeln!(s, "# Dynamic load coefficient: leaf vs air suspension\n");
+            let _ = writeln!(
+                s,
+                "The paper's study (Ha et al. 2022, Section 5) computed by vdyn: ΔDLC = (DLC_leaf − DLC_air)/DLC_leaf · 100 \
+                 (Eq. 24) of the semi-trailer axles, where {dlc}. Positive ΔDLC: the air suspension loads the road less. \
+                 {finished}\n"
+            );
+        }
+        Some(pair) => {
+            let (b, v) = (&pair.baseline, &pair.variant);
+            let _ = writeln!(s, "# Dynamic load coefficient: `{b}` vs `{v}`\n");
+            let _ = writeln!(
+                s,
+                "ΔDLC = (DLC_baseline − DLC_variant)/DLC_baseline · 100 (Eq. 24 of Ha et al. 2022) of axles {}, \
+                 the baseline being `{b}` and the variant `{v}`, where {dlc}. Positive ΔDLC: `{v}` loads the road \
+                 less than `{b}`. {finished}\n",
+                c.compare_axles.join(", ")
+            );
+        }
+        None => {
+            let names: Vec<String> = c.models.iter().map(|m| format!("`{m}`")).collect();
+            let _ = writeln!(s, "# Dynamic load coefficient of {}\n", names.join(", "));
+            let _ = writeln!(s, "The DLC of every axle, where {dlc}. {finished}\n");
+        }
+    }
+    let mut listed: Vec<&str> = Vec::new();
+    if let Some(pair) = &c.pair {
+        model_line(s, "baseline ", &pair.baseline, docs);
+        model_line(s, "variant ", &pair.variant, docs);
+        listed.extend([pair.baseline.as_str(), pair.variant.as_str()]);
+    }
+    for m in c.models.iter().filter(|m| !listed.contains(&m.as_str())) {
+        model_line(s, "", m, docs);
+    }
+    let _ = writeln!(s);
+}
+
+/// The text of `report.md`, the models described by the spec docs found in `also` (those
+/// of the baselines compared side by side); see [`report_md_with_docs`].
 pub fn report_md(
     o: &Outcome,
     dlc: &[DlcRow],
@@ -480,17 +583,27 @@ pub fn report_md(
     also: &[Compared],
     decays: &[Decay],
 ) -> String {
+    let docs: Vec<(&str, &str)> = also
+        .iter()
+        .map(|x| (x.pair.baseline.as_str(), x.doc))
+        .collect();
+    report_md_with_docs(o, dlc, delta, also, decays, &docs)
+}
+
+/// The text of `report.md`: the compared models by name, each with the first sentence of
+/// its spec's `doc` (`docs`: model name and doc), the settings, the ΔDLC tables, the DLC
+/// ranges and what is not in the tables.
+pub fn report_md_with_docs(
+    o: &Outcome,
+    dlc: &[DlcRow],
+    delta: &[DeltaRow],
+    also: &[Compared],
+    decays: &[Decay],
+    docs: &[(&str, &str)],
+) -> String {
     let c = &o.config;
     let mut s = String::new();
-    let _ = writeln!(s, "# Dynamic load coefficient: leaf vs air suspension\n");
-    let _ = writeln!(
-        s,
-        "The paper's study (Ha et al. 2022, Section 5) computed by vdyn: ΔDLC = (DLC_leaf − DLC_air)/DLC_leaf · 100 \
-         (Eq. 24) of the semi-trailer axles, where DLC is the **standard deviation** of the axle's tire force over its \
-         static load. Positive ΔDLC: the air suspension loads the road less. {} of {} scenarios finished.\n",
-        o.records.len(),
-        o.records.len() + o.failures.len() + o.missing.len()
-    );
+    opening(&mut s, o, docs);
     settings(&mut s, o, decays);
     if let Some(pair) = &c.pair {
         for k in 0..o.variants.len() {
@@ -531,4 +644,49 @@ pub fn report_md(
     }
     not_in_tables(&mut s, o);
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_first_sentence_of_a_doc_skips_abbreviations_and_parentheses() {
+        assert_eq!(
+            first_sentence(
+                "Six-axle tractor semi-trailer of Ha et al. (Actuators 2022) as printed: \
+                 dampers moved by the equalizers (Eqs. A7, A10). Constant forward speed."
+            ),
+            "Six-axle tractor semi-trailer of Ha et al. (Actuators 2022) as printed: \
+             dampers moved by the equalizers (Eqs. A7, A10)."
+        );
+        assert_eq!(
+            first_sentence("A fourth axle 1.31 m behind the sixth. Same load."),
+            "A fourth axle 1.31 m behind the sixth."
+        );
+        assert_eq!(first_sentence("No full stop"), "No full stop");
+        assert_eq!(first_sentence(" One. "), "One.");
+        assert_eq!(first_sentence(""), "");
+    }
+
+    #[test]
+    fn only_the_paper_s_pair_is_called_leaf_and_air() {
+        assert_eq!(pair_labels(&Pair::paper()), ["leaf", "air"]);
+        let own = Pair {
+            baseline: "tractor_semitrailer_air".into(),
+            variant: "tractor_semitrailer_air_4axle".into(),
+        };
+        assert_eq!(
+            pair_labels(&own),
+            ["tractor_semitrailer_air", "tractor_semitrailer_air_4axle"]
+        );
+        let swapped = Pair {
+            baseline: Pair::paper().variant,
+            variant: Pair::paper().baseline,
+        };
+        assert_eq!(pair_labels(&swapped), [AIR, LEAF]);
+    }
+
+    const LEAF: &str = crate::config::LEAF_MODEL;
+    const AIR: &str = crate::config::AIR_MODEL;
 }

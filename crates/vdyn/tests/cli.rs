@@ -195,10 +195,21 @@ fn a_tiny_study_writes_every_file_without_nan() {
     let dlc = std::fs::read_to_string(d.join("dlc.csv")).unwrap();
     assert!(dlc.starts_with("model,road,speed_kmh,axle,dlc,dlc_stderr,liftoff_fraction\n"));
     let delta = std::fs::read_to_string(d.join("delta_dlc.csv")).unwrap();
-    assert!(delta.starts_with("axle,road,speed_kmh,dlc_leaf,dlc_air,delta_dlc_pct"));
+    assert!(delta.starts_with(
+        "axle,road,speed_kmh,baseline_model,variant_model,dlc_baseline,dlc_variant,delta_dlc_pct,delta_dlc_stderr_pct\n"
+    ));
     assert_eq!(delta.lines().count(), 1 + 3 * 2 * 2);
+    for row in delta.lines().skip(1) {
+        assert!(
+            row.contains(",tractor_semitrailer_leaf,tractor_semitrailer_air,"),
+            "each row names the baseline, then the variant: {row}"
+        );
+    }
     let report = std::fs::read_to_string(d.join("report.md")).unwrap();
     for needle in [
+        "# Dynamic load coefficient: leaf vs air suspension",
+        "- baseline `tractor_semitrailer_leaf`",
+        "- variant `tractor_semitrailer_air`",
         "### Axle 4",
         "### Axle 5",
         "### Axle 6",

@@ -31,11 +31,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = StudyDir::open(&out)?;
     let outcome = engine::run(&catalog, &dir, &config, &Default::default(), &engine::Quiet)?;
     let tables = write_tables(&catalog, &dir, &outcome)?;
-    println!("road,speed_kmh,dlc_leaf,dlc_air,delta_pct");
+    println!("road,speed_kmh,dlc_baseline,dlc_variant,delta_pct");
     for r in &tables.delta {
         println!(
             "{},{},{:.4},{:.4},{:.1}",
-            r.road, r.speed_kmh, r.dlc_leaf, r.dlc_air, r.delta_pct
+            r.road, r.speed_kmh, r.dlc_baseline, r.dlc_variant, r.delta_pct
         );
     }
     for w in &tables.warnings {
