@@ -1,17 +1,26 @@
 //! Fig. 13: ΔDLC maps, one panel per compared axle: road class across, speed up, cells
-//! coloured by ΔDLC (blue: the air suspension loads the road less) and labelled with the
-//! value; a colour bar on the right.
+//! coloured by ΔDLC (blue: the variant loads the road less) and labelled with the value,
+//! grey "–" where there is none (a scenario failed, left the model's range or is not
+//! computed yet); a colour bar on the right. Any number of roads and speeds, one cell
+//! included.
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use vdyn_study::engine::Outcome;
-use vdyn_study::Tables;
+use vdyn_study::{Pair, Tables};
 
-use super::{titled, DrawResult, Figure, FONT};
+use super::{title_height, titled, DrawResult, Figure, Ticked, FONT};
+
+/// Width of the colour bar's column, px.
+const BAR: u32 = 130;
+
+/// Fill of a cell without a value.
+const NONE: RGBColor = RGBColor(200, 200, 200);
 
 /// The figure's data.
 pub struct DeltaMap {
+    title: String,
     roads: Vec<String>,
     speeds: Vec<f64>,
     axles: Vec<String>,
@@ -21,11 +30,16 @@ pub struct DeltaMap {
 }
 
 impl DeltaMap {
-    /// Collect the ΔDLC rows.
-    pub fn new(o: &Outcome, t: &Tables) -> Self {
+    /// Collect the ΔDLC rows of the first variant; `None` without a pair or rows.
+    pub fn new(o: &Outcome, t: &Tables) -> Option<Self> {
         let c = &o.config;
+        let pair = c.pair.as_ref()?;
+        if t.delta.is_empty() {
+            return None;
+        }
         let mut speeds = c.speeds_kmh.clone();
         speeds.sort_by(f64::total_cmp);
+        speeds.dedup();
         let cells: Vec<Vec<Vec<Option<f64>>>> = c
             .compare_axles
             .iter()
@@ -51,18 +65,45 @@ impl DeltaMap {
                     .collect()
             })
             .collect();
-        let limit = t
-            .delta
+        let limit = cells
             .iter()
-            .map(|d| d.delta_pct.abs())
+            .flatten()
+            .flatten()
+            .flatten()
+            .map(|d| d.abs())
             .fold(1.0_f64, f64::max);
-        DeltaMap {
+        let gaps = cells.iter().flatten().flatten().any(Option::is_none);
+        let title = if *pair == Pair::paper() {
+            "ΔDLC = (DLC_leaf − DLC_air)/DLC_leaf · 100 (%), blue: air suspension lower".to_string()
+        } else {
+            let (b, v) = (&pair.baseline, &pair.variant);
+            format!(
+                "ΔDLC = (DLC_baseline − DLC_variant)/DLC_baseline · 100 (%), baseline {b}, variant {v}; blue: {v} lower"
+            )
+        };
+        let title = if gaps {
+            format!(
+                "{title}; grey –: no result (failed, outside the model's range or not computed)"
+            )
+        } else {
+            title
+        };
+        Some(DeltaMap {
+            title,
             roads: c.roads.clone(),
             speeds,
             axles: c.compare_axles.clone(),
             cells,
             limit,
-        }
+        })
+    }
+
+    fn panel(&self) -> (u32, u32) {
+        let (nr, ns) = (self.roads.len() as u32, self.speeds.len() as u32);
+        (
+            (130 + 52 * nr).clamp(300, 440),
+            (150 + 44 * ns).clamp(320, 900),
+        )
     }
 }
 
@@ -79,50 +120,48 @@ fn color(v: f64, limit: f64) -> RGBColor {
     RGBColor(mix(247, end.0, t), mix(247, end.1, t), mix(247, end.2, t))
 }
 
+/// The name of the cell whose centre is at `v` (cells are unit intervals from 0).
+fn centre_label(v: f64, names: &[String]) -> String {
+    let i = v - 0.5;
+    if i.fract() != 0.0 || i < 0.0 {
+        return String::new();
+    }
+    names.get(i as usize).cloned().unwrap_or_default()
+}
+
 impl Figure for DeltaMap {
     fn size(&self) -> (u32, u32) {
-        (440 * self.axles.len().max(1) as u32 + 130, 560)
+        let (pw, ph) = self.panel();
+        let w = pw * self.axles.len().max(1) as u32 + BAR;
+        (w, ph + title_height(&self.title, w))
     }
 
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
-        let body = titled(
-            root,
-            "ΔDLC = (DLC_leaf − DLC_air)/DLC_leaf · 100 (%), blue: air suspension lower",
-        )?;
-        let (maps, bar) = body.split_horizontally(body.dim_in_pixel().0 - 130);
+        let body = titled(root, &self.title)?;
+        let (maps, bar) = body.split_horizontally(body.dim_in_pixel().0.saturating_sub(BAR));
         let panels = maps.split_evenly((1, self.axles.len().max(1)));
         let (nr, ns) = (self.roads.len(), self.speeds.len());
         let centered = Pos::new(HPos::Center, VPos::Center);
+        let speed_names: Vec<String> = self.speeds.iter().map(|v| format!("{v}")).collect();
+        let centres = |n: usize| (0..n).map(|i| i as f64 + 0.5).collect::<Vec<_>>();
         for ((area, axle), cells) in panels.iter().zip(&self.axles).zip(&self.cells) {
-            let roads = self.roads.clone();
-            let speeds = self.speeds.clone();
             let mut chart = ChartBuilder::on(area)
                 .caption(format!("axle {axle}"), (FONT, 20))
                 .margin(12)
                 .x_label_area_size(42)
                 .y_label_area_size(58)
                 .build_cartesian_2d(
-                    (0..nr as i32 - 1).into_segmented(),
-                    (0..ns as i32 - 1).into_segmented(),
+                    Ticked::new(0.0..nr as f64, centres(nr)),
+                    Ticked::new(0.0..ns as f64, centres(ns)),
                 )?;
-            let label = |v: &SegmentValue<i32>, names: &[String]| match v {
-                SegmentValue::CenterOf(i) => usize::try_from(*i)
-                    .ok()
-                    .and_then(|i| names.get(i).cloned())
-                    .unwrap_or_default(),
-                _ => String::new(),
-            };
-            let speed_names: Vec<String> = speeds.iter().map(|v| format!("{v}")).collect();
             chart
                 .configure_mesh()
                 .disable_mesh()
-                .x_labels(nr + 1)
-                .y_labels(ns + 1)
-                .x_label_formatter(&|v| label(v, &roads))
-                .y_label_formatter(&|v| label(v, &speed_names))
+                .x_label_formatter(&|v| centre_label(*v, &self.roads))
+                .y_label_formatter(&|v| centre_label(*v, &speed_names))
                 .x_desc("ISO 8608 road class")
                 .y_desc("speed (km/h)")
                 .label_style((FONT, 14))
@@ -130,20 +169,22 @@ impl Figure for DeltaMap {
                 .draw()?;
             for (j, row) in cells.iter().enumerate() {
                 for (i, v) in row.iter().enumerate() {
-                    let (x, y) = (i as i32, j as i32);
-                    let fill = v.map_or(RGBColor(200, 200, 200), |v| color(v, self.limit));
+                    let (x, y) = (i as f64, j as f64);
+                    let fill = v.map_or(NONE, |v| color(v, self.limit));
                     chart.draw_series(std::iter::once(Rectangle::new(
-                        [
-                            (SegmentValue::Exact(x), SegmentValue::Exact(y)),
-                            (SegmentValue::Exact(x + 1), SegmentValue::Exact(y + 1)),
-                        ],
+                        [(x, y), (x + 1.0, y + 1.0)],
                         fill.filled(),
                     )))?;
                     let text = v.map_or_else(|| "–".to_string(), |v| format!("{v:.1}"));
+                    // White on the darkest cells.
+                    let ink = match v {
+                        Some(v) if v.abs() > 0.6 * self.limit => WHITE,
+                        _ => BLACK,
+                    };
                     chart.draw_series(std::iter::once(Text::new(
                         text,
-                        (SegmentValue::CenterOf(x), SegmentValue::CenterOf(y)),
-                        (FONT, 15).into_font().color(&BLACK).pos(centered),
+                        (x + 0.5, y + 0.5),
+                        (FONT, 15).into_font().color(&ink).pos(centered),
                     )))?;
                 }
             }
