@@ -483,8 +483,8 @@ pub fn pair_labels(pair: &Pair) -> [&str; 2] {
 }
 
 /// The first sentence of a spec's `doc`: up to the first full stop outside parentheses
-/// that ends the text or is followed by a space and a capital letter ("Ha et al. (2022)"
-/// and "(Eqs. A7, A10)" do not end one); the whole text if it has none.
+/// that ends the text or is followed by a space and a capitalised word ("Ha et al. (2022)",
+/// "(Eqs. A7, A10)" and "Eqs. A7" do not end one); the whole text if it has none.
 pub fn first_sentence(doc: &str) -> &str {
     let doc = doc.trim();
     let mut depth = 0usize;
@@ -494,9 +494,11 @@ pub fn first_sentence(doc: &str) -> &str {
             ')' | ']' => depth = depth.saturating_sub(1),
             '.' if depth == 0 => {
                 let mut rest = doc[i + 1..].chars();
-                match (rest.next(), rest.next()) {
-                    (None, _) => return doc,
-                    (Some(' '), Some(c)) if c.is_uppercase() => return &doc[..=i],
+                match (rest.next(), rest.next(), rest.next()) {
+                    (None, _, _) => return doc,
+                    (Some(' '), Some(a), Some(b)) if a.is_uppercase() && b.is_lowercase() => {
+                        return &doc[..=i]
+                    }
                     _ => {}
                 }
             }
@@ -550,9 +552,10 @@ fn opening(s: &mut String, o: &Outcome, docs: &[(&str, &str)]) {
             let _ = writeln!(s, "# Dynamic load coefficient: `{b}` vs `{v}`\n");
             let _ = writeln!(
                 s,
-                "ΔDLC = (DLC_baseline − DLC_variant)/DLC_baseline · 100 (Eq. 24 of Ha et al. 2022) of axles {}, \
+                "ΔDLC = (DLC_baseline − DLC_variant)/DLC_baseline · 100 (Eq. 24 of Ha et al. 2022) of axle{} {}, \
                  the baseline being `{b}` and the variant `{v}`, where {dlc}. Positive ΔDLC: `{v}` loads the road \
                  less than `{b}`. {finished}\n",
+                if c.compare_axles.len() == 1 { "" } else { "s" },
                 c.compare_axles.join(", ")
             );
         }
@@ -663,6 +666,10 @@ mod tests {
         assert_eq!(
             first_sentence("A fourth axle 1.31 m behind the sixth. Same load."),
             "A fourth axle 1.31 m behind the sixth."
+        );
+        assert_eq!(
+            first_sentence("Dampers between frame and axle, not at the seats of Eqs. A7 and A10."),
+            "Dampers between frame and axle, not at the seats of Eqs. A7 and A10."
         );
         assert_eq!(first_sentence("No full stop"), "No full stop");
         assert_eq!(first_sentence(" One. "), "One.");
