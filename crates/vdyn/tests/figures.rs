@@ -510,6 +510,18 @@ fn many_models_without_a_pair_each_get_a_series() {
         !dir.join("fig13_delta_dlc_map.svg").exists(),
         "no pair, no ΔDLC map"
     );
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(
+        report.starts_with(
+            "# Dynamic load coefficient of `tractor_semitrailer_leaf_frame_dampers`, "
+        ),
+        "{report}"
+    );
+    // Each model with the first sentence of its spec's doc, "Eqs. A7" not ending it.
+    assert!(
+        report.contains("\n- `tractor_semitrailer_leaf_frame_dampers`: Variant of tractor_semitrailer_leaf with the semi-trailer's dampers between frame and axle, not at the equalized spring seats of Eqs. A7 and A10.\n"),
+        "{report}"
+    );
 }
 
 #[test]

@@ -24,11 +24,14 @@ pub const WINDOW_S: f64 = 2.0;
 /// Length of the record whose PSD is shown, s (at most one road period).
 pub const PSD_S: f64 = 60.0;
 
-/// Length of a Welch segment, s (rounded down to a power of two of samples).
+/// Length of a Welch segment, s (the nearest power of two of samples, at most the record).
 const SEGMENT_S: f64 = 4.0;
 
-/// Highest frequency shown, Hz.
+/// Highest frequency shown, Hz (lower when the road's band ends below it).
 const F_MAX_HZ: f64 = 30.0;
+
+/// Decades of PSD shown below its peak (lower values are drawn on the axis).
+const PSD_DECADES: f64 = 5.0;
 
 /// Height of an axle's row, px.
 const ROW: u32 = 260;
@@ -56,7 +59,7 @@ struct Curves {
     t: Vec<f64>,
     /// Per axle, the force history in the window, kN.
     force: Vec<Vec<f64>>,
-    /// Per axle, the PSD up to [`F_MAX_HZ`]: (frequency Hz, kN²/Hz).
+    /// Per axle, the PSD up to `f_max`: (frequency Hz, kN²/Hz).
     psd: Vec<Vec<(f64, f64)>>,
 }
 
@@ -66,6 +69,9 @@ pub struct AxleForces {
     axles: Vec<String>,
     curves: Vec<Curves>,
     legend: Vec<LegendEntry>,
+    /// Highest frequency shown, Hz: [`F_MAX_HZ`], or 10 % above the highest the road
+    /// excites at this speed (its band's upper end `n_max` × speed).
+    f_max: f64,
 }
 
 /// The first road (in the study's order) and lowest speed at which every model of `models`
@@ -111,6 +117,7 @@ impl AxleForces {
         };
         let dt = c.dt_s;
         let window = (WINDOW_S / dt).round() as usize;
+        let f_max = F_MAX_HZ.min(1.1 * c.n_max * speed / 3.6);
         let mut curves = Vec::new();
         let mut legend = Vec::new();
         let mut psd_s = 0.0_f64;
@@ -120,10 +127,10 @@ impl AxleForces {
             let tr = axle_force_trace(catalog, c, &k, &c.compare_axles, PSD_S)?;
             let n = tr.t.len();
             psd_s = psd_s.max(n as f64 * dt);
-            // The largest power of two of samples within SEGMENT_S and the record.
-            let limit = ((SEGMENT_S / dt) as usize).min(n);
-            let seg = if limit >= 4 {
-                1usize << limit.ilog2()
+            // The power of two of samples nearest SEGMENT_S, at most the record's.
+            let nearest = 2f64.powf((SEGMENT_S / dt).log2().round());
+            let seg = if n >= 4 {
+                (nearest as usize).clamp(4, 1 << n.ilog2())
             } else {
                 0
             };
@@ -136,7 +143,7 @@ impl AxleForces {
                     welch(&kn, dt, seg).map_or_else(Vec::new, |(fr, g)| {
                         fr.into_iter()
                             .zip(g)
-                            .filter(|&(f, g)| f <= F_MAX_HZ && g > 0.0)
+                            .filter(|&(f, g)| f <= f_max && g > 0.0)
                             .collect()
                     })
                 })
@@ -180,6 +187,7 @@ impl AxleForces {
             axles: c.compare_axles.clone(),
             curves,
             legend,
+            f_max,
         }))
     }
 }
@@ -251,14 +259,14 @@ impl Figure for AxleForces {
             if ghi <= 0.0 {
                 continue;
             }
-            // At least two decades, at most eight.
-            let glo = glo.clamp(ghi * 1e-8, ghi * 1e-2) * 0.5;
+            // At least two decades, at most PSD_DECADES.
+            let glo = glo.clamp(ghi * 10f64.powf(-PSD_DECADES), ghi * 1e-2) * 0.5;
             let mut psd = ChartBuilder::on(&right)
                 .caption(format!("axle {axle}: PSD"), (FONT, 18))
                 .margin(10)
                 .x_label_area_size(40)
                 .y_label_area_size(72)
-                .build_cartesian_2d(0.0..F_MAX_HZ, (glo..ghi * 2.0).log_scale())?;
+                .build_cartesian_2d(0.0..self.f_max, (glo..ghi * 2.0).log_scale())?;
             psd.configure_mesh()
                 .y_labels(5)
                 .x_label_formatter(&|v| format!("{v:.0}"))
@@ -271,7 +279,10 @@ impl Figure for AxleForces {
                 .draw()?;
             for (i, c) in self.curves.iter().enumerate() {
                 let style = c.color.stroke_width(if i == 0 { 2 } else { 1 });
-                psd.draw_series(LineSeries::new(c.psd[k].iter().copied(), style))?;
+                psd.draw_series(LineSeries::new(
+                    c.psd[k].iter().map(|&(f, g)| (f, g.max(glo))),
+                    style,
+                ))?;
             }
         }
         Ok(())
