@@ -54,38 +54,21 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
         return Err(bounds);
     }
     let n = prog.sys.coords.len();
-    // Static unknowns: the coordinates, then the parameters the statics solve for.
     let n_static = prog.sys.static_residual.len();
     let g = &prog.sys.graph;
-    let at = |q: &[f64], params: &[f64]| {
-        let q = q.to_vec();
-        let params = params.to_vec();
-        move |l: Leaf| match l {
-            Leaf::Param(i) => params[i as usize],
-            Leaf::Coord(k) => q[k as usize],
-            Leaf::Level(k) => q[n + k as usize],
-            _ => 0.0,
-        }
-    };
-    // The kernels' Newton iteration (`vdyn_model::statics`), on the IR.
-    let mut q = vec![0.0; n_static];
-    for (k, l) in prog.sys.levels.iter().enumerate() {
-        q[n + k] = params[l.param] / l.scale;
-    }
+    let mut q = start(prog, &params);
     let (mut r, mut jac) = (vec![0.0; n_static], vec![0.0; n_static * n_static]);
     let mut memo = HashMap::new();
     let mut evaluations = 0;
-    let solved = newton_in(&mut q[..], &mut r[..], &mut jac[..], |q, r, j| {
-        evaluations += 1;
-        memo.clear();
-        let leaf = at(q, &params);
-        for (v, &id) in r.iter_mut().zip(&prog.sys.static_residual) {
-            *v = eval_memo(g, id, &leaf, &mut memo);
-        }
-        for (v, &id) in j.iter_mut().zip(&prog.static_jacobian) {
-            *v = eval_memo(g, id, &leaf, &mut memo);
-        }
-    });
+    let solved = statics(
+        prog,
+        &params,
+        &mut q,
+        &mut r,
+        &mut jac,
+        &mut memo,
+        &mut evaluations,
+    );
     let iterations = match solved {
         Ok(iterations) => iterations,
         Err(StaticsError::NotFinite) => {
@@ -117,7 +100,7 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
                 spec,
                 prog,
                 &params,
-                &at(&q, &params),
+                &at(n, &q, &params),
                 &memo,
                 column,
             )]);
@@ -138,22 +121,14 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
         }
     };
     // The solved parameters and what is derived from them, as the kernels' refresh does.
+    let given = params.clone();
     let mut params = params;
-    for (k, l) in prog.sys.levels.iter().enumerate() {
-        params[l.param] = q[n + k] * l.scale;
-    }
     if !prog.sys.levels.is_empty() {
-        for &(i, id) in &prog.sys.derived {
-            let v = crate::eval::eval(g, id, &|l| match l {
-                Leaf::Param(j) => params[j as usize],
-                _ => f64::NAN,
-            });
-            params[i] = v;
-        }
+        rederive_levels(prog, &q, &mut params);
     }
-    let leaf = at(&q, &params);
+    let leaf = at(n, &q, &params);
     let mut memo = HashMap::new();
-    let mut errors = Vec::new();
+    let mut errors = solved_out_of_range(spec, prog, &given, &params);
     for (j, &d) in prog.pivots.iter().enumerate() {
         let v = eval_memo(g, d, &leaf, &mut memo);
         if v.is_nan() || v <= 0.0 || !v.is_finite() {
@@ -195,6 +170,185 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
     } else {
         Err(errors)
     }
+}
+
+/// How the IR's leaves read at static unknowns `q` (the `n` coordinates, then the solved
+/// parameters' unknowns) and parameter values `params`.
+fn at(n: usize, q: &[f64], params: &[f64]) -> impl Fn(Leaf) -> f64 {
+    let q = q.to_vec();
+    let params = params.to_vec();
+    move |l: Leaf| match l {
+        Leaf::Param(i) => params[i as usize],
+        Leaf::Coord(k) => q[k as usize],
+        Leaf::Level(k) => q[n + k as usize],
+        _ => 0.0,
+    }
+}
+
+/// Where the statics start: the free configuration, each solved parameter at its value.
+fn start(prog: &Program, params: &[f64]) -> Vec<f64> {
+    let n = prog.sys.coords.len();
+    let mut q = vec![0.0; prog.sys.static_residual.len()];
+    for (k, l) in prog.sys.levels.iter().enumerate() {
+        q[n + k] = params[l.param] / l.scale;
+    }
+    q
+}
+
+/// The kernels' Newton iteration (`vdyn_model::statics`) on the IR, from `q`: iterations,
+/// or why it failed (`r`, `jac` and `memo` then hold the last evaluation).
+fn statics(
+    prog: &Program,
+    params: &[f64],
+    q: &mut [f64],
+    r: &mut [f64],
+    jac: &mut [f64],
+    memo: &mut HashMap<crate::ir::Id, f64>,
+    evaluations: &mut usize,
+) -> Result<usize, StaticsError> {
+    let n = prog.sys.coords.len();
+    let g = &prog.sys.graph;
+    newton_in(q, r, jac, |q, r, j| {
+        *evaluations += 1;
+        memo.clear();
+        let leaf = at(n, q, params);
+        for (v, &id) in r.iter_mut().zip(&prog.sys.static_residual) {
+            *v = eval_memo(g, id, &leaf, memo);
+        }
+        for (v, &id) in j.iter_mut().zip(&prog.static_jacobian) {
+            *v = eval_memo(g, id, &leaf, memo);
+        }
+    })
+}
+
+/// Recompute the derived parameters from the others, in dependency order.
+fn rederive(prog: &Program, params: &mut [f64]) {
+    rederive_but(prog, params, None);
+}
+
+/// [`rederive`], keeping parameter `keep` (a derived one moved on purpose) as it is.
+fn rederive_but(prog: &Program, params: &mut [f64], keep: Option<usize>) {
+    for &(i, id) in &prog.sys.derived {
+        if Some(i) == keep {
+            continue;
+        }
+        let v = crate::eval::eval(&prog.sys.graph, id, &|l| match l {
+            Leaf::Param(j) => params[j as usize],
+            _ => f64::NAN,
+        });
+        params[i] = v;
+    }
+}
+
+/// The solved parameters `params` (after the statics) outside their spec `range`, each an
+/// error naming the value, the range and the given parameters that move it most (each
+/// raised 1 % alone from `given`, the statics solved again): for a levelling valve set
+/// beyond its spring's stroke, the pressure or load that should have been re-derived.
+fn solved_out_of_range(
+    spec: &Spec,
+    prog: &Program,
+    given: &[f64],
+    params: &[f64],
+) -> Vec<Diagnostic> {
+    let show = vdyn_spec::units::show_number;
+    let mut errors = Vec::new();
+    for l in &prog.sys.levels {
+        let p = &spec.params[l.param];
+        let Some(range) = &p.range else { continue };
+        let v = params[l.param];
+        if (range.lo..=range.hi).contains(&v) {
+            continue;
+        }
+        let mut drivers: Vec<(f64, &vdyn_spec::ast::Param)> = spec
+            .params
+            .iter()
+            .enumerate()
+            .filter(|(i, q)| q.solve.is_none() && given[*i] != 0.0 && *i != l.param)
+            .filter_map(|(i, q)| {
+                let mut moved = given.to_vec();
+                moved[i] *= 1.01;
+                rederive_but(prog, &mut moved, Some(i));
+                let mut q0 = start(prog, &moved);
+                let m = q0.len();
+                let (mut r, mut jac) = (vec![0.0; m], vec![0.0; m * m]);
+                let (mut memo, mut evaluations) = (HashMap::new(), 0);
+                statics(
+                    prog,
+                    &moved,
+                    &mut q0,
+                    &mut r,
+                    &mut jac,
+                    &mut memo,
+                    &mut evaluations,
+                )
+                .ok()?;
+                let n = prog.sys.coords.len();
+                let change =
+                    q0[n + prog.sys.levels.iter().position(|x| x.param == l.param)?] * l.scale - v;
+                (change.is_finite() && change != 0.0).then_some((change, q))
+            })
+            .collect();
+        drivers.sort_by(|a, b| b.0.abs().total_cmp(&a.0.abs()));
+        let named: Vec<String> = drivers
+            .iter()
+            .take(3)
+            .map(|(d, q)| {
+                let sign = if *d > 0.0 { "+" } else { "" };
+                let how = match &q.value {
+                    vdyn_spec::ParamValue::Derived(e) => format!(" = {}", e.text),
+                    vdyn_spec::ParamValue::Value(_) => String::new(),
+                };
+                format!(
+                    "`{}`{how} ({sign}{} {} per 1 % more)",
+                    q.name,
+                    three(*d),
+                    p.unit
+                )
+            })
+            .collect();
+        let mut d = Diagnostic::error(
+            p.span,
+            format!(
+                "the statics solve `{}` = {} {}, outside its range [{}, {}] {}",
+                p.name,
+                three(v),
+                p.unit,
+                show(range.lo),
+                show(range.hi),
+                p.unit
+            ),
+        );
+        if !named.is_empty() {
+            d = d.with_help(format!(
+                "it moves most with {}: re-derive the given values for this vehicle (for a levelling valve: the spring pressure for its number of springs and load)",
+                named.join(", ")
+            ));
+        }
+        errors.push(d);
+    }
+    errors
+}
+
+/// A number to three significant digits (`0.269`, `-0.00213`, `1.23e6`).
+fn three(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || !a.is_finite() {
+        return format!("{v}");
+    }
+    if !(1e-4..1e6).contains(&a) {
+        return format!("{v:.2e}");
+    }
+    let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
+    format!("{v:.decimals$}")
+}
+
+/// Write the solved parameters of static unknowns `q` into `params` and re-derive.
+fn rederive_levels(prog: &Program, q: &[f64], params: &mut [f64]) {
+    let n = prog.sys.coords.len();
+    for (k, l) in prog.sys.levels.iter().enumerate() {
+        params[l.param] = q[n + k] * l.scale;
+    }
+    rederive(prog, params);
 }
 
 /// The error for a static force (or its Jacobian, `root`, on coordinate `k`) that is not

@@ -432,13 +432,8 @@ fn read_param(r: &mut Reader, key: &Key, node: &Node) -> Option<RawParam> {
         }
         _ => None,
     };
-    if let (Some(s), Some(range)) = (&solve, &range) {
-        r.cx.error_help(
-            range.span,
-            format!("parameter `{name}` is solved by the statics (`solve = \"{}\"`), so it has no `range`", s.text),
-            Some("perturb the parameters that decide it".into()),
-        );
-    }
+    // A solved parameter's `range` is where the statics must put it (checked when the
+    // model is generated, `vdyn_codegen::check`), not an interval to perturb.
     if r.cx.count() != errors {
         return None;
     }

@@ -143,12 +143,12 @@ fn a_solved_parameter_reads_its_condition_as_kinematics() {
 
 #[test]
 fn bad_solve_conditions_are_located_errors() {
+    // A solved parameter may have a range: where the statics must put it (checked by the
+    // generator).
     let text = k_with("solve = \"car.z\", range = [8e4, 2e5], ");
-    assert_error(
-        &text,
-        &loc(&text, 7, "[8e4"),
-        "parameter `k` is solved by the statics (`solve = \"car.z\"`), so it has no `range`",
-    );
+    let spec = vdyn_spec::load_str("ok.toml", &text, None).unwrap_or_else(|r| panic!("{r}"));
+    let k = spec.params.iter().find(|p| p.name == "k").unwrap();
+    assert!(k.solve.is_some() && k.range.is_some());
     let text = with(
         BASE,
         K,

@@ -50,7 +50,14 @@ fn unknown_derived_and_non_finite_are_refused() {
     assert_eq!(
         p.set("m1", -1.0),
         Err(ParamError::Invalid(
-            "mass of body `tractor` must be positive"
+            "mass of body `tractor` must be at least 1 g (0.001 kg)"
+        ))
+    );
+    // Positive but below any vehicle part: refused the same way.
+    assert_eq!(
+        p.set("m1", 1e-300),
+        Err(ParamError::Invalid(
+            "mass of body `tractor` must be at least 1 g (0.001 kg)"
         ))
     );
     assert_eq!(p.get("m1"), leaf::Params::new().get("m1"));

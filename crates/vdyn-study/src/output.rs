@@ -213,7 +213,11 @@ pub fn write_sensitivity(
 pub fn write_tables(catalog: &Catalog, dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
     let (dlc, delta, decays, warnings) = tables(catalog, o)?;
     let also = also_compared(catalog, o, &delta)?;
-    let report = report_md(o, &dlc, &delta, &also, &decays);
+    let mut docs = Vec::new();
+    for m in &o.config.models {
+        docs.push((m.as_str(), model_doc(catalog, m)?));
+    }
+    let report = report_md(o, &dlc, &delta, &also, &decays, &docs);
     let files = write_files(dir, o, &dlc, &delta, [("report.md", report)])?;
     Ok(Tables {
         dlc,

@@ -577,26 +577,10 @@ fn opening(s: &mut String, o: &Outcome, docs: &[(&str, &str)]) {
     let _ = writeln!(s);
 }
 
-/// The text of `report.md`, the models described by the spec docs found in `also` (those
-/// of the baselines compared side by side); see [`report_md_with_docs`].
-pub fn report_md(
-    o: &Outcome,
-    dlc: &[DlcRow],
-    delta: &[DeltaRow],
-    also: &[Compared],
-    decays: &[Decay],
-) -> String {
-    let docs: Vec<(&str, &str)> = also
-        .iter()
-        .map(|x| (x.pair.baseline.as_str(), x.doc))
-        .collect();
-    report_md_with_docs(o, dlc, delta, also, decays, &docs)
-}
-
 /// The text of `report.md`: the compared models by name, each with the first sentence of
 /// its spec's `doc` (`docs`: model name and doc), the settings, the ΔDLC tables, the DLC
 /// ranges and what is not in the tables.
-pub fn report_md_with_docs(
+pub fn report_md(
     o: &Outcome,
     dlc: &[DlcRow],
     delta: &[DeltaRow],

@@ -160,8 +160,12 @@ pub fn plan(
     let mut wanted: Vec<(String, Option<[f64; 2]>)> = Vec::new();
     if !only {
         for (_, t) in &tables {
+            // A solved parameter's range is a check of the statics, not an input to vary.
             for info in t.param_info() {
-                if info.range.is_some() && !wanted.iter().any(|(n, _)| n == info.name) {
+                if info.range.is_some()
+                    && !info.derived
+                    && !wanted.iter().any(|(n, _)| n == info.name)
+                {
                     wanted.push((info.name.to_string(), None));
                 }
             }

@@ -19,8 +19,9 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// The paper's study: DLC of every axle, leaf vs air, roads × speeds (× seeds), in
-    /// parallel and resumable; writes dlc.csv, delta_dlc.csv, report.md and plots.
+    /// The DLC study: every axle of every model, baseline vs variant (by default the paper's
+    /// leaf vs air), roads × speeds (× seeds), in parallel and resumable; writes dlc.csv,
+    /// delta_dlc.csv, report.md and plots.
     Study(StudyArgs),
     /// What moves ΔDLC: every parameter with a range in the specs (and any --param) at
     /// each end alone, over roads A, C, E × 20, 60, 100 km/h by default; writes

@@ -167,6 +167,41 @@ fn a_spec_anywhere_uses_the_shipped_parts() {
 }
 
 #[test]
+fn a_fifth_air_axle_without_relevelling_is_refused_naming_the_pressure() {
+    // The levelling trap: an axle added to the 4-axle air trailer, `p0` left at the
+    // pressure for eight springs. The statics would set the valve 0.269 m: beyond the
+    // springs' stroke, outside `air_level`'s range.
+    let d = scratch("spec-levelling");
+    let from = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../model-spec/specs/tractor_semitrailer_air_4axle.toml");
+    let text = std::fs::read_to_string(from).unwrap();
+    let text = text
+        .replace(
+            "    { i = \"7\", x = \"l7\", offset = \"l1 + lk1 + lk2 + l7\" },\n",
+            "    { i = \"7\", x = \"l7\", offset = \"l1 + lk1 + lk2 + l7\" },\n    { i = \"8\", x = \"l8\", offset = \"l1 + lk1 + lk2 + l8\" },\n",
+        )
+        .replace(
+            "l7 = { expr",
+            "l8 = { expr = \"l7 + (l6 - l5)\", unit = \"m\", note = \"an eighth axle\" }\nl7 = { expr",
+        )
+        .replace("name = \"tractor_semitrailer_air_4axle\"", "name = \"five_axles\"");
+    let spec = d.join("five_axles.toml");
+    std::fs::write(&spec, text).unwrap();
+    let o = vdyn(&["check", spec.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains(
+            "error: the statics solve `air_level` = 0.269 m, outside its range [-0.16, 0.16] m"
+        ),
+        "{err}"
+    );
+    assert!(err.contains("five_axles.toml:"), "{err}");
+    assert!(err.contains("`p0` = pa + m2*g*lk2/"), "{err}");
+    assert!(err.contains("(8*Ae)"), "{err}");
+}
+
+#[test]
 fn check_and_export_take_spec_files() {
     let d = scratch("spec-check");
     let qc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../model-spec/specs/quarter_car.toml");

@@ -4,9 +4,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use vdyn_study::engine::{self, Outcome, RunOptions};
-use vdyn_study::report::report_md_with_docs;
 use vdyn_study::{
-    budget, grid, write_tables, Catalog, Pair, StudyConfig, StudyDir, Tables, AIR_MODEL, LEAF_MODEL,
+    budget, grid, write_tables, Catalog, Pair, StudyConfig, StudyDir, AIR_MODEL, LEAF_MODEL,
 };
 
 use crate::catalog::Models;
@@ -100,7 +99,6 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
     }
     execute(a, &c, catalog, &|dir, outcome| {
         let tables = write_tables(catalog, dir, outcome)?;
-        write_documented_report(catalog, dir, outcome, &tables)?;
         for w in &tables.warnings {
             eprintln!("warning: {w}");
         }
@@ -110,24 +108,6 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
         }
         Ok(files)
     })
-}
-
-/// Replace the study's `report.md` by one that describes every model with the first
-/// sentence of its spec's `doc` (`write_tables` knows only the docs of the baselines
-/// compared side by side).
-fn write_documented_report(
-    catalog: &Catalog,
-    dir: &StudyDir,
-    o: &Outcome,
-    t: &Tables,
-) -> Result<(), CliError> {
-    let mut docs = Vec::new();
-    for m in &o.config.models {
-        docs.push((m.as_str(), catalog.get(m)?.doc()));
-    }
-    let report = report_md_with_docs(o, &t.dlc, &t.delta, &t.also, &t.decays, &docs);
-    dir.write("report.md", report.as_bytes())?;
-    Ok(())
 }
 
 /// Writes a finished (or partly finished) study's files, returning their paths.
