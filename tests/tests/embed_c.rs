@@ -212,6 +212,18 @@ fn check_model<M: Model>(spec: &Path, dir: &Path) -> usize {
     assert!(code >= 16, "{}: 1e-300 kg: C code {code}", M::NAME);
     bits_equal(&format!("{} kept", M::NAME), before.as_ref(), &eq);
     assert_eq!(h.ask(&format!("M {code}")), tiny);
+    // A levelling valve pushed beyond the springs' stroke (`p0` of 2 bar for the full
+    // load: `air_level` outside its range): the same refusal and message.
+    if let Some(i) = M::param_info().iter().position(|p| p.name == "p0") {
+        if let Err(ParamError::Invalid(why)) = M::set_param(&mut p, "p0", 2.0e5) {
+            let (code, eq) = parse(&h.ask(&format!("P {i} {}", hex(2.0e5))));
+            assert!(code >= 16, "{}: p0 = 2e5: C code {code}", M::NAME);
+            bits_equal(&format!("{} kept", M::NAME), before.as_ref(), &eq);
+            assert_eq!(h.ask(&format!("M {code}")), why);
+        } else if M::NAME == "tractor_semitrailer_air" {
+            panic!("{}: p0 = 2e5 Pa was accepted", M::NAME);
+        }
+    }
     assert_eq!(h.ask("M 1"), ParamError::Unknown.to_string());
     let (code, _) = parse(&h.ask(&format!("P 99999 {}", hex(1.0))));
     assert_eq!(code, 1, "unknown index");

@@ -62,3 +62,30 @@ fn unknown_derived_and_non_finite_are_refused() {
     );
     assert_eq!(p.get("m1"), leaf::Params::new().get("m1"));
 }
+
+#[test]
+fn a_levelling_setting_outside_its_range_is_refused_by_every_backend() {
+    // `p0` far below the load's pressure: the statics would set the levelling valve
+    // beyond the springs' stroke (`air_level`'s range). Rust, the JIT and C refuse it alike
+    // (C: tests/tests/embed_c.rs checks every check's message).
+    let mut p = air::Params::new();
+    let before = p.get("air_level");
+    let got = p.set("p0", 2.0e5);
+    let Err(ParamError::Invalid(why)) = got else {
+        panic!("p0 = 2e5 Pa accepted: air_level = {:?}", p.get("air_level"));
+    };
+    assert!(
+        why.starts_with("the statics solve `air_level` outside its range [-0.16, 0.16] m"),
+        "{why}"
+    );
+    assert_eq!(p.get("air_level"), before, "the old values are kept");
+    let jit = vdyn_jit::compile_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../model-spec/specs/tractor_semitrailer_air.toml"),
+    )
+    .unwrap();
+    let mut q = vdyn_model::ParamSet::new(jit).unwrap();
+    assert_eq!(q.set("p0", 2.0e5), Err(ParamError::Invalid(why)));
+    // A pressure that carries the load levels within the range.
+    assert!(p.set("p0", 8.5e5).is_ok());
+}

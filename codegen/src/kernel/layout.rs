@@ -85,6 +85,9 @@ pub struct LevelSlot {
     pub start: f64,
     /// The unknown is the parameter over this scale (`assemble::Level::scale`).
     pub scale: f64,
+    /// Where the statics must put it (the spec's `range`), when given, and the message when
+    /// they do not: every backend refuses such a parameter set.
+    pub range: Option<([f64; 2], String)>,
 }
 
 impl LevelSlot {
@@ -195,11 +198,21 @@ impl Layout {
         let levels = sys
             .levels
             .iter()
-            .map(|l| LevelSlot {
-                param: l.param,
-                ident: params[l.param].ident.clone(),
-                start: params[l.param].default.unwrap_or(f64::NAN),
-                scale: l.scale,
+            .map(|l| {
+                let p = &params[l.param];
+                LevelSlot {
+                    param: l.param,
+                    ident: p.ident.clone(),
+                    start: p.default.unwrap_or(f64::NAN),
+                    scale: l.scale,
+                    range: p.range.map(|r| {
+                        let message = format!(
+                            "the statics solve `{}` outside its range [{}, {}] {} (re-derive the values that decide it)",
+                            p.name, r[0], r[1], p.unit
+                        );
+                        (r, message)
+                    }),
+                }
             })
             .collect();
         let ride = sys

@@ -527,6 +527,7 @@ pub(crate) fn compile(desc: &KernelDesc) -> Result<&'static ModelAbi, JitError> 
                 param: l.param,
                 start: l.start,
                 scale: l.scale,
+                range: l.range.as_ref().map(|(r, m)| (*r, leak(m))),
             })
             .collect(),
         wheel_messages: lay

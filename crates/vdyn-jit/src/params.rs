@@ -26,6 +26,8 @@ pub(crate) struct Level {
     pub param: usize,
     pub start: f64,
     pub scale: f64,
+    /// Where the statics must put it, and the message when they do not.
+    pub range: Option<([f64; 2], &'static str)>,
 }
 
 /// Everything the programs need: sizes, defaults, messages and the compiled blocks.
@@ -105,6 +107,11 @@ impl Programs {
         .map_err(ParamError::Statics)?;
         for (k, l) in self.levels.iter().enumerate() {
             v[l.param] = u[n + k] * l.scale;
+            if let Some(([lo, hi], message)) = l.range {
+                if !(v[l.param] >= lo && v[l.param] <= hi) {
+                    return Err(ParamError::Invalid(message));
+                }
+            }
         }
         if !self.levels.is_empty() {
             self.derive_and_cache(v)?;

@@ -146,7 +146,7 @@ pub fn header(d: &KernelDesc, c: &Names) -> String {
     );
 
     s.push_str(&format!(
-        "/* Error codes: {p}_error_message(code) says why. {E} + k: check k of {N_CHECKS}\n   broke (the bounds in spec order, then each wheel's contact). */\nenum {{\n",
+        "/* Error codes: {p}_error_message(code) says why. {E} + k: check k of {N_CHECKS}\n   broke (the bounds in spec order, each wheel's contact, then each solved parameter's\n   range). */\nenum {{\n",
         E = c.constant("E_CHECK"),
         N_CHECKS = c.constant("N_CHECKS"),
     ));

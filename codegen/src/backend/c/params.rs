@@ -22,7 +22,8 @@ pub const GENERAL_ERRORS: [(&str, usize, &str); 9] = [
     ("E_INPUT_NOT_FINITE", 8, "a road input is not finite (a broken signal, not a wheel in the air)"),
 ];
 
-/// The message of every check, in code order: each bound, then each wheel's contact.
+/// The message of every check, in code order: each bound, each wheel's contact, then each
+/// solved parameter's range.
 pub fn check_messages(d: &KernelDesc) -> Vec<String> {
     let lay = &d.layout;
     lay.bounds
@@ -34,6 +35,11 @@ pub fn check_messages(d: &KernelDesc) -> Vec<String> {
                 w.name
             )
         }))
+        .chain(
+            lay.levels
+                .iter()
+                .filter_map(|l| l.range.as_ref().map(|(_, m)| m.clone())),
+        )
         .collect()
 }
 
@@ -157,6 +163,19 @@ fn refresh(d: &KernelDesc, c: &Names) -> String {
             n + k,
             float(l.scale)
         ));
+    }
+    let mut code = FIRST_CHECK_CODE + lay.bounds.len() + lay.wheels.len();
+    for l in &lay.levels {
+        if let Some(([lo, hi], msg)) = &l.range {
+            s.push_str(&format!(
+                "    if (!(p->v.{f} >= {lo} && p->v.{f} <= {hi})) return {code}; /* {} */\n",
+                super::text::comment(msg),
+                f = l.ident,
+                lo = float(*lo),
+                hi = float(*hi),
+            ));
+            code += 1;
+        }
     }
     if !lay.levels.is_empty() {
         s.push_str(&derive);

@@ -224,6 +224,15 @@ fn refresh(d: &KernelDesc) -> TokenStream {
         let (k, f, scale) = (index(lay.n_coord() + k), name(&l.ident), float(l.scale));
         quote!(self.values.#f = u[#k] * #scale;)
     });
+    let in_range = lay.levels.iter().filter_map(|l| {
+        let ([lo, hi], msg) = l.range.as_ref()?;
+        let (f, lo, hi) = (name(&l.ident), float(*lo), float(*hi));
+        Some(quote!(
+            if !(self.values.#f >= #lo && self.values.#f <= #hi) {
+                return Err(::vdyn_model::ParamError::Invalid(#msg));
+            }
+        ))
+    });
     let rederive = if lay.levels.is_empty() {
         quote!()
     } else {
@@ -255,6 +264,7 @@ fn refresh(d: &KernelDesc) -> TokenStream {
             })
             .map_err(::vdyn_model::ParamError::Statics)?;
             #(#solved)*
+            #(#in_range)*
             #rederive
             let mut q = [0.0; N_COORD];
             q.copy_from_slice(&u[..#n]);
