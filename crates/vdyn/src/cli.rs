@@ -242,6 +242,10 @@ pub struct StudyArgs {
     /// Skip the plots.
     #[arg(long)]
     pub no_plots: bool,
+    /// Print what the study would compute (scenarios by model, cells, parameter variants,
+    /// seeds) and its estimated cost, then exit without running or writing anything.
+    #[arg(long)]
+    pub plan: bool,
     /// No progress bar.
     #[arg(long)]
     pub no_progress: bool,

@@ -8,7 +8,10 @@
 //! - `cse_ops/MODEL`: operations of `derivatives` after CSE, hoisting nothing;
 //! - `tree_Mops/MODEL`: millions of operations of `derivatives` as expression trees;
 //! - `hoisted/MODEL`: parameter-only operations hoisted out of the kernel;
-//! - `fmu_kB/MODEL`: size of the model's FMU in kB (1000 bytes), as `vdyn export` writes it.
+//! - `fmu_kB/MODEL`: size of the model's FMU in kB (1000 bytes), as `vdyn export` writes it;
+//! - `scenarios/study`, `scenarios/sensitivity`: the scenarios of `vdyn study` and
+//!   `vdyn sensitivity` with their defaults (`--plan`); `params/sensitivity`: the parameters
+//!   the latter perturbs.
 
 use std::collections::BTreeMap;
 
@@ -25,6 +28,8 @@ const REQUIRED: &[&str] = &[
     "hoisted/tractor_semitrailer_leaf",
     "fmu_kB/quarter_car",
     "fmu_kB/tractor_semitrailer_air",
+    "scenarios/sensitivity",
+    "params/sensitivity",
 ];
 
 /// Relative tolerance.
@@ -64,8 +69,38 @@ fn describe(model: &str) -> KernelDesc {
     vdyn_codegen::export::describe(&path).unwrap_or_else(|e| panic!("{model}: {e}"))
 }
 
+/// `(stdout, stderr)` of `vdyn COMMAND --plan` with the command's defaults.
+fn plan(command: &str) -> (String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_vdyn"))
+        .args([command, "--plan"])
+        .output()
+        .unwrap_or_else(|e| panic!("vdyn {command} --plan: {e}"));
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    );
+    assert!(out.status.success(), "vdyn {command} --plan: {stderr}");
+    (stdout, stderr)
+}
+
+/// The number right after `prefix` in `text`.
+fn number_after(text: &str, prefix: &str) -> Option<f64> {
+    let at = text.find(prefix)? + prefix.len();
+    text[at..]
+        .split(|c: char| !c.is_ascii_digit())
+        .next()?
+        .parse()
+        .ok()
+}
+
 /// The value of `key`, or `None` for a key this test does not know.
 fn compute(key: &str, models: &mut BTreeMap<String, KernelDesc>) -> Option<f64> {
+    match key {
+        "scenarios/study" => return number_after(&plan("study").0, "plan: "),
+        "scenarios/sensitivity" => return number_after(&plan("sensitivity").0, "plan: "),
+        "params/sensitivity" => return number_after(&plan("sensitivity").1, "sensitivity: "),
+        _ => {}
+    }
     let (what, model) = key.split_once('/')?;
     let d = models
         .entry(model.to_string())

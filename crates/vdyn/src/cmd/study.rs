@@ -110,6 +110,42 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
     })
 }
 
+/// `--plan`: the scenarios the study `c` would have (a shard's part with --shard), and the
+/// estimated cost of all of them on the threads asked for; nothing is run or written.
+fn print_plan(a: &StudyArgs, c: &StudyConfig, catalog: &Catalog) -> Result<(), CliError> {
+    let variants = vdyn_study::Variants::of(catalog, c)?;
+    let all = vdyn_study::scenarios(c, &variants);
+    let mine: Vec<&vdyn_study::ScenarioKey> = match a.shard {
+        Some(shard) => all
+            .iter()
+            .enumerate()
+            .filter_map(|(i, k)| shard.owns(i).then_some(k))
+            .collect(),
+        None => all.iter().collect(),
+    };
+    println!(
+        "plan: {} scenarios: {} models × {} parameter variants × {} roads × {} speeds × {} seeds{}",
+        mine.len(),
+        c.models.len(),
+        variants.len(),
+        c.roads.len(),
+        c.speeds_kmh.len(),
+        c.seeds.len(),
+        a.shard
+            .map_or(String::new(), |s| format!(" (shard {s} of these)"))
+    );
+    for m in &c.models {
+        println!(
+            "  {m}: {} scenarios",
+            mine.iter().filter(|k| &k.model == m).count()
+        );
+    }
+    let threads = a.threads.unwrap_or_else(rayon::current_num_threads);
+    let e = vdyn_study::budget::study_estimate(catalog, c, &mine, threads)?;
+    println!("  {e}");
+    Ok(())
+}
+
 /// Writes a finished (or partly finished) study's files, returning their paths.
 pub type WriteFiles<'a> = &'a dyn Fn(&StudyDir, &Outcome) -> Result<Vec<PathBuf>, CliError>;
 
@@ -122,6 +158,10 @@ pub fn execute(
     catalog: &Catalog,
     write: WriteFiles<'_>,
 ) -> Result<ExitStatus, CliError> {
+    if a.plan {
+        print_plan(a, c, catalog)?;
+        return Ok(ExitStatus::Success);
+    }
     let t0 = Instant::now();
     let bar = Bar::new(!a.no_progress);
     let opts = RunOptions {
