@@ -29,6 +29,9 @@ pub(crate) struct Instance {
     pub part: String,
     /// What it needs, in the spec's names: `(kind, name, as the part writes it)`.
     pub needs: Vec<(NeedKind, String, String)>,
+    /// Where the use binds a need to a name of its scope: that name -> the bind value's
+    /// span (an error about the name points there, not at the `[[use]]`).
+    pub bound_at: HashMap<String, Span>,
     /// The names it defines and does not provide.
     pub private: HashSet<String>,
 }
@@ -232,6 +235,7 @@ pub(crate) fn check_interfaces(
     }
     for inst in instances {
         for (kind, name, written) in &inst.needs {
+            let at = inst.bound_at.get(name).copied().unwrap_or(inst.span);
             let as_written = if written != name {
                 format!(" (`{written}` in the part)")
             } else {
@@ -240,7 +244,7 @@ pub(crate) fn check_interfaces(
             match defined.get(name.as_str()) {
                 Some(k) if k == kind => {}
                 Some(k) => cx.error(
-                    inst.span,
+                    at,
                     format!(
                         "part `{}` needs {} `{name}`{as_written}, but `{name}` is {}",
                         inst.part,
@@ -258,7 +262,7 @@ pub(crate) fn check_interfaces(
                         Some("define it, or bind the need to a name the spec defines: bind = { need = \"name\" }".into())
                     });
                     cx.error_help(
-                        inst.span,
+                        at,
                         format!(
                             "part `{}` needs {} `{name}`{as_written}, which the spec does not define",
                             inst.part,

@@ -42,6 +42,8 @@ struct Content {
     params: Vec<(Key, Node)>,
     entries: Vec<(Section, Table)>,
     needs: Vec<(NeedKind, String, String)>,
+    /// Where the use binds a need to a name of its scope: that name -> the bind value's span.
+    bound_at: HashMap<String, Span>,
     /// Every name it defines (main namespace).
     defines: HashSet<String>,
     private: HashSet<String>,
@@ -88,6 +90,7 @@ pub(crate) fn instantiate_all(
                     span: decl.span,
                     part: it.display(part),
                     needs: c.needs,
+                    bound_at: c.bound_at,
                     private: c.private,
                 });
                 entries.extend(c.entries.into_iter().map(|(s, t)| (s, t, Some(origin))));
@@ -263,8 +266,10 @@ impl Instantiator<'_, '_> {
             }
         }
         let bound = self.bindings(u, &name, &env, &needs);
-        for (need, target) in &bound {
+        let mut bound_at = HashMap::new();
+        for (need, target, at) in &bound {
             map.insert(need.clone(), target.clone());
+            bound_at.insert(target.clone(), *at);
         }
         let out_map: HashMap<String, String> = match &u.prefix {
             Some(p) => outputs
@@ -296,6 +301,7 @@ impl Instantiator<'_, '_> {
                 .into_iter()
                 .map(|(k, n, written)| (k, rename(&n), written))
                 .collect(),
+            bound_at,
             defines: defines.iter().map(|d| rename(d)).collect(),
             private: private.iter().map(|d| rename(d)).collect(),
         })
@@ -565,14 +571,15 @@ impl Instantiator<'_, '_> {
         defines.difference(&provided).cloned().collect()
     }
 
-    /// The use's bindings, expanded: needed name -> name in the user's scope.
+    /// The use's bindings, expanded: `(needed name, name in the user's scope, the bind
+    /// value's span)`.
     fn bindings(
         &mut self,
         u: &UseDecl,
         name: &str,
         env: &Sets,
         needs: &[(NeedKind, String, String)],
-    ) -> Vec<(String, String)> {
+    ) -> Vec<(String, String, Span)> {
         let needed: HashSet<&str> = needs.iter().map(|(_, n, _)| n.as_str()).collect();
         let mut out = Vec::new();
         for (need, target) in &u.bind {
@@ -595,7 +602,11 @@ impl Instantiator<'_, '_> {
                     );
                     break;
                 }
-                out.push((from, fields::plain(&subst_str(target, &row).text)));
+                out.push((
+                    from,
+                    fields::plain(&subst_str(target, &row).text),
+                    target.span,
+                ));
             }
         }
         out

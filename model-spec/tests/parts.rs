@@ -290,6 +290,25 @@ fn the_interface_is_checked() {
         r.contains("part `parts/wheel.toml` needs a body `lf` (`frame` in the part), but `lf` is a parameter"),
         "{r}"
     );
+    // A misspelt name in `bind`: located at the bind value, not at the `[[use]]`.
+    let text = CAR.replacen("m_wheel = \"mw\"", "m_wheel = \"mv\"", 1);
+    let r = d.fail(&text);
+    assert!(
+        r.contains(
+            "needs a parameter `mv` (`m_wheel` in the part), which the spec does not define"
+        ),
+        "{r}"
+    );
+    let line = text
+        .lines()
+        .position(|l| l.contains("m_wheel = \"mv\""))
+        .unwrap()
+        + 1;
+    let col = text.lines().nth(line - 1).unwrap().find("\"mv\"").unwrap() + 1;
+    assert!(
+        r.contains(&format!(":{line}:{col}\n")),
+        "{line}:{col} in\n{r}"
+    );
     // Binding what the part does not need.
     let r = d.fail(&CAR.replacen("k_tire = \"kt\"", "k_tyre = \"kt\"", 1));
     assert!(

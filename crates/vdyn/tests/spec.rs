@@ -202,6 +202,37 @@ fn a_fifth_air_axle_without_relevelling_is_refused_naming_the_pressure() {
 }
 
 #[test]
+fn millimetres_given_as_metres_are_reported_at_the_users_line() {
+    // The wheelbase in mm with unit m: the implausible positions it makes in the axle
+    // group part's `x = "{x}"` lines are reported once, at the user's `wheelbase` line.
+    let d = scratch("spec-mm");
+    let from =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../model-spec/specs/rigid_truck.toml");
+    let text = std::fs::read_to_string(from).unwrap().replace(
+        "wheelbase = { value = 4.5, unit = \"m\", source = \"typical\", range = [3.9, 5.1]",
+        "wheelbase = { value = 4500, unit = \"m\", source = \"typical\", range = [3900, 5100]",
+    );
+    let line = text
+        .lines()
+        .position(|l| l.starts_with("wheelbase"))
+        .unwrap()
+        + 1;
+    let spec = d.join("mm.toml");
+    std::fs::write(&spec, text).unwrap();
+    let o = vdyn(&["check", spec.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(
+        err.contains("warning: `wheelbase` = 4500 m, used as `x` of point"),
+        "{err}"
+    );
+    assert!(err.contains(&format!("mm.toml:{line}:1")), "{err}");
+    assert!(err.contains("axle_group.toml:"), "{err}");
+    assert!(err.contains("probably written in mm"), "{err}");
+    assert_eq!(err.matches("`wheelbase` = 4500 m").count(), 1, "{err}");
+}
+
+#[test]
 fn check_and_export_take_spec_files() {
     let d = scratch("spec-check");
     let qc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../model-spec/specs/quarter_car.toml");

@@ -23,10 +23,12 @@ use crate::roles::Role;
 /// error, not a warning.
 pub const ERROR_FACTOR: f64 = 1000.0;
 
-/// A number as a message shows it: plain when it reads well, else in exponent form (a
-/// subnormal 1e-320 is not printed as 320 zeros).
+/// A number as a message shows it, to six significant digits: plain when it reads well,
+/// else in exponent form (a subnormal 1e-320 is not printed as 320 zeros; -3.1950000000000003
+/// is -3.195).
 pub fn show_number(v: f64) -> String {
     let a = v.abs();
+    let v: f64 = format!("{v:.5e}").parse().unwrap_or(v);
     if a == 0.0 || (1e-4..1e9).contains(&a) {
         format!("{v}")
     } else {
@@ -64,7 +66,12 @@ pub(crate) fn warn(cx: &mut Ctxt, spec: &Spec, values: &[f64], dims: &Dims) {
             return;
         }
     };
-    let mut w = Warner { cx, table, values };
+    let mut w = Warner {
+        cx,
+        table,
+        values,
+        spec,
+    };
     let wheels = wheel_bodies(spec);
     for (b, body) in spec.bodies.iter().enumerate() {
         let role = if wheels.contains(&b) {
@@ -164,12 +171,64 @@ struct Warner<'a, 'c> {
     cx: &'c mut Ctxt,
     table: &'a HashMap<String, Range>,
     values: &'a [f64],
+    spec: &'a Spec,
 }
 
 impl Warner<'_, '_> {
-    /// The value of a parameter-only expression at the default values.
+    /// The value of a parameter-only expression at the default values. A value out of
+    /// range in another file (a part) that comes from a given parameter out of range itself
+    /// (a wheelbase of 5900 "m" flowing into a part's `x = "{x}"`) is reported at that
+    /// parameter's line, the use named in the message.
     fn value(&mut self, role: Role, e: &Expr, what: &str) {
-        self.check(role, eval(&e.node, self.values), e.span, what);
+        let v = eval(&e.node, self.values);
+        let Some(r) = self.table.get(role.key()) else {
+            return self.check(role, v, e.span, what);
+        };
+        let outside = |x: f64| x.is_finite() && x != 0.0 && !(r.min..=r.max).contains(&x);
+        let origin = outside(v)
+            .then(|| self.origin(&e.node, &outside))
+            .flatten()
+            // Only into another file (a part): in the user's own file the use is their line.
+            .filter(|&i| self.spec.params[i].span.file != e.span.file);
+        match origin {
+            Some(i) => {
+                let p = &self.spec.params[i];
+                let used = self.spec.sources.location(e.span);
+                let what = format!(
+                    "`{}` = {} {}, used as {what} ({used}),",
+                    p.name,
+                    show_number(self.values[i]),
+                    p.unit
+                );
+                self.check(role, v, p.span, &what);
+            }
+            None => self.check(role, v, e.span, what),
+        }
+    }
+
+    /// The given (literal) parameter behind `node`, through derived parameters, whose own
+    /// value is `outside` the range: the one of largest magnitude, if any.
+    fn origin(&self, node: &ExprNode, outside: &dyn Fn(f64) -> bool) -> Option<usize> {
+        let mut seen = HashSet::new();
+        let mut stack = vec![node];
+        let mut best: Option<usize> = None;
+        while let Some(n) = stack.pop() {
+            n.for_each_ref(&mut |r| {
+                let Ref::Param(i) = r else { return };
+                if !seen.insert(i) {
+                    return;
+                }
+                match &self.spec.params[i].value {
+                    crate::ast::ParamValue::Derived(d) => stack.push(&d.node),
+                    crate::ast::ParamValue::Value(x) => {
+                        if outside(*x) && best.is_none_or(|b| x.abs() > self.values[b].abs()) {
+                            best = Some(i);
+                        }
+                    }
+                }
+            });
+        }
+        best
     }
 
     /// Records a warning when `v` is outside the range of `role`, an error when it is off by
@@ -237,6 +296,7 @@ mod tests {
         assert_eq!(show_number(0.0001), "0.0001");
         assert_eq!(show_number(2.5e12), "2.5e12");
         assert_eq!(show_number(0.0), "0");
+        assert_eq!(show_number(-3.1950000000000003), "-3.195");
     }
 
     #[test]
