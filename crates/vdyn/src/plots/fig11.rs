@@ -40,16 +40,15 @@ const HISTORY: u32 = 760;
 /// Width of the PSD panels, px.
 const SPECTRUM: u32 = 460;
 
-/// Line colour of the `i`-th compared model.
+/// Line colour of the `i`-th compared model: the palette with red first (the paper's pair:
+/// leaf red, air blue).
 fn model_color(i: usize) -> RGBColor {
-    const C: [RGBColor; 5] = [
-        RGBColor(214, 39, 40),
-        RGBColor(31, 119, 180),
-        RGBColor(44, 160, 44),
-        RGBColor(148, 103, 189),
-        RGBColor(255, 127, 14),
-    ];
-    C[i % C.len()]
+    let k = i % super::PALETTE.len();
+    super::PALETTE[match k {
+        0 => 1,
+        1 => 0,
+        k => k,
+    }]
 }
 
 /// One model's curves.

@@ -159,17 +159,19 @@ where
     Ok(body)
 }
 
+/// The figures' line colours, in order (blue, red, green, purple, orange, cyan).
+pub const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(148, 103, 189),
+    RGBColor(255, 127, 14),
+    RGBColor(23, 190, 207),
+];
+
 /// Line colour of the `i`-th compared axle.
 pub fn axle_color(i: usize) -> RGBColor {
-    const C: [RGBColor; 6] = [
-        RGBColor(31, 119, 180),
-        RGBColor(214, 39, 40),
-        RGBColor(44, 160, 44),
-        RGBColor(148, 103, 189),
-        RGBColor(255, 127, 14),
-        RGBColor(23, 190, 207),
-    ];
-    C[i % C.len()]
+    PALETTE[i % PALETTE.len()]
 }
 
 /// `c` mixed with black (`t` > 0) or white (`t` < 0) by the fraction `|t|`.
