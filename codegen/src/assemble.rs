@@ -166,8 +166,6 @@ pub struct System {
     pub graph: Graph,
     /// Generalized coordinates.
     pub coords: Vec<Coordinate>,
-    /// Generalized forces `Q_k` (full dynamic law), before the mass-matrix solve.
-    pub forces: Vec<Id>,
     /// Mass matrix, row-major `n × n`.
     pub mass: Vec<Id>,
     /// Right-hand sides `Q - convective`, one per coordinate.
@@ -190,8 +188,6 @@ pub struct System {
     pub outputs: Vec<OutputDef>,
     /// Derived-parameter expressions: `(param index, expression over Param leaves)`.
     pub derived: Vec<(usize, Id)>,
-    /// Element forces by element index (dynamic law), for outputs and checks.
-    pub element_forces: Vec<Id>,
     /// Element deflections by element index.
     pub element_deflections: Vec<Id>,
     /// Total mechanical energy `T + V` (kinetic, gravitational and elastic).
@@ -608,7 +604,6 @@ impl<'s> Cx<'s> {
         let mut forces = vec![zero; n];
         let mut static_forces = vec![zero; n];
         let mut ride = Vec::new();
-        let mut element_forces = Vec::new();
         let mut element_deflections = Vec::new();
         let mut wheels = Vec::new();
         let mut axles: Vec<String> = Vec::new();
@@ -687,7 +682,6 @@ impl<'s> Cx<'s> {
                 Ok(dr) => dr,
                 Err(f) => {
                     fail(errors, f, el.span, &what);
-                    element_forces.push(zero);
                     element_deflections.push(zero);
                     continue;
                 }
@@ -750,7 +744,6 @@ impl<'s> Cx<'s> {
             self.hint(dynamic.force, format!("f_{}", el.name));
             self.element_force.insert(e, dynamic.force);
             self.element_deflection.insert(e, delta);
-            element_forces.push(dynamic.force);
             element_deflections.push(delta);
             if let (Some(road), Some(axle)) = (el.road, &el.axle) {
                 if !axles.contains(axle) {
@@ -923,7 +916,6 @@ impl<'s> Cx<'s> {
         System {
             graph: self.g,
             coords: self.coords,
-            forces,
             mass,
             rhs,
             static_residual,
@@ -934,7 +926,6 @@ impl<'s> Cx<'s> {
             axles,
             outputs,
             derived,
-            element_forces,
             element_deflections,
             energy,
             bounds: positive,

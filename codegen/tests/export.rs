@@ -122,3 +122,28 @@ fn a_missing_or_failing_compiler_is_named_and_the_old_fmu_stays_whole() {
     assert!(again.status.success());
     assert_eq!(std::fs::read(&fmu).unwrap(), good);
 }
+
+#[test]
+fn an_fmu_name_clash_names_both_variables_and_writes_nothing() {
+    // An output named like a parameter: the FMU would have two variables `ks`.
+    let dir = scratch("fmu_clash");
+    let text = std::fs::read_to_string(root().join("model-spec/specs/quarter_car.toml")).unwrap()
+        + "\n[[output]]\nname = \"ks\"\nexpr = \"spring.deflection\"\nunit = \"m\"\n";
+    let spec = dir.join("clash.toml");
+    std::fs::write(&spec, text).unwrap();
+    let fmu = dir.join("clash.fmu");
+    let o = run(gen().arg(&spec).args(["--emit", "fmu", "--out"]).arg(&fmu));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(
+        err.contains(
+            "two FMU variables would be named `ks`: the parameter and the output of that name"
+        ),
+        "{err}"
+    );
+    assert_eq!(
+        listing(&dir),
+        vec![spec.clone()],
+        "the export wrote something"
+    );
+}

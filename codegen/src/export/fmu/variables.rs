@@ -7,7 +7,7 @@
 //! offsets (read-only). The rate `q̇ₖ` is `der(qₖ)` and itself a state, whose derivative is
 //! `der(qₖ,2)`.
 
-use std::collections::HashSet;
+use std::collections::HashMap;
 
 use vdyn_spec::Track;
 
@@ -38,6 +38,22 @@ pub enum Kind {
     /// Where a road channel's contact sits behind the front axle's (a calculated parameter:
     /// a co-simulation feeds channel `k` the road at `s − road_offset_k`).
     RoadOffset,
+}
+
+impl Kind {
+    /// What a variable of this kind is, as a message names it.
+    pub fn what(self) -> &'static str {
+        match self {
+            Kind::Param => "parameter",
+            Kind::Calculated => "derived or solved parameter",
+            Kind::Step => "Co-Simulation step",
+            Kind::Input => "road input",
+            Kind::Output => "output",
+            Kind::State => "coordinate (or its rate)",
+            Kind::Acceleration => "acceleration",
+            Kind::RoadOffset => "road offset",
+        }
+    }
 }
 
 /// One scalar variable.
@@ -196,12 +212,14 @@ impl Variables {
                 ),
             ));
         }
-        let mut seen = HashSet::new();
+        let mut seen: HashMap<&str, Kind> = HashMap::new();
         for v in &vars {
-            if !seen.insert(v.name.as_str()) {
+            if let Some(first) = seen.insert(v.name.as_str(), v.kind) {
                 return Err(format!(
-                    "two FMU variables would be named `{}` (rename one in the spec)",
-                    v.name
+                    "two FMU variables would be named `{}`: the {} and the {} of that name (rename one in the spec)",
+                    v.name,
+                    first.what(),
+                    v.kind.what()
                 ));
             }
         }
