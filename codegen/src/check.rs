@@ -12,7 +12,7 @@ mod diagnose;
 
 use std::collections::HashMap;
 
-use vdyn_model::statics::{newton_in, StaticsError, MAX_ITERATIONS};
+use vdyn_model::statics::{newton_levelled_in, StaticsError, MAX_ITERATIONS};
 use vdyn_spec::{Diagnostic, Spec};
 
 use crate::eval::eval_memo;
@@ -33,23 +33,7 @@ pub struct Checked {
 /// Run the checks.
 pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
     let params = spec.param_values();
-    let bounds: Vec<Diagnostic> = prog
-        .sys
-        .bounds
-        .iter()
-        .filter_map(|b| {
-            let v = crate::eval::eval(&prog.sys.graph, b.value, &|l| match l {
-                Leaf::Param(i) => params[i as usize],
-                _ => f64::NAN,
-            });
-            (!b.rule.holds(v)).then(|| {
-                Diagnostic::error(
-                    b.span,
-                    format!("{}, got {}", b.message(), vdyn_spec::units::show_number(v)),
-                )
-            })
-        })
-        .collect();
+    let bounds = broken_bounds(prog, &params, "");
     if !bounds.is_empty() {
         return Err(bounds);
     }
@@ -129,6 +113,13 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
     let leaf = at(n, &q, &params);
     let mut memo = HashMap::new();
     let mut errors = solved_out_of_range(spec, prog, &given, &params);
+    if !prog.sys.levels.is_empty() {
+        errors.extend(broken_bounds(
+            prog,
+            &params,
+            " after the statics solved their parameters",
+        ));
+    }
     for (j, &d) in prog.pivots.iter().enumerate() {
         let v = eval_memo(g, d, &leaf, &mut memo);
         if v.is_nan() || v <= 0.0 || !v.is_finite() {
@@ -172,6 +163,30 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
     }
 }
 
+/// The bounds `params` break, each an error at its spec entry (`when` ends the message).
+fn broken_bounds(prog: &Program, params: &[f64], when: &str) -> Vec<Diagnostic> {
+    prog.sys
+        .bounds
+        .iter()
+        .filter_map(|b| {
+            let v = crate::eval::eval(&prog.sys.graph, b.value, &|l| match l {
+                Leaf::Param(i) => params[i as usize],
+                _ => f64::NAN,
+            });
+            (!b.rule.holds(v)).then(|| {
+                Diagnostic::error(
+                    b.span,
+                    format!(
+                        "{}, got {}{when}",
+                        b.message(),
+                        vdyn_spec::units::show_number(v)
+                    ),
+                )
+            })
+        })
+        .collect()
+}
+
 /// How the IR's leaves read at static unknowns `q` (the `n` coordinates, then the solved
 /// parameters' unknowns) and parameter values `params`.
 fn at(n: usize, q: &[f64], params: &[f64]) -> impl Fn(Leaf) -> f64 {
@@ -195,7 +210,7 @@ fn start(prog: &Program, params: &[f64]) -> Vec<f64> {
     q
 }
 
-/// The kernels' Newton iteration (`vdyn_model::statics`) on the IR, from `q`: iterations,
+/// The kernels' Newton iteration (`vdyn_model::statics::newton_levelled`) on the IR, from `q`: iterations,
 /// or why it failed (`r`, `jac` and `memo` then hold the last evaluation).
 fn statics(
     prog: &Program,
@@ -208,7 +223,8 @@ fn statics(
 ) -> Result<usize, StaticsError> {
     let n = prog.sys.coords.len();
     let g = &prog.sys.graph;
-    newton_in(q, r, jac, |q, r, j| {
+    let mut start = vec![0.0; q.len()];
+    newton_levelled_in(q, r, jac, n, &mut start, |q, r, j| {
         *evaluations += 1;
         memo.clear();
         let leaf = at(n, q, params);

@@ -6,7 +6,7 @@
 
 use vdyn_codegen::assemble::BoundRule;
 use vdyn_model::abi::ParamPrograms;
-use vdyn_model::statics::newton_in;
+use vdyn_model::statics::newton_levelled_in;
 use vdyn_model::ParamError;
 
 /// `(q, v, out)`: a compiled parameter-program block.
@@ -91,10 +91,13 @@ impl Programs {
         }
         let (mut r, mut j) = (vec![0.0; ns], vec![0.0; ns * ns]);
         let values: &[f64] = v;
-        let iterations = newton_in(
+        let mut start = vec![0.0; ns];
+        let iterations = newton_levelled_in(
             u.as_mut_slice(),
             r.as_mut_slice(),
             j.as_mut_slice(),
+            n,
+            &mut start,
             |u, r, j| {
                 // SAFETY: `u` has the static unknowns, `r` one residual per unknown and `j`
                 // their square; the values are the model's (read only).

@@ -120,9 +120,121 @@ where
     })
 }
 
+/// [`newton`] for statics that also solve for parameters (the spec's `solve`): unknowns
+/// `q = [coordinates (n_coord), levels]`. When the first solve finds the Jacobian singular
+/// (a force or condition that does not depend on its parameter yet at the start: a spring
+/// rate solved for at the free configuration, where the spring carries nothing; a squared
+/// condition at its zero), the coordinates are first solved alone, the levels held at their
+/// start ([`hold_levels`]), and the whole system again from there. A system the first solve
+/// handles is solved exactly as by [`newton`]. Returns the iterations of all solves.
+pub fn newton_levelled<const N: usize>(
+    q: &mut [f64; N],
+    n_coord: usize,
+    eval: impl FnMut(&[f64; N], &mut [f64; N], &mut [[f64; N]; N]),
+) -> Result<usize, StaticsError> {
+    let mut start = *q;
+    newton_levelled_in(
+        q,
+        &mut [0.0; N],
+        &mut [[0.0; N]; N],
+        n_coord,
+        &mut start,
+        eval,
+    )
+}
+
+/// [`newton_levelled`] with the workspace given (see [`newton_in`]; `start` has room for
+/// `q`). When every solve fails, `q`, `r` and `jac` hold what the first solve left, and its
+/// error is returned.
+pub fn newton_levelled_in<Q, J>(
+    q: &mut Q,
+    r: &mut Q,
+    jac: &mut J,
+    n_coord: usize,
+    start: &mut [f64],
+    mut eval: impl FnMut(&Q, &mut Q, &mut J),
+) -> Result<usize, StaticsError>
+where
+    Q: AsRef<[f64]> + AsMut<[f64]> + ?Sized,
+    J: Matrix + ?Sized,
+{
+    let ns = q.as_ref().len();
+    if start.len() < ns {
+        return newton_in(q, r, jac, eval);
+    }
+    start[..ns].copy_from_slice(q.as_ref());
+    let first = newton_in(q, r, jac, &mut eval);
+    if n_coord >= ns || !matches!(first, Err(StaticsError::Singular { .. })) {
+        return first;
+    }
+    q.as_mut().copy_from_slice(&start[..ns]);
+    let coordinates = newton_in(q, r, jac, |q, r, j| {
+        eval(q, r, j);
+        hold_levels(r.as_mut(), j.entries_mut(), n_coord);
+    });
+    let whole = coordinates.and_then(|k| newton_in(q, r, jac, &mut eval).map(|m| k + m));
+    if whole.is_ok() {
+        return whole;
+    }
+    // As the first solve left them, with its error.
+    q.as_mut().copy_from_slice(&start[..ns]);
+    newton_in(q, r, jac, eval)
+}
+
+/// Hold the unknowns from `n_coord` on (the levels) where they are in one Newton step: their
+/// residuals zero, their rows and columns of the Jacobian (`r.len()` square, row-major)
+/// those of the identity. The step then moves the coordinates alone, exactly as the
+/// coordinates' own system would (the elimination never pivots on the identity rows). The
+/// C backend's `newton` does the same.
+pub fn hold_levels(r: &mut [f64], jac: &mut [f64], n_coord: usize) {
+    let ns = r.len();
+    for i in n_coord..ns {
+        r[i] = 0.0;
+        for c in 0..ns {
+            jac[i * ns + c] = 0.0;
+            jac[c * ns + i] = 0.0;
+        }
+        jac[i * ns + i] = 1.0;
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_parameter_that_acts_only_off_the_start_is_solved_after_the_coordinates() {
+        // A spring rate k solved so that the mass hangs at z = -0.3 under its weight 1000:
+        // r0 = -k z - 1000 (force), r1 = z + 0.3 (condition). At z = 0, ∂r0/∂k = -z = 0 and
+        // ∂r1/∂k = 0: singular, although k = 1000/0.3 solves it.
+        let eval = |q: &[f64; 2], r: &mut [f64; 2], j: &mut [[f64; 2]; 2]| {
+            let (z, k) = (q[0], q[1] * 1e5);
+            r[0] = -k * z - 1000.0;
+            r[1] = z + 0.3;
+            j[0] = [-k, -z * 1e5];
+            j[1] = [1.0, 0.0];
+        };
+        let mut q = [0.0, 1.0];
+        assert!(matches!(
+            newton(&mut q, eval),
+            Err(StaticsError::Singular { .. })
+        ));
+        let mut q = [0.0, 1.0];
+        newton_levelled(&mut q, 1, eval).unwrap();
+        assert!((q[0] + 0.3).abs() < 1e-12, "{q:?}");
+        assert!((q[1] * 1e5 - 1000.0 / 0.3).abs() < 1e-6, "{q:?}");
+        // Without levels it is `newton`.
+        let mut a = [0.5, 0.0];
+        let mut b = a;
+        let lin = |q: &[f64; 2], r: &mut [f64; 2], j: &mut [[f64; 2]; 2]| {
+            r[0] = 2.0 * q[0] - 1.0;
+            r[1] = q[1] - q[0];
+            j[0] = [2.0, 0.0];
+            j[1] = [-1.0, 1.0];
+        };
+        assert_eq!(newton(&mut a, lin), newton_levelled(&mut b, 2, lin));
+        assert_eq!(a, b);
+    }
 
     #[test]
     fn finds_root_of_mildly_nonlinear_system() {

@@ -537,3 +537,42 @@ fn air_vehicle_fmu_agrees_with_vdyn_simulate() {
         }
     }
 }
+
+/// The quarter car with its spring rate solved for a ride height (`solve`): at the free
+/// configuration the spring carries nothing, so the first Newton solve meets a singular
+/// Jacobian and the statics retry from the coordinates' own equilibrium.
+fn rate_for_ride_height(dir: &Path) -> PathBuf {
+    let qc = workspace().join("model-spec/specs/quarter_car.toml");
+    let text = std::fs::read_to_string(qc).unwrap().replace(
+        "ks = { value = 313700.0, unit = \"N/m\", source = \"paper\",",
+        "ks = { value = 313700.0, unit = \"N/m\", source = \"derived\", solve = \"sprung.z + 0.3\",",
+    );
+    assert!(text.contains("solve = \"sprung.z + 0.3\""));
+    let spec = dir.join("ride_height.toml");
+    std::fs::write(&spec, text).unwrap();
+    spec
+}
+
+#[test]
+fn a_rate_solved_for_a_ride_height_is_found_by_every_backend() {
+    let dir = scratch("solve_rate");
+    let spec = rate_for_ride_height(&dir);
+    // The generator's check and the JIT: the model runs.
+    let out = ok(vdyn()
+        .args(["simulate", "--spec"])
+        .arg(&spec)
+        .args(["--road", "A", "--speed", "20", "--length", "100", "--out"])
+        .arg(dir.join("run.csv")));
+    assert!(out.contains("wrote"), "{out}");
+    let gen = ok(vdyn().arg("check").arg(&spec));
+    assert!(gen.contains("model `quarter_car`"), "{gen}");
+    // C, through the FMU: initialization solves the statics in the generated C.
+    let fmu = dir.join("ride_height.fmu");
+    ok(vdyn()
+        .args(["export", "--spec"])
+        .arg(&spec)
+        .args(["--lang", "fmu", "--out"])
+        .arg(&fmu));
+    let (verdict, _) = do_step(&fmu, "0.01");
+    assert_eq!(verdict, "ok");
+}

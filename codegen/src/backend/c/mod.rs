@@ -78,7 +78,7 @@ fn source(d: &KernelDesc, c: &Names) -> String {
         s.push_str(&kernels::definition(d, c, f, first_contact));
         s.push('\n');
     }
-    s.push_str(&runtime::newton(c));
+    s.push_str(&runtime::newton(c, !d.layout.levels.is_empty()));
     s.push('\n');
     s.push_str(&params::source(d, c));
     s.push_str(&meta::source(d, c));

@@ -154,7 +154,17 @@ fn refresh(d: &KernelDesc, c: &Names) -> String {
         ));
     }
     s.push_str(&format!(
-        "    code = {p}_newton(p, q, &iterations);\n    if (code != 0) return code;\n"
+        "    code = {p}_{newton}(p, q, {held}&iterations);\n    if (code != 0) return code;\n",
+        newton = if lay.levels.is_empty() {
+            "newton"
+        } else {
+            "newton_levelled"
+        },
+        held = if lay.levels.is_empty() {
+            format!("{}, ", c.constant("N_STATIC"))
+        } else {
+            String::new()
+        }
     ));
     for (k, l) in lay.levels.iter().enumerate() {
         s.push_str(&format!(

@@ -37,9 +37,14 @@ pub fn helpers(d: &KernelDesc, c: &Names) -> String {
     s
 }
 
-/// The static-equilibrium solver.
-pub fn newton(c: &Names) -> String {
-    fill(NEWTON, c)
+/// The static-equilibrium solver; with `levels` (parameters the statics solve for) also its
+/// retrying driver `newton_levelled`.
+pub fn newton(c: &Names, levels: bool) -> String {
+    let mut s = fill(NEWTON, c);
+    if levels {
+        s.push_str(&fill(NEWTON_LEVELLED, c));
+    }
+    s
 }
 
 /// Call `f` on every expression node of a block.
@@ -157,18 +162,27 @@ static int {p}_lu_solve(double a[{P}_N_STATIC][{P}_N_STATIC], double b[{P}_N_STA
 }
 
 /* Newton's method on the static residual from q (vdyn_model::statics::newton): stops when
-   the update is below 1e-14 (1 + |q|inf), at most 50 iterations. Returns {P}_OK or a
-   {P}_E_STATICS_* code. */
-static int {p}_newton(const {p}_params *p, double q[{P}_N_STATIC], int *iterations)
+   the update is below 1e-14 (1 + |q|inf), at most 50 iterations. The unknowns from `held`
+   on stay where they are (vdyn_model::statics::hold_levels); held = N_STATIC solves all.
+   Returns {P}_OK or a {P}_E_STATICS_* code. */
+static int {p}_newton(const {p}_params *p, double q[{P}_N_STATIC], int held, int *iterations)
 {
     double r[{P}_N_STATIC];
     double jac[{P}_N_STATIC][{P}_N_STATIC];
-    int iter, i;
+    int iter, i, c;
     for (iter = 1; iter <= 50; iter++) {
         double step = 0.0;
         double size = 0.0;
         {p}_static_residual(q, p, r);
         {p}_static_jacobian(q, p, jac);
+        for (i = held; i < {P}_N_STATIC; i++) {
+            r[i] = 0.0;
+            for (c = 0; c < {P}_N_STATIC; c++) {
+                jac[i][c] = 0.0;
+                jac[c][i] = 0.0;
+            }
+            jac[i][i] = 1.0;
+        }
         for (i = 0; i < {P}_N_STATIC; i++) {
             if (!isfinite(r[i])) {
                 return {P}_E_STATICS_NOT_FINITE;
@@ -191,5 +205,27 @@ static int {p}_newton(const {p}_params *p, double q[{P}_N_STATIC], int *iteratio
         }
     }
     return {P}_E_STATICS_NO_CONVERGENCE;
+}
+"#;
+
+const NEWTON_LEVELLED: &str = r#"
+/* The statics with levels (vdyn_model::statics::newton_levelled): all unknowns from q;
+   when that meets a singular Jacobian, the coordinates alone (levels held), then all again
+   from there; when that fails too, the first solve's result. */
+static int {p}_newton_levelled(const {p}_params *p, double q[{P}_N_STATIC], int *iterations)
+{
+    double start[{P}_N_STATIC];
+    int k, code, first = 0, more = 0;
+    for (k = 0; k < {P}_N_STATIC; k++) start[k] = q[k];
+    code = {p}_newton(p, q, {P}_N_STATIC, iterations);
+    if (code != {P}_E_STATICS_SINGULAR || {P}_N_COORD >= {P}_N_STATIC) return code;
+    for (k = 0; k < {P}_N_STATIC; k++) q[k] = start[k];
+    if ({p}_newton(p, q, {P}_N_COORD, &first) == {P}_OK
+        && {p}_newton(p, q, {P}_N_STATIC, &more) == {P}_OK) {
+        *iterations = first + more;
+        return {P}_OK;
+    }
+    for (k = 0; k < {P}_N_STATIC; k++) q[k] = start[k];
+    return {p}_newton(p, q, {P}_N_STATIC, iterations);
 }
 "#;

@@ -233,6 +233,16 @@ fn refresh(d: &KernelDesc) -> TokenStream {
             }
         ))
     });
+    // With levels, the solve that retries a singular start (`newton_levelled`).
+    let (newton, n_coord) = if lay.levels.is_empty() {
+        (quote!(::vdyn_model::statics::newton), None)
+    } else {
+        (
+            quote!(::vdyn_model::statics::newton_levelled),
+            Some(quote!(N_COORD)),
+        )
+    };
+    let n_coord = n_coord.into_iter();
     let rederive = if lay.levels.is_empty() {
         quote!()
     } else {
@@ -258,7 +268,7 @@ fn refresh(d: &KernelDesc) -> TokenStream {
             self.derive_and_cache()?;
             let mut u = [0.0; N_STATIC];
             #(#starts)*
-            let iterations = ::vdyn_model::statics::newton(&mut u, |u, r, j| {
+            let iterations = #newton(&mut u, #(#n_coord,)* |u, r, j| {
                 static_residual(u, &self.values, r);
                 static_jacobian(u, &self.values, j);
             })
