@@ -317,7 +317,7 @@ fn solved_out_of_range(
                 format!(
                     "`{}`{how} ({sign}{} {} per 1 % more)",
                     q.name,
-                    three(*d),
+                    vdyn_spec::units::show_significant(*d, 3),
                     p.unit
                 )
             })
@@ -327,7 +327,7 @@ fn solved_out_of_range(
             format!(
                 "the statics solve `{}` = {} {}, outside its range [{}, {}] {}",
                 p.name,
-                three(v),
+                vdyn_spec::units::show_significant(v, 3),
                 p.unit,
                 show(range.lo),
                 show(range.hi),
@@ -343,19 +343,6 @@ fn solved_out_of_range(
         errors.push(d);
     }
     errors
-}
-
-/// A number to three significant digits (`0.269`, `-0.00213`, `1.23e6`).
-fn three(v: f64) -> String {
-    let a = v.abs();
-    if a == 0.0 || !a.is_finite() {
-        return format!("{v}");
-    }
-    if !(1e-4..1e6).contains(&a) {
-        return format!("{v:.2e}");
-    }
-    let decimals = (2 - a.log10().floor() as i32).max(0) as usize;
-    format!("{v:.decimals$}")
 }
 
 /// Write the solved parameters of static unknowns `q` into `params` and re-derive.

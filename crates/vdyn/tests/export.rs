@@ -163,14 +163,21 @@ fn glibc_needed(lib: &Path) -> Vec<u32> {
         .unwrap_or_default()
 }
 
-#[test]
-fn the_fmu_holds_sources_and_binaries_for_linux_and_windows() {
-    let dir = scratch("fmu_platforms");
+/// The air vehicle's FMU exported into scratch directory `name`: the FMU, the directory it
+/// is extracted into, and its model description.
+fn extracted_air_fmu(name: &str) -> (PathBuf, PathBuf, String) {
+    let dir = scratch(name);
     let fmu = export_fmu(AIR_MODEL, &dir);
     let files = dir.join("files");
     extract(&fmu, &files);
-    let id = AIR_MODEL;
     let xml = std::fs::read_to_string(files.join("modelDescription.xml")).unwrap();
+    (fmu, files, xml)
+}
+
+#[test]
+fn the_fmu_holds_sources_and_binaries_for_linux_and_windows() {
+    let (_, files, xml) = extracted_air_fmu("fmu_platforms");
+    let id = AIR_MODEL;
     for source in [format!("{id}.c"), format!("{id}_fmi2.c")] {
         assert!(files.join("sources").join(&source).is_file(), "{source}");
         assert!(
@@ -221,11 +228,7 @@ fn the_fmu_holds_sources_and_binaries_for_linux_and_windows() {
 
 #[test]
 fn units_have_base_units_and_road_offsets_are_read_only_parameters() {
-    let dir = scratch("fmu_units_offsets");
-    let fmu = export_fmu(AIR_MODEL, &dir);
-    let files = dir.join("files");
-    extract(&fmu, &files);
-    let xml = std::fs::read_to_string(files.join("modelDescription.xml")).unwrap();
+    let (fmu, _, xml) = extracted_air_fmu("fmu_units_offsets");
     assert!(
         xml.contains("<Unit name=\"N/m\">\n      <BaseUnit kg=\"1\" s=\"-2\"/>"),
         "{xml}"

@@ -93,16 +93,32 @@ fn number_after(text: &str, prefix: &str) -> Option<f64> {
         .ok()
 }
 
+/// What the figures are computed from, each made once.
+#[derive(Default)]
+struct Sources {
+    models: BTreeMap<String, KernelDesc>,
+    plans: BTreeMap<&'static str, (String, String)>,
+}
+
+impl Sources {
+    fn plan(&mut self, command: &'static str) -> &(String, String) {
+        self.plans.entry(command).or_insert_with(|| plan(command))
+    }
+}
+
 /// The value of `key`, or `None` for a key this test does not know.
-fn compute(key: &str, models: &mut BTreeMap<String, KernelDesc>) -> Option<f64> {
+fn compute(key: &str, sources: &mut Sources) -> Option<f64> {
     match key {
-        "scenarios/study" => return number_after(&plan("study").0, "plan: "),
-        "scenarios/sensitivity" => return number_after(&plan("sensitivity").0, "plan: "),
-        "params/sensitivity" => return number_after(&plan("sensitivity").1, "sensitivity: "),
+        "scenarios/study" => return number_after(&sources.plan("study").0, "plan: "),
+        "scenarios/sensitivity" => return number_after(&sources.plan("sensitivity").0, "plan: "),
+        "params/sensitivity" => {
+            return number_after(&sources.plan("sensitivity").1, "sensitivity: ")
+        }
         _ => {}
     }
     let (what, model) = key.split_once('/')?;
-    let d = models
+    let d = sources
+        .models
         .entry(model.to_string())
         .or_insert_with(|| describe(model));
     let s = &d.stats;
@@ -124,10 +140,10 @@ fn compute(key: &str, models: &mut BTreeMap<String, KernelDesc>) -> Option<f64> 
 fn every_tagged_readme_figure_is_what_the_code_gives() {
     let readme = std::fs::read_to_string(workspace().join("README.md")).unwrap();
     let found = tags(&readme);
-    let mut models = BTreeMap::new();
+    let mut sources = Sources::default();
     let mut problems = Vec::new();
     for (key, written) in &found {
-        let Some(actual) = compute(key, &mut models) else {
+        let Some(actual) = compute(key, &mut sources) else {
             problems.push(format!("unknown figure key `{key}`"));
             continue;
         };

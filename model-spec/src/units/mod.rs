@@ -25,7 +25,7 @@ pub(crate) use check::check;
 pub use dim::{Dim, Exponent, Rational, BASE};
 pub use parse::{no_names, parse_unit, Names, Unit, UnitError};
 pub(crate) use plausible::warn;
-pub use plausible::{show_number, ERROR_FACTOR};
+pub use plausible::{show_number, show_significant, ERROR_FACTOR};
 
 use crate::laws::Law;
 

@@ -27,8 +27,13 @@ pub const ERROR_FACTOR: f64 = 1000.0;
 /// else in exponent form (a subnormal 1e-320 is not printed as 320 zeros; -3.1950000000000003
 /// is -3.195).
 pub fn show_number(v: f64) -> String {
+    show_significant(v, 6)
+}
+
+/// [`show_number`] to `digits` significant digits (at least one).
+pub fn show_significant(v: f64, digits: usize) -> String {
     let a = v.abs();
-    let v: f64 = format!("{v:.5e}").parse().unwrap_or(v);
+    let v: f64 = format!("{v:.*e}", digits.max(1) - 1).parse().unwrap_or(v);
     if a == 0.0 || (1e-4..1e9).contains(&a) {
         format!("{v}")
     } else {
@@ -297,6 +302,8 @@ mod tests {
         assert_eq!(show_number(2.5e12), "2.5e12");
         assert_eq!(show_number(0.0), "0");
         assert_eq!(show_number(-3.1950000000000003), "-3.195");
+        assert_eq!(show_significant(0.2689402031996471, 3), "0.269");
+        assert_eq!(show_significant(-0.0021349221221272363, 3), "-0.00213");
     }
 
     #[test]
