@@ -53,24 +53,50 @@ pub enum BoundRule {
     NonNegative,
     /// `>= floor`, with the floor as a message writes it.
     AtLeast(f64, &'static str),
+    /// `<= ceiling`, with the ceiling as a message writes it.
+    AtMost(f64, &'static str),
+}
+
+/// How a bounded value compares with its limit: `v > limit`, `v >= limit` or `v <= limit`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Comparison {
+    /// `v > limit`.
+    Above,
+    /// `v >= limit`.
+    AtLeast,
+    /// `v <= limit`.
+    AtMost,
+}
+
+impl Comparison {
+    /// The operator as Rust and C write it.
+    pub fn operator(self) -> &'static str {
+        match self {
+            Comparison::Above => ">",
+            Comparison::AtLeast => ">=",
+            Comparison::AtMost => "<=",
+        }
+    }
 }
 
 impl BoundRule {
-    /// The comparison `v ⋈ floor` as `(strict, floor)`: `v > floor` when strict, else
-    /// `v >= floor`. Every backend prints this one comparison.
-    pub fn comparison(self) -> (bool, f64) {
+    /// The comparison `v ⋈ limit` the rule holds by. Every backend prints this one
+    /// comparison (negated, so that NaN breaks every rule).
+    pub fn comparison(self) -> (Comparison, f64) {
         match self {
-            BoundRule::Positive => (true, 0.0),
-            BoundRule::NonNegative => (false, 0.0),
-            BoundRule::AtLeast(floor, _) => (false, floor),
+            BoundRule::Positive => (Comparison::Above, 0.0),
+            BoundRule::NonNegative => (Comparison::AtLeast, 0.0),
+            BoundRule::AtLeast(floor, _) => (Comparison::AtLeast, floor),
+            BoundRule::AtMost(ceiling, _) => (Comparison::AtMost, ceiling),
         }
     }
 
     /// True when `v` keeps the rule (false for NaN).
     pub fn holds(self, v: f64) -> bool {
         match self.comparison() {
-            (true, floor) => v > floor,
-            (false, floor) => v >= floor,
+            (Comparison::Above, limit) => v > limit,
+            (Comparison::AtLeast, limit) => v >= limit,
+            (Comparison::AtMost, limit) => v <= limit,
         }
     }
 
@@ -80,6 +106,7 @@ impl BoundRule {
             BoundRule::Positive => "positive".into(),
             BoundRule::NonNegative => "non-negative".into(),
             BoundRule::AtLeast(_, floor) => format!("at least {floor}"),
+            BoundRule::AtMost(_, ceiling) => format!("at most {ceiling}"),
         }
     }
 }
@@ -697,6 +724,16 @@ impl<'s> Cx<'s> {
                     }
                     Some(ArgBound::NonNegative) => {
                         positive.push(Bound::new(what, value, BoundRule::NonNegative, expr.span))
+                    }
+                    Some(ArgBound::Exponent) => {
+                        let most = BoundRule::AtMost(vdyn_spec::laws::MAX_LAW_EXPONENT, "4");
+                        positive.push(Bound::new(
+                            what.clone(),
+                            value,
+                            BoundRule::Positive,
+                            expr.span,
+                        ));
+                        positive.push(Bound::new(what, value, most, expr.span));
                     }
                     None => {}
                 }

@@ -1,4 +1,5 @@
-//! Build-time numeric checks of a generated model at its default parameters.
+//! Build-time numeric checks of a generated model at its default parameters and at both
+//! ends of every parameter `range`.
 //!
 //! The generator evaluates its own IR: it finds the static equilibrium by Newton's method
 //! (the same residual and Jacobian the kernel will use), and rejects a spec whose stiffness
@@ -30,9 +31,59 @@ pub struct Checked {
     pub iterations: usize,
 }
 
-/// Run the checks.
+/// Run the checks at the default parameters, then at each end of every given parameter's
+/// `range` (the others at their defaults): a range promises a model that runs anywhere in
+/// it, so an end that breaks a bound, has no finite equilibrium or lifts a wheel is an error
+/// at the range, with what fails there.
 pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
-    let params = spec.param_values();
+    let defaults = spec.param_values();
+    let checked = check_at(spec, prog, defaults.clone())?;
+    let show = vdyn_spec::units::show_number;
+    let mut errors = Vec::new();
+    for (i, p) in spec.params.iter().enumerate() {
+        let given = p.solve.is_none() && matches!(p.value, vdyn_spec::ParamValue::Value(_));
+        let Some(range) = p.range.filter(|_| given) else {
+            continue;
+        };
+        for (end, v) in [("low", range.lo), ("high", range.hi)] {
+            let mut params = defaults.clone();
+            params[i] = v;
+            rederive(prog, &mut params);
+            let Err(found) = check_at(spec, prog, params) else {
+                continue;
+            };
+            let first = &found[0];
+            let at = first
+                .span
+                .filter(|s| spec.sources.file(s.file).is_some())
+                .map(|s| format!(" (at {})", spec.sources.location(s)))
+                .unwrap_or_default();
+            errors.push(
+                Diagnostic::error(
+                    range.span,
+                    format!(
+                        "with `{}` at the {end} end of its range ({} {}) the model cannot run: {}{at}",
+                        p.name,
+                        show(v),
+                        p.unit,
+                        first.message
+                    ),
+                )
+                .with_help(
+                    "narrow the range to where the model runs, or fix what fails there; a study perturbs the parameter to both ends",
+                ),
+            );
+        }
+    }
+    if errors.is_empty() {
+        Ok(checked)
+    } else {
+        Err(errors)
+    }
+}
+
+/// Run the checks at parameter values `params` (derived ones derived).
+fn check_at(spec: &Spec, prog: &Program, params: Vec<f64>) -> Result<Checked, Vec<Diagnostic>> {
     let bounds = broken_bounds(prog, &params, "");
     if !bounds.is_empty() {
         return Err(bounds);

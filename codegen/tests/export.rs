@@ -130,17 +130,21 @@ fn an_fmu_name_clash_names_both_variables_and_writes_nothing() {
     let text = std::fs::read_to_string(root().join("model-spec/specs/quarter_car.toml")).unwrap()
         + "\n[[output]]\nname = \"ks\"\nexpr = \"spring.deflection\"\nunit = \"m\"\n";
     let spec = dir.join("clash.toml");
-    std::fs::write(&spec, text).unwrap();
+    std::fs::write(&spec, &text).unwrap();
     let fmu = dir.join("clash.fmu");
     let o = run(gen().arg(&spec).args(["--emit", "fmu", "--out"]).arg(&fmu));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success(), "{err}");
-    assert!(
-        err.contains(
-            "two FMU variables would be named `ks`: the parameter and the output of that name"
-        ),
-        "{err}"
+    // Both located at their lines of the spec.
+    let lines: Vec<&str> = text.lines().collect();
+    let param = lines.iter().position(|l| l.starts_with("ks ")).unwrap() + 1;
+    let output = lines.iter().rposition(|l| *l == "[[output]]").unwrap() + 1;
+    let expected = format!(
+        "two FMU variables would be named `ks`: the parameter ({}:{param}:1) and the output ({}:{output}:1) of that name",
+        spec.display(),
+        spec.display()
     );
+    assert!(err.contains(&expected), "{err}\nexpected: {expected}");
     assert_eq!(
         listing(&dir),
         vec![spec.clone()],

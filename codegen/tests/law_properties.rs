@@ -93,7 +93,7 @@ fn values(law: Law, damping: bool) -> Vec<f64> {
                 stops.is_some_and(|s| [s.compression.index, s.rebound.index].contains(&i));
             match (is_travel, a.bound) {
                 (true, _) => 0.03 + 0.01 * i as f64,
-                (false, Some(Bound::Positive)) if a.unit == "1" => 1.5,
+                (false, Some(Bound::Exponent)) => 1.5,
                 _ => 1000.0 * (1.0 + 0.37 * i as f64),
             }
         })
@@ -234,11 +234,7 @@ fn every_law_has_sample_values_in_its_bounds() {
     let mut seen = HashMap::new();
     for &law in Law::ALL {
         for (a, v) in law.schema().args.iter().zip(values(law, true)) {
-            let ok = match a.bound {
-                Some(Bound::Positive) => v > 0.0,
-                Some(Bound::NonNegative) => v >= 0.0,
-                None => true,
-            };
+            let ok = a.bound.is_none_or(|b| b.holds(v));
             assert!(ok, "{}.{} = {v}", law.name(), a.key);
         }
         seen.insert(law, ());

@@ -43,6 +43,25 @@ pub enum Bound {
     Positive,
     /// `>= 0`.
     NonNegative,
+    /// `> 0` and at most [`MAX_LAW_EXPONENT`]: the exponent of a power law of a rate.
+    Exponent,
+}
+
+/// The largest exponent of a power law of a rate (the orifice law's `beta`). Flow through
+/// an orifice gives 1 (laminar) to 2 (turbulent); 4 leaves room for a progressive valve
+/// characteristic, while `|v|^beta` of a suspension's rates (below 10 m/s) stays far from
+/// overflow (at `beta = 1e6` it overflows at 1.001 m/s and the run diverges).
+pub const MAX_LAW_EXPONENT: f64 = 4.0;
+
+impl Bound {
+    /// True when `v` keeps the bound (false for NaN).
+    pub fn holds(self, v: f64) -> bool {
+        match self {
+            Bound::Positive => v > 0.0,
+            Bound::NonNegative => v >= 0.0,
+            Bound::Exponent => v > 0.0 && v <= MAX_LAW_EXPONENT,
+        }
+    }
 }
 
 /// One argument of a law.
@@ -197,7 +216,7 @@ const fn damping(mut a: ArgSchema) -> ArgSchema {
     a
 }
 
-use Bound::{NonNegative, Positive};
+use Bound::{Exponent, NonNegative, Positive};
 
 const SPRING: LawSchema = LawSchema {
     law: Law::Spring,
@@ -260,7 +279,7 @@ const AIR_SPRING: LawSchema = LawSchema {
         arg("c_vz", "J/D^2", true, Some(NonNegative), Some(Role::SpringRate), "stiffness of the reservoir branch"),
         arg("mass", "J*s^2/D^2", true, Some(Positive), None, "equivalent mass of the air column in the pipe"),
         damping(arg("k_zb", "J/D*(s/D)^beta", true, Some(NonNegative), None, "orifice damping coefficient")),
-        arg("beta", "1", true, Some(Positive), None, "orifice damping exponent"),
+        arg("beta", "1", true, Some(Exponent), Some(Role::OrificeExponent), "orifice damping exponent"),
         arg("preload", "J/D", true, None, None, "static load the levelling valve sets"),
         damping(arg("c_lam", "J*s/D^2", false, Some(NonNegative), None, "laminar pipe loss")),
     ],

@@ -31,6 +31,8 @@ pub enum Role {
     RoadOffset,
     /// Gravitational acceleration.
     Gravity,
+    /// The exponent of an orifice's damping law.
+    OrificeExponent,
 }
 
 impl Role {
@@ -49,6 +51,7 @@ impl Role {
         Role::Length,
         Role::RoadOffset,
         Role::Gravity,
+        Role::OrificeExponent,
     ];
 
     /// Its table in `plausible.toml`.
@@ -67,6 +70,7 @@ impl Role {
             Role::Length => "length",
             Role::RoadOffset => "road_offset",
             Role::Gravity => "gravity",
+            Role::OrificeExponent => "orifice_exponent",
         }
     }
 }

@@ -273,3 +273,13 @@ fn a_solve_condition_that_moves_with_time() {
         "the `solve` condition of parameter `ks` depends on time `t`",
     );
 }
+
+#[test]
+fn a_range_end_where_the_model_cannot_run() {
+    // A study perturbs `mu` to both ends: at 0 kg the wheel has no mass.
+    assert_error(
+        "range_end_breaks.toml",
+        "11:",
+        "with `mu` at the low end of its range (0 kg) the model cannot run: mass of body `wheel` must be at least 1 g (0.001 kg), got 0",
+    );
+}

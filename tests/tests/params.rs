@@ -89,3 +89,30 @@ fn a_levelling_setting_outside_its_range_is_refused_by_every_backend() {
     // A pressure that carries the load levels within the range.
     assert!(p.set("p0", 8.5e5).is_ok());
 }
+
+#[test]
+fn an_orifice_exponent_beyond_the_power_laws_bound_is_refused() {
+    // `beta = 1e6`: |w'|^beta overflows at 1.001 m/s and the run diverges; refused when set,
+    // with the old value kept. The bound is `vdyn_spec::laws::MAX_LAW_EXPONENT`.
+    let mut p = air::Params::new();
+    let beta = p.get("beta").unwrap();
+    for bad in [1e6, vdyn_spec::laws::MAX_LAW_EXPONENT * 1.01] {
+        let Err(ParamError::Invalid(why)) = p.set("beta", bad) else {
+            panic!("beta = {bad} was accepted")
+        };
+        assert!(
+            why.starts_with("argument `beta` of element `air_")
+                && why.ends_with("must be at most 4"),
+            "{why}"
+        );
+        assert_eq!(p.get("beta"), Some(beta));
+    }
+    assert_eq!(
+        p.set("beta", 0.0),
+        Err(ParamError::Invalid(
+            "argument `beta` of element `air_4L` must be positive"
+        ))
+    );
+    // The bound itself is a valid exponent.
+    p.set("beta", vdyn_spec::laws::MAX_LAW_EXPONENT).unwrap();
+}

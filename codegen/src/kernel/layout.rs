@@ -44,6 +44,9 @@ pub struct OutputSlot {
     pub name: String,
     /// Unit, as written in the spec.
     pub unit: String,
+    /// Where the spec defines it (`path:line:col`: the output's entry, or the tire's for a
+    /// wheel force), for messages; not part of the model's identity.
+    pub defined_at: Option<String>,
 }
 
 /// A parameter.
@@ -59,12 +62,35 @@ pub struct ParamSlot {
     pub provenance: Provenance,
     /// The spec's note.
     pub note: String,
+    /// Where the spec defines it (`path:line:col`), for messages; not part of the model's
+    /// identity.
+    pub defined_at: Option<String>,
     /// Default value; `None` for a derived parameter.
     pub default: Option<f64>,
     /// Plausible range `[lo, hi]` of the value (the spec's `range`), when given.
     pub range: Option<[f64; 2]>,
     /// True when the statics solve for it (the spec's `solve`; `default` is where they start).
     pub solved: bool,
+}
+
+/// `path:line:col` of `span`, when it is in one of the spec's files.
+fn located(spec: &Spec, span: vdyn_spec::Span) -> Option<String> {
+    spec.sources
+        .file(span.file)
+        .map(|_| spec.sources.location(span))
+}
+
+/// The spec entry output `name` comes from: the spec's output of that name, or the tire
+/// whose force it is (`<tire>.force`).
+fn output_span(spec: &Spec, name: &str) -> Option<vdyn_spec::Span> {
+    let own = spec.outputs.iter().find(|o| o.name == name).map(|o| o.span);
+    own.or_else(|| {
+        let tire = name.strip_suffix(".force")?;
+        spec.elements
+            .iter()
+            .find(|e| e.name == tire)
+            .map(|e| e.span)
+    })
 }
 
 impl ParamSlot {
@@ -187,6 +213,7 @@ impl Layout {
                 unit: p.unit.clone(),
                 provenance: p.provenance,
                 note: p.note.clone(),
+                defined_at: located(spec, p.span),
                 default: match p.value {
                     ParamValue::Value(v) => Some(v),
                     ParamValue::Derived(_) => None,
@@ -250,6 +277,7 @@ impl Layout {
                 .map(|o| OutputSlot {
                     name: o.name.clone(),
                     unit: o.unit.clone(),
+                    defined_at: output_span(spec, &o.name).and_then(|s| located(spec, s)),
                 })
                 .collect(),
             params,

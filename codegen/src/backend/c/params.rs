@@ -103,11 +103,11 @@ fn validate(d: &KernelDesc, c: &Names) -> String {
     program(c, doc, ("int", "validate", "const "), &pr, |results| {
         let mut s = String::new();
         for (k, (e, b)) in results.iter().zip(&lay.bounds).enumerate() {
-            let (strict, floor) = b.rule.comparison();
-            let op = if strict { ">" } else { ">=" };
+            let (comparison, limit) = b.rule.comparison();
             s.push_str(&format!(
-                "    if (!({e} {op} {})) return {}; /* {} */\n",
-                super::expr::float(floor),
+                "    if (!({e} {} {})) return {}; /* {} */\n",
+                comparison.operator(),
+                super::expr::float(limit),
                 FIRST_CHECK_CODE + k,
                 super::text::comment(&b.message)
             ));

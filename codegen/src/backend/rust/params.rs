@@ -4,6 +4,7 @@ use proc_macro2::TokenStream;
 use quote::quote;
 
 use super::expr::{float, index, name, print, Printer, Scalar};
+use crate::assemble::Comparison;
 use crate::kernel::{FnKind, KernelDesc, Reads};
 
 /// The `Params` struct, its `impl` and `check_contact`.
@@ -298,13 +299,14 @@ fn validate(d: &KernelDesc) -> TokenStream {
     let stmts = pr.stmts();
     let checks = pr.results().into_iter().zip(&lay.bounds).map(|(e, b)| {
         let msg = &b.message;
-        let (strict, floor) = b.rule.comparison();
-        let floor = proc_macro2::Literal::f64_unsuffixed(floor);
-        if strict {
-            quote!(if !(#e > #floor) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
-        } else {
-            quote!(if !(#e >= #floor) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
-        }
+        let (comparison, limit) = b.rule.comparison();
+        let limit = proc_macro2::Literal::f64_unsuffixed(limit);
+        let holds = match comparison {
+            Comparison::Above => quote!(#e > #limit),
+            Comparison::AtLeast => quote!(#e >= #limit),
+            Comparison::AtMost => quote!(#e <= #limit),
+        };
+        quote!(if !(#holds) { return Err(::vdyn_model::ParamError::Invalid(#msg)); })
     });
     quote! {
         fn validate(&self) -> Result<(), ::vdyn_model::ParamError> {

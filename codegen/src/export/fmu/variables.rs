@@ -11,6 +11,7 @@ use std::collections::HashMap;
 
 use vdyn_spec::Track;
 
+use crate::kernel::layout::Layout;
 use crate::kernel::KernelDesc;
 
 /// Name of the Co-Simulation step parameter.
@@ -96,6 +97,23 @@ fn per_second(unit: &str, power: u32) -> String {
     match power {
         1 => format!("{unit}/s"),
         _ => format!("{unit}/s{power}"),
+    }
+}
+
+/// Where the spec defines the parameter or output `name` of kind `kind` (`path:line:col`).
+fn defined_at<'a>(lay: &'a Layout, kind: Kind, name: &str) -> Option<&'a str> {
+    match kind {
+        Kind::Param | Kind::Calculated => lay
+            .params
+            .iter()
+            .find(|p| p.name == name)
+            .and_then(|p| p.defined_at.as_deref()),
+        Kind::Output => lay
+            .outputs
+            .iter()
+            .find(|o| o.name == name)
+            .and_then(|o| o.defined_at.as_deref()),
+        _ => None,
     }
 }
 
@@ -215,11 +233,18 @@ impl Variables {
         let mut seen: HashMap<&str, Kind> = HashMap::new();
         for v in &vars {
             if let Some(first) = seen.insert(v.name.as_str(), v.kind) {
+                let at = |kind| {
+                    defined_at(lay, kind, &v.name)
+                        .map(|l| format!(" ({l})"))
+                        .unwrap_or_default()
+                };
                 return Err(format!(
-                    "two FMU variables would be named `{}`: the {} and the {} of that name (rename one in the spec)",
+                    "two FMU variables would be named `{}`: the {}{} and the {}{} of that name (rename one in the spec)",
                     v.name,
                     first.what(),
-                    v.kind.what()
+                    at(first),
+                    v.kind.what(),
+                    at(v.kind)
                 ));
             }
         }
