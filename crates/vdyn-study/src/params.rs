@@ -40,9 +40,9 @@ pub fn build_params(
             p.set(&o.name, o.value).map_err(|e| ConfigError::BadParam {
                 model: model.name.to_string(),
                 name: o.name.clone(),
-                value: format!("{} {}", Num(o.value), unit(model, &o.name)),
+                value: with_unit(o.value, unit(model, &o.name)),
                 default: default_value(model, &o.name)
-                    .map(|d| format!("{} {}", Num(d), unit(model, &o.name)))
+                    .map(|d| with_unit(d, unit(model, &o.name)))
                     .unwrap_or_default(),
                 reason: refusal(model, &e),
             })?;
@@ -62,6 +62,14 @@ pub fn defaults(model: &'static ModelAbi) -> Result<ParamSet, ConfigError> {
 /// The spec default of parameter `name` of `model`.
 fn default_value(model: &'static ModelAbi, name: &str) -> Option<f64> {
     ParamSet::new(model).ok()?.get(name)
+}
+
+/// A value as a message shows it: `1e6 N/m`; a dimensionless one (unit `1` or none) alone.
+fn with_unit(v: f64, unit: &str) -> String {
+    match unit {
+        "" | "1" => Num(v).to_string(),
+        _ => format!("{} {unit}", Num(v)),
+    }
 }
 
 /// The spec's unit of parameter `name` of `model` (empty when it has none).

@@ -351,3 +351,27 @@ fn setting_errors_name_the_flag_and_no_unrelated_speed() {
         &["use --steps 50331648 or fewer"],
     );
 }
+
+#[test]
+fn an_orifice_exponent_that_would_overflow_is_refused_before_any_run() {
+    // `beta = 1e6` used to run until |w'|^beta overflowed (t = 3.649 s: "diverged").
+    let d = scratch("beta").join("s");
+    let o = run(&[
+        "study",
+        "--out",
+        d.to_str().unwrap(),
+        "--models",
+        "tractor_semitrailer_air",
+        "--set",
+        "beta=1e6",
+    ]
+    .map(String::from));
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains(
+            "cannot set `beta` = 1000000 in model `tractor_semitrailer_air` (spec default 1.8): argument `beta` of element `air_4L` must be at most 4"
+        ),
+        "{err}"
+    );
+}
