@@ -3,31 +3,41 @@
 //! with them every rounding) are those of the Rust and C kernels.
 //!
 //! A block is emitted at one [`Flavor`]: scalar `f64` with products and sums rounded
-//! separately and the platform's libm (the scalar kernel), or lanes — one `f64`, one
-//! `f64x2`, or four lanes as a pair of `f64x2` — with fused multiply-adds and vdyn's own
-//! elementary functions (the lane kernels; four lanes call them four at a time). Leaves are
-//! loaded from the function's argument pointers at `index · stride` bytes, the stride being
-//! 8 bytes times the lanes of the buffers (component-major, as the kernel ABI lays lanes
-//! out).
+//! separately and the platform's libm (the scalar kernel), or lanes — one `f64` or one
+//! `f64x2` — with fused multiply-adds and vdyn's own elementary functions, inline
+//! ([`crate::inline`]). Four lanes are two passes of `f64x2` over the block (`module.rs`).
+//! Leaves are loaded from the function's argument pointers at `index · stride` bytes, the
+//! stride being 8 bytes times the lanes of the buffers (component-major, as the kernel ABI
+//! lays lanes out).
 
 use std::cell::RefCell;
 use std::collections::HashMap;
 
 use cranelift_codegen::ir::condcodes::FloatCC;
-use cranelift_codegen::ir::{
-    types, FuncRef, InstBuilder, MemFlagsData, StackSlotData, StackSlotKind, Type, Value,
-};
+use cranelift_codegen::ir::{types, FuncRef, InstBuilder, MemFlagsData, Type, Value};
 use cranelift_frontend::FunctionBuilder;
 use vdyn_codegen::backend::infix::{self, Call, Fusable, Op, Spelling};
 use vdyn_codegen::ir::{Leaf, Unary};
 use vdyn_codegen::kernel::{Block, Layout, Reads, Stmt};
 
+use crate::inline::{self, Inline};
 use crate::shims::{self, Math};
+
+/// The lane kernels' elementary function `u` when it is emitted inline.
+fn inlined(u: Unary) -> Option<Inline> {
+    match u {
+        Unary::Sin => Some(Inline::Sin),
+        Unary::Cos => Some(Inline::Cos),
+        Unary::Exp => Some(Inline::Exp),
+        Unary::Ln => Some(Inline::Ln),
+        _ => None,
+    }
+}
 
 /// How a block is computed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) struct Flavor {
-    /// Lanes per value: 1 (`f64`), 2 (`f64x2`) or 4 (two `f64x2`).
+    /// Lanes per value: 1 (`f64`) or 2 (`f64x2`).
     pub width: u8,
     /// `a·b ± c` rounded once (lanes) or twice (the scalar kernel).
     pub fused: bool,
@@ -43,7 +53,7 @@ impl Flavor {
         math: Math::Libm,
     };
 
-    /// The Cranelift type of (each half of) a value.
+    /// The Cranelift type of a value.
     pub fn ty(self) -> Type {
         if self.width == 1 {
             types::F64
@@ -51,23 +61,10 @@ impl Flavor {
             types::F64X2
         }
     }
-
-    /// Cranelift values per value: 2 for four lanes, else 1.
-    pub fn halves(self) -> usize {
-        if self.width == 4 {
-            2
-        } else {
-            1
-        }
-    }
 }
 
-/// A value of a block: one Cranelift value, or two halves of four lanes (the second is the
-/// first when there is one).
-pub(crate) type V = [Value; 2];
-
-/// Bytes from one half of four lanes to the other.
-const HALF: i32 = 16;
+/// A value of a block: one Cranelift value (`f64` or `f64x2`).
+pub(crate) type V = Value;
 
 /// Where a block's leaves are: the argument pointers (each may be absent when the function
 /// does not read it) and the byte stride between components.
@@ -184,8 +181,15 @@ impl<'a, 'b> Emitter<'a, 'b> {
                     // `sin_cos` is `(sin, cos)` bit for bit in both sets (std's `f64::sin_cos`,
                     // and vdyn's `elementary::sin_cos`, tested in vdyn-model).
                     let a = infix::spell(self, arg);
-                    let s = self.call(Call::Unary(Unary::Sin), vec![a]);
-                    let c = self.call(Call::Unary(Unary::Cos), vec![a]);
+                    let (s, c) = if self.inlines_math() {
+                        let sc = self.inline(Inline::SinCos, &[a]);
+                        (sc[0], sc[1])
+                    } else {
+                        (
+                            self.call(Call::Unary(Unary::Sin), vec![a]),
+                            self.call(Call::Unary(Unary::Cos), vec![a]),
+                        )
+                    };
                     self.set_var(*sin, s);
                     self.set_var(*cos, c);
                 }
@@ -207,49 +211,27 @@ impl<'a, 'b> Emitter<'a, 'b> {
         let offset = self.offset(index);
         let ty = self.flavor.ty();
         let mut b = self.b.borrow_mut();
-        let lo = b.ins().load(ty, MemFlagsData::trusted(), base, offset);
-        if self.flavor.halves() == 1 {
-            return [lo, lo];
-        }
-        let hi = b
-            .ins()
-            .load(ty, MemFlagsData::trusted(), base, offset + HALF);
-        [lo, hi]
+        b.ins().load(ty, MemFlagsData::trusted(), base, offset)
     }
 
     /// Store `value` as component `index` of the buffer at `base`.
     pub fn store(&self, base: Value, index: usize, value: V) {
         let offset = self.offset(index);
         let mut b = self.b.borrow_mut();
-        b.ins()
-            .store(MemFlagsData::trusted(), value[0], base, offset);
-        if self.flavor.halves() == 2 {
-            b.ins()
-                .store(MemFlagsData::trusted(), value[1], base, offset + HALF);
-        }
+        b.ins().store(MemFlagsData::trusted(), value, base, offset);
     }
 
-    /// `f` on each half.
+    /// `f` on `a`.
     fn each(&self, a: V, f: impl Fn(&mut FunctionBuilder<'_>, Value) -> Value) -> V {
-        let mut b = self.b.borrow_mut();
-        let lo = f(&mut b, a[0]);
-        if self.flavor.halves() == 1 {
-            return [lo, lo];
-        }
-        [lo, f(&mut b, a[1])]
+        f(&mut self.b.borrow_mut(), a)
     }
 
-    /// `f` on each pair of halves.
+    /// `f` on `a` and `c`.
     fn each2(&self, a: V, c: V, f: impl Fn(&mut FunctionBuilder<'_>, Value, Value) -> Value) -> V {
-        let mut b = self.b.borrow_mut();
-        let lo = f(&mut b, a[0], c[0]);
-        if self.flavor.halves() == 1 {
-            return [lo, lo];
-        }
-        [lo, f(&mut b, a[1], c[1])]
+        f(&mut self.b.borrow_mut(), a, c)
     }
 
-    /// `f` on each triple of halves.
+    /// `f` on `a`, `c` and `d`.
     fn each3(
         &self,
         a: V,
@@ -257,12 +239,7 @@ impl<'a, 'b> Emitter<'a, 'b> {
         d: V,
         f: impl Fn(&mut FunctionBuilder<'_>, Value, Value, Value) -> Value,
     ) -> V {
-        let mut b = self.b.borrow_mut();
-        let lo = f(&mut b, a[0], c[0], d[0]);
-        if self.flavor.halves() == 1 {
-            return [lo, lo];
-        }
-        [lo, f(&mut b, a[1], c[1], d[1])]
+        f(&mut self.b.borrow_mut(), a, c, d)
     }
 
     fn offset(&self, index: usize) -> i32 {
@@ -296,7 +273,7 @@ impl<'a, 'b> Emitter<'a, 'b> {
         } else {
             b.ins().splat(types::F64X2, s)
         };
-        [v, v]
+        v
     }
 
     /// A pointer argument the block needs.
@@ -350,62 +327,38 @@ impl<'a, 'b> Emitter<'a, 'b> {
         value
     }
 
-    /// Call the shim `symbol` on `args`, lane by lane for vectors; four lanes call the
-    /// four-lane shim `wide` on a stack buffer when there is one.
-    fn call_shim(&self, symbol: &'static str, wide: Option<&'static str>, args: &[V]) -> V {
-        if self.flavor.width == 4 {
-            if let Some(f) = wide.and_then(|w| self.imports.get(w)) {
-                return self.call_wide(f, args);
-            }
-        }
+    /// Call the shim `symbol` on `args`, lane by lane for vectors.
+    fn call_shim(&self, symbol: &'static str, args: &[V]) -> V {
         let Some(f) = self.imports.get(symbol) else {
             self.fail(format!("the elementary function {symbol} is not imported"));
             return self.splat(f64::NAN);
         };
         let mut b = self.b.borrow_mut();
         if self.flavor.width == 1 {
-            let a: Vec<Value> = args.iter().map(|a| a[0]).collect();
-            let call = b.ins().call(f, &a);
+            let call = b.ins().call(f, args);
+            return b.inst_results(call)[0];
+        }
+        let mut out = args[0];
+        for lane in 0..2u8 {
+            let lane_args: Vec<Value> =
+                args.iter().map(|a| b.ins().extractlane(*a, lane)).collect();
+            let call = b.ins().call(f, &lane_args);
             let r = b.inst_results(call)[0];
-            return [r, r];
-        }
-        let mut out = [args[0][0], args[0][1]];
-        for (h, o) in out.iter_mut().enumerate().take(self.flavor.halves()) {
-            for lane in 0..2u8 {
-                let lane_args: Vec<Value> = args
-                    .iter()
-                    .map(|a| b.ins().extractlane(a[h], lane))
-                    .collect();
-                let call = b.ins().call(f, &lane_args);
-                let r = b.inst_results(call)[0];
-                *o = b.ins().insertlane(*o, r, lane);
-            }
-        }
-        if self.flavor.halves() == 1 {
-            out[1] = out[0];
+            out = b.ins().insertlane(out, r, lane);
         }
         out
     }
 
-    /// Four lanes through a four-lane shim `f(x, y…)` that works in place on 32-byte
-    /// buffers: the result is read back from the first.
-    fn call_wide(&self, f: FuncRef, args: &[V]) -> V {
-        let mut b = self.b.borrow_mut();
-        let flags = MemFlagsData::trusted();
-        let mut ptrs = Vec::new();
-        for a in args {
-            // 32 bytes, aligned to 16 (2⁴) for the f64x2 halves.
-            let slot =
-                b.create_sized_stack_slot(StackSlotData::new(StackSlotKind::ExplicitSlot, 32, 4));
-            let p = b.ins().stack_addr(types::I64, slot, 0);
-            b.ins().store(flags, a[0], p, 0);
-            b.ins().store(flags, a[1], p, HALF);
-            ptrs.push(p);
-        }
-        b.ins().call(f, &ptrs);
-        let lo = b.ins().load(types::F64X2, flags, ptrs[0], 0);
-        let hi = b.ins().load(types::F64X2, flags, ptrs[0], HALF);
-        [lo, hi]
+    /// True when vdyn's elementary functions are emitted inline: in the lane kernels (the
+    /// scalar kernel calls the platform's libm, as the compiled scalar kernel does).
+    fn inlines_math(&self) -> bool {
+        self.flavor.math == Math::Lanes
+    }
+
+    /// vdyn's elementary function `f` of `args`, inline (see [`crate::inline`]): its
+    /// results.
+    fn inline(&self, f: Inline, args: &[V]) -> Vec<V> {
+        inline::emit(&mut self.b.borrow_mut(), f, self.flavor.width > 1, args)
     }
 
     /// `x^n` by repeated squaring, as `vdyn_model::math::powi` (the same products).
@@ -512,17 +465,21 @@ impl Spelling for Emitter<'_, '_> {
                 let negative = self.choose_gt(zero, x, minus, zero);
                 self.choose_gt(x, zero, one, negative)
             }
-            Call::Unary(u) => match shims::unary(u, self.flavor.math) {
-                Some(s) => self.call_shim(s.symbol, s.wide, &[arg(0)]),
-                None => {
-                    self.fail(format!("no implementation of {}", u.name()));
-                    self.splat(f64::NAN)
-                }
+            Call::Unary(u) => match inlined(u).filter(|_| self.inlines_math()) {
+                Some(f) => self.inline(f, &[arg(0)])[0],
+                _ => match shims::unary(u, self.flavor.math) {
+                    Some(s) => self.call_shim(s.symbol, &[arg(0)]),
+                    None => {
+                        self.fail(format!("no implementation of {}", u.name()));
+                        self.splat(f64::NAN)
+                    }
+                },
             },
             Call::Powi(n) => self.powi(arg(0), n),
+            Call::Powf if self.inlines_math() => self.inline(Inline::Powf, &[arg(0), arg(1)])[0],
             Call::Powf => {
-                let s = shims::powf(self.flavor.math);
-                self.call_shim(s.symbol, s.wide, &[arg(0), arg(1)])
+                let s = shims::powf();
+                self.call_shim(s.symbol, &[arg(0), arg(1)])
             }
         }
     }

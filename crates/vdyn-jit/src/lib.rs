@@ -25,6 +25,7 @@
 #![warn(missing_docs)]
 
 mod emit;
+mod inline;
 mod module;
 mod params;
 mod shims;

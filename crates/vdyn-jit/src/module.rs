@@ -117,13 +117,10 @@ impl<'d> Jit<'d> {
         let mut shim_ids = Vec::new();
         for s in &all {
             let mut sig = module.make_signature();
-            let arg = if s.pointers { PTR } else { types::F64 };
             for _ in 0..s.arity {
-                sig.params.push(AbiParam::new(arg));
+                sig.params.push(AbiParam::new(types::F64));
             }
-            if !s.pointers {
-                sig.returns.push(AbiParam::new(types::F64));
-            }
+            sig.returns.push(AbiParam::new(types::F64));
             let id = module
                 .declare_function(s.symbol, Linkage::Import, &sig)
                 .map_err(|e| JitError::Host(e.to_string()))?;
@@ -277,16 +274,8 @@ impl<'d> Jit<'d> {
                 },
             };
             let t: Option<V> = match ptrs.t {
-                Some(Time::Value(t)) => Some([t, t]),
-                Some(Time::At(p)) => {
-                    let lo = b.ins().load(flavor.ty(), MemFlagsData::trusted(), p, 0);
-                    let hi = if flavor.halves() == 2 {
-                        b.ins().load(flavor.ty(), MemFlagsData::trusted(), p, 16)
-                    } else {
-                        lo
-                    };
-                    Some([lo, hi])
-                }
+                Some(Time::Value(t)) => Some(t),
+                Some(Time::At(p)) => Some(b.ins().load(flavor.ty(), MemFlagsData::trusted(), p, 0)),
                 None => None,
             };
             for (block, reads, sink) in parts {
@@ -323,7 +312,7 @@ impl<'d> Jit<'d> {
         }
         if matches!(args, Args::Energy) {
             let r = match returned {
-                Some([r, _]) => r,
+                Some(r) => r,
                 None => b.ins().f64const(f64::NAN),
             };
             b.ins().return_(&[r]);
@@ -438,8 +427,9 @@ pub(crate) fn compile(desc: &KernelDesc) -> Result<&'static ModelAbi, JitError> 
     };
     let single = kernels(&mut jit, Args::Lanes, lane, 1)?;
     let avx2 = if Isa::Avx2.available() {
-        let four = Flavor { width: 4, ..lane };
-        Some(kernels(&mut jit, Args::Lanes, four, 4)?)
+        // Four lanes as two passes of f64x2, one after the other.
+        let pair = Flavor { width: 2, ..lane };
+        Some(kernels(&mut jit, Args::Lanes, pair, 4)?)
     } else {
         None
     };

@@ -378,6 +378,11 @@ pub struct BenchArgs {
     /// Print a JSON array, one object per model.
     #[arg(long)]
     pub json: bool,
+    /// SIMD lanes of the lane-call and batched-loop measurements (default: the widest this
+    /// CPU has; a model without them, such as a JIT model without AVX-512, falls back to
+    /// its widest, reported in `isa`): compare kernels at one instruction set.
+    #[arg(long, value_enum)]
+    pub lanes: Option<LanesArg>,
     /// Refuse to start a bench estimated to take longer than this, hours.
     #[arg(long, default_value_t = MAX_HOURS, allow_negative_numbers = true)]
     pub max_hours: f64,

@@ -204,10 +204,11 @@ fn bench(
     calls: u64,
     steps: u64,
     repeats: usize,
+    lanes: Isa,
 ) -> Result<Row, CliError> {
     let p = build_params(model, &[])?;
     let c = loop_config(model, steps);
-    let isa = vdyn_lanes::runner::lane_fns(model, Isa::best()).0;
+    let isa = vdyn_lanes::runner::lane_fns(model, lanes).0;
     let mut rows: [Vec<f64>; 5] = Default::default();
     for _ in 0..repeats {
         rows[0].push(scalar_calls(&p, calls));
@@ -280,7 +281,8 @@ pub fn run(a: &BenchArgs) -> Result<(), CliError> {
     }
     let mut rows = Vec::new();
     for (m, ms) in models {
-        let r = bench(m, ms, a.calls, a.steps, a.repeats)?;
+        let lanes = a.lanes.map_or(Isa::best(), crate::cli::LanesArg::isa);
+        let r = bench(m, ms, a.calls, a.steps, a.repeats, lanes)?;
         if !a.json {
             print_row(&r, rows.is_empty(), a.repeats);
         }
