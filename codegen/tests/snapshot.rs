@@ -1,32 +1,15 @@
-//! Snapshot of the generated quarter-car kernel: a change to the generator that changes the
-//! emitted code shows up here as a diff. Regenerate with `UPDATE_SNAPSHOTS=1 cargo test -p vdyn-codegen`.
+//! Snapshots of the generator's output (`tests/snapshots/`): the quarter car's emitted module
+//! and kernel description in full, and every shipped vehicle as a summary. A change to the
+//! generator shows up as a reviewed diff; accept one with `cargo insta review` or
+//! `INSTA_UPDATE=always cargo test -p vdyn-codegen --test snapshot`.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 #[test]
 fn quarter_car_kernel_matches_snapshot() {
     let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/specs/quarter_car.toml");
     let generated = vdyn_codegen::generate_file(&spec).unwrap_or_else(|r| panic!("{r}"));
-    let source = generated.pretty();
-    let snapshot = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/quarter_car.rs.snap");
-    if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
-        std::fs::write(&snapshot, &source).unwrap();
-        return;
-    }
-    let expected = std::fs::read_to_string(&snapshot).unwrap_or_default();
-    if source != expected {
-        let first = source
-            .lines()
-            .zip(expected.lines())
-            .position(|(a, b)| a != b)
-            .unwrap_or(source.lines().count().min(expected.lines().count()));
-        panic!(
-            "generated quarter car differs from {} from line {} on:\n{}\n(set UPDATE_SNAPSHOTS=1 to accept)",
-            snapshot.display(),
-            first + 1,
-            source.lines().skip(first).take(10).collect::<Vec<_>>().join("\n")
-        );
-    }
+    insta::assert_snapshot!("quarter_car_kernel", generated.pretty());
 }
 
 #[test]
@@ -42,11 +25,8 @@ fn generated_code_is_deterministic() {
     assert_eq!(a, b);
 }
 
-/// `vdyn-gen --ir` of every shipped spec: the kernel description (layout, mass-matrix
-/// sparsity, cache slots, every function's schedule) as text, so a change of the assembler
-/// or the scheduler shows up as a reviewed diff without reading emitted code.
-#[test]
-fn kernel_descriptions_match_snapshots() {
+/// Every shipped spec in file-name order.
+fn shipped_specs() -> Vec<PathBuf> {
     let specs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/specs");
     let mut names: Vec<_> = std::fs::read_dir(&specs)
         .unwrap()
@@ -55,33 +35,31 @@ fn kernel_descriptions_match_snapshots() {
         .collect();
     names.sort();
     assert!(!names.is_empty());
-    for spec in names {
+    names
+}
+
+/// Every shipped vehicle as a summary (sizes, mass-matrix sparsity, operations per function,
+/// the content hash): a change of the assembler or the scheduler shows up as a diff of a few
+/// lines, and the hash changes with any change of the full description.
+#[test]
+fn kernel_summaries_match_snapshots() {
+    for spec in shipped_specs() {
         let d = vdyn_codegen::describe_file(&spec).unwrap_or_else(|r| panic!("{r}"));
-        let text = vdyn_codegen::kernel::dump::dump(&d);
         let stem = spec.file_stem().unwrap().to_string_lossy().to_string();
-        let snapshot = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/data/ir")
-            .join(format!("{stem}.ir"));
-        if std::env::var_os("UPDATE_SNAPSHOTS").is_some() {
-            std::fs::create_dir_all(snapshot.parent().unwrap()).unwrap();
-            std::fs::write(&snapshot, &text).unwrap();
-            continue;
-        }
-        let expected = std::fs::read_to_string(&snapshot).unwrap_or_default();
-        if text != expected {
-            let first = text
-                .lines()
-                .zip(expected.lines())
-                .position(|(a, b)| a != b)
-                .unwrap_or(text.lines().count().min(expected.lines().count()));
-            panic!(
-                "kernel description of {stem} differs from {} from line {} on:\n{}\n(set UPDATE_SNAPSHOTS=1 to accept)",
-                snapshot.display(),
-                first + 1,
-                text.lines().skip(first).take(10).collect::<Vec<_>>().join("\n")
-            );
-        }
+        insta::assert_snapshot!(
+            format!("summary_{stem}"),
+            vdyn_codegen::kernel::dump::summary(&d)
+        );
     }
+}
+
+/// The quarter car's whole kernel description (`vdyn-gen --ir`): small enough to read, it
+/// shows every function's schedule.
+#[test]
+fn quarter_car_description_matches_snapshot() {
+    let spec = Path::new(env!("CARGO_MANIFEST_DIR")).join("../model-spec/specs/quarter_car.toml");
+    let d = vdyn_codegen::describe_file(&spec).unwrap_or_else(|r| panic!("{r}"));
+    insta::assert_snapshot!("quarter_car_ir", vdyn_codegen::kernel::dump::dump(&d));
 }
 
 /// The spec's `range = [lo, hi]` reaches both backends: `PARAMS[i].range` in Rust and
