@@ -348,6 +348,58 @@ impl Graph {
         acc
     }
 
+    /// `Σ ±t` of signed terms, collected like terms first: a term and its negation cancel,
+    /// a term repeated is one product with its count (`t + t` is `2·t`). The terms that
+    /// vary are added latest-built first, so that sums over sets sharing their latest terms
+    /// (the forces on one body, reaching several coordinates through a joint) share that
+    /// partial sum; the parameter-only terms are added last, as one sum to hoist. Exact in
+    /// real arithmetic.
+    pub fn signed_sum(&mut self, terms: impl IntoIterator<Item = (bool, Id)>) -> Id {
+        let mut order: Vec<Id> = Vec::new();
+        let mut count: HashMap<Id, i32> = HashMap::new();
+        for (negated, t) in terms {
+            let (base, sign) = match self.node(t) {
+                Node::Neg(x) => (x, !negated),
+                _ => (t, negated),
+            };
+            let c = count.entry(base).or_insert_with(|| {
+                order.push(base);
+                0
+            });
+            *c += if sign { -1 } else { 1 };
+        }
+        let (params, mut varying): (Vec<Id>, Vec<Id>) =
+            order.into_iter().partition(|&t| self.deps(t).params_only());
+        varying.sort_unstable_by(|a, b| b.cmp(a));
+        let varying = self.counted_sum(&varying, &count);
+        let params = self.counted_sum(&params, &count);
+        self.add(varying, params)
+    }
+
+    /// `Σ count(t)·t` over `terms` as the sum of the positive terms minus the sum of the
+    /// negative ones (one negation, not one per term), each left to right.
+    fn counted_sum(&mut self, terms: &[Id], count: &HashMap<Id, i32>) -> Id {
+        let zero = self.constant(0.0);
+        let (mut positive, mut negative) = (zero, zero);
+        for &t in terms {
+            let c = count[&t];
+            let term = match c.abs() {
+                0 => continue,
+                1 => t,
+                m => {
+                    let k = self.constant(f64::from(m));
+                    self.mul(k, t)
+                }
+            };
+            if c > 0 {
+                positive = self.add(positive, term);
+            } else {
+                negative = self.add(negative, term);
+            }
+        }
+        self.sub(positive, negative)
+    }
+
     /// The children of a node.
     pub fn children(&self, id: Id) -> impl Iterator<Item = Id> {
         node_children(self.node(id)).into_iter().flatten()
@@ -486,6 +538,32 @@ mod tests {
         let s1 = g.sin(a);
         let s2 = g.sin(b);
         assert_eq!(s1, s2);
+    }
+
+    #[test]
+    fn signed_sums_collect_like_terms_and_share_their_latest_terms() {
+        let mut g = Graph::new();
+        let (x, y, z) = (
+            g.leaf(Leaf::Coord(0)),
+            g.leaf(Leaf::Coord(1)),
+            g.leaf(Leaf::Coord(2)),
+        );
+        let p = g.leaf(Leaf::Param(0));
+        let nx = g.neg(x);
+        // x - x cancels, y + y is 2·y, the parameter comes last.
+        let s = g.signed_sum([(false, x), (false, y), (false, p), (true, x), (false, y)]);
+        let two = g.constant(2.0);
+        let two_y = g.mul(two, y);
+        assert_eq!(s, g.add(two_y, p));
+        // A negated term and a negated negation are the same term.
+        assert_eq!(g.signed_sum([(true, nx)]), x);
+        // Only negative terms: one negation of their sum.
+        let zy = g.add(z, y);
+        assert_eq!(g.signed_sum([(true, y), (true, z)]), g.neg(zy));
+        // {x, y, z} and {y, z} share the sum of their latest terms, z + y.
+        let all = g.signed_sum([(false, x), (false, y), (false, z)]);
+        assert_eq!(all, g.add(zy, x));
+        assert_eq!(g.signed_sum([(false, z), (false, y)]), zy);
     }
 
     #[test]

@@ -1,5 +1,6 @@
 //! The mass matrix, the convective terms and the kinetic energy from the inertias:
-//! `M_kl = Σ I·(∂p/∂q_k)(∂p/∂q_l)` over every inertia `I` on a pose `p`, `ṗ = Σ_k ∂p/∂q_k·q̇_k`,
+//! `M_kl = Σ (I·∂p/∂q_k)·∂p/∂q_l` over every inertia `I` on a pose `p` (each entry's terms
+//! summed with like terms collected, [`crate::ir::Graph::signed_sum`]), `ṗ = Σ_k ∂p/∂q_k·q̇_k`,
 //! `γ_p = d/dt(ṗ)` at fixed rates, `T = Σ ½·I·ṗ²`; the right-hand side is `Q - Σ I·(∂p/∂q)·γ_p`.
 
 use vdyn_spec::Diagnostic;
@@ -30,7 +31,8 @@ impl Cx<'_> {
         let n = self.coords.len();
         let zero = self.g.constant(0.0);
         let mut kinetic = zero;
-        let mut mass = vec![zero; n * n];
+        // The terms of each entry, summed at the end with like terms collected.
+        let mut entries: Vec<Vec<(bool, Id)>> = vec![Vec::new(); n * n];
         let mut rhs = forces.to_vec();
         for &Inertia {
             pose,
@@ -55,11 +57,16 @@ impl Cx<'_> {
             if nz.is_empty() {
                 continue;
             }
-            for &k in &nz {
-                for &l in &nz {
-                    let t = self.g.mul(jac[k], jac[l]);
-                    let t = self.g.mul(inertia, t);
-                    mass[k * n + l] = self.g.add(mass[k * n + l], t);
+            // `I·J_k` once per coordinate, shared by its row; one product per pair `k ≤ l`,
+            // the same node in both halves.
+            let weighted: Vec<Id> = nz.iter().map(|&k| self.g.mul(inertia, jac[k])).collect();
+            for (a, &k) in nz.iter().enumerate() {
+                for &l in &nz[a..] {
+                    let t = self.g.mul(weighted[a], jac[l]);
+                    entries[k * n + l].push((false, t));
+                    if l != k {
+                        entries[l * n + k].push((false, t));
+                    }
                 }
             }
             // γ = d/dt(ṗ) at fixed rates.
@@ -99,6 +106,10 @@ impl Cx<'_> {
                 }
             }
         }
+        let mass = entries
+            .into_iter()
+            .map(|terms| self.g.signed_sum(terms))
+            .collect();
         Inertial { mass, rhs, kinetic }
     }
 }

@@ -160,7 +160,7 @@ impl<'s> Cx<'s> {
         let n = self.coords.len();
         let zero = self.g.constant(0.0);
         let mut c = Collected {
-            forces: GeneralizedForces::zero(n, zero),
+            forces: GeneralizedForces::new(n),
             potential: zero,
             inertias: Vec::new(),
             bounds: Vec::new(),
@@ -172,7 +172,9 @@ impl<'s> Cx<'s> {
         };
         self.bodies(&mut c, errors);
         self.elements(&mut c, errors);
-        let inertial = self.mass_matrix(&c.inertias, &c.forces.dynamic, errors);
+        let forces = c.forces.dynamic.sum(&mut self.g);
+        let static_forces = c.forces.statics.sum(&mut self.g);
+        let inertial = self.mass_matrix(&c.inertias, &forces, errors);
 
         // Statics at zero road input.
         let flat_road = self.flat_road();
@@ -180,9 +182,7 @@ impl<'s> Cx<'s> {
         for w in &mut c.wheels {
             w.deflection = self.g.substitute(w.deflection, &flat_road);
         }
-        let static_forces: Vec<Id> = c
-            .forces
-            .statics
+        let static_forces: Vec<Id> = static_forces
             .iter()
             .map(|&f| self.g.substitute(f, &flat_road))
             .collect();
@@ -215,7 +215,7 @@ impl<'s> Cx<'s> {
             system,
             kinematics,
             elements: c.elements,
-            forces: c.forces.dynamic,
+            forces,
         }
     }
 
