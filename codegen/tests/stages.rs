@@ -5,19 +5,26 @@
 //! (`tests/snapshots/stages__*.snap`; `cargo insta review` or `INSTA_UPDATE=always`).
 
 use std::fmt::Write as _;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use vdyn_codegen::assemble::{assemble_stages, Stages};
 use vdyn_codegen::ir::{Id, Leaf};
 use vdyn_codegen::kernel::text::formula;
 use vdyn_spec::Spec;
 
-/// The stages of a fixture as text.
-fn stages(fixture: &str) -> String {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+/// The fixtures, by file stem.
+const FIXTURES: [&str; 4] = ["tyre", "air_column", "beam", "equalizer"];
+
+/// The spec file of a fixture.
+fn fixture(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("tests/fixtures")
-        .join(format!("{fixture}.toml"));
-    let spec = vdyn_spec::load(&path).unwrap_or_else(|r| panic!("{r}"));
+        .join(format!("{name}.toml"))
+}
+
+/// The stages of a fixture as text.
+fn stages(name: &str) -> String {
+    let spec = vdyn_spec::load(&fixture(name)).unwrap_or_else(|r| panic!("{r}"));
     let st = assemble_stages(&spec).unwrap_or_else(|d| panic!("{d:?}"));
     report(&spec, &st)
 }
@@ -114,10 +121,7 @@ fn an_equalizer() {
 /// contact) and describes a kernel.
 #[test]
 fn every_fixture_generates() {
-    for fixture in ["tyre", "air_column", "beam", "equalizer"] {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/fixtures")
-            .join(format!("{fixture}.toml"));
-        vdyn_codegen::describe_file(&path).unwrap_or_else(|r| panic!("{fixture}: {r}"));
+    for name in FIXTURES {
+        vdyn_codegen::describe_file(&fixture(name)).unwrap_or_else(|r| panic!("{name}: {r}"));
     }
 }
