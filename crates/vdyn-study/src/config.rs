@@ -73,6 +73,26 @@ impl Pair {
             variant: AIR_MODEL.into(),
         }
     }
+
+    /// The ΔDLC pair of a study of `models` given `baseline` and `variant` (either may be
+    /// left out): a side not given is the paper's; with neither given, the paper's pair
+    /// when both its vehicles are studied, else none. [`StudyConfig::validate`] refuses a
+    /// pair outside the models.
+    pub fn choose(
+        baseline: Option<String>,
+        variant: Option<String>,
+        models: &[String],
+    ) -> Option<Pair> {
+        if baseline.is_none() && variant.is_none() {
+            let paper = Pair::paper();
+            let studied = |m: &String| models.contains(m);
+            return (studied(&paper.baseline) && studied(&paper.variant)).then_some(paper);
+        }
+        Some(Pair {
+            baseline: baseline.unwrap_or_else(|| LEAF_MODEL.into()),
+            variant: variant.unwrap_or_else(|| AIR_MODEL.into()),
+        })
+    }
 }
 
 /// Everything that determines a study's numbers. Two runs with equal configurations give

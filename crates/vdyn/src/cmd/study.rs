@@ -69,21 +69,11 @@ fn studied_models(a: &StudyArgs, models: &Models) -> Vec<String> {
     }
 }
 
-/// The ΔDLC pair of the flags: --baseline (--leaf) and --variant (--air), a side not given
-/// being the paper's; with neither given, the paper's pair when both its vehicles are
-/// studied, else none. The configuration's check refuses a pair outside --models.
+/// The ΔDLC pair of the flags: --baseline (--leaf) and --variant (--air) ([`Pair::choose`]).
 fn pair(a: &StudyArgs, models: &[String]) -> Option<Pair> {
     let baseline = a.baseline.clone().or_else(|| a.leaf.clone());
     let variant = a.variant.clone().or_else(|| a.air.clone());
-    if baseline.is_none() && variant.is_none() {
-        let paper = Pair::paper();
-        let studied = |m: &String| models.contains(m);
-        return (studied(&paper.baseline) && studied(&paper.variant)).then_some(paper);
-    }
-    Some(Pair {
-        baseline: baseline.unwrap_or_else(|| LEAF_MODEL.into()),
-        variant: variant.unwrap_or_else(|| AIR_MODEL.into()),
-    })
+    Pair::choose(baseline, variant, models)
 }
 
 /// Run the study and write its tables and plots.
