@@ -51,6 +51,12 @@ def test_a_spec_error_raises_with_its_location(tmp_path):
     assert isinstance(err, vdyn.VdynError)
 
 
+def test_a_missing_spec_file_raises_a_spec_error(tmp_path):
+    with pytest.raises(vdyn.SpecError, match="nope.toml") as e:
+        vdyn.load(tmp_path / "nope.toml")
+    assert e.value.line is None
+
+
 def test_params_carry_value_unit_source_and_range():
     p = vdyn.model("quarter_car").params
     assert (p["ks"].value, p["ks"].unit, p["ks"].source) == (313700.0, "N/m", "paper")

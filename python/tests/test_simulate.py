@@ -27,7 +27,7 @@ def test_the_record_has_every_output_for_500_m(run):
 def test_the_arrays_are_the_record_not_a_copy(run):
     # numpy does not own the memory: it is the Rust buffer the recorder wrote into.
     assert not run.data.flags.owndata
-    assert run.data.base is not None
+    assert type(run.data.base).__name__ == "PySliceContainer"  # rust-numpy's owner of a Vec
     assert run.data.flags.f_contiguous
     # Columns and the DataFrame are views of that same memory.
     assert np.shares_memory(run.t, run.data)

@@ -1,5 +1,9 @@
 """vdyn.study and vdyn.sensitivity: the CLI's directory and tables, to the byte."""
 
+import pathlib
+import subprocess
+import sys
+
 import pandas as pd
 import pytest
 
@@ -65,3 +69,12 @@ def test_a_sensitivity_equals_the_clis(tmp_path, vdyn_cli):
     for table in ["dlc.csv", "delta_dlc.csv", "sensitivity.csv"]:
         assert (tmp_path / "py" / table).read_bytes() == (tmp_path / "cli" / table).read_bytes(), table
     assert set(result.sensitivity["parameter"]) == {"c_tyre"}
+
+
+def test_the_worked_example_draws_its_figure(tmp_path):
+    script = pathlib.Path(__file__).resolve().parents[2] / "examples/python/compare_suspensions.py"
+    done = subprocess.run([sys.executable, script, tmp_path], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert "15 scenarios computed" in done.stdout
+    assert (tmp_path / "compare_suspensions.png").stat().st_size > 10_000
+    assert (tmp_path / "compare_suspensions_study" / "dlc.csv").exists()
