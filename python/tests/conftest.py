@@ -31,28 +31,10 @@ def vdyn_cli():
     return run
 
 
-USER_SPEC = """
-# The air vehicle with twice the reservoir volume: softer air springs.
-[model]
-name = "air_big_reservoir"
-doc = "tractor_semitrailer_air with a 96 l reservoir per air spring"
-gravity = "g"
-include = ["parts/tractor.toml", "parts/trailer.toml"]
-
-[[use]]
-part = "parts/air_springs.toml"
-sets = { axle = "trailer_axle" }
-
-[params]
-air_level = { value = 0.0, unit = "m", source = "derived", solve = "trailer.pitch", note = "levelling valve, solved for a level frame" }
-m_attached = { value = 0.0, unit = "kg", source = "derived", note = "no suspension body" }
-Vr0 = { value = 0.096, unit = "m^3", source = "assumed", note = "twice the paper's reservoir" }
-"""
-
-
 @pytest.fixture
 def user_spec(tmp_path):
-    """A user's spec in a temporary directory, using the shipped parts."""
+    """A user's spec in a temporary directory, using the shipped parts: the worked
+    example's air vehicle with twice the reservoir volume."""
     path = tmp_path / "air_big_reservoir.toml"
-    path.write_text(USER_SPEC)
+    shutil.copyfile(REPO / "examples" / "python" / "air_big_reservoir.toml", path)
     return path
