@@ -78,3 +78,11 @@ def test_the_worked_example_draws_its_figure(tmp_path):
     assert "15 scenarios computed" in done.stdout
     assert (tmp_path / "compare_suspensions.png").stat().st_size > 10_000
     assert (tmp_path / "compare_suspensions_study" / "dlc.csv").exists()
+
+
+def test_a_study_draws_tqdm_progress(tmp_path, capfd):
+    import tqdm  # noqa: F401  (installed by .ci/run: the bar is drawn only with it)
+
+    vdyn.study(["quarter_car"], roads=["C"], speeds=[60], length_m=100, out=tmp_path)
+    err = capfd.readouterr().err
+    assert "vdyn study" in err and "1/1" in err
