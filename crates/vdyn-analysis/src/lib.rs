@@ -41,6 +41,100 @@ pub fn linearize(p: &ParamSet, x: &[f64]) -> DMatrix<f64> {
     a
 }
 
+/// The linearised model `ẋ = A·x + B·u`, `y = C·x + D·u` around a state and a zero road
+/// input: every partial derivative of the derivatives and the outputs.
+#[derive(Clone, Debug)]
+pub struct StateSpace {
+    /// `∂f/∂x` (`n_state × n_state`).
+    pub a: DMatrix<f64>,
+    /// `∂f/∂u` (`n_state × n_input`; inputs `[heights, rates]`).
+    pub b: DMatrix<f64>,
+    /// `∂y/∂x` (`n_output × n_state`).
+    pub c: DMatrix<f64>,
+    /// `∂y/∂u` (`n_output × n_input`).
+    pub d: DMatrix<f64>,
+}
+
+/// The central difference `(f(+h) − f(−h))/2h` of `eval` along one component: `eval`
+/// writes the derivatives and the outputs for a perturbation `±h` into its two buffers.
+fn central_column(
+    h: f64,
+    mut eval: impl FnMut(f64, &mut [f64], &mut [f64]) -> bool,
+    (ns, ny): (usize, usize),
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let (mut fp, mut fm) = (vec![0.0; ns], vec![0.0; ns]);
+    let (mut yp, mut ym) = (vec![0.0; ny], vec![0.0; ny]);
+    if !(eval(h, &mut fp, &mut yp) && eval(-h, &mut fm, &mut ym)) {
+        return None;
+    }
+    let df = fp
+        .iter()
+        .zip(&fm)
+        .map(|(p, m)| (p - m) / (2.0 * h))
+        .collect();
+    let dy = yp
+        .iter()
+        .zip(&ym)
+        .map(|(p, m)| (p - m) / (2.0 * h))
+        .collect();
+    Some((df, dy))
+}
+
+/// [`StateSpace`] of the model of `p` at state `x` and a flat road, by central differences
+/// with the step `step·max(1, |x_k|)` per state and `step` per input. A model linear around
+/// `x` (the quarter car) gives its matrices to rounding (`step = 1e-4`: about 1e-13
+/// relative); smooth kinematics add a truncation error of order `step²`. A state of another
+/// length than the model's, or a kernel call that fails, gives NaN matrices.
+pub fn state_space(p: &ParamSet, x: &[f64], step: f64) -> StateSpace {
+    let m = p.model();
+    let (ns, ni, ny) = (m.n_state, m.n_input(), m.n_output);
+    let mut out = StateSpace {
+        a: DMatrix::from_element(ns, ns, f64::NAN),
+        b: DMatrix::from_element(ns, ni, f64::NAN),
+        c: DMatrix::from_element(ny, ns, f64::NAN),
+        d: DMatrix::from_element(ny, ni, f64::NAN),
+    };
+    if x.len() != ns {
+        return out;
+    }
+    let u0 = vec![0.0; ni];
+    let call = |x: &[f64], u: &[f64], f: &mut [f64], y: &mut [f64]| {
+        m.derivatives_outputs(0.0, x, u, p.values(), f, y).is_ok()
+    };
+    for k in 0..ns {
+        let h = step * x[k].abs().max(1.0);
+        let mut xs = x.to_vec();
+        let col = central_column(
+            h,
+            |d, f, y| {
+                xs[k] = x[k] + d;
+                call(&xs, &u0, f, y)
+            },
+            (ns, ny),
+        );
+        if let Some((df, dy)) = col {
+            out.a.set_column(k, &DVector::from_vec(df));
+            out.c.set_column(k, &DVector::from_vec(dy));
+        }
+    }
+    for k in 0..ni {
+        let mut us = u0.clone();
+        let col = central_column(
+            step,
+            |d, f, y| {
+                us[k] = d;
+                call(x, &us, f, y)
+            },
+            (ns, ny),
+        );
+        if let Some((df, dy)) = col {
+            out.b.set_column(k, &DVector::from_vec(df));
+            out.d.set_column(k, &DVector::from_vec(dy));
+        }
+    }
+    out
+}
+
 /// One mode of the linearised model.
 #[derive(Clone, Debug)]
 pub struct Mode {

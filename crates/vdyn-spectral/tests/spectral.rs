@@ -1,0 +1,125 @@
+//! The spectral method against closed forms: the quarter car's transfer function, the
+//! orifice law's equivalent damping, and the quadrature against the road's own sum.
+
+use vdyn_analysis::Complex;
+use vdyn_model::{ModelAbi, ParamSet};
+use vdyn_road::{RoadClass, RoadSpec};
+use vdyn_spectral::{Grid, RoadSpectrum, SpectralModel};
+
+fn model(name: &str) -> &'static ModelAbi {
+    vdyn_kernels::MODELS
+        .iter()
+        .copied()
+        .find(|m| m.name == name)
+        .expect("a shipped model")
+}
+
+fn params(name: &str) -> ParamSet {
+    ParamSet::new(model(name)).expect("defaults")
+}
+
+#[test]
+fn quarter_car_matches_its_closed_form_transfer_function() {
+    let p = params("quarter_car");
+    let get = |n: &str| p.get(n).expect(n);
+    let (ms, mu, ks, cs, kt, ct) = (
+        get("ms"),
+        get("mu"),
+        get("ks"),
+        get("cs"),
+        get("kt"),
+        get("ct"),
+    );
+    let sm = SpectralModel::new(&p).unwrap();
+    assert!(sm.linear().nonsmooth().is_empty());
+    let freqs: Vec<f64> = (0..=60)
+        .map(|k| 0.05 * 10f64.powf(k as f64 / 20.0))
+        .collect();
+    let h = sm.axle_transfer(&[], 20.0, &freqs);
+    let mut worst = 0.0f64;
+    for (f, got) in freqs.iter().zip(&h[0]) {
+        let s = Complex::new(0.0, core::f64::consts::TAU * f);
+        let susp = cs * s + ks;
+        let tyre = ct * s + kt;
+        let body = susp * ms * s * s / (ms * s * s + susp);
+        let zu = tyre / (mu * s * s + body + tyre);
+        let want = tyre * (Complex::new(1.0, 0.0) - zu);
+        worst = worst.max((got - want).norm() / want.norm());
+    }
+    eprintln!(
+        "quarter car: largest relative error {worst:e} over {} frequencies",
+        freqs.len()
+    );
+    assert!(worst <= 1e-10, "largest relative error {worst:e}");
+}
+
+#[test]
+fn orifice_damping_is_linearised_to_its_gaussian_expectation() {
+    let p = params("tractor_semitrailer_air");
+    let sm = SpectralModel::new(&p).unwrap();
+    let lin = sm.linear();
+    let m = p.model();
+    // One air column per trailer air spring, each found by its non-smooth rate.
+    assert_eq!(lin.nonsmooth().len(), 6, "{:?}", lin.nonsmooth());
+    for &k in lin.nonsmooth() {
+        assert!(k >= m.n_coord, "a rate");
+        assert!(
+            m.coordinates[k - m.n_coord].ends_with("internal"),
+            "{}",
+            lin.state_name(k)
+        );
+    }
+    let get = |n: &str| p.get(n).expect(n);
+    let (kzb, beta, clam, mass) = (get("K_zb"), get("beta"), get("C_lam"), get("M_air"));
+    for sigma in [0.01, 0.1, 0.5] {
+        let k = lin.nonsmooth()[0];
+        let (col, _) = lin.equivalent_columns(k, sigma);
+        // E|s|^(β−1) for s ~ N(0, σ²): σ^p·2^(p/2)·Γ((p+1)/2)/√π, p = β − 1 = 0.8.
+        let p08 = beta - 1.0;
+        let gamma_09 = 1.068_628_702_119_319_4;
+        let e = sigma.powf(p08) * 2f64.powf(p08 / 2.0) * gamma_09 / core::f64::consts::PI.sqrt();
+        let want = -(clam + kzb * beta * e) / mass;
+        let got = col[k];
+        assert!(
+            ((got - want) / want).abs() < 2e-4,
+            "σ = {sigma}: {got} against {want}"
+        );
+    }
+}
+
+#[test]
+fn quadrature_matches_the_roads_own_sum_of_sinusoids() {
+    // The time-domain road is Σ √(2·Gd(n_i)·Δn)·cos(...) at n_i = i/L: a linear model's
+    // variance over one period is Σ |H(n_i)|²·Gd(n_i)·Δn. The spectral grid must agree.
+    for name in ["tractor_semitrailer_leaf", "tractor_semitrailer_air"] {
+        let p = params(name);
+        let sm = SpectralModel::new(&p).unwrap();
+        let mut spec = RoadSpec::new(RoadClass::C, 1);
+        (spec.n_min, spec.n_max) = (0.011, 2.83);
+        let road = RoadSpectrum::of(&spec).unwrap();
+        let s = spec.sampling().unwrap();
+        let sum = Grid {
+            nodes: (s.i_min..=s.i_max).map(|i| i as f64 * s.dn).collect(),
+            weights: vec![s.dn; s.i_max - s.i_min + 1],
+        };
+        for speed_kmh in [20.0, 100.0] {
+            let v = speed_kmh / 3.6;
+            let cell = sm.cell(&road, v, None).unwrap();
+            let sigma = cell.rms();
+            let exact = sm.axle_variances(&sigma, &road, v, &sum).unwrap();
+            for (a, e) in cell.axles.iter().zip(&exact) {
+                let rel = (a.std_n / e.sqrt() - 1.0).abs();
+                eprintln!(
+                    "{name} {speed_kmh} km/h axle {}: DLC {:.5}, {rel:.1e} from the sum of {} sinusoids ({} nodes, {} iterations)",
+                    a.axle, a.dlc, sum.nodes.len(), cell.nodes, cell.iterations
+                );
+                assert!(
+                    rel < 1e-4,
+                    "{name} {speed_kmh} km/h axle {}: {rel:e} ({} nodes)",
+                    a.axle,
+                    cell.nodes
+                );
+            }
+        }
+    }
+}
