@@ -2,7 +2,7 @@
 //! function.
 
 /// Panels per side of the normal rule ([`normal_rule`]), each one unit of `ξ` wide.
-const PANELS: usize = 8;
+const PANELS: usize = 6;
 
 /// Nodes and weights of the 4-point Gauss–Legendre rule on `[-1, 1]`.
 const LEGENDRE_4: [(f64, f64); 4] = [
@@ -17,7 +17,7 @@ pub const NORMAL_NODES: usize = 2 * PANELS * LEGENDRE_4.len();
 
 /// The nodes `ξ_i` and weights `w_i` (`Σ w_i = 1`) of a rule for the standard normal
 /// density, `E[g(ξ)] ≈ Σ w_i·g(ξ_i)`: 4-point Gauss–Legendre on unit panels out to
-/// `|ξ| = 8` (the tail beyond holds 1e-15), the density folded into the weights. The panels
+/// `|ξ| = 6` (the tail beyond holds 2e-9), the density folded into the weights. The panels
 /// meet at 0, so a law whose derivative jumps at rest (`|s|^β·sign(s)`) is integrated to
 /// about 1e-6 (a Gauss–Hermite rule converges only algebraically for it: 2e-4 at 48 nodes).
 pub fn normal_rule() -> (Vec<f64>, Vec<f64>) {
@@ -53,11 +53,17 @@ mod tests {
         let moment = |p: i32| x.iter().zip(&w).map(|(x, w)| w * x.powi(p)).sum::<f64>();
         assert!((moment(0) - 1.0).abs() < 1e-13);
         assert!(moment(1).abs() < 1e-13);
-        assert!((moment(2) - 1.0).abs() < 1e-9);
-        assert!((moment(4) - 3.0).abs() < 1e-8);
+        assert!((moment(2) - 1.0).abs() < 1e-6);
+        assert!((moment(4) - 3.0).abs() < 1e-5);
         // E|ξ|^2.8 = 2^1.4·Γ(1.9)/√π: what the equivalent slope of the orifice law
         // `|s|^1.8·sign(s)` needs (E[g(σξ)·ξ]); the rule converges algebraically for |ξ|^p.
-        let got: f64 = x.iter().zip(&w).map(|(x, w)| w * x.abs().powf(2.8)).sum();
+        // As `LinearModel::equivalent_columns` uses it: over the rule's own second moment.
+        let got: f64 = x
+            .iter()
+            .zip(&w)
+            .map(|(x, w)| w * x.abs().powf(2.8))
+            .sum::<f64>()
+            / moment(2);
         let want = 2f64.powf(1.4) * 0.961_765_831_907_387_3 / core::f64::consts::PI.sqrt();
         assert!(((got - want) / want).abs() < 1e-5, "{got} against {want}");
     }

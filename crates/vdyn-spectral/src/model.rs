@@ -17,7 +17,11 @@ use crate::response::{Inputs, Prepared, RoadSpectrum};
 pub const MAX_ITERATIONS: usize = 60;
 /// The fixed point is reached when no linearised state's rms moves by more than this
 /// relative amount in an iteration.
-pub const FIXED_POINT_TOL: f64 = 1e-7;
+pub const FIXED_POINT_TOL: f64 = 1e-6;
+/// The iteration runs on a grid this many times coarser first…
+pub const COARSENING: f64 = 3.0;
+/// …until no rms moves by more than this in an iteration.
+pub const COARSE_TOL: f64 = 1e-5;
 /// Lift-off probabilities above this are flagged: the linear model's Gaussian tyre force
 /// then crosses zero often enough that the time-domain study (with lift-off) may differ.
 pub const LIFTOFF_FLAG: f64 = 0.01;
@@ -37,6 +41,8 @@ pub struct AxleSpectrum {
     /// wheels' `Φ(−F_static/σ)`; equal to the axle's when its wheels move together, as on
     /// identical tracks).
     pub liftoff_probability: f64,
+    /// Its wheels (indices into the model's wheels).
+    pub wheels: Vec<usize>,
 }
 
 /// A statistically linearised state at the fixed point.
@@ -57,9 +63,14 @@ pub struct Equivalent {
 pub struct CellSpectrum {
     /// Per axle, in the model's axle order.
     pub axles: Vec<AxleSpectrum>,
+    /// Standard deviation of each wheel's tire force, N, in the model's wheel order.
+    pub wheel_std_n: Vec<f64>,
+    /// Gaussian lift-off probability of each wheel, `Φ(−F_static/σ)`.
+    pub wheel_liftoff: Vec<f64>,
     /// The statistically linearised states (empty for a model smooth at its equilibrium).
     pub equivalents: Vec<Equivalent>,
-    /// Fixed-point iterations (1 without statistical linearisation).
+    /// Fixed-point iterations (1 without statistical linearisation; 0 for a cell scaled from
+    /// another road's, [`SpectralModel::cells`]).
     pub iterations: usize,
     /// Quadrature nodes per pass.
     pub nodes: usize,
@@ -69,6 +80,41 @@ impl CellSpectrum {
     /// The rms of the linearised states, for starting a neighbouring cell.
     pub fn rms(&self) -> Vec<f64> {
         self.equivalents.iter().map(|e| e.rms).collect()
+    }
+
+    /// The cell of a linear model on a road whose PSD is `ratio` times this one's: every
+    /// standard deviation times `√ratio`, the lift-off probabilities anew (`static_wheels`:
+    /// the wheels' static loads).
+    fn scaled(&self, ratio: f64, static_wheels: &[f64]) -> CellSpectrum {
+        let k = ratio.sqrt();
+        let wheel_std_n: Vec<f64> = self.wheel_std_n.iter().map(|s| s * k).collect();
+        let wheel_liftoff: Vec<f64> = wheel_std_n
+            .iter()
+            .zip(static_wheels)
+            .map(|(s, f)| normal_cdf(-f / s))
+            .collect();
+        let axles = self
+            .axles
+            .iter()
+            .map(|a| AxleSpectrum {
+                std_n: a.std_n * k,
+                dlc: a.dlc * k,
+                liftoff_probability: a
+                    .wheels
+                    .iter()
+                    .map(|&w| wheel_liftoff[w])
+                    .fold(0.0, f64::max),
+                ..a.clone()
+            })
+            .collect();
+        CellSpectrum {
+            axles,
+            wheel_std_n,
+            wheel_liftoff,
+            equivalents: self.equivalents.clone(),
+            iterations: 0,
+            nodes: self.nodes,
+        }
     }
 }
 
@@ -116,23 +162,28 @@ impl SpectralModel {
         &self.lin
     }
 
-    /// Output rows over the state (`C`) and the input (`D`): every axle's force, every
-    /// wheel's force, every linearised state.
-    fn rows(&self, c_eq: &DMatrix<f64>) -> (DMatrix<f64>, DMatrix<f64>) {
+    /// Output rows over the state (`C`) and the input (`D`): every axle's force and every
+    /// wheel's force (`forces`), then every linearised state.
+    fn rows(&self, c_eq: &DMatrix<f64>, forces: bool) -> (DMatrix<f64>, DMatrix<f64>) {
         let t = self.lin.tangent();
         let (ns, ni) = (t.a.nrows(), t.b.ncols());
         let sl = self.lin.nonsmooth();
-        let n = self.axles.len() + self.wheels.len() + sl.len();
+        let (axles, wheels) = if forces {
+            (&self.axles[..], &self.wheels[..])
+        } else {
+            (&[][..], &[][..])
+        };
+        let n = axles.len() + wheels.len() + sl.len();
         let (mut c, mut d) = (DMatrix::zeros(n, ns), DMatrix::zeros(n, ni));
         let mut r = 0;
-        for (_, ws) in &self.axles {
+        for (_, ws) in axles {
             for &o in ws {
                 c.set_row(r, &(c.row(r) + c_eq.row(o)));
                 d.set_row(r, &(d.row(r) + t.d.row(o)));
             }
             r += 1;
         }
-        for &o in &self.wheels {
+        for &o in wheels {
             c.set_row(r, &c_eq.row(o));
             d.set_row(r, &t.d.row(o));
             r += 1;
@@ -144,9 +195,15 @@ impl SpectralModel {
         (c, d)
     }
 
-    fn prepared(&self, sigmas: &[f64], road: &RoadSpectrum) -> (DMatrix<f64>, Prepared) {
+    /// The system with the linearised states at rms `sigmas`, its rows as [`Self::rows`].
+    fn prepared(
+        &self,
+        sigmas: &[f64],
+        road: &RoadSpectrum,
+        forces: bool,
+    ) -> (DMatrix<f64>, Prepared) {
         let (a, c_eq) = self.lin.equivalent(sigmas);
-        let (c, d) = self.rows(&c_eq);
+        let (c, d) = self.rows(&c_eq, forces);
         let t = self.lin.tangent();
         let inputs = Inputs {
             b: &t.b,
@@ -159,46 +216,73 @@ impl SpectralModel {
         (a, prepared)
     }
 
-    /// The quadrature for `a` at `speed` over `road`'s band: relative spacing a quarter of
+    /// The quadrature for `a` at `speed` over `road`'s band: relative spacing a third of
     /// the smallest damping ratio of the modes near the band (0.25 %–5 %), uniform spacing
-    /// a sixth of the oscillation period `1/span` the wheelbase gives.
-    fn grid(&self, a: &DMatrix<f64>, road: &RoadSpectrum, speed: f64) -> Grid {
+    /// a quarter of the oscillation period `1/span` the wheelbase gives (`coarsening` times
+    /// both).
+    fn grid(&self, a: &DMatrix<f64>, road: &RoadSpectrum, speed: f64, coarsening: f64) -> Grid {
         let (lo, hi) = road.band;
         let (f_lo, f_hi) = (0.5 * lo * speed, 2.0 * hi * speed);
-        let zeta = a
-            .complex_eigenvalues()
+        // No eigenvalues (the iteration did not converge): the finest relative spacing.
+        let eigen = eigenvalues(a);
+        let eigen_ok = eigen.is_some();
+        let zeta = eigen
+            .unwrap_or_default()
             .iter()
             .filter(|l| l.im > 0.0)
             .filter(|l| (f_lo..=f_hi).contains(&(l.norm() / TAU)))
             .map(|l| -l.re / l.norm())
             .fold(f64::INFINITY, f64::min);
-        let relative = (zeta / 4.0).clamp(0.0025, 0.05);
+        let relative = if zeta.is_finite() || eigen_ok {
+            (zeta / 3.0).clamp(0.0025, 0.05)
+        } else {
+            0.0025
+        };
         let off = self.lin.offsets();
         let span = off.iter().copied().fold(f64::NEG_INFINITY, f64::max)
             - off.iter().copied().fold(f64::INFINITY, f64::min);
         let band_step = (hi - lo) / 32.0;
         let step = if span > 0.0 {
-            (1.0 / (6.0 * span)).min(band_step)
+            (1.0 / (4.0 * span)).min(band_step)
         } else {
             band_step
         };
-        Grid::new(lo, hi, relative, step)
+        Grid::new(lo, hi, coarsening * relative, coarsening * step)
     }
 
     /// The cell at `speed_mps` on `road`: the statistical linearisation iterated to its
     /// fixed point (from `start`, the rms of the linearised states, or from the road's rate
-    /// rms), then each axle's force variance. Models smooth at their equilibrium take one
-    /// pass.
+    /// rms; on a grid [`COARSENING`] times coarser until the rms move by less than
+    /// [`COARSE_TOL`], then on the full grid to [`FIXED_POINT_TOL`]), then each axle's force
+    /// variance. Models smooth at their equilibrium take one pass.
     pub fn cell(
         &self,
         road: &RoadSpectrum,
         speed_mps: f64,
         start: Option<&[f64]>,
     ) -> Result<CellSpectrum, SpectralError> {
+        self.cell_on(road, speed_mps, start, None)
+    }
+
+    /// [`Self::cell`] on the quadratures `grids` (full and coarse; `None`: chosen for this
+    /// cell's first linearisation, [`Self::grids`]).
+    fn cell_on(
+        &self,
+        road: &RoadSpectrum,
+        speed_mps: f64,
+        start: Option<&[f64]>,
+        grids: Option<&(Grid, Grid)>,
+    ) -> Result<CellSpectrum, SpectralError> {
         if !(speed_mps.is_finite() && speed_mps > 0.0) {
             return Err(SpectralError::Speed(speed_mps));
         }
         let model = self.lin.params().model().name;
+        let not_finite = |what: &str| SpectralError::Response {
+            model,
+            speed_mps,
+            what: what.into(),
+        };
+        let eigen = "a frequency of the band is an eigenvalue of the linearised model";
         let sl = self.lin.nonsmooth();
         let mut sigma: Vec<f64> = match start {
             Some(s) if s.len() == sl.len() && s.iter().all(|v| v.is_finite() && *v > 0.0) => {
@@ -206,58 +290,118 @@ impl SpectralModel {
             }
             _ => vec![road_rate_rms(road, speed_mps); sl.len()],
         };
-        let mut grid = None;
+        let own;
+        let (fine, coarse) = match grids {
+            Some(g) => g,
+            None => {
+                own = self.grids(&sigma, road, speed_mps);
+                &own
+            }
+        };
+        let mut on_fine = sl.is_empty();
         let mut previous: Option<(Vec<f64>, Vec<f64>)> = None;
         let mut iteration = 0;
         loop {
             iteration += 1;
-            let (a, prepared) = self.prepared(&sigma, road);
-            let grid = grid.get_or_insert_with(|| self.grid(&a, road, speed_mps));
-            let var = prepared.variances(road, speed_mps, grid).ok_or_else(|| {
-                SpectralError::Response {
-                    model,
-                    speed_mps,
-                    what: "a frequency of the band is an eigenvalue of the linearised model".into(),
-                }
-            })?;
-            let base = self.axles.len() + self.wheels.len();
-            let found: Vec<f64> = var[base..].iter().map(|v| v.sqrt()).collect();
+            // The full grid's passes give every row: the one that shows the fixed point is
+            // the result.
+            let grid = if on_fine { fine } else { coarse };
+            let (a, prepared) = self.prepared(&sigma, road, on_fine);
+            let var = prepared
+                .variances(road, speed_mps, grid)
+                .ok_or_else(|| not_finite(eigen))?;
+            let first_state = var.len() - sl.len();
+            let found: Vec<f64> = var[first_state..].iter().map(|v| v.sqrt()).collect();
             let moved: Vec<f64> = found
                 .iter()
                 .zip(&sigma)
                 .map(|(f, s)| f.ln() - s.ln())
                 .collect();
             if moved.iter().any(|m| !m.is_finite()) {
-                return Err(SpectralError::Response {
-                    model,
-                    speed_mps,
-                    what: "the rms of a statistically linearised state is zero or not finite"
-                        .into(),
-                });
+                return Err(not_finite(
+                    "the rms of a statistically linearised state is zero or not finite",
+                ));
             }
-            let worst = moved
+            let (worst, size) = moved
                 .iter()
                 .enumerate()
-                .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()));
-            match worst {
-                Some((i, m)) if m.abs() > FIXED_POINT_TOL => {
-                    if iteration >= MAX_ITERATIONS {
-                        return Err(SpectralError::NoFixedPoint {
-                            model,
-                            speed_mps,
-                            state: self.lin.state_name(sl[i]),
-                            iterations: iteration,
-                            previous: sigma[i],
-                            last: found[i],
-                        });
-                    }
-                    let next = secant_step(&sigma, &moved, previous.as_ref());
-                    previous = Some((sigma.clone(), moved));
-                    sigma = next;
+                .map(|(i, m)| (i, m.abs()))
+                .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
+            if size <= if on_fine { FIXED_POINT_TOL } else { COARSE_TOL } {
+                if on_fine {
+                    return Ok(self.result(&a, &var, &sigma, iteration, fine.nodes.len()));
                 }
-                _ => return Ok(self.result(&a, &var, &sigma, iteration, grid.nodes.len())),
+                // The fine grid's fixed point is near: its own secant from here.
+                on_fine = true;
+                previous = None;
+                continue;
             }
+            if iteration >= MAX_ITERATIONS {
+                return Err(SpectralError::NoFixedPoint {
+                    model,
+                    speed_mps,
+                    state: self.lin.state_name(sl[worst]),
+                    iterations: iteration,
+                    previous: sigma[worst],
+                    last: found[worst],
+                });
+            }
+            let next = secant_step(&sigma, &moved, previous.as_ref());
+            previous = Some((sigma.clone(), moved));
+            sigma = next;
         }
+    }
+
+    /// The full and the [`COARSENING`] times coarser quadrature at `speed_mps` over
+    /// `road`'s band, for the linearised states at rms `sigma`.
+    fn grids(&self, sigma: &[f64], road: &RoadSpectrum, speed_mps: f64) -> (Grid, Grid) {
+        let (a, _) = self.lin.equivalent(sigma);
+        (
+            self.grid(&a, road, speed_mps, 1.0),
+            self.grid(&a, road, speed_mps, COARSENING),
+        )
+    }
+
+    /// The cells at `speed_mps` on each of `roads`, each started from the previous one's
+    /// linearised rms scaled by the roads' amplitude ratio. For a model smooth at its
+    /// equilibrium, roads that differ in their class only share one pass: its variances
+    /// scale with `Gd(n0)` exactly.
+    pub fn cells(
+        &self,
+        roads: &[RoadSpectrum],
+        speed_mps: f64,
+    ) -> Result<Vec<CellSpectrum>, SpectralError> {
+        let mut out: Vec<CellSpectrum> = Vec::with_capacity(roads.len());
+        let mut last: Option<(&RoadSpectrum, Vec<f64>)> = None;
+        // One quadrature per band: chosen at the first road's linearisation.
+        let mut grids: Option<((f64, f64), (Grid, Grid))> = None;
+        for road in roads {
+            let linear = self.lin.nonsmooth().is_empty();
+            let same = |r: &RoadSpectrum| r.band == road.band && r.tracks == road.tracks;
+            let cell = match (&last, out.last()) {
+                (Some((prev, _)), Some(cell)) if linear && same(prev) => {
+                    cell.scaled(road.gd_n0 / prev.gd_n0, &self.static_wheels)
+                }
+                _ => {
+                    let start: Option<Vec<f64>> = last.as_ref().map(|(prev, s)| {
+                        s.iter()
+                            .map(|x| x * (road.gd_n0 / prev.gd_n0).sqrt())
+                            .collect()
+                    });
+                    if grids.as_ref().is_none_or(|(band, _)| *band != road.band) {
+                        let sigma = start.clone().unwrap_or_else(|| {
+                            vec![road_rate_rms(road, speed_mps); self.lin.nonsmooth().len()]
+                        });
+                        grids = Some((road.band, self.grids(&sigma, road, speed_mps)));
+                    }
+                    let g = grids.as_ref().map(|(_, g)| g);
+                    self.cell_on(road, speed_mps, start.as_deref(), g)?
+                }
+            };
+            last = Some((road, cell.rms()));
+            out.push(cell);
+        }
+        Ok(out)
     }
 
     fn result(
@@ -270,8 +414,11 @@ impl SpectralModel {
     ) -> CellSpectrum {
         let nw = self.wheels.len();
         let na = self.axles.len();
-        let wheel_p: Vec<f64> = (0..nw)
-            .map(|w| normal_cdf(-self.static_wheels[w] / var[na + w].sqrt()))
+        let wheel_std: Vec<f64> = (0..nw).map(|w| var[na + w].sqrt()).collect();
+        let wheel_p: Vec<f64> = wheel_std
+            .iter()
+            .zip(&self.static_wheels)
+            .map(|(s, f)| normal_cdf(-f / s))
             .collect();
         let m = self.lin.params().model();
         let axles = self
@@ -281,19 +428,17 @@ impl SpectralModel {
             .map(|(i, (name, ws))| {
                 let static_load_n: f64 = ws.iter().map(|&o| self.lin.static_outputs()[o]).sum();
                 let std_n = var[i].sqrt();
-                let liftoff_probability = m
-                    .wheels
-                    .iter()
-                    .zip(&wheel_p)
-                    .filter(|(w, _)| w.axle == *name)
-                    .map(|(_, p)| *p)
-                    .fold(0.0, f64::max);
+                let wheels: Vec<usize> = (0..m.wheels.len())
+                    .filter(|&w| m.wheels[w].axle == *name)
+                    .collect();
+                let liftoff_probability = wheels.iter().map(|&w| wheel_p[w]).fold(0.0, f64::max);
                 AxleSpectrum {
                     axle: name,
                     static_load_n,
                     std_n,
                     dlc: std_n / static_load_n,
                     liftoff_probability,
+                    wheels,
                 }
             })
             .collect();
@@ -312,6 +457,8 @@ impl SpectralModel {
             .collect();
         CellSpectrum {
             axles,
+            wheel_std_n: wheel_std,
+            wheel_liftoff: wheel_p,
             equivalents,
             iterations,
             nodes,
@@ -328,7 +475,7 @@ impl SpectralModel {
         speed_mps: f64,
         grid: &Grid,
     ) -> Option<Vec<f64>> {
-        let (_, prepared) = self.prepared(sigma, road);
+        let (_, prepared) = self.prepared(sigma, road, true);
         let mut v = prepared.variances(road, speed_mps, grid)?;
         v.truncate(self.axles.len());
         Some(v)
@@ -348,7 +495,7 @@ impl SpectralModel {
             band: (0.0, 0.0),
             tracks: vdyn_road::TrackModel::Identical,
         };
-        let (_, prepared) = self.prepared(sigma, &road);
+        let (_, prepared) = self.prepared(sigma, &road, true);
         let (mut scratch, mut y) = prepared.scratch();
         let mut out = vec![Vec::with_capacity(freqs_hz.len()); self.axles.len()];
         for &f in freqs_hz {
@@ -373,7 +520,7 @@ impl SpectralModel {
         speed_mps: f64,
         freqs_hz: &[f64],
     ) -> Vec<Vec<f64>> {
-        let (_, prepared) = self.prepared(sigma, road);
+        let (_, prepared) = self.prepared(sigma, road, true);
         let (mut scratch, mut y) = prepared.scratch();
         let mut psd = vec![0.0; prepared.rows()];
         let mut out = vec![Vec::with_capacity(freqs_hz.len()); self.axles.len()];
@@ -393,8 +540,8 @@ impl SpectralModel {
     /// (Hz) and damping ratio of each complex pair, by frequency.
     pub fn modes(&self, sigma: &[f64]) -> Vec<(f64, f64)> {
         let (a, _) = self.lin.equivalent(sigma);
-        let mut m: Vec<(f64, f64)> = a
-            .complex_eigenvalues()
+        let mut m: Vec<(f64, f64)> = eigenvalues(&a)
+            .unwrap_or_default()
             .iter()
             .filter(|l| l.im > 0.0)
             .map(|l| (l.norm() / TAU, -l.re / l.norm()))
@@ -402,6 +549,13 @@ impl SpectralModel {
         m.sort_by(|a, b| a.0.total_cmp(&b.0));
         m
     }
+}
+
+/// The eigenvalues of `a` (`None` when the Schur iteration does not converge in 10 000
+/// steps: nalgebra's unbounded default can loop).
+fn eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
+    let schur = a.clone().try_schur(1e-14, 10_000)?;
+    Some(schur.complex_eigenvalues().iter().copied().collect())
 }
 
 /// The rms of the road's rate `ḣ = v·dh/dx` over its band at `speed` m/s: the start of the

@@ -17,7 +17,7 @@ use vdyn_model::Track;
 use vdyn_road::{isotropic_coherence, RoadError, RoadSpec, TrackModel};
 
 use crate::grid::Grid;
-use crate::solve::hessenberg_solve;
+use crate::solve::{hessenberg_solve, work_len};
 
 /// An ISO 8608 road as a spectrum: what the time-domain road of a [`RoadSpec`] is made of.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -72,6 +72,46 @@ struct Group {
     dr: Vec<Vec<f64>>,
 }
 
+impl Group {
+    /// The channels `chs` of one track group, channels at the same offset merged (their
+    /// inputs are the same signal, so their columns add): `qb` is `Qᵀ·B`, `d` the rows'
+    /// `D`, both over `[heights, rates]`.
+    fn of(chs: &[usize], offsets: &[f64], qb: &DMatrix<f64>, d: &DMatrix<f64>) -> Group {
+        let nr = offsets.len();
+        let mut g = Group {
+            offsets: Vec::new(),
+            bh: Vec::new(),
+            br: Vec::new(),
+            dh: Vec::new(),
+            dr: Vec::new(),
+        };
+        for &c in chs {
+            let at = match g.offsets.iter().position(|&o| o == offsets[c]) {
+                Some(at) => at,
+                None => {
+                    g.offsets.push(offsets[c]);
+                    g.bh.push(vec![0.0; qb.nrows()]);
+                    g.br.push(vec![0.0; qb.nrows()]);
+                    g.dh.push(vec![0.0; d.nrows()]);
+                    g.dr.push(vec![0.0; d.nrows()]);
+                    g.offsets.len() - 1
+                }
+            };
+            for (dst, m, k) in [
+                (&mut g.bh[at], qb, c),
+                (&mut g.br[at], qb, nr + c),
+                (&mut g.dh[at], d, c),
+                (&mut g.dr[at], d, nr + c),
+            ] {
+                for (x, v) in dst.iter_mut().zip(m.column(k).iter()) {
+                    *x += v;
+                }
+            }
+        }
+        g
+    }
+}
+
 /// The inputs of a linear system: `B` and `D` over `[heights, rates]` of `channels`.
 pub struct Inputs<'a> {
     /// `∂f/∂u` (`n_state × 2·n_road`).
@@ -102,16 +142,9 @@ impl Prepared {
                 .map(|t| (0..nr).filter(|&c| inputs.tracks[c] == *t).collect())
                 .collect()
         };
-        let col = |m: &DMatrix<f64>, k: usize| m.column(k).iter().copied().collect::<Vec<f64>>();
         let groups = sides
             .into_iter()
-            .map(|chs| Group {
-                offsets: chs.iter().map(|&c| inputs.offsets[c]).collect(),
-                bh: chs.iter().map(|&c| col(&qb, c)).collect(),
-                br: chs.iter().map(|&c| col(&qb, nr + c)).collect(),
-                dh: chs.iter().map(|&c| col(inputs.d, c)).collect(),
-                dr: chs.iter().map(|&c| col(inputs.d, nr + c)).collect(),
-            })
+            .map(|chs| Group::of(&chs, inputs.offsets, &qb, inputs.d))
             .collect();
         Prepared {
             n,
@@ -173,7 +206,7 @@ impl Prepared {
         (
             Scratch {
                 z: vec![Complex::new(0.0, 0.0); self.n],
-                work: vec![Complex::new(0.0, 0.0); self.n * self.n],
+                work: vec![Complex::new(0.0, 0.0); work_len(self.n)],
             },
             vec![vec![Complex::new(0.0, 0.0); self.rows]; self.groups.len()],
         )

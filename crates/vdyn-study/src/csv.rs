@@ -6,6 +6,7 @@
 use std::fmt::Write as _;
 
 use crate::delta::{DeltaRow, DlcRow};
+use crate::spectral::Method;
 use crate::variants::Variants;
 
 /// Header of `dlc.csv`.
@@ -38,18 +39,45 @@ fn variant_cell(variants: &Variants, k: usize) -> String {
 pub fn dlc_csv(rows: &[DlcRow], variants: &Variants) -> String {
     let mut s = header(DLC_HEADER, variants);
     for r in rows {
-        let _ = writeln!(
-            s,
-            "{}{},{},{},{},{},{},{}",
-            variant_cell(variants, r.variant),
-            r.model,
-            r.road,
-            r.speed_kmh,
-            r.axle,
-            r.dlc,
-            r.dlc_stderr,
-            r.liftoff_fraction
-        );
+        dlc_line(&mut s, r, variants, false);
+    }
+    s
+}
+
+/// One `dlc.csv` row. `exponent`: a lift-off value below 1e-6 (a Gaussian probability)
+/// in exponent form, shortest round-trip (`2.2e-272`, not 272 zeros).
+fn dlc_line(s: &mut String, r: &DlcRow, variants: &Variants, exponent: bool) {
+    let lift = r.liftoff_fraction;
+    let lift = if exponent && lift > 0.0 && lift < 1e-6 {
+        format!("{lift:e}")
+    } else {
+        lift.to_string()
+    };
+    let _ = writeln!(
+        s,
+        "{}{},{},{},{},{},{},{}",
+        variant_cell(variants, r.variant),
+        r.model,
+        r.road,
+        r.speed_kmh,
+        r.axle,
+        r.dlc,
+        r.dlc_stderr,
+        lift
+    );
+}
+
+/// The text of `dlc.csv` of a study by `--method spectral` or `both`: a first column
+/// `method` (`time`, `spectral`), then [`dlc_csv`]'s, the rows of each method in turn. A
+/// spectral row's `dlc_stderr` is 0 and its `liftoff_fraction` the Gaussian probability
+/// (below 1e-6 in exponent form).
+pub fn dlc_csv_methods(parts: &[(Method, &[DlcRow])], variants: &Variants) -> String {
+    let mut s = format!("method,{}", header(DLC_HEADER, variants));
+    for (m, rows) in parts {
+        for r in *rows {
+            let _ = write!(s, "{m},");
+            dlc_line(&mut s, r, variants, true);
+        }
     }
     s
 }
@@ -58,20 +86,37 @@ pub fn dlc_csv(rows: &[DlcRow], variants: &Variants) -> String {
 pub fn delta_csv(rows: &[DeltaRow], variants: &Variants) -> String {
     let mut s = header(DELTA_HEADER, variants);
     for r in rows {
-        let _ = writeln!(
-            s,
-            "{}{},{},{},{},{},{},{},{},{}",
-            variant_cell(variants, r.variant),
-            r.axle,
-            r.road,
-            r.speed_kmh,
-            r.baseline_model,
-            r.variant_model,
-            r.dlc_baseline,
-            r.dlc_variant,
-            r.delta_pct,
-            r.delta_stderr_pct
-        );
+        delta_line(&mut s, r, variants);
+    }
+    s
+}
+
+fn delta_line(s: &mut String, r: &DeltaRow, variants: &Variants) {
+    let _ = writeln!(
+        s,
+        "{}{},{},{},{},{},{},{},{},{}",
+        variant_cell(variants, r.variant),
+        r.axle,
+        r.road,
+        r.speed_kmh,
+        r.baseline_model,
+        r.variant_model,
+        r.dlc_baseline,
+        r.dlc_variant,
+        r.delta_pct,
+        r.delta_stderr_pct
+    );
+}
+
+/// The text of `delta_dlc.csv` of a study by `--method spectral` or `both`: a first column
+/// `method`, then [`delta_csv`]'s (a spectral row's standard error is 0).
+pub fn delta_csv_methods(parts: &[(Method, &[DeltaRow])], variants: &Variants) -> String {
+    let mut s = format!("method,{}", header(DELTA_HEADER, variants));
+    for (m, rows) in parts {
+        for r in *rows {
+            let _ = write!(s, "{m},");
+            delta_line(&mut s, r, variants);
+        }
     }
     s
 }

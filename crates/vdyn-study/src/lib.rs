@@ -24,6 +24,9 @@
 //!   whatever the thread count.
 //! - [`delta_rows`] (paired ΔDLC, Eq. 24), [`dlc_rows`], [`write_tables`]: `dlc.csv`,
 //!   `delta_dlc.csv`, `report.md`.
+//! - [`spectral_study`] ([`Method::Spectral`]): the same rows from the models linearised
+//!   at their equilibrium, in the frequency domain ([`vdyn_spectral`]); [`write_spectral_tables`]
+//!   and, beside a time-domain study, [`write_tables_both`] with a per-cell comparison.
 //! - [`Variants`]: parameter variants as a scenario dimension ([`StudyConfig::variants`],
 //!   a [`grid`] of [`Sweep`]s); [`sensitivity_plan`], [`sensitivity_rows`] and
 //!   [`write_sensitivity`]: every ranged parameter at both ends, the paired changes of ΔDLC
@@ -70,6 +73,8 @@ mod sensitivity;
 mod shard;
 mod simulate;
 mod source;
+pub mod spectral;
+pub mod spectral_report;
 mod stability;
 mod trace;
 mod validate;
@@ -96,7 +101,8 @@ pub use models::{
 };
 pub use num::{sig, Num};
 pub use output::{
-    write_sensitivity, write_tables, SensitivityTables, Tables, MIN_TRANSIENT_DECAYS,
+    write_sensitivity, write_spectral_tables, write_tables, write_tables_both, SensitivityTables,
+    Tables, MIN_TRANSIENT_DECAYS,
 };
 pub use params::{
     build_params, has_param, no_duplicate_overrides, unusual_override, unusual_overrides, Override,
@@ -113,6 +119,7 @@ pub use simulate::{
     DEFAULT_RUNAWAY_ANGLE,
 };
 pub use source::{model_offsets, CosineBump, RoadSource, Sinusoid};
+pub use spectral::{spectral_study, Method, SpectralCell, SpectralOutcome};
 pub use stability::{
     check_rk4_step, rk4_amplification, rk4_limit, rk4_max_step, round_step_below, StepLimit,
 };

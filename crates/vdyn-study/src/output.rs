@@ -6,7 +6,7 @@ use crate::models::Catalog;
 
 use crate::config::Pair;
 use crate::config::StudyConfig;
-use crate::csv::{delta_csv, dlc_csv};
+use crate::csv::{delta_csv, delta_csv_methods, dlc_csv, dlc_csv_methods};
 use crate::delta::{delta_rows, dlc_rows, pair_rows, Compared, DeltaRow, DlcRow};
 use crate::dir::StudyDir;
 use crate::engine::Outcome;
@@ -16,6 +16,9 @@ use crate::models::{model_axles, model_doc, slowest_decay};
 use crate::num::{sig, Num};
 use crate::report::{report_md, sensitivity_md};
 use crate::sensitivity::{sensitivity_csv, sensitivity_rows, Plan, SensitivityRow};
+use crate::spectral::{Method, SpectralOutcome};
+use crate::spectral_report::{comparison_md, spectral_md, spectral_sections};
+use crate::variants::Variants;
 
 /// The tables of a study and the files they were written to.
 #[derive(Debug)]
@@ -151,17 +154,104 @@ fn write_files<const N: usize>(
     delta: &[DeltaRow],
     more: [(&str, String); N],
 ) -> Result<Vec<PathBuf>, StudyError> {
-    let mut files = Vec::new();
-    for (name, text) in [
+    let tables = [
         ("dlc.csv", dlc_csv(dlc, &o.variants)),
         ("delta_dlc.csv", delta_csv(delta, &o.variants)),
-    ]
-    .into_iter()
-    .chain(more)
-    {
-        files.push(dir.write(name, text.as_bytes())?);
-    }
-    Ok(files)
+    ];
+    write_named(dir, tables.into_iter().chain(more))
+}
+
+/// Write each `(name, text)` into `dir`, replaced atomically.
+fn write_named<'a>(
+    dir: &StudyDir,
+    files: impl IntoIterator<Item = (&'a str, String)>,
+) -> Result<Vec<PathBuf>, StudyError> {
+    files
+        .into_iter()
+        .map(|(name, text)| dir.write(name, text.as_bytes()))
+        .collect()
+}
+
+/// Every model's name and doc.
+fn docs(catalog: &Catalog, c: &StudyConfig) -> Result<Vec<(String, &'static str)>, StudyError> {
+    c.models
+        .iter()
+        .map(|m| Ok((m.clone(), model_doc(catalog, m)?)))
+        .collect()
+}
+
+/// Write `dlc.csv`, `delta_dlc.csv` (each with a first column `method`) and `report.md` of
+/// the spectral study `sp` of `c` into `dir`, each replaced atomically.
+pub fn write_spectral_tables(
+    catalog: &Catalog,
+    dir: &StudyDir,
+    c: &StudyConfig,
+    sp: &SpectralOutcome,
+) -> Result<Vec<PathBuf>, StudyError> {
+    let variants = Variants::of(catalog, c)?;
+    let docs = docs(catalog, c)?;
+    let docs: Vec<(&str, &str)> = docs.iter().map(|(m, d)| (m.as_str(), *d)).collect();
+    write_named(
+        dir,
+        [
+            (
+                "dlc.csv",
+                dlc_csv_methods(&[(Method::Spectral, &sp.dlc)], &variants),
+            ),
+            (
+                "delta_dlc.csv",
+                delta_csv_methods(&[(Method::Spectral, &sp.delta)], &variants),
+            ),
+            ("report.md", spectral_md(c, &variants, sp, &docs)),
+        ],
+    )
+}
+
+/// [`write_tables`] of a time-domain study `o` beside its spectral study `sp`: the tables
+/// with a first column `method` (the time-domain rows, then the spectral ones), and
+/// `report.md` with the spectral sections and the per-cell comparison after the
+/// time-domain report. [`Tables`] holds the time-domain rows.
+pub fn write_tables_both(
+    catalog: &Catalog,
+    dir: &StudyDir,
+    o: &Outcome,
+    sp: &SpectralOutcome,
+) -> Result<Tables, StudyError> {
+    let (dlc, delta, decays, warnings) = tables(catalog, o)?;
+    let also = also_compared(catalog, o, &delta)?;
+    let docs = docs(catalog, &o.config)?;
+    let docs: Vec<(&str, &str)> = docs.iter().map(|(m, d)| (m.as_str(), *d)).collect();
+    let mut report = report_md(o, &dlc, &delta, &also, &decays, &docs);
+    spectral_sections(&mut report, &o.config, &o.variants, sp);
+    comparison_md(&mut report, &o.config, &dlc, sp);
+    let files = write_named(
+        dir,
+        [
+            (
+                "dlc.csv",
+                dlc_csv_methods(
+                    &[(Method::Time, &dlc), (Method::Spectral, &sp.dlc)],
+                    &o.variants,
+                ),
+            ),
+            (
+                "delta_dlc.csv",
+                delta_csv_methods(
+                    &[(Method::Time, &delta), (Method::Spectral, &sp.delta)],
+                    &o.variants,
+                ),
+            ),
+            ("report.md", report),
+        ],
+    )?;
+    Ok(Tables {
+        dlc,
+        delta,
+        also,
+        decays,
+        files,
+        warnings,
+    })
 }
 
 /// The tables of a sensitivity and the files they were written to.
@@ -213,10 +303,8 @@ pub fn write_sensitivity(
 pub fn write_tables(catalog: &Catalog, dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
     let (dlc, delta, decays, warnings) = tables(catalog, o)?;
     let also = also_compared(catalog, o, &delta)?;
-    let mut docs = Vec::new();
-    for m in &o.config.models {
-        docs.push((m.as_str(), model_doc(catalog, m)?));
-    }
+    let docs = docs(catalog, &o.config)?;
+    let docs: Vec<(&str, &str)> = docs.iter().map(|(m, d)| (m.as_str(), *d)).collect();
     let report = report_md(o, &dlc, &delta, &also, &decays, &docs);
     let files = write_files(dir, o, &dlc, &delta, [("report.md", report)])?;
     Ok(Tables {

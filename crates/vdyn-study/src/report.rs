@@ -11,11 +11,11 @@ use crate::modal::Decay;
 use crate::sensitivity::{Plan, SensitivityRow};
 use crate::simulate::Integrator;
 
-fn mean(v: &[f64]) -> Option<f64> {
+pub(crate) fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
-fn median(v: &[f64]) -> Option<f64> {
+pub(crate) fn median(v: &[f64]) -> Option<f64> {
     let mut v = v.to_vec();
     v.sort_by(f64::total_cmp);
     let n = v.len();
@@ -38,7 +38,7 @@ fn mean_pct<'a>(rows: impl Iterator<Item = &'a DeltaRow>) -> String {
     opt(mean(&rows.map(|x| x.delta_pct).collect::<Vec<_>>()), 1)
 }
 
-fn opt(v: Option<f64>, prec: usize) -> String {
+pub(crate) fn opt(v: Option<f64>, prec: usize) -> String {
     v.map_or_else(|| "–".to_string(), |x| format!("{x:.prec$}"))
 }
 
@@ -179,7 +179,9 @@ fn delta_table(s: &mut String, c: &StudyConfig, axle: &str, rows: &[DeltaRow]) -
     avg
 }
 
-fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow]) {
+/// The DLC ranges of `rows` per road class; `spectral`: the rows are the spectral
+/// method's (lift-off a Gaussian probability, no standard error).
+pub(crate) fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow], spectral: bool) {
     let _ = writeln!(
         s,
         "## DLC ranges per road class (axles {}, every finished speed)\n",
@@ -228,6 +230,15 @@ fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow]) {
         }
         let _ = writeln!(s);
     }
+    if spectral {
+        let _ = writeln!(
+            s,
+            "\nLift-off: the largest Gaussian probability that a wheel of the axle has zero \
+             contact force, Φ(−F_static/σ) of the linear model. The spectral DLC is an expectation \
+             over road realisations: it has no sampling error.\n"
+        );
+        return;
+    }
     let gap = rows
         .iter()
         .map(|x| ((x.dlc_rms - x.dlc) / x.dlc).abs())
@@ -244,7 +255,13 @@ fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow]) {
 
 /// The ΔDLC tables of `pair` (one per compared axle) and their averages per axle; `of`
 /// names the variant in the heading.
-fn delta_section(s: &mut String, c: &StudyConfig, pair: &Pair, of: &str, delta: &[DeltaRow]) {
+pub(crate) fn delta_section(
+    s: &mut String,
+    c: &StudyConfig,
+    pair: &Pair,
+    of: &str,
+    delta: &[DeltaRow],
+) {
     let _ = writeln!(
         s,
         "## ΔDLC per axle (`{}` vs `{}`{of})\n",
@@ -510,7 +527,7 @@ pub fn first_sentence(doc: &str) -> &str {
 
 /// The line of the report's list of models: `model`, its role, and the first sentence of
 /// its spec's `doc` (`docs`: model name and doc) when known.
-fn model_line(s: &mut String, role: &str, model: &str, docs: &[(&str, &str)]) {
+pub(crate) fn model_line(s: &mut String, role: &str, model: &str, docs: &[(&str, &str)]) {
     let doc = docs
         .iter()
         .find(|(m, _)| *m == model)
@@ -616,7 +633,7 @@ pub fn report_md(
         );
     }
     let first: Vec<DlcRow> = dlc.iter().filter(|r| r.variant == 0).cloned().collect();
-    dlc_ranges(&mut s, c, &first);
+    dlc_ranges(&mut s, c, &first, false);
     let refined: Vec<_> = o
         .records
         .iter()

@@ -22,7 +22,7 @@ pub enum Command {
     /// The DLC study: every axle of every model, baseline vs variant (by default the paper's
     /// leaf vs air), roads × speeds (× seeds), in parallel and resumable; writes dlc.csv,
     /// delta_dlc.csv, report.md and plots.
-    Study(StudyArgs),
+    Study(StudyCommand),
     /// What moves ΔDLC: every parameter with a range in the specs (and any --param) at
     /// each end alone, over roads A, C, E × 20, 60, 100 km/h by default; writes
     /// sensitivity.csv, report.md and a tornado chart, resumable like a study.
@@ -255,6 +255,20 @@ pub struct StudyArgs {
     /// Integration settings.
     #[command(flatten)]
     pub sim: SimOpts,
+}
+
+/// `vdyn study`: the study's flags and how DLC is computed.
+#[derive(Debug, Args)]
+pub struct StudyCommand {
+    /// The study.
+    #[command(flatten)]
+    pub study: StudyArgs,
+    /// How DLC is computed: `time` (every scenario simulated), `spectral` (each model
+    /// linearised at its equilibrium, in the frequency domain; no simulation, seeds do not
+    /// enter) or `both` (and a per-cell comparison in report.md). With `spectral` or `both`
+    /// the tables get a first column `method`.
+    #[arg(long, default_value = "time")]
+    pub method: vdyn_study::Method,
 }
 
 /// `vdyn sensitivity`: the flags of `vdyn study` (other defaults for --out, --roads and

@@ -2,6 +2,7 @@
 
 mod common;
 mod engine;
+mod spectral;
 mod step_size;
 mod transient;
 mod uncertainty;

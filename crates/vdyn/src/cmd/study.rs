@@ -5,11 +5,12 @@ use std::time::Instant;
 
 use vdyn_study::engine::{self, Outcome, RunOptions};
 use vdyn_study::{
-    budget, grid, write_tables, Catalog, Pair, StudyConfig, StudyDir, AIR_MODEL, LEAF_MODEL,
+    budget, grid, spectral_study, write_spectral_tables, write_tables, write_tables_both, Catalog,
+    Method, Pair, StudyConfig, StudyDir, AIR_MODEL, LEAF_MODEL,
 };
 
 use crate::catalog::Models;
-use crate::cli::{LanesArg, StudyArgs};
+use crate::cli::{LanesArg, StudyArgs, StudyCommand};
 use crate::error::CliError;
 use crate::progress::Bar;
 use crate::settings::{apply_road, apply_sim, max_wall_s};
@@ -76,8 +77,9 @@ fn pair(a: &StudyArgs, models: &[String]) -> Option<Pair> {
     Pair::choose(baseline, variant, models)
 }
 
-/// Run the study and write its tables and plots.
-pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
+/// Run the study by the method of `cmd` and write its tables and plots.
+pub fn run(cmd: &StudyCommand) -> Result<ExitStatus, CliError> {
+    let a = &cmd.study;
     let models = crate::catalog::with_specs(&a.spec)?;
     let catalog = &models.catalog;
     let c = config(a, &models)?;
@@ -87,17 +89,64 @@ pub fn run(a: &StudyArgs) -> Result<ExitStatus, CliError> {
             c.check_axles(catalog, m)?;
         }
     }
-    execute(a, &c, catalog, &|dir, outcome| {
-        let tables = write_tables(catalog, dir, outcome)?;
-        for w in &tables.warnings {
-            eprintln!("warning: {w}");
-        }
-        let mut files = tables.files.clone();
-        if !a.no_plots {
-            files.extend(crate::plots::study_plots(catalog, dir, outcome, &tables)?);
-        }
-        Ok(files)
-    })
+    match cmd.method {
+        Method::Time => execute(a, &c, catalog, &|dir, outcome| {
+            let tables = write_tables(catalog, dir, outcome)?;
+            for w in &tables.warnings {
+                eprintln!("warning: {w}");
+            }
+            let mut files = tables.files.clone();
+            if !a.no_plots {
+                files.extend(crate::plots::study_plots(catalog, dir, outcome, &tables)?);
+            }
+            Ok(files)
+        }),
+        Method::Both => execute(a, &c, catalog, &|dir, outcome| {
+            let sp = spectral_study(catalog, &outcome.config)?;
+            eprintln!("spectral: {} cells in {:.3} s", sp.cells.len(), sp.seconds);
+            let tables = write_tables_both(catalog, dir, outcome, &sp)?;
+            for w in &tables.warnings {
+                eprintln!("warning: {w}");
+            }
+            let mut files = tables.files.clone();
+            if !a.no_plots {
+                files.extend(crate::plots::study_plots(catalog, dir, outcome, &tables)?);
+            }
+            Ok(files)
+        }),
+        Method::Spectral => run_spectral(a, &c, catalog),
+    }
+}
+
+/// `--method spectral`: the spectral study of `c` into the study directory (held for the
+/// run like any study); no scenario is simulated, so --shard, --limit and --fresh do not
+/// apply.
+fn run_spectral(a: &StudyArgs, c: &StudyConfig, catalog: &Catalog) -> Result<ExitStatus, CliError> {
+    if a.shard.is_some() {
+        return Err(CliError::Usage(
+            "--shard splits simulated scenarios: --method spectral computes every cell in milliseconds, leave --shard out".into(),
+        ));
+    }
+    let variants = vdyn_study::Variants::of(catalog, c)?;
+    let cells = c.models.len() * variants.len() * c.roads.len() * c.speeds_kmh.len();
+    if a.plan {
+        println!(
+            "plan: {cells} spectral cells: {} models × {} parameter variants × {} roads × {} speeds (seeds do not enter); nothing is simulated",
+            c.models.len(),
+            variants.len(),
+            c.roads.len(),
+            c.speeds_kmh.len()
+        );
+        return Ok(ExitStatus::Success);
+    }
+    let dir = StudyDir::open(&a.out)?;
+    let sp = spectral_study(catalog, c)?;
+    let files = write_spectral_tables(catalog, &dir, c, &sp)?;
+    eprintln!("spectral: {} cells in {:.3} s", sp.cells.len(), sp.seconds);
+    for f in &files {
+        eprintln!("wrote {}", f.display());
+    }
+    Ok(ExitStatus::Success)
 }
 
 /// `--plan`: the scenarios the study `c` would have (a shard's part with --shard), and the

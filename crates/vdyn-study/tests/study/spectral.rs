@@ -1,0 +1,86 @@
+//! The spectral method against the time-domain study: every shipped model agrees on roads
+//! A–C (within 2 standard errors or 2 %) in a diagonal of cells, and `--method both` writes
+//! both methods' rows and the comparison.
+
+use vdyn_study::engine::{self, Quiet};
+use vdyn_study::spectral_report::agrees;
+use vdyn_study::{spectral_study, write_tables_both, StudyConfig, StudyDir};
+
+use crate::common::paper;
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("vdyn-spectral-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn spectral_agrees_with_the_time_domain_on_roads_a_to_c() {
+    let catalog = paper();
+    let models: Vec<String> = catalog
+        .models()
+        .iter()
+        .map(|m| m.name.to_string())
+        .collect();
+    // One cell per road on a diagonal of speeds, on a 400 m road (one period of it: a
+    // linear model's variance over the record is the spectral one but for the transient's
+    // remainder, so a short road keeps the agreement while the CPU stays small).
+    for (road, speed) in [("A", 100.0), ("B", 60.0), ("C", 20.0)] {
+        let c = StudyConfig {
+            models: models.clone(),
+            roads: vec![road.into()],
+            speeds_kmh: vec![speed],
+            length_m: 400.0,
+            pair: None,
+            compare_axles: vec!["1".into()],
+            ..StudyConfig::default()
+        };
+        let path = scratch(&format!("{road}{speed}"));
+        let dir = StudyDir::open(&path).unwrap();
+        let o = engine::run(&catalog, &dir, &c, &Default::default(), &Quiet).unwrap();
+        assert!(o.failures.is_empty() && o.missing.is_empty());
+        let sp = spectral_study(&catalog, &o.config).unwrap();
+        let tables = write_tables_both(&catalog, &dir, &o, &sp).unwrap();
+        for m in &models {
+            let mut worst = (0.0f64, String::new());
+            for t in tables.dlc.iter().filter(|r| &r.model == m) {
+                let s = sp
+                    .dlc
+                    .iter()
+                    .find(|x| x.model == t.model && x.axle == t.axle)
+                    .expect("a spectral row for every time-domain row");
+                let rel = s.dlc / t.dlc - 1.0;
+                assert!(
+                    agrees(t.dlc, t.dlc_stderr, s.dlc),
+                    "{m}, road {road}, {speed} km/h, axle {}: time {} ± {}, spectral {}",
+                    t.axle,
+                    t.dlc,
+                    t.dlc_stderr,
+                    s.dlc
+                );
+                if rel.abs() > worst.0.abs() {
+                    worst = (rel, t.axle.clone());
+                }
+            }
+            eprintln!(
+                "{m}, road {road}, {speed} km/h: worst axle {} at {:+.3} %",
+                worst.1,
+                100.0 * worst.0
+            );
+        }
+        let dlc = std::fs::read_to_string(path.join("dlc.csv")).unwrap();
+        assert!(
+            dlc.starts_with("method,model,road,speed_kmh,axle,dlc,dlc_stderr,liftoff_fraction\n")
+        );
+        let time = dlc.lines().filter(|l| l.starts_with("time,")).count();
+        let spectral = dlc.lines().filter(|l| l.starts_with("spectral,")).count();
+        assert_eq!(time, tables.dlc.len());
+        assert_eq!(spectral, time);
+        let report = std::fs::read_to_string(path.join("report.md")).unwrap();
+        assert!(
+            report.contains("## Spectral method")
+                && report.contains("## Time domain against spectral")
+        );
+        let _ = std::fs::remove_dir_all(&path);
+    }
+}
