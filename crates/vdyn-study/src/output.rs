@@ -217,41 +217,30 @@ pub fn write_tables_both(
     o: &Outcome,
     sp: &SpectralOutcome,
 ) -> Result<Tables, StudyError> {
-    let (dlc, delta, decays, warnings) = tables(catalog, o)?;
-    let also = also_compared(catalog, o, &delta)?;
-    let docs = docs(catalog, &o.config)?;
-    let docs: Vec<(&str, &str)> = docs.iter().map(|(m, d)| (m.as_str(), *d)).collect();
-    let mut report = report_md(o, &dlc, &delta, &also, &decays, &docs);
+    let (mut tables, mut report) = time_tables(catalog, o)?;
     spectral_sections(&mut report, &o.config, &o.variants, sp);
-    comparison_md(&mut report, &o.config, &dlc, sp);
-    let files = write_named(
+    comparison_md(&mut report, &o.config, &tables.dlc, sp);
+    tables.files = write_named(
         dir,
         [
             (
                 "dlc.csv",
                 dlc_csv_methods(
-                    &[(Method::Time, &dlc), (Method::Spectral, &sp.dlc)],
+                    &[(Method::Time, &tables.dlc), (Method::Spectral, &sp.dlc)],
                     &o.variants,
                 ),
             ),
             (
                 "delta_dlc.csv",
                 delta_csv_methods(
-                    &[(Method::Time, &delta), (Method::Spectral, &sp.delta)],
+                    &[(Method::Time, &tables.delta), (Method::Spectral, &sp.delta)],
                     &o.variants,
                 ),
             ),
             ("report.md", report),
         ],
     )?;
-    Ok(Tables {
-        dlc,
-        delta,
-        also,
-        decays,
-        files,
-        warnings,
-    })
+    Ok(tables)
 }
 
 /// The tables of a sensitivity and the files they were written to.
@@ -301,18 +290,25 @@ pub fn write_sensitivity(
 /// directory `dir`, each replaced atomically. The files depend only on the configuration
 /// and the journal; the models are those of `catalog`.
 pub fn write_tables(catalog: &Catalog, dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
+    let (mut tables, report) = time_tables(catalog, o)?;
+    tables.files = write_files(dir, o, &tables.dlc, &tables.delta, [("report.md", report)])?;
+    Ok(tables)
+}
+
+/// The time-domain tables of `o` (no files yet) and the text of its `report.md`.
+fn time_tables(catalog: &Catalog, o: &Outcome) -> Result<(Tables, String), StudyError> {
     let (dlc, delta, decays, warnings) = tables(catalog, o)?;
     let also = also_compared(catalog, o, &delta)?;
     let docs = docs(catalog, &o.config)?;
     let docs: Vec<(&str, &str)> = docs.iter().map(|(m, d)| (m.as_str(), *d)).collect();
     let report = report_md(o, &dlc, &delta, &also, &decays, &docs);
-    let files = write_files(dir, o, &dlc, &delta, [("report.md", report)])?;
-    Ok(Tables {
+    let tables = Tables {
         dlc,
         delta,
         also,
         decays,
-        files,
+        files: Vec::new(),
         warnings,
-    })
+    };
+    Ok((tables, report))
 }

@@ -89,30 +89,25 @@ pub fn run(cmd: &StudyCommand) -> Result<ExitStatus, CliError> {
             c.check_axles(catalog, m)?;
         }
     }
+    // The tables of the method, then the time-domain figures.
+    let written = |dir: &StudyDir, outcome: &Outcome, tables: vdyn_study::Tables| {
+        for w in &tables.warnings {
+            eprintln!("warning: {w}");
+        }
+        let mut files = tables.files.clone();
+        if !a.no_plots {
+            files.extend(crate::plots::study_plots(catalog, dir, outcome, &tables)?);
+        }
+        Ok(files)
+    };
     match cmd.method {
         Method::Time => execute(a, &c, catalog, &|dir, outcome| {
-            let tables = write_tables(catalog, dir, outcome)?;
-            for w in &tables.warnings {
-                eprintln!("warning: {w}");
-            }
-            let mut files = tables.files.clone();
-            if !a.no_plots {
-                files.extend(crate::plots::study_plots(catalog, dir, outcome, &tables)?);
-            }
-            Ok(files)
+            written(dir, outcome, write_tables(catalog, dir, outcome)?)
         }),
         Method::Both => execute(a, &c, catalog, &|dir, outcome| {
             let sp = spectral_study(catalog, &outcome.config)?;
             eprintln!("spectral: {} cells in {:.3} s", sp.cells.len(), sp.seconds);
-            let tables = write_tables_both(catalog, dir, outcome, &sp)?;
-            for w in &tables.warnings {
-                eprintln!("warning: {w}");
-            }
-            let mut files = tables.files.clone();
-            if !a.no_plots {
-                files.extend(crate::plots::study_plots(catalog, dir, outcome, &tables)?);
-            }
-            Ok(files)
+            written(dir, outcome, write_tables_both(catalog, dir, outcome, &sp)?)
         }),
         Method::Spectral => run_spectral(a, &c, catalog),
     }
