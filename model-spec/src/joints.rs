@@ -2,7 +2,7 @@
 //! has and what each refers to, the pose components of its body a joint sets (which are
 //! then not coordinates of their own), the coordinate it creates, and the rules between
 //! its fields. Reading, name resolution, validation and the dimension check of joints all
-//! work from this table; only the kinematics (`codegen/src/assemble.rs`) and the typed
+//! work from this table; only the kinematics (`codegen/src/assemble/kinematics.rs`) and the typed
 //! [`crate::JointKind`] know each kind.
 
 use std::collections::HashMap;
