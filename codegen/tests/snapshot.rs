@@ -48,7 +48,7 @@ fn kernel_summaries_match_snapshots() {
         let stem = spec.file_stem().unwrap().to_string_lossy().to_string();
         insta::assert_snapshot!(
             format!("summary_{stem}"),
-            vdyn_codegen::kernel::dump::summary(&d)
+            vdyn_codegen::kernel::summary::summary(&d)
         );
     }
 }

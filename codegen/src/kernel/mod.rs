@@ -13,6 +13,7 @@ pub mod layout;
 pub mod names;
 pub mod schedule;
 pub mod stats;
+pub mod summary;
 pub mod text;
 
 use crate::ir::Id;

@@ -344,7 +344,7 @@ impl Model {
             dt,
             transient_s,
         };
-        crate::run::simulate(py, self, &settings)
+        crate::run::simulate(py, self.abi, &self.overrides, &self.params, &settings)
     }
 
     /// Write the model as C99 (`NAME.h`, `NAME.c`) into directory `dir`; the files written.

@@ -6,8 +6,10 @@ use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use vdyn_study::{run_with, static_outputs, Catalog, Recorder, ScenarioKey, StudyConfig};
 
+use vdyn_model::{ModelAbi, ParamSet};
+use vdyn_study::Override;
+
 use crate::errors::vdyn_err;
-use crate::model::Model;
 
 /// The settings of one run.
 pub struct Settings {
@@ -150,9 +152,15 @@ impl Run {
     }
 }
 
-/// Run `model` with `s` (the configuration and checks of `vdyn simulate`).
-pub fn simulate(py: Python<'_>, model: &Model, s: &Settings) -> PyResult<Run> {
-    let abi = model.abi;
+/// Run model `abi` at parameters `params` (its `overrides` applied) with `s` (the
+/// configuration and checks of `vdyn simulate`).
+pub fn simulate(
+    py: Python<'_>,
+    abi: &'static ModelAbi,
+    overrides: &[Override],
+    params: &ParamSet,
+    s: &Settings,
+) -> PyResult<Run> {
     if !(s.speed_kmh.is_finite() && s.speed_kmh > 0.0) {
         return Err(vdyn_err(format!(
             "speed_kmh must be positive, got {} km/h",
@@ -169,7 +177,7 @@ pub fn simulate(py: Python<'_>, model: &Model, s: &Settings) -> PyResult<Run> {
         length_m: s.length_m,
         dt_s: s.dt,
         transient_s: s.transient_s,
-        overrides: model.overrides.clone(),
+        overrides: overrides.to_vec(),
         ..StudyConfig::default()
     };
     let catalog = Catalog::new([abi]).map_err(vdyn_err)?;
@@ -181,7 +189,7 @@ pub fn simulate(py: Python<'_>, model: &Model, s: &Settings) -> PyResult<Run> {
         seed: s.seed,
         overrides: Vec::new(),
     };
-    let p = &model.params;
+    let p = params;
     let rows = usize::try_from(c.record_steps(s.speed_kmh)).map_err(vdyn_err)?;
     let cols = abi.n_output + 1;
     let len = rows.checked_mul(cols).ok_or_else(|| {
