@@ -89,7 +89,8 @@ pub fn run(cmd: &StudyCommand) -> Result<ExitStatus, CliError> {
             c.check_axles(catalog, m)?;
         }
     }
-    // The tables of the method, then the time-domain figures.
+    // The tables of the method, then the time-domain figures (and the spectral method's,
+    // `crate::plots::spectral_plots`).
     let written = |dir: &StudyDir, outcome: &Outcome, tables: vdyn_study::Tables| {
         for w in &tables.warnings {
             eprintln!("warning: {w}");
@@ -107,7 +108,16 @@ pub fn run(cmd: &StudyCommand) -> Result<ExitStatus, CliError> {
         Method::Both => execute(a, &c, catalog, &|dir, outcome| {
             let sp = spectral_study(catalog, &outcome.config)?;
             eprintln!("spectral: {} cells in {:.3} s", sp.cells.len(), sp.seconds);
-            written(dir, outcome, write_tables_both(catalog, dir, outcome, &sp)?)
+            let mut files = written(dir, outcome, write_tables_both(catalog, dir, outcome, &sp)?)?;
+            if !a.no_plots {
+                files.extend(crate::plots::spectral_plots(
+                    catalog,
+                    dir,
+                    &outcome.config,
+                    &sp,
+                )?);
+            }
+            Ok(files)
         }),
         Method::Spectral => run_spectral(a, &c, catalog),
     }
@@ -136,8 +146,11 @@ fn run_spectral(a: &StudyArgs, c: &StudyConfig, catalog: &Catalog) -> Result<Exi
     }
     let dir = StudyDir::open(&a.out)?;
     let sp = spectral_study(catalog, c)?;
-    let files = write_spectral_tables(catalog, &dir, c, &sp)?;
+    let mut files = write_spectral_tables(catalog, &dir, c, &sp)?;
     eprintln!("spectral: {} cells in {:.3} s", sp.cells.len(), sp.seconds);
+    if !a.no_plots {
+        files.extend(crate::plots::spectral_plots(catalog, &dir, c, &sp)?);
+    }
     for f in &files {
         eprintln!("wrote {}", f.display());
     }

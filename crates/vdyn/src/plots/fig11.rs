@@ -13,8 +13,8 @@ use vdyn_study::engine::Outcome;
 use vdyn_study::{axle_force_trace, Catalog, ScenarioKey};
 
 use super::{
-    compared_models, compared_text, legend_height, legend_width, model_label, title_height, titled,
-    with_legend, DrawResult, Figure, LegendEntry, Swatch, FONT,
+    compared_models, compared_text, legend_height, legend_width, model_color, model_label,
+    title_height, titled, with_legend, DrawResult, Figure, LegendEntry, Swatch, FONT,
 };
 use crate::error::CliError;
 
@@ -39,17 +39,6 @@ const ROW: u32 = 260;
 const HISTORY: u32 = 760;
 /// Width of the PSD panels, px.
 const SPECTRUM: u32 = 460;
-
-/// Line colour of the `i`-th compared model: the palette with red first (the paper's pair:
-/// leaf red, air blue).
-fn model_color(i: usize) -> RGBColor {
-    let k = i % super::PALETTE.len();
-    super::PALETTE[match k {
-        0 => 1,
-        1 => 0,
-        k => k,
-    }]
-}
 
 /// One model's curves.
 struct Curves {
@@ -149,7 +138,7 @@ impl AxleForces {
                 .collect();
             let w = window.min(n);
             let color = model_color(i);
-            let label = model_label(o, m);
+            let label = model_label(c, m);
             legend.push(LegendEntry {
                 label: if label == *m {
                     label

@@ -87,7 +87,7 @@ impl DlcVsSpeed {
             for (mi, m) in models.iter().enumerate() {
                 let (color, dash, shape) = style(ai, mi);
                 legend.push(LegendEntry {
-                    label: format!("axle {axle}, {}", model_label(o, m)),
+                    label: format!("axle {axle}, {}", model_label(c, m)),
                     color,
                     swatch: Swatch::Line {
                         dash,

@@ -6,7 +6,10 @@
 //! - `fig12_dlc_vs_speed`: DLC against speed, one panel per road class, every compared
 //!   axle of every compared model, with ±1 standard-error bars (paper Fig. 12);
 //! - `fig13_delta_dlc_map`: ΔDLC as a speed × road map per axle (the paper's Tables
-//!   4–6 as Fig. 13).
+//!   4–6 as Fig. 13);
+//! - `fig14_axle_transfer` and `fig15_axle_force_psd` (`--method spectral|both`): the
+//!   linearised models' tyre force per unit road height of each compared axle, log–log
+//!   with the modes marked, and one axle's force PSD on road C ([`spectra`]).
 //!
 //! - `tornado_delta_dlc` (of `vdyn sensitivity`): the change of ΔDLC per compared axle with
 //!   each parameter at either end of its range, ranked, with ±1 standard-error bars.
@@ -24,6 +27,7 @@
 mod fig11;
 mod fig12;
 mod fig13;
+mod spectra;
 mod tornado;
 
 use std::path::PathBuf;
@@ -36,7 +40,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use vdyn_study::engine::Outcome;
 use vdyn_study::report::pair_labels;
-use vdyn_study::{Catalog, SensitivityRow, StudyDir, Tables};
+use vdyn_study::{Catalog, SensitivityRow, SpectralOutcome, StudyConfig, StudyDir, Tables};
 
 use crate::error::CliError;
 
@@ -182,9 +186,21 @@ pub fn shade(c: RGBColor, t: f64) -> RGBColor {
     RGBColor(mix(c.0), mix(c.1), mix(c.2))
 }
 
-/// Short label of a model: "leaf"/"air" for the paper's pair, else the name.
-pub fn model_label(o: &Outcome, model: &str) -> String {
-    if let Some(p) = &o.config.pair {
+/// Line colour of the `i`-th model: the palette with red first (the paper's pair: leaf
+/// red, air blue).
+pub fn model_color(i: usize) -> RGBColor {
+    let k = i % PALETTE.len();
+    PALETTE[match k {
+        0 => 1,
+        1 => 0,
+        k => k,
+    }]
+}
+
+/// Short label of a model of the study `c`: "leaf"/"air" for the paper's pair, else the
+/// name.
+pub fn model_label(c: &StudyConfig, model: &str) -> String {
+    if let Some(p) = &c.pair {
         let [b, v] = pair_labels(p);
         if model == p.baseline {
             return b.into();
@@ -468,6 +484,24 @@ pub fn study_plots(
     }
     if let Some(fig) = fig11::AxleForces::compute(catalog, o)? {
         files.extend(render(&fig, dir, "fig11_axle_forces")?);
+    }
+    Ok(files)
+}
+
+/// Draw the spectral method's figures of the study `c` ([`spectra`]: `fig14_axle_transfer`,
+/// `fig15_axle_force_psd`) into its directory.
+pub fn spectral_plots(
+    catalog: &Catalog,
+    dir: &StudyDir,
+    c: &StudyConfig,
+    sp: &SpectralOutcome,
+) -> Result<Vec<PathBuf>, CliError> {
+    let Some(s) = spectra::Spectra::compute(catalog, c, sp)? else {
+        return Ok(Vec::new());
+    };
+    let mut files = render(&s.transfer(), dir, "fig14_axle_transfer")?;
+    if let Some(fig) = s.force_psd() {
+        files.extend(render(&fig, dir, "fig15_axle_force_psd")?);
     }
     Ok(files)
 }
