@@ -612,3 +612,126 @@ fn the_tornado_has_a_standard_error_bar_at_the_end_of_every_bar() {
         );
     }
 }
+
+/// The spectral figures of `dir`: `|H(f)|` with a panel per axle of `axles`, every model of
+/// `models` (name, label) in the legend and drawn left of it with its modes ticked along the
+/// top of every panel; the force PSD of the first axle on `road`; both at `speed` km/h, with
+/// their axis labels and units, and as PNG.
+fn spectral_figures(dir: &Path, models: &[(&str, &str)], axles: &[&str], road: &str, speed: f64) {
+    for base in ["fig14_axle_transfer", "fig15_axle_force_psd"] {
+        let png = std::fs::read(dir.join(format!("{base}.png"))).unwrap();
+        assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "{base}.png is a PNG");
+        let svg = std::fs::read_to_string(dir.join(format!("{base}.svg"))).unwrap();
+        assert!(
+            svg.trim_start().starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
+            "{base}.svg is one <svg> element"
+        );
+    }
+    let (all, width) = svg::read(&dir.join("fig14_axle_transfer.svg"));
+    let head = title(&all, width);
+    assert!(head.contains(&format!("at {speed} km/h")), "{head}");
+    assert!(head.contains("ticks along the top"), "{head}");
+    assert_eq!(texts(&all, "frequency (Hz)").len(), axles.len());
+    assert_eq!(texts(&all, "|H| (N/m)").len(), axles.len());
+    let captions: Vec<(f64, f64)> = axles
+        .iter()
+        .map(|a| {
+            let t = texts(&all, &format!("axle {a}"));
+            assert_eq!(t.len(), 1, "the caption of axle {a}");
+            t[0].centre()
+        })
+        .collect();
+    for (model, label) in models {
+        let (color, left, _) = legend(&all, &format!("{label}: {model}"));
+        let drawn: Vec<Vec<(f64, f64)>> = all
+            .iter()
+            .filter(|e| e.name == "polyline" && e.color() == color)
+            .map(Element::points)
+            .filter(|p| p[0].0 < left)
+            .collect();
+        // Mode ticks: vertical strokes 9 px long; the curve: every other stroke.
+        let (ticks, curve): (Vec<_>, Vec<_>) = drawn
+            .iter()
+            .partition(|p| p.len() == 2 && p[0].0 == p[1].0 && (p[1].1 - p[0].1 - 9.0).abs() < 0.5);
+        for (k, axle) in axles.iter().enumerate() {
+            let ticked = ticks.iter().filter(|p| panel(&captions, p[0]) == k).count();
+            assert!(
+                ticked > 0,
+                "{label}: modes ticked in the panel of axle {axle}"
+            );
+            let points: usize = curve
+                .iter()
+                .filter(|p| panel(&captions, p[0]) == k)
+                .map(|p| p.len())
+                .sum();
+            assert!(
+                points > 200,
+                "{label}: a curve of |H| of axle {axle} ({points} points)"
+            );
+        }
+    }
+    let (all, width) = svg::read(&dir.join("fig15_axle_force_psd.svg"));
+    let head = title(&all, width);
+    assert!(
+        head.contains(&format!(
+            "axle {} tyre force on ISO 8608 road {road} at {speed} km/h",
+            axles[0]
+        )),
+        "{head}"
+    );
+    assert_eq!(texts(&all, "frequency (Hz)").len(), 1);
+    assert_eq!(texts(&all, "PSD (N²/Hz)").len(), 1);
+    for (model, label) in models {
+        legend(&all, &format!("{label}: {model}"));
+    }
+}
+
+#[test]
+fn the_spectral_figures_show_every_model_at_road_c_and_60_km_h_or_the_middle_speed() {
+    let pair = [(LEAF, "leaf"), (AIR, "air")];
+    let axles = ["4", "5", "6"];
+    let both = run(
+        "study",
+        "spectral-both",
+        &["--method", "both", "--roads", "C", "--speeds", "60"],
+    );
+    spectral_figures(&both, &pair, &axles, "C", 60.0);
+    // Neither road C nor 60 km/h: the first road and the middle speed.
+    let spectral = run(
+        "study",
+        "spectral-only",
+        &[
+            "--method",
+            "spectral",
+            "--roads",
+            "A,B",
+            "--speeds",
+            "20,50,100",
+            "--axles",
+            "5,6",
+        ],
+    );
+    spectral_figures(&spectral, &pair, &["5", "6"], "A", 50.0);
+    let none = run(
+        "study",
+        "spectral-no-plots",
+        &[
+            "--method",
+            "spectral",
+            "--roads",
+            "C",
+            "--speeds",
+            "60",
+            "--no-plots",
+        ],
+    );
+    assert!(none.join("dlc.csv").exists());
+    for base in ["fig14_axle_transfer", "fig15_axle_force_psd"] {
+        for ext in ["svg", "png"] {
+            assert!(
+                !none.join(format!("{base}.{ext}")).exists(),
+                "--no-plots: no {base}.{ext}"
+            );
+        }
+    }
+}
