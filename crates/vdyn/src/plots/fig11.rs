@@ -13,7 +13,7 @@ use vdyn_study::engine::Outcome;
 use vdyn_study::{axle_force_trace, Catalog, ScenarioKey};
 
 use super::{
-    compared_models, compared_text, legend_height, legend_width, model_color, model_label,
+    compared_models, compared_text, legend_height, legend_width, model_color, model_legend,
     title_height, titled, with_legend, DrawResult, Figure, LegendEntry, Swatch, FONT,
 };
 use crate::error::CliError;
@@ -138,13 +138,8 @@ impl AxleForces {
                 .collect();
             let w = window.min(n);
             let color = model_color(i);
-            let label = model_label(c, m);
             legend.push(LegendEntry {
-                label: if label == *m {
-                    label
-                } else {
-                    format!("{label}: {m}")
-                },
+                label: model_legend(c, m),
                 color,
                 swatch: Swatch::Line {
                     dash: None,

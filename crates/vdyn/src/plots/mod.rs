@@ -9,7 +9,7 @@
 //!   4–6 as Fig. 13);
 //! - `fig14_axle_transfer` and `fig15_axle_force_psd` (`--method spectral|both`): the
 //!   linearised models' tyre force per unit road height of each compared axle, log–log
-//!   with the modes marked, and one axle's force PSD on road C ([`spectra`]).
+//!   with the modes marked, and one axle's force PSD on road C (`spectra`).
 //!
 //! - `tornado_delta_dlc` (of `vdyn sensitivity`): the change of ΔDLC per compared axle with
 //!   each parameter at either end of its range, ranked, with ±1 standard-error bars.
@@ -210,6 +210,17 @@ pub fn model_label(c: &StudyConfig, model: &str) -> String {
         }
     }
     model.into()
+}
+
+/// A model's legend text: "label: name", or the name alone when it is its label
+/// ([`model_label`]).
+pub fn model_legend(c: &StudyConfig, model: &str) -> String {
+    let label = model_label(c, model);
+    if label == model {
+        label
+    } else {
+        format!("{label}: {model}")
+    }
 }
 
 /// The models the figures compare: the ΔDLC pair, or the study's models.
@@ -488,7 +499,7 @@ pub fn study_plots(
     Ok(files)
 }
 
-/// Draw the spectral method's figures of the study `c` ([`spectra`]: `fig14_axle_transfer`,
+/// Draw the spectral method's figures of the study `c` (`spectra`: `fig14_axle_transfer`,
 /// `fig15_axle_force_psd`) into its directory.
 pub fn spectral_plots(
     catalog: &Catalog,

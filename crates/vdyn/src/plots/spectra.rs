@@ -17,8 +17,8 @@ use vdyn_study::{
 };
 
 use super::{
-    dash, legend_height, legend_width, model_color, model_label, title_height, titled, with_legend,
-    DrawResult, Figure, LegendEntry, Swatch, FONT,
+    dash, legend_height, legend_width, model_color, model_label, model_legend, title_height,
+    titled, with_legend, DrawResult, Figure, LegendEntry, Swatch, FONT,
 };
 use crate::error::CliError;
 
@@ -142,17 +142,12 @@ impl Spectra {
                 .map(|(f, _)| f)
                 .filter(|f| (lo..=hi).contains(f))
                 .collect();
-            let label = model_label(c, m);
             if !sigma.is_empty() {
-                linearised.push(label.clone());
+                linearised.push(model_label(c, m));
             }
             let (color, dash) = (model_color(i), dash(i));
             legend.push(LegendEntry {
-                label: if label == *m {
-                    label
-                } else {
-                    format!("{label}: {m}")
-                },
+                label: model_legend(c, m),
                 color,
                 swatch: Swatch::Line {
                     dash,
