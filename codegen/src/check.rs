@@ -54,9 +54,8 @@ pub fn check(spec: &Spec, prog: &Program) -> Result<Checked, Vec<Diagnostic>> {
             };
             let first = &found[0];
             let at = first
-                .span
-                .filter(|s| spec.sources.file(s.file).is_some())
-                .map(|s| format!(" (at {})", spec.sources.location(s)))
+                .location(&spec.sources)
+                .map(|l| format!(" (at {l})"))
                 .unwrap_or_default();
             errors.push(
                 Diagnostic::error(

@@ -94,9 +94,7 @@ impl Diagnostic {
 
     /// `path:line:col` of the span's start, if located.
     pub fn location(&self, sources: &SourceMap) -> Option<String> {
-        self.span
-            .filter(|s| sources.file(s.file).is_some())
-            .map(|s| sources.location(s))
+        self.span.and_then(|s| sources.located(s))
     }
 
     /// Renders this diagnostic alone (see the module docs for the format).

@@ -94,6 +94,11 @@ impl SourceMap {
         format!("{name}:{line}:{col}")
     }
 
+    /// [`SourceMap::location`] of a span in one of these files; `None` for a span of none.
+    pub fn located(&self, span: Span) -> Option<String> {
+        self.file(span.file).map(|_| self.location(span))
+    }
+
     /// The text of 1-based line `line` of a file, without its line break.
     pub fn line_text(&self, file: FileId, line: usize) -> &str {
         let Some(f) = self.file(file) else {

@@ -121,7 +121,7 @@ impl Cx<'_> {
                 Some(ArgBound::NonNegative) => BoundRule::NonNegative,
                 Some(ArgBound::Exponent) => {
                     // `(0, MAX_LAW_EXPONENT]`: two bounds.
-                    let most = BoundRule::AtMost(vdyn_spec::laws::MAX_LAW_EXPONENT, "4");
+                    let most = BoundRule::AtMost(vdyn_spec::laws::MAX_LAW_EXPONENT);
                     bounds.push(Bound::new(
                         what.clone(),
                         value,

@@ -40,8 +40,8 @@ pub enum BoundRule {
     NonNegative,
     /// `>= floor`, with the floor as a message writes it.
     AtLeast(f64, &'static str),
-    /// `<= ceiling`, with the ceiling as a message writes it.
-    AtMost(f64, &'static str),
+    /// `<= ceiling` (a pure number: the message shows it as it is).
+    AtMost(f64),
 }
 
 /// How a bounded value compares with its limit: `v > limit`, `v >= limit` or `v <= limit`.
@@ -74,7 +74,7 @@ impl BoundRule {
             BoundRule::Positive => (Comparison::Above, 0.0),
             BoundRule::NonNegative => (Comparison::AtLeast, 0.0),
             BoundRule::AtLeast(floor, _) => (Comparison::AtLeast, floor),
-            BoundRule::AtMost(ceiling, _) => (Comparison::AtMost, ceiling),
+            BoundRule::AtMost(ceiling) => (Comparison::AtMost, ceiling),
         }
     }
 
@@ -93,7 +93,7 @@ impl BoundRule {
             BoundRule::Positive => "positive".into(),
             BoundRule::NonNegative => "non-negative".into(),
             BoundRule::AtLeast(_, floor) => format!("at least {floor}"),
-            BoundRule::AtMost(_, ceiling) => format!("at most {ceiling}"),
+            BoundRule::AtMost(ceiling) => format!("at most {ceiling}"),
         }
     }
 }

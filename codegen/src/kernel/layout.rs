@@ -73,13 +73,6 @@ pub struct ParamSlot {
     pub solved: bool,
 }
 
-/// `path:line:col` of `span`, when it is in one of the spec's files.
-fn located(spec: &Spec, span: vdyn_spec::Span) -> Option<String> {
-    spec.sources
-        .file(span.file)
-        .map(|_| spec.sources.location(span))
-}
-
 /// The spec entry output `name` comes from: the spec's output of that name, or the tire
 /// whose force it is (`<tire>.force`).
 fn output_span(spec: &Spec, name: &str) -> Option<vdyn_spec::Span> {
@@ -213,7 +206,7 @@ impl Layout {
                 unit: p.unit.clone(),
                 provenance: p.provenance,
                 note: p.note.clone(),
-                defined_at: located(spec, p.span),
+                defined_at: spec.sources.located(p.span),
                 default: match p.value {
                     ParamValue::Value(v) => Some(v),
                     ParamValue::Derived(_) => None,
@@ -277,7 +270,7 @@ impl Layout {
                 .map(|o| OutputSlot {
                     name: o.name.clone(),
                     unit: o.unit.clone(),
-                    defined_at: output_span(spec, &o.name).and_then(|s| located(spec, s)),
+                    defined_at: output_span(spec, &o.name).and_then(|s| spec.sources.located(s)),
                 })
                 .collect(),
             params,
