@@ -10,32 +10,20 @@
 use std::ops::ControlFlow;
 
 use vdyn_lanes::{run_jobs, End, Isa, Job};
-use vdyn_model::{ModelAbi, ParamSet};
+use vdyn_model::ModelAbi;
 use vdyn_road::{Cursor, RoadInput};
 
-use crate::config::{parse_road, StudyConfig};
 use crate::error::{ConfigError, SimError};
-use crate::key::ScenarioKey;
-use crate::meter::AxleMeter;
+use crate::meter::{AxleMeter, AxleResult};
 use crate::params::build_params;
-use crate::record::ScenarioRecord;
+use crate::scenario::Scenario;
 use crate::simulate::{fade_in, state_error, RunawayLimit};
 use crate::stability::check_rk4_step;
 
-/// The ISO road of scenario `key` as an input of the model of `p`.
-pub fn road_input(
-    c: &StudyConfig,
-    key: &ScenarioKey,
-    p: &ParamSet,
-) -> Result<RoadInput, ConfigError> {
-    let class = parse_road(&key.road)?;
-    let road = c.road_spec(class, key.seed).generate()?;
-    Ok(RoadInput::for_model(road, key.speed_kmh / 3.6, p)?)
-}
-
-/// One RK4 scenario as a lane job: everything the lanes need, as values.
-pub(crate) struct ScenarioJob<'k> {
-    key: &'k ScenarioKey,
+/// One RK4 scenario as a lane job: everything the lanes need, as values, and the caller's
+/// tag `T` that names it when its results are handed on.
+struct ScenarioJob<T> {
+    tag: T,
     model: &'static ModelAbi,
     /// The kernel values of the scenario's parameters.
     values: Vec<f64>,
@@ -54,68 +42,84 @@ pub(crate) struct ScenarioJob<'k> {
     left: Option<Vec<f64>>,
 }
 
-impl<'k> ScenarioJob<'k> {
-    /// Prepare scenario `key` of `c` for `model`: parameters with the overrides, the
-    /// stability check of the step, the road, the meter.
-    pub(crate) fn new(
-        model: &'static ModelAbi,
-        c: &StudyConfig,
-        key: &'k ScenarioKey,
-    ) -> Result<Self, SimError> {
-        let overrides = c.overrides_of(key);
-        let params = build_params(model, &overrides)?;
-        check_rk4_step(&params, &overrides, c.dt_s)?;
-        let s = c.sim_settings(key.speed_kmh)?;
-        let road = road_input(c, key, &params)?;
-        if road.channels() != model.n_road {
-            return Err(SimError::Channels {
-                road: road.channels(),
-                model: model.n_road,
-            });
-        }
-        let start = params.equilibrium().to_vec();
-        if start.iter().any(|v| !v.is_finite()) {
-            return Err(SimError::NoEquilibrium);
-        }
-        let mut limits = start.clone();
-        let units = model.coordinate_units;
-        for (i, l) in limits.iter_mut().enumerate() {
-            *l = match units.get(i) {
-                Some(u) => s.runaway_limit.for_unit(u),
-                None => f64::INFINITY,
-            };
-        }
-        let (transient, record) = (s.transient_steps(), s.record_steps());
-        let meter = AxleMeter::new(&params, record, c.batches)?;
+/// What a lane job needs from its scenario before it runs.
+struct Prepared {
+    /// The kernel values of the scenario's parameters.
+    values: Vec<f64>,
+    road: RoadInput,
+    start: Vec<f64>,
+    limits: Vec<f64>,
+    meter: AxleMeter,
+}
+
+/// Scenario `sc` for `model`: parameters with the overrides, the stability check of the
+/// step, the road, the runaway bounds, the meter.
+fn prepare(model: &'static ModelAbi, sc: &Scenario) -> Result<Prepared, SimError> {
+    let s = &sc.settings;
+    let params = build_params(model, &sc.overrides)?;
+    check_rk4_step(&params, &sc.overrides, s.dt)?;
+    let road = sc.road_input(&params)?;
+    if road.channels() != model.n_road {
+        return Err(SimError::Channels {
+            road: road.channels(),
+            model: model.n_road,
+        });
+    }
+    let start = params.equilibrium().to_vec();
+    if start.iter().any(|v| !v.is_finite()) {
+        return Err(SimError::NoEquilibrium);
+    }
+    let mut limits = start.clone();
+    let units = model.coordinate_units;
+    for (i, l) in limits.iter_mut().enumerate() {
+        *l = match units.get(i) {
+            Some(u) => s.runaway_limit.for_unit(u),
+            None => f64::INFINITY,
+        };
+    }
+    let meter = AxleMeter::new(&params, s.record_steps(), sc.batches)?;
+    Ok(Prepared {
+        values: params.values().to_vec(),
+        road,
+        start,
+        limits,
+        meter,
+    })
+}
+
+impl<T> ScenarioJob<T> {
+    /// Scenario `sc` of `model` as a lane job tagged `tag`, or why it cannot start.
+    fn new(model: &'static ModelAbi, tag: T, sc: &Scenario) -> Result<Self, (T, SimError)> {
+        let p = match prepare(model, sc) {
+            Ok(p) => p,
+            Err(e) => return Err((tag, e)),
+        };
+        let s = &sc.settings;
+        let transient = s.transient_steps();
         Ok(ScenarioJob {
-            key,
+            tag,
             model,
-            values: params.values().to_vec(),
-            cursors: road.cursors(),
-            road,
+            values: p.values,
+            cursors: p.road.cursors(),
+            road: p.road,
             ramp_s: s.ramp_s,
             dt: s.dt,
             transient,
-            steps: transient + record,
-            start,
-            limits,
+            steps: transient + s.record_steps(),
+            start: p.start,
+            limits: p.limits,
             runaway: s.runaway_limit,
-            meter,
+            meter: p.meter,
             left: None,
         })
     }
 
-    /// The scenario's record, or why it has none; `None` when it was aborted (it stays to
-    /// be computed).
-    fn finish(self, end: End, samples: u64) -> Option<Result<ScenarioRecord, SimError>> {
-        Some(match end {
+    /// The scenario's axle results, or why it has none; `None` when it was aborted (it
+    /// stays to be computed).
+    fn finish(self, end: End) -> Option<(T, Result<Vec<AxleResult>, SimError>)> {
+        let r = match end {
             End::Aborted => return None,
-            End::Done | End::Stopped { .. } => self.meter.results().map(|axles| ScenarioRecord {
-                key: self.key.clone(),
-                samples,
-                axles,
-                refined: None,
-            }),
+            End::Done | End::Stopped { .. } => self.meter.results(),
             End::Left { k, .. } => {
                 // Named like the scalar check names it.
                 let x = self.left.as_deref().unwrap_or(&self.start);
@@ -129,11 +133,12 @@ impl<'k> ScenarioJob<'k> {
                 ))
             }
             End::Mismatch(e) => Err(SimError::Abi(e.to_string())),
-        })
+        };
+        Some((self.tag, r))
     }
 }
 
-impl Job for ScenarioJob<'_> {
+impl<T> Job for ScenarioJob<T> {
     fn values(&self) -> &[f64] {
         &self.values
     }
@@ -173,56 +178,58 @@ impl Job for ScenarioJob<'_> {
     }
 }
 
-/// The record of scenario `key` of `c` from one RK4 run of `model` in a lane, or why it
-/// has none.
-pub(crate) fn run_one(
+/// The axle results of scenario `sc` from one RK4 run of `model` in a lane, or why it has
+/// none.
+pub fn run_one(
     model: &'static ModelAbi,
-    c: &StudyConfig,
-    key: &ScenarioKey,
+    sc: &Scenario,
     isa: Isa,
-) -> Result<ScenarioRecord, SimError> {
+) -> Result<Vec<AxleResult>, SimError> {
     let mut out = None;
     run_in_lanes(
         model,
-        c,
-        &mut std::iter::once(key),
+        &mut std::iter::once(((), Ok(sc.clone()))),
         isa,
-        &mut |_, r| out = Some(r),
+        &mut |(), r| out = Some(r),
         &|| false,
     );
-    // A scenario that cannot start is handed on at once, so the one key always has a result.
+    // A scenario that cannot start is handed on at once, so the one scenario always has a
+    // result.
     out.unwrap_or(Err(SimError::NotRun))
 }
 
-/// Run the scenarios `keys` (all of `model`) of `c` in lanes, handing each record (or
-/// error) to `done` as it ends. Keys are taken from the iterator as lanes free up, so the
-/// iterator may be shared with other threads and stop early. A diverged scenario's error is
-/// handed on as it is (the study engine classifies it, re-running with finer steps). Once
-/// `abort` says yes (it is asked every few thousand steps), the running scenarios are
-/// dropped unfinished: nothing is handed on for them.
-pub fn run_in_lanes<'k>(
+/// Run the `scenarios` of `model` in lanes, each tagged by the caller (its key), handing
+/// each scenario's axle results (or error) to `done` with its tag as it ends. Scenarios are
+/// taken from the iterator as lanes free up, so the iterator may be shared with other
+/// threads and stop early; a scenario the caller could not describe comes as its error. A
+/// diverged scenario's error is handed on as it is (the study engine classifies it,
+/// re-running with finer steps). Once `abort` says yes (it is asked every few thousand
+/// steps), the running scenarios are dropped unfinished: nothing is handed on for them.
+pub fn run_in_lanes<T>(
     model: &'static ModelAbi,
-    c: &StudyConfig,
-    keys: &mut dyn Iterator<Item = &'k ScenarioKey>,
+    scenarios: &mut dyn Iterator<Item = (T, Result<Scenario, ConfigError>)>,
     isa: Isa,
-    done: &mut dyn FnMut(&'k ScenarioKey, Result<ScenarioRecord, SimError>),
+    done: &mut dyn FnMut(T, Result<Vec<AxleResult>, SimError>),
     abort: &dyn Fn() -> bool,
 ) {
-    let samples = |key: &ScenarioKey| c.record_steps(key.speed_kmh);
     // Scenarios that cannot start are reported at once; the rest become jobs.
     let done = std::cell::RefCell::new(done);
-    let mut jobs = keys.filter_map(|key| match ScenarioJob::new(model, c, key) {
-        Ok(job) => Some(job),
-        Err(e) => {
-            (done.borrow_mut())(key, Err(e));
-            None
+    let mut jobs = scenarios.filter_map(|(tag, sc)| {
+        let job = match sc {
+            Ok(sc) => ScenarioJob::new(model, tag, &sc),
+            Err(e) => Err((tag, e.into())),
+        };
+        match job {
+            Ok(job) => Some(job),
+            Err((tag, e)) => {
+                (done.borrow_mut())(tag, Err(e));
+                None
+            }
         }
     });
-    let mut finish = |job: ScenarioJob<'k>, end| {
-        let key = job.key;
-        let n = samples(key);
-        if let Some(r) = job.finish(end, n) {
-            (done.borrow_mut())(key, r);
+    let mut finish = |job: ScenarioJob<T>, end| {
+        if let Some((tag, r)) = job.finish(end) {
+            (done.borrow_mut())(tag, r);
         }
     };
     run_jobs(model, isa, &mut jobs, &mut finish, abort);

@@ -7,8 +7,10 @@ use crate::error::ConfigError;
 use crate::key::ScenarioKey;
 use crate::num::{sig, Num};
 use crate::params::Override;
+use crate::scenario::Scenario;
 use crate::simulate::{Integrator, RunawayLimit, SimSettings};
 use crate::values::{no_duplicates, positive};
+use crate::variants::Variants;
 
 /// Version of vdyn, recorded in every `study.json`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");
@@ -306,6 +308,18 @@ impl StudyConfig {
         all
     }
 
+    /// Scenario `key` as the values one run needs: its overrides, road realisation, speed
+    /// and checked settings.
+    pub fn scenario(&self, key: &ScenarioKey) -> Result<Scenario, ConfigError> {
+        Ok(Scenario {
+            overrides: self.overrides_of(key),
+            road: self.road_spec(parse_road(&key.road)?, key.seed),
+            speed_kmh: key.speed_kmh,
+            settings: self.sim_settings(key.speed_kmh)?,
+            batches: self.batches,
+        })
+    }
+
     /// The configuration's fingerprint: FNV-1a (64 bit) of its JSON form, as 16 hex digits.
     /// Every journal line carries it, so a line of another configuration is recognised.
     pub fn fingerprint(&self) -> String {
@@ -334,4 +348,32 @@ impl StudyConfig {
             .find(|k| !a.contains_key(*k))
             .map(|k| (k.clone(), "null".into(), b[k].to_string()))
     }
+}
+
+/// Every scenario of a configuration with its `variants`, in the canonical order: models,
+/// variants, roads, speeds and seeds as listed (a variant that repeats an earlier one for a
+/// model is left out for it). Results are always reported in this order.
+pub fn scenarios(c: &StudyConfig, variants: &Variants) -> Vec<ScenarioKey> {
+    let mut out = Vec::new();
+    for m in &c.models {
+        for k in 0..variants.len() {
+            if variants.repeats(m, k) {
+                continue;
+            }
+            for r in &c.roads {
+                for &v in &c.speeds_kmh {
+                    for &seed in &c.seeds {
+                        out.push(ScenarioKey {
+                            model: m.clone(),
+                            road: r.clone(),
+                            speed_kmh: v,
+                            seed,
+                            overrides: variants.of_model(m, k).to_vec(),
+                        });
+                    }
+                }
+            }
+        }
+    }
+    out
 }

@@ -33,7 +33,7 @@ use crate::journal::{self, Journal, Loaded, ModelHashCounts};
 use crate::key::ScenarioKey;
 use crate::models::Catalog;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
-use crate::scenario::scenarios;
+use crate::config::scenarios;
 use crate::simulate::Integrator;
 use crate::validate::check_rk4_steps;
 use crate::variants::Variants;

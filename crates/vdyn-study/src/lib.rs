@@ -82,9 +82,8 @@ mod values;
 mod variants;
 mod verdict;
 
-pub use batch::{road_input, run_in_lanes};
 pub use config::{
-    parse_road, Pair, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
+    parse_road, scenarios, Pair, StudyConfig, Tracks, AIR_MODEL, BAND_N_MAX, BAND_N_MIN, DEFAULT_DT_S,
     DEFAULT_LENGTH_M, DEFAULT_RAMP_S, DEFAULT_TRANSIENT_S, LEAF_MODEL, VERSION,
 };
 pub use delta::{delta_rows, dlc_rows, pair_rows, uncertainty_method, Compared, DeltaRow, DlcRow};
@@ -96,8 +95,8 @@ pub use lock::{LOCK_FILE, SHARDS_DIR};
 pub use meter::{AxleMeter, AxleResult};
 pub use modal::Decay;
 pub use models::{
-    axle_force_trace, check_model, model_axles, run_scenario, run_scenario_on, slowest_decay,
-    Catalog, StudyModel,
+    axle_force_trace, check_model, model_axles, run_in_lanes, run_scenario, run_scenario_on,
+    run_with, slowest_decay, Catalog, StudyModel,
 };
 pub use num::{sig, Num};
 pub use output::{
@@ -108,7 +107,7 @@ pub use params::{
     build_params, has_param, no_duplicate_overrides, unusual_override, unusual_overrides, Override,
 };
 pub use record::{FailureRecord, JournalLine, ScenarioRecord};
-pub use scenario::{run_with, scenarios};
+pub use scenario::Scenario;
 pub use sensitivity::{
     plan as sensitivity_plan, sensitivity_csv, sensitivity_rows, EndChange, ParamRequest,
     Perturbed, Plan, SensitivityRow, SENSITIVITY_HEADER,

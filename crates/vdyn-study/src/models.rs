@@ -8,6 +8,8 @@
 use vdyn_lanes::Isa;
 use vdyn_model::{ModelAbi, ParamInfo};
 
+use vdyn_model::ParamSet;
+
 use crate::batch;
 use crate::config::StudyConfig;
 use crate::error::{ConfigError, ScenarioError, SimError};
@@ -17,7 +19,7 @@ use crate::modal::{slowest, Decay};
 use crate::params::{build_params, has_param, Override};
 use crate::probe::step_cost;
 use crate::record::ScenarioRecord;
-use crate::simulate::{Integrator, SimSettings};
+use crate::simulate::{Integrator, Recorder, RunStats, SimSettings};
 use crate::stability::check_rk4_step;
 use crate::trace::AxleTrace;
 use crate::variants::Variants;
@@ -151,7 +153,8 @@ impl StudyModel {
         key: &ScenarioKey,
         isa: Isa,
     ) -> Result<ScenarioRecord, SimError> {
-        batch::run_one(self.0, c, key, isa)
+        let axles = batch::run_one(self.0, &c.scenario(key)?, isa)?;
+        Ok(record(c, key, axles))
     }
 
     /// The axle results of one scenario run scalar (DP45).
@@ -160,7 +163,7 @@ impl StudyModel {
         c: &StudyConfig,
         key: &ScenarioKey,
     ) -> Result<Vec<AxleResult>, SimError> {
-        crate::scenario::run_scalar(self.0, c, key)
+        c.scenario(key)?.run_scalar(self.0)
     }
 
     /// Run `keys` in SIMD lanes ([`batch::run_in_lanes`]).
@@ -172,7 +175,7 @@ impl StudyModel {
         done: Done<'_, 'k>,
         abort: &dyn Fn() -> bool,
     ) {
-        batch::run_in_lanes(self.0, c, keys, isa, done, abort)
+        run_in_lanes(self.0, c, keys, isa, done, abort)
     }
 
     /// The dynamic tire force of `axles` over `window_s` after the transient.
@@ -183,7 +186,7 @@ impl StudyModel {
         axles: &[String],
         window_s: f64,
     ) -> Result<AxleTrace, SimError> {
-        crate::trace::trace(self.0, c, key, axles, window_s)
+        crate::trace::trace(self.0, &c.scenario(key)?, axles, window_s)
     }
 }
 
@@ -278,12 +281,50 @@ pub(crate) fn run_model(
     if c.integrator == Integrator::Rk4 {
         return m.run_one(c, key, isa);
     }
-    Ok(ScenarioRecord {
+    Ok(record(c, key, m.run_scalar(c, key)?))
+}
+
+/// The record of scenario `key` of `c` with its `axles` results.
+fn record(c: &StudyConfig, key: &ScenarioKey, axles: Vec<AxleResult>) -> ScenarioRecord {
+    ScenarioRecord {
         key: key.clone(),
         samples: c.record_steps(key.speed_kmh),
-        axles: m.run_scalar(c, key)?,
+        axles,
         refined: None,
-    })
+    }
+}
+
+/// Run scenario `key` of configuration `c` with parameters `p` and any recorder
+/// ([`crate::Scenario::run_with`]).
+pub fn run_with<O: Recorder + ?Sized>(
+    c: &StudyConfig,
+    key: &ScenarioKey,
+    p: &ParamSet,
+    recorder: &mut O,
+) -> Result<RunStats, SimError> {
+    c.scenario(key)?.run_with(p, recorder)
+}
+
+/// Run the scenarios `keys` (all of `model`) of `c` in lanes, handing each record (or
+/// error) to `done` as it ends ([`batch::run_in_lanes`]: keys are taken as lanes free up,
+/// so the iterator may be shared with other threads and stop early; nothing is handed on
+/// for the scenarios running when `abort` says yes).
+pub fn run_in_lanes<'k>(
+    model: &'static ModelAbi,
+    c: &StudyConfig,
+    keys: &mut dyn Iterator<Item = &'k ScenarioKey>,
+    isa: Isa,
+    done: Done<'_, 'k>,
+    abort: &dyn Fn() -> bool,
+) {
+    let mut scenarios = keys.map(|key| (key, c.scenario(key)));
+    batch::run_in_lanes(
+        model,
+        &mut scenarios,
+        isa,
+        &mut |key, r| done(key, r.map(|axles| record(c, key, axles))),
+        abort,
+    );
 }
 
 #[cfg(test)]

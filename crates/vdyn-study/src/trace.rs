@@ -3,11 +3,9 @@
 
 use vdyn_model::{ModelAbi, ParamSet};
 
-use crate::batch::road_input;
-use crate::config::StudyConfig;
 use crate::error::{ConfigError, SimError};
-use crate::key::ScenarioKey;
 use crate::params::build_params;
+use crate::scenario::Scenario;
 use crate::simulate::{simulate, Recorder};
 
 pub use vdyn_analysis::static_outputs;
@@ -62,18 +60,17 @@ impl Recorder for AxleTrace {
     }
 }
 
-/// The dynamic tire force of `axles` of `M` in scenario `key` over the first `window_s`
+/// The dynamic tire force of `axles` of `model` in scenario `sc` over the first `window_s`
 /// seconds after the transient (at most one road period).
-pub(crate) fn trace(
+pub fn trace(
     model: &'static ModelAbi,
-    c: &StudyConfig,
-    key: &ScenarioKey,
+    sc: &Scenario,
     axles: &[String],
     window_s: f64,
 ) -> Result<AxleTrace, SimError> {
-    let p = build_params(model, &c.overrides_of(key))?;
-    let road = road_input(c, key, &p)?;
-    let mut s = c.sim_settings(key.speed_kmh)?;
+    let p = build_params(model, &sc.overrides)?;
+    let road = sc.road_input(&p)?;
+    let mut s = sc.settings;
     s.record_s = window_s.min(s.record_s);
     let mut tr = AxleTrace::new(&p, axles, s.record_steps() as usize).ok_or_else(|| {
         ConfigError::Inconsistent(format!(

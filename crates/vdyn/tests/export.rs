@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use vdyn_model::ModelAbi;
-use vdyn_study::{build_params, ramp, road_input, ScenarioKey, StudyConfig, AIR_MODEL};
+use vdyn_study::{build_params, ramp, ScenarioKey, StudyConfig, AIR_MODEL};
 use vdyn_tests::embed::{fmpy_python, workspace};
 
 /// A `vdyn simulate` run: road class C with a 1 s fade-in and a 2 s transient.
@@ -372,7 +372,7 @@ fn road_table(
     path: &Path,
 ) {
     let p = build_params(model, &[]).unwrap();
-    let road = road_input(c, key, &p).unwrap();
+    let road = c.scenario(key).unwrap().road_input(&p).unwrap();
     let names: Vec<String> = vdyn_codegen::export::describe(
         &workspace().join(format!("model-spec/specs/{}.toml", model.name)),
     )
