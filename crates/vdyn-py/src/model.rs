@@ -11,7 +11,8 @@ use vdyn_codegen::export::{self, fmu, ExportError};
 use vdyn_codegen::kernel::identity::content_hash;
 use vdyn_codegen::kernel::KernelDesc;
 use vdyn_model::{ModelAbi, ParamSet};
-use vdyn_study::{build_params, check_overrides, Catalog, Override};
+use vdyn_sim::{build_params, Override};
+use vdyn_study::{check_overrides, Catalog};
 
 use crate::errors::{spec_err, vdyn_err};
 use crate::library;

@@ -8,10 +8,12 @@ use std::path::PathBuf;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use vdyn_model::ModelAbi;
+use vdyn_report::{write_sensitivity, write_tables};
+use vdyn_sim::Override;
 use vdyn_study::engine::{self, Outcome, Progress, RunOptions};
 use vdyn_study::{
-    budget, grid, sensitivity_plan, write_sensitivity, write_tables, Catalog, Override, Pair,
-    ParamRequest, ScenarioKey, StudyConfig, StudyDir, Sweep,
+    budget, grid, sensitivity_plan, Catalog, Pair, ParamRequest, ScenarioKey, StudyConfig,
+    StudyDir, Sweep,
 };
 
 use crate::errors::vdyn_err;

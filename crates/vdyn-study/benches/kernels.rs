@@ -10,7 +10,8 @@ use std::hint::black_box;
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use vdyn_integrate::Rk4;
 use vdyn_model::{ModelAbi, ParamSet};
-use vdyn_study::{check_rk4_step, run_scenario, scenarios, Catalog, StudyConfig, Variants};
+use vdyn_sim::check_rk4_step;
+use vdyn_study::{run_scenario, scenarios, Catalog, StudyConfig, Variants};
 
 fn per_model(c: &mut Criterion, m: &'static ModelAbi) {
     let Ok(p) = ParamSet::new(m) else {

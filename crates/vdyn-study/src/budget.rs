@@ -23,12 +23,12 @@ use vdyn_model::ParamSet;
 use crate::models::Catalog;
 
 use crate::config::StudyConfig;
-use crate::error::ConfigError;
 use crate::key::ScenarioKey;
 use crate::models::model_axles;
-use crate::num::{sig, Num};
-use crate::probe::step_cost;
-use crate::simulate::{Integrator, SimSettings};
+use vdyn_sim::step_cost;
+use vdyn_sim::ConfigError;
+use vdyn_sim::{sig, Num};
+use vdyn_sim::{Integrator, SimSettings};
 
 /// Peak bytes per road-profile sample while a road is generated and driven: two tracks of
 /// (height, slope) pairs, the transform's bins and its twiddles (`2·16 + 16 + 8`).

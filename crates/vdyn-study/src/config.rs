@@ -3,14 +3,14 @@
 use serde::{Deserialize, Serialize};
 use vdyn_road::{RoadClass, RoadError, RoadSpec, TrackModel};
 
-use crate::error::ConfigError;
 use crate::key::ScenarioKey;
-use crate::num::{sig, Num};
-use crate::params::Override;
-use crate::scenario::Scenario;
-use crate::simulate::{Integrator, RunawayLimit, SimSettings};
-use crate::values::{no_duplicates, positive};
 use crate::variants::Variants;
+use vdyn_sim::ConfigError;
+use vdyn_sim::Override;
+use vdyn_sim::Scenario;
+use vdyn_sim::{no_duplicates, positive};
+use vdyn_sim::{sig, Num};
+use vdyn_sim::{Integrator, RunawayLimit, SimSettings};
 
 /// Version of vdyn, recorded in every `study.json`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

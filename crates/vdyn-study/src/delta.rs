@@ -4,9 +4,9 @@
 use vdyn_dlc::{delta_dlc_pct, mean_estimate, paired_delta, Estimate};
 
 use crate::config::{Pair, StudyConfig};
-use crate::params::Override;
 use crate::record::ScenarioRecord;
 use crate::variants::Variants;
+use vdyn_sim::Override;
 
 /// DLC of one axle of one model at one road class and speed.
 #[derive(Clone, Debug, PartialEq)]

@@ -25,20 +25,21 @@ use std::sync::Mutex;
 use rayon::prelude::*;
 
 use crate::budget::{self, Estimate};
+use crate::config::scenarios;
 use crate::config::StudyConfig;
 use crate::dir::StudyDir;
-use crate::error::{ConfigError, ModelChanged, StudyError};
+use crate::error::{ModelChanged, StudyError};
 use crate::identity::{changed_models, ModelHashes, StoredStudy};
 use crate::journal::{self, Journal, Loaded, ModelHashCounts};
 use crate::key::ScenarioKey;
 use crate::models::Catalog;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
-use crate::config::scenarios;
-use crate::simulate::Integrator;
 use crate::validate::check_rk4_steps;
 use crate::variants::Variants;
 use crate::verdict::{classify_first, run_and_classify};
 use vdyn_lanes::Isa;
+use vdyn_sim::ConfigError;
+use vdyn_sim::Integrator;
 
 pub use crate::dir::{JOURNAL_FILE, STUDY_FILE};
 

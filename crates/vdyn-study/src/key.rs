@@ -4,8 +4,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::num::Num;
-use crate::overrides::Override;
+use vdyn_sim::Num;
+use vdyn_sim::Override;
 
 /// Identifies a scenario: model, the overrides of its parameter variant, road class, speed
 /// and road seed.

@@ -10,19 +10,20 @@ use vdyn_model::{ModelAbi, ParamInfo};
 
 use vdyn_model::ParamSet;
 
-use crate::batch;
 use crate::config::StudyConfig;
-use crate::error::{ConfigError, ScenarioError, SimError};
+use crate::error::ScenarioError;
 use crate::key::ScenarioKey;
-use crate::meter::AxleResult;
-use crate::modal::{slowest, Decay};
-use crate::params::{build_params, has_param, Override};
-use crate::probe::step_cost;
 use crate::record::ScenarioRecord;
-use crate::simulate::{Integrator, Recorder, RunStats, SimSettings};
-use crate::stability::check_rk4_step;
-use crate::trace::AxleTrace;
 use crate::variants::Variants;
+use vdyn_sim::batch;
+use vdyn_sim::check_rk4_step;
+use vdyn_sim::step_cost;
+use vdyn_sim::AxleResult;
+use vdyn_sim::AxleTrace;
+use vdyn_sim::{build_params, has_param, Override};
+use vdyn_sim::{slowest, Decay};
+use vdyn_sim::{ConfigError, SimError};
+use vdyn_sim::{Integrator, Recorder, RunStats, SimSettings};
 
 /// Hands a study model's records (or errors) on as its scenarios end.
 pub(crate) type Done<'a, 'k> = &'a mut dyn FnMut(&'k ScenarioKey, Result<ScenarioRecord, SimError>);
@@ -186,7 +187,7 @@ impl StudyModel {
         axles: &[String],
         window_s: f64,
     ) -> Result<AxleTrace, SimError> {
-        crate::trace::trace(self.0, &c.scenario(key)?, axles, window_s)
+        vdyn_sim::trace(self.0, &c.scenario(key)?, axles, window_s)
     }
 }
 

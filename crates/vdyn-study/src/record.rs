@@ -3,7 +3,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::key::ScenarioKey;
-use crate::meter::AxleResult;
+use vdyn_sim::AxleResult;
 
 /// The results of one finished scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

@@ -23,12 +23,12 @@ use vdyn_dlc::{delta_dlc_pct, mean_estimate, Estimate};
 
 use crate::config::StudyConfig;
 use crate::engine::Outcome;
-use crate::error::ConfigError;
-use crate::meter::AxleResult;
-use crate::num::Num;
-use crate::params::Override;
 use crate::record::ScenarioRecord;
-use crate::simulate::Integrator;
+use vdyn_sim::AxleResult;
+use vdyn_sim::ConfigError;
+use vdyn_sim::Integrator;
+use vdyn_sim::Num;
+use vdyn_sim::Override;
 
 /// A parameter to perturb, as asked for: `NAME` (its spec range) or `NAME=LO,HI`.
 #[derive(Clone, Debug, PartialEq)]

@@ -10,7 +10,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use crate::error::ConfigError;
+use vdyn_sim::ConfigError;
 
 /// The `index`-th of `count` parts of a study (`1 ≤ index ≤ count`), written `K/N`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

@@ -12,10 +12,11 @@ use vdyn_spectral::{CellSpectrum, RoadSpectrum, SpectralModel};
 
 use crate::config::StudyConfig;
 use crate::delta::{DeltaRow, DlcRow};
-use crate::error::{ConfigError, StudyError};
+use crate::error::StudyError;
 use crate::models::Catalog;
-use crate::params::build_params;
 use crate::variants::Variants;
+use vdyn_sim::build_params;
+use vdyn_sim::ConfigError;
 
 /// How a study computes its DLC.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -110,7 +111,7 @@ pub fn model_cells(
     catalog: &Catalog,
     c: &StudyConfig,
     model: &str,
-    overrides: &[crate::params::Override],
+    overrides: &[vdyn_sim::Override],
 ) -> Result<Vec<(String, f64, CellSpectrum)>, StudyError> {
     let abi = catalog.get(model)?.0;
     let p = build_params(abi, overrides)?;
@@ -153,7 +154,7 @@ pub fn spectral_study(catalog: &Catalog, c: &StudyConfig) -> Result<SpectralOutc
     let variants = Variants::of(catalog, c)?;
     let mut cells = Vec::new();
     for m in &c.models {
-        let mut done: Vec<(Vec<crate::params::Override>, usize)> = Vec::new();
+        let mut done: Vec<(Vec<vdyn_sim::Override>, usize)> = Vec::new();
         for k in 0..variants.len() {
             let own = variants.of_model(m, k).to_vec();
             // A variant the model does not see is the first equal one's cells again.

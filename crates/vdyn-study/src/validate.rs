@@ -4,11 +4,11 @@
 use crate::models::Catalog;
 
 use crate::config::StudyConfig;
-use crate::error::ConfigError;
-use crate::params::Override;
-use crate::simulate::Integrator;
-use crate::values::no_duplicates;
 use crate::variants::{label, Variants};
+use vdyn_sim::no_duplicates;
+use vdyn_sim::ConfigError;
+use vdyn_sim::Integrator;
+use vdyn_sim::Override;
 
 impl StudyConfig {
     /// Check every setting, with the models looked up in `catalog`; on success the road
@@ -22,7 +22,7 @@ impl StudyConfig {
             catalog.get(m)?;
         }
         no_duplicates("model", &self.models)?;
-        crate::params::no_duplicate_overrides(&self.overrides)?;
+        vdyn_sim::no_duplicate_overrides(&self.overrides)?;
         self.validate_settings()?;
         check_overrides(catalog, &self.models, &self.overrides)?;
         for v in &self.variants {

@@ -16,12 +16,12 @@
 use crate::models::Catalog;
 
 use crate::config::StudyConfig;
-use crate::error::SimError;
 use crate::key::ScenarioKey;
 use crate::models::run_scenario;
-use crate::num::{sig, Num};
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
-use crate::simulate::Integrator;
+use vdyn_sim::Integrator;
+use vdyn_sim::SimError;
+use vdyn_sim::{sig, Num};
 
 /// Largest crossing of a runaway bound, in bounds, that counts as motion (see the module
 /// documentation).

@@ -64,11 +64,11 @@ pub enum LanesArg {
 
 impl LanesArg {
     /// The instruction set.
-    pub fn isa(self) -> vdyn_study::Isa {
+    pub fn isa(self) -> vdyn_sim::Isa {
         match self {
-            LanesArg::Avx512 => vdyn_study::Isa::Avx512,
-            LanesArg::Avx2 => vdyn_study::Isa::Avx2,
-            LanesArg::Single => vdyn_study::Isa::Single,
+            LanesArg::Avx512 => vdyn_sim::Isa::Avx512,
+            LanesArg::Avx2 => vdyn_sim::Isa::Avx2,
+            LanesArg::Single => vdyn_sim::Isa::Single,
         }
     }
 }
@@ -109,10 +109,10 @@ pub struct SimOpts {
     #[arg(long, default_value_t = 1e-9, allow_negative_numbers = true)]
     pub atol: f64,
     /// Runaway bound: largest distance of a length coordinate from equilibrium, m.
-    #[arg(long, default_value_t = vdyn_study::DEFAULT_RUNAWAY, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = vdyn_sim::DEFAULT_RUNAWAY, allow_negative_numbers = true)]
     pub runaway: f64,
     /// Runaway bound: largest distance of an angle coordinate from equilibrium, rad.
-    #[arg(long, default_value_t = vdyn_study::DEFAULT_RUNAWAY_ANGLE, allow_negative_numbers = true)]
+    #[arg(long, default_value_t = vdyn_sim::DEFAULT_RUNAWAY_ANGLE, allow_negative_numbers = true)]
     pub runaway_angle: f64,
     /// Parameter override name=value, applied to every model that has it (repeatable),
     /// e.g. --set c_tyre=4000.

@@ -3,7 +3,8 @@
 use std::path::PathBuf;
 
 use thiserror::Error;
-use vdyn_study::{ConfigError, ScenarioError, StudyError};
+use vdyn_sim::ConfigError;
+use vdyn_study::{ScenarioError, StudyError};
 
 /// A failure of a `vdyn` command.
 #[derive(Debug, Error)]

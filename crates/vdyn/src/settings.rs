@@ -1,7 +1,8 @@
 //! From command-line flags to a [`StudyConfig`], so every command validates its settings
 //! in one place.
 
-use vdyn_study::{Integrator, Override, StudyConfig, Tracks};
+use vdyn_sim::{Integrator, Override};
+use vdyn_study::{StudyConfig, Tracks};
 
 use crate::cli::{IntegratorArg, RoadOpts, SimOpts, TracksArg};
 use crate::error::CliError;
@@ -24,7 +25,7 @@ pub fn overrides(s: &SimOpts) -> Result<Vec<Override>, CliError> {
         .iter()
         .map(|o| o.parse())
         .collect::<Result<Vec<Override>, _>>()?;
-    vdyn_study::no_duplicate_overrides(&all)?;
+    vdyn_sim::no_duplicate_overrides(&all)?;
     Ok(all)
 }
 
@@ -48,7 +49,7 @@ pub fn max_hours_s(hours: f64) -> Result<f64, CliError> {
 pub fn apply_sim(c: &mut StudyConfig, s: &SimOpts) -> Result<(), CliError> {
     c.dt_s = s.dt;
     c.integrator = integrator(s);
-    c.runaway_limit = vdyn_study::RunawayLimit {
+    c.runaway_limit = vdyn_sim::RunawayLimit {
         length_m: s.runaway,
         angle_rad: s.runaway_angle,
     };

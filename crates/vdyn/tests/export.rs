@@ -11,7 +11,8 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use vdyn_model::ModelAbi;
-use vdyn_study::{build_params, ramp, ScenarioKey, StudyConfig, AIR_MODEL};
+use vdyn_sim::{build_params, ramp};
+use vdyn_study::{ScenarioKey, StudyConfig, AIR_MODEL};
 use vdyn_tests::embed::{fmpy_python, workspace};
 
 /// A `vdyn simulate` run: road class C with a 1 s fade-in and a 2 s transient.

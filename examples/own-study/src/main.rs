@@ -5,7 +5,8 @@
 //! `cargo run --release -- OUT` writes `OUT/dlc.csv`, `OUT/delta_dlc.csv` and
 //! `OUT/report.md`, and prints the ΔDLC table.
 
-use vdyn_study::{engine, write_tables, Catalog, Pair, StudyConfig, StudyDir};
+use vdyn_report::write_tables;
+use vdyn_study::{engine, Catalog, Pair, StudyConfig, StudyDir};
 
 // The kernels and their ABI tables `MODELS` that build.rs compiled from specs/.
 include!(concat!(env!("OUT_DIR"), "/models.rs"));

@@ -13,7 +13,8 @@ use vdyn_integrate::Rk4;
 use vdyn_lanes::timing::lane_call;
 use vdyn_lanes::Isa;
 use vdyn_model::{ModelAbi, ParamSet};
-use vdyn_study::{budget, build_params, sig, AxleMeter, Catalog, Num, ScenarioKey, StudyConfig};
+use vdyn_sim::{build_params, sig, AxleMeter, Num};
+use vdyn_study::{budget, Catalog, ScenarioKey, StudyConfig};
 
 use crate::cli::BenchArgs;
 use crate::error::CliError;

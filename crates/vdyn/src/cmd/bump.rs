@@ -13,10 +13,11 @@
 use std::fmt::Write as _;
 
 use vdyn_model::ModelAbi;
-use vdyn_study::{
-    atomic, budget, build_params, check_rk4_step, model_offsets, simulate, static_outputs,
-    CosineBump, Integrator, Recorder, ScenarioError, ScenarioKey, SimSettings, StudyError,
+use vdyn_sim::{
+    build_params, check_rk4_step, model_offsets, simulate, static_outputs, CosineBump, Integrator,
+    Recorder, SimSettings,
 };
+use vdyn_study::{atomic, budget, ScenarioError, ScenarioKey, StudyError};
 
 use crate::cli::BumpArgs;
 use crate::cmd::simulate::check_out_file;
@@ -85,7 +86,7 @@ fn cross(model: &'static ModelAbi, a: &BumpArgs, speed_kmh: f64) -> Result<Serie
         ramp_s: 0.0,
         transient_s: 0.0,
         record_s: t_axle4 + a.after,
-        runaway_limit: vdyn_study::RunawayLimit {
+        runaway_limit: vdyn_sim::RunawayLimit {
             length_m: a.sim.runaway,
             angle_rad: a.sim.runaway_angle,
         },

@@ -4,7 +4,8 @@
 //! and shardable like `vdyn study`), and `sensitivity.csv`, report.md and a tornado chart
 //! rank the parameters by their effect ([`vdyn_study::sensitivity_rows`]).
 
-use vdyn_study::{budget, sensitivity_plan, write_sensitivity};
+use vdyn_report::write_sensitivity;
+use vdyn_study::{budget, sensitivity_plan};
 
 use crate::cli::SensitivityArgs;
 use crate::error::CliError;
@@ -61,10 +62,10 @@ pub fn run(a: &SensitivityArgs) -> Result<ExitStatus, CliError> {
                 r.param.name,
                 r.axle,
                 r.ends[0].delta_pct.value,
-                vdyn_study::Num(r.param.low),
+                vdyn_sim::Num(r.param.low),
                 r.param.unit,
                 r.ends[1].delta_pct.value,
-                vdyn_study::Num(r.param.high),
+                vdyn_sim::Num(r.param.high),
                 r.param.unit
             );
         }

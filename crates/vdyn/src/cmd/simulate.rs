@@ -11,10 +11,8 @@ use std::io::{BufWriter, Write};
 use std::path::Path;
 
 use vdyn_model::ModelAbi;
-use vdyn_study::{
-    atomic, budget, build_params, run_with, static_outputs, Recorder, ScenarioError, ScenarioKey,
-    StudyConfig, StudyError,
-};
+use vdyn_sim::{build_params, static_outputs, Recorder};
+use vdyn_study::{atomic, budget, run_with, ScenarioError, ScenarioKey, StudyConfig, StudyError};
 
 use crate::cli::SimulateArgs;
 use crate::error::CliError;

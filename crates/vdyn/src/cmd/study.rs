@@ -3,10 +3,11 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use vdyn_report::{write_spectral_tables, write_tables, write_tables_both};
 use vdyn_study::engine::{self, Outcome, RunOptions};
 use vdyn_study::{
-    budget, grid, spectral_study, write_spectral_tables, write_tables, write_tables_both, Catalog,
-    Method, Pair, StudyConfig, StudyDir, AIR_MODEL, LEAF_MODEL,
+    budget, grid, spectral_study, Catalog, Method, Pair, StudyConfig, StudyDir, AIR_MODEL,
+    LEAF_MODEL,
 };
 
 use crate::catalog::Models;
@@ -91,7 +92,7 @@ pub fn run(cmd: &StudyCommand) -> Result<ExitStatus, CliError> {
     }
     // The tables of the method, then the time-domain figures (and the spectral method's,
     // `crate::plots::spectral_plots`).
-    let written = |dir: &StudyDir, outcome: &Outcome, tables: vdyn_study::Tables| {
+    let written = |dir: &StudyDir, outcome: &Outcome, tables: vdyn_report::Tables| {
         for w in &tables.warnings {
             eprintln!("warning: {w}");
         }

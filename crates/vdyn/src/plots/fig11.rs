@@ -164,8 +164,8 @@ impl AxleForces {
                  Left: the first {WINDOW_S} s after the transient; right: its PSD over {} s \
                  (Welch, {} s Hann segments)",
                 compared_text(o),
-                vdyn_study::Num(vdyn_study::sig(psd_s, 3)),
-                vdyn_study::Num(vdyn_study::sig(segment_s, 2)),
+                vdyn_sim::Num(vdyn_sim::sig(psd_s, 3)),
+                vdyn_sim::Num(vdyn_sim::sig(segment_s, 2)),
             ),
             axles: c.compare_axles.clone(),
             curves,
@@ -220,7 +220,7 @@ impl Figure for AxleForces {
             chart
                 .configure_mesh()
                 .x_label_formatter(&|v| format!("{v:.1}"))
-                .y_label_formatter(&|v| format!("{}", vdyn_study::Num(vdyn_study::sig(*v, 3))))
+                .y_label_formatter(&|v| format!("{}", vdyn_sim::Num(vdyn_sim::sig(*v, 3))))
                 .x_desc("t (s)")
                 .y_desc("F − F_static (kN)")
                 .label_style((FONT, 14))

@@ -8,8 +8,8 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use vdyn_report::Tables;
 use vdyn_study::engine::Outcome;
-use vdyn_study::Tables;
 
 use super::{
     axle_color, compared_models, compared_text, dash, draw_marker, legend_height, legend_width,

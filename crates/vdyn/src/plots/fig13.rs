@@ -7,8 +7,9 @@
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use vdyn_report::Tables;
 use vdyn_study::engine::Outcome;
-use vdyn_study::{Pair, Tables};
+use vdyn_study::Pair;
 
 use super::{title_height, titled, DrawResult, Figure, Ticked, FONT};
 

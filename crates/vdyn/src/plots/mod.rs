@@ -15,7 +15,7 @@
 //!   each parameter at either end of its range, ranked, with ±1 standard-error bars.
 //!
 //! Titles and legends name the compared models (the paper's pair as "leaf" and "air",
-//! `vdyn_study::report::pair_labels`); legends sit in a column right of the plots, never
+//! `vdyn_report::report::pair_labels`); legends sit in a column right of the plots, never
 //! over data. Any study shape is drawn: one cell, one speed, one road, many models, and
 //! missing scenarios (failed, outside the model's range, not computed yet) as gaps: no line
 //! is drawn across a missing speed. A study with parameter variants draws its first
@@ -38,9 +38,10 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use vdyn_report::report::pair_labels;
+use vdyn_report::Tables;
 use vdyn_study::engine::Outcome;
-use vdyn_study::report::pair_labels;
-use vdyn_study::{Catalog, SensitivityRow, SpectralOutcome, StudyConfig, StudyDir, Tables};
+use vdyn_study::{Catalog, SensitivityRow, SpectralOutcome, StudyConfig, StudyDir};
 
 use crate::error::CliError;
 

@@ -11,10 +11,9 @@
 use plotters::coord::combinators::IntoLogRange;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use vdyn_sim::{build_params, ConfigError};
 use vdyn_spectral::{RoadSpectrum, SpectralModel};
-use vdyn_study::{
-    build_params, parse_road, Catalog, ConfigError, SpectralOutcome, StudyConfig, Variants,
-};
+use vdyn_study::{parse_road, Catalog, SpectralOutcome, StudyConfig, Variants};
 
 use super::{
     dash, legend_height, legend_width, model_color, model_label, model_legend, title_height,
@@ -258,7 +257,7 @@ impl Spectra {
             .configure_mesh()
             .x_desc("frequency (Hz)")
             .y_desc(y_desc)
-            .x_label_formatter(&|v| format!("{}", vdyn_study::Num(vdyn_study::sig(*v, 2))))
+            .x_label_formatter(&|v| format!("{}", vdyn_sim::Num(vdyn_sim::sig(*v, 2))))
             .y_label_formatter(&|v| format!("{v:.0e}"))
             .label_style((FONT, 14))
             .axis_desc_style((FONT, 15))

@@ -89,8 +89,8 @@ impl Tornado {
                         format!(
                             "{} [{}, {}] {}",
                             p.name,
-                            vdyn_study::Num(p.low),
-                            vdyn_study::Num(p.high),
+                            vdyn_sim::Num(p.low),
+                            vdyn_sim::Num(p.high),
                             p.unit
                         )
                     },

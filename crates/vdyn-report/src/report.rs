@@ -4,12 +4,12 @@
 
 use std::fmt::Write as _;
 
-use crate::config::{Pair, StudyConfig, Tracks};
-use crate::delta::{Compared, DeltaRow, DlcRow};
-use crate::engine::Outcome;
-use crate::modal::Decay;
-use crate::sensitivity::{Plan, SensitivityRow};
-use crate::simulate::Integrator;
+use vdyn_sim::Decay;
+use vdyn_sim::Integrator;
+use vdyn_study::engine::Outcome;
+use vdyn_study::{Compared, DeltaRow, DlcRow};
+use vdyn_study::{Pair, StudyConfig, Tracks};
+use vdyn_study::{Plan, SensitivityRow};
 
 pub(crate) fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
@@ -141,7 +141,7 @@ fn settings(s: &mut String, o: &Outcome, decays: &[Decay]) {
     let _ = writeln!(
         s,
         "| uncertainty (± one standard error) | {} |",
-        crate::delta::uncertainty_method(c.seeds.len(), c.batches)
+        vdyn_study::uncertainty_method(c.seeds.len(), c.batches)
     );
     let _ = writeln!(s, "| vdyn | {} |\n", c.version);
 }
@@ -456,9 +456,9 @@ pub fn sensitivity_md(
             rank + 1,
             p.name,
             p.source,
-            crate::num::Num(p.nominal),
-            crate::num::Num(p.low),
-            crate::num::Num(p.high)
+            vdyn_sim::Num(p.nominal),
+            vdyn_sim::Num(p.low),
+            vdyn_sim::Num(p.high)
         );
         for a in &c.compare_axles {
             match mine.iter().find(|r| &r.axle == a) {
@@ -695,6 +695,6 @@ mod tests {
         assert_eq!(pair_labels(&swapped), [AIR, LEAF]);
     }
 
-    const LEAF: &str = crate::config::LEAF_MODEL;
-    const AIR: &str = crate::config::AIR_MODEL;
+    const LEAF: &str = vdyn_study::LEAF_MODEL;
+    const AIR: &str = vdyn_study::AIR_MODEL;
 }

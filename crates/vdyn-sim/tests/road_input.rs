@@ -1,9 +1,12 @@
 //! The road input of a real kernel: channel offsets from the kernel, delays, and the
 //! fade-in seen by the model (heights times r(t), rates by the product rule).
 
+mod common;
+
+use common::study_road;
 use vdyn_model::{ModelAbi, ParamSet, Track};
 use vdyn_road::{RoadClass, RoadInput};
-use vdyn_study::{model_offsets, ramp, simulate, Integrator, Recorder, SimSettings, StudyConfig};
+use vdyn_sim::{model_offsets, ramp, simulate, Integrator, Recorder, SimSettings};
 
 /// The leaf vehicle.
 const LEAF: &ModelAbi = &vdyn_kernels::tractor_semitrailer_leaf::ABI;
@@ -11,8 +14,7 @@ const LEAF: &ModelAbi = &vdyn_kernels::tractor_semitrailer_leaf::ABI;
 #[test]
 fn road_input_for_the_leaf_kernel_uses_its_offsets() {
     let p = ParamSet::new(LEAF).unwrap();
-    let c = StudyConfig::default();
-    let road = c.road_spec(RoadClass::C, 3).generate().unwrap();
+    let road = study_road(RoadClass::C, 3).generate().unwrap();
     let v = 60.0 / 3.6;
     let input = RoadInput::for_model(road.clone(), v, &p).unwrap();
     let offsets = model_offsets(&p);
@@ -79,8 +81,7 @@ fn the_fade_in_scales_heights_and_rates_consistently() {
     assert!((r - 0.5 * (1.0 - (std::f64::consts::PI * 0.25).cos())).abs() < 1e-15);
     // Record the input the model sees from the start: the rate is d/dt of the height.
     let p = ParamSet::new(LEAF).unwrap();
-    let c = StudyConfig::default();
-    let road = c.road_spec(RoadClass::D, 1).generate().unwrap();
+    let road = study_road(RoadClass::D, 1).generate().unwrap();
     let input = RoadInput::for_model(road, 2.0, &p).unwrap();
     let s = SimSettings {
         dt: 1e-3,
@@ -88,7 +89,7 @@ fn the_fade_in_scales_heights_and_rates_consistently() {
         ramp_s: 2.0,
         transient_s: 0.0,
         record_s: 3.0,
-        runaway_limit: vdyn_study::RunawayLimit::default(),
+        runaway_limit: vdyn_sim::RunawayLimit::default(),
     };
     let mut rec = Inputs(Vec::new());
     simulate(&p, &input, &s, &mut rec).unwrap();
@@ -118,7 +119,7 @@ struct Broken {
     t_bad: f64,
 }
 
-impl vdyn_study::RoadSource for Broken {
+impl vdyn_sim::RoadSource for Broken {
     fn channels(&self) -> usize {
         self.n
     }
@@ -146,7 +147,7 @@ fn a_non_finite_road_input_stops_the_run_naming_the_channel() {
             ramp_s: 0.0,
             transient_s: 0.0,
             record_s: 1.0,
-            runaway_limit: vdyn_study::RunawayLimit::default(),
+            runaway_limit: vdyn_sim::RunawayLimit::default(),
         };
         let road = Broken {
             n: LEAF.n_road,

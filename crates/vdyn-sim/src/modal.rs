@@ -22,7 +22,7 @@ pub struct Decay {
 
 /// The slowest decaying mode of `M` with `overrides` applied, at its static equilibrium;
 /// `None` if the modal analysis fails.
-pub(crate) fn slowest(
+pub fn slowest(
     model: &'static ModelAbi,
     overrides: &[Override],
 ) -> Result<Option<Decay>, ConfigError> {

@@ -6,11 +6,11 @@ use std::fmt::Write as _;
 
 use vdyn_spectral::LIFTOFF_FLAG;
 
-use crate::config::StudyConfig;
-use crate::delta::{DeltaRow, DlcRow};
 use crate::report::{delta_section, dlc_ranges, model_line, opt};
-use crate::spectral::SpectralOutcome;
-use crate::variants::Variants;
+use vdyn_study::SpectralOutcome;
+use vdyn_study::StudyConfig;
+use vdyn_study::Variants;
+use vdyn_study::{DeltaRow, DlcRow};
 
 /// A time-domain DLC agrees with the spectral one when they differ by at most the larger of
 /// this many standard errors of the time-domain value…

@@ -2,9 +2,10 @@
 //! A–C (within 2 standard errors or 2 %) in a diagonal of cells, and `--method both` writes
 //! both methods' rows and the comparison.
 
+use vdyn_report::spectral_report::agrees;
+use vdyn_report::write_tables_both;
 use vdyn_study::engine::{self, Quiet};
-use vdyn_study::spectral_report::agrees;
-use vdyn_study::{spectral_study, write_tables_both, StudyConfig, StudyDir};
+use vdyn_study::{spectral_study, StudyConfig, StudyDir};
 
 use crate::common::paper;
 

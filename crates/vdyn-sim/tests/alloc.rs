@@ -3,19 +3,19 @@
 //! same few setup buffers (state, input, outputs, stage vectors) whether it records 2 s or
 //! 20 s.
 
+mod common;
+
+use common::study_road;
 use vdyn_model::ParamSet;
 use vdyn_road::{RoadClass, RoadInput};
-use vdyn_study::{simulate, AxleMeter, Integrator, SimSettings, StudyConfig};
+use vdyn_sim::{simulate, AxleMeter, Integrator, SimSettings};
 
 #[global_allocator]
 static GLOBAL: vdyn_alloc_count::CountingAllocator = vdyn_alloc_count::CountingAllocator;
 
 fn allocations_during(integrator: Integrator, record_s: f64) -> usize {
     let p = ParamSet::new(&vdyn_kernels::tractor_semitrailer_leaf::ABI).unwrap();
-    let road = StudyConfig::default()
-        .road_spec(RoadClass::C, 1)
-        .generate()
-        .unwrap();
+    let road = study_road(RoadClass::C, 1).generate().unwrap();
     let input = RoadInput::for_model(road, 80.0 / 3.6, &p).unwrap();
     let s = SimSettings {
         dt: 1e-3,
@@ -23,7 +23,7 @@ fn allocations_during(integrator: Integrator, record_s: f64) -> usize {
         ramp_s: 2.0,
         transient_s: 3.0,
         record_s,
-        runaway_limit: vdyn_study::RunawayLimit::default(),
+        runaway_limit: vdyn_sim::RunawayLimit::default(),
     };
     let mut meter = AxleMeter::new(&p, s.record_steps(), 20).unwrap();
     let before = vdyn_alloc_count::thread_allocations();

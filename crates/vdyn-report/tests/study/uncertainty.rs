@@ -28,7 +28,7 @@ fn several_seeds_use_the_scatter_over_seeds() {
     let rows = dlc_rows(&c, &variants, &records);
     let pair = Pair::paper();
     for model in [&pair.baseline, &pair.variant] {
-        let per: Vec<&vdyn_study::AxleResult> = records
+        let per: Vec<&vdyn_sim::AxleResult> = records
             .iter()
             .filter(|r| &r.key.model == model)
             .map(|r| r.axle("4").unwrap())

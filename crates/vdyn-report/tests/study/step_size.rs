@@ -3,7 +3,8 @@
 //! tractor tandem): measured ≤ 5e-6 relative.
 
 use crate::common::paper;
-use vdyn_study::{run_scenario, scenarios, Integrator, StudyConfig, Variants};
+use vdyn_sim::Integrator;
+use vdyn_study::{run_scenario, scenarios, StudyConfig, Variants};
 
 #[test]
 fn rk4_at_one_millisecond_agrees_with_dp45() {

@@ -5,8 +5,9 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 use crate::common::paper;
+use vdyn_report::write_tables;
 use vdyn_study::engine::{self, Progress, Quiet, RunOptions, JOURNAL_FILE};
-use vdyn_study::{write_tables, Pair, ScenarioKey, StudyConfig, StudyDir, StudyError};
+use vdyn_study::{Pair, ScenarioKey, StudyConfig, StudyDir, StudyError};
 
 /// A short study: both semi-trailer variants, roads A and C, two speeds, 200 m of road.
 fn tiny() -> StudyConfig {
@@ -103,11 +104,11 @@ fn every_lane_width_and_thread_count_gives_identical_files() {
     let reference = scratch("lanes-single");
     let one = RunOptions {
         threads: Some(1),
-        isa: Some(vdyn_study::Isa::Single),
+        isa: Some(vdyn_sim::Isa::Single),
         ..RunOptions::default()
     };
     assert!(run_and_write(&reference, &c, &one).complete());
-    for isa in vdyn_study::Isa::ALL.into_iter().filter(|i| i.available()) {
+    for isa in vdyn_sim::Isa::ALL.into_iter().filter(|i| i.available()) {
         for threads in [1, 2] {
             let d = scratch(&format!("lanes-{}-{threads}", isa.name()));
             let o = RunOptions {

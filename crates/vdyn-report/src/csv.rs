@@ -5,9 +5,9 @@
 
 use std::fmt::Write as _;
 
-use crate::delta::{DeltaRow, DlcRow};
-use crate::spectral::Method;
-use crate::variants::Variants;
+use vdyn_study::Method;
+use vdyn_study::Variants;
+use vdyn_study::{DeltaRow, DlcRow};
 
 /// Header of `dlc.csv`.
 pub const DLC_HEADER: &str = "model,road,speed_kmh,axle,dlc,dlc_stderr,liftoff_fraction";

@@ -6,7 +6,7 @@ use std::collections::HashSet;
 use crate::error::ConfigError;
 
 /// `Ok(v)` when `v` is finite and positive.
-pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, ConfigError> {
+pub fn positive(what: &'static str, value: f64) -> Result<f64, ConfigError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
@@ -15,7 +15,7 @@ pub(crate) fn positive(what: &'static str, value: f64) -> Result<f64, ConfigErro
 }
 
 /// `Ok(v)` when `v` is finite and not negative.
-pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64, ConfigError> {
+pub fn non_negative(what: &'static str, value: f64) -> Result<f64, ConfigError> {
     if value.is_finite() && value >= 0.0 {
         Ok(value)
     } else {
@@ -25,7 +25,7 @@ pub(crate) fn non_negative(what: &'static str, value: f64) -> Result<f64, Config
 
 /// `Ok(())` when no two of `items` print the same (linear time, so a list of a million seeds
 /// is checked in milliseconds).
-pub(crate) fn no_duplicates<T: std::fmt::Display>(
+pub fn no_duplicates<T: std::fmt::Display>(
     what: &'static str,
     items: &[T],
 ) -> Result<(), ConfigError> {

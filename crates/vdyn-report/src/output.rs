@@ -2,23 +2,23 @@
 
 use std::path::PathBuf;
 
-use crate::models::Catalog;
+use vdyn_study::Catalog;
 
-use crate::config::Pair;
-use crate::config::StudyConfig;
 use crate::csv::{delta_csv, delta_csv_methods, dlc_csv, dlc_csv_methods};
-use crate::delta::{delta_rows, dlc_rows, pair_rows, Compared, DeltaRow, DlcRow};
-use crate::dir::StudyDir;
-use crate::engine::Outcome;
-use crate::error::StudyError;
-use crate::modal::Decay;
-use crate::models::{model_axles, model_doc, slowest_decay};
-use crate::num::{sig, Num};
 use crate::report::{report_md, sensitivity_md};
-use crate::sensitivity::{sensitivity_csv, sensitivity_rows, Plan, SensitivityRow};
-use crate::spectral::{Method, SpectralOutcome};
 use crate::spectral_report::{comparison_md, spectral_md, spectral_sections};
-use crate::variants::Variants;
+use vdyn_sim::Decay;
+use vdyn_sim::{sig, Num};
+use vdyn_study::engine::Outcome;
+use vdyn_study::Pair;
+use vdyn_study::StudyConfig;
+use vdyn_study::StudyDir;
+use vdyn_study::StudyError;
+use vdyn_study::Variants;
+use vdyn_study::{delta_rows, dlc_rows, pair_rows, Compared, DeltaRow, DlcRow};
+use vdyn_study::{model_axles, model_doc, slowest_decay};
+use vdyn_study::{sensitivity_csv, sensitivity_rows, Plan, SensitivityRow};
+use vdyn_study::{Method, SpectralOutcome};
 
 /// The tables of a study and the files they were written to.
 #[derive(Debug)]

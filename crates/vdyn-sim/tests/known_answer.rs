@@ -6,7 +6,7 @@
 //! over √2, so DLC = |F|/(√2·F_static).
 
 use vdyn_model::ParamSet;
-use vdyn_study::{model_offsets, simulate, AxleMeter, Integrator, SimSettings, Sinusoid};
+use vdyn_sim::{model_offsets, simulate, AxleMeter, Integrator, SimSettings, Sinusoid};
 
 /// A complex number, enough for a 2×2 solve.
 #[derive(Clone, Copy, Debug)]
@@ -88,7 +88,7 @@ fn quarter_car_dlc_matches_the_frequency_response() {
             ramp_s: 2.0,
             transient_s: 30.0,
             record_s: periods / f_hz,
-            runaway_limit: vdyn_study::RunawayLimit::default(),
+            runaway_limit: vdyn_sim::RunawayLimit::default(),
         };
         let mut meter = AxleMeter::new(&p, s.record_steps(), 20).unwrap();
         simulate(&p, &road, &s, &mut meter).unwrap();

@@ -1,5 +1,5 @@
 //! The measured cost of one integration step of a model: a short run on a flat road, timed
-//! (the time estimates of [`crate::budget`]).
+//! (the time estimates of the study engine's budget).
 
 use std::time::Instant;
 
@@ -14,7 +14,7 @@ const PROBE_SAMPLES: f64 = 1000.0;
 
 /// The measured time of one sample of `M` with parameters `p` under the integrator and
 /// step of `run`, s; `None` when the probe run fails (the run itself then reports why).
-pub(crate) fn step_cost(p: &ParamSet, run: &SimSettings) -> Option<f64> {
+pub fn step_cost(p: &ParamSet, run: &SimSettings) -> Option<f64> {
     let s = SimSettings {
         ramp_s: 0.0,
         transient_s: 0.0,
