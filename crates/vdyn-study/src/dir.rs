@@ -9,13 +9,14 @@
 //! only to its own.
 //!
 //! ```no_run
-//! use vdyn_study::{engine, write_tables, Catalog, StudyConfig, StudyDir};
+//! use vdyn_study::{engine, Catalog, StudyConfig, StudyDir};
 //!
 //! let catalog = Catalog::new(vdyn_kernels::MODELS)?;
 //! let dir = StudyDir::open("out")?;          // created; refused while another run holds it
 //! let config = StudyConfig::default();
 //! let outcome = engine::run(&catalog, &dir, &config, &Default::default(), &engine::Quiet)?;
-//! write_tables(&catalog, &dir, &outcome)?;    // each file replaced atomically
+//! dir.write("notes.txt", b"done")?;          // replaced atomically, as the tables are
+//! // (the tables: `vdyn_report::write_tables`)
 //! # Ok::<(), vdyn_study::StudyError>(())
 //! ```
 
