@@ -22,6 +22,7 @@ use core::ops::ControlFlow;
 use vdyn_model::abi::{LaneFns, SizeMismatch};
 use vdyn_model::isa::{run, Isa, LaneTask};
 use vdyn_model::{ModelAbi, Real};
+use vdyn_road::{FadedRoad, LaneRoads, RoadInput};
 
 /// One run in a lane. Every buffer it hands over or is shown has the model's size: values
 /// `n_values`, states `n_state`, inputs `n_input`, outputs `n_output` (a job whose buffers do
@@ -42,14 +43,21 @@ pub trait Job {
     /// Per component, how far it may move from [`Job::reference`] (∞: anywhere finite).
     fn limits(&self) -> &[f64];
     /// Write the input at time `t` into `u`. Called at each stage time once, in increasing
-    /// order.
+    /// order (unless the runner reads [`Job::road`] instead).
     fn input(&mut self, t: f64, u: &mut [f64]);
+    /// The input as a road with its fade-in, when it is one: when every job sharing a
+    /// vector has a road of the model's channels, the runner reads the roads in lanes
+    /// ([`LaneRoads`]: the bits `input` would write, which it must then be:
+    /// [`RoadInput::fill_with`] and [`vdyn_road::fade_in`]) and does not call `input`.
+    fn road(&self) -> Option<FadedRoad<'_>> {
+        None
+    }
     /// The state reached by step `k` (time `t`), with its input and outputs, for every
     /// `k ≥ observe_from()`; `Break` ends the run.
     fn observe(&mut self, k: u64, t: f64, x: &[f64], u: &[f64], y: &[f64]) -> ControlFlow<()>;
-    /// Whether [`Job::observe`] reads the state (when no lane's job does, the runner does not
-    /// copy states out of the lanes at every observed step; `observe` then sees the state of
-    /// the last copy).
+    /// Whether [`Job::observe`] reads the state and input (when no lane's job does, the
+    /// runner does not copy them out of the lanes at every observed step; `observe` then
+    /// sees those of the last copy).
     fn observes_state(&self) -> bool {
         true
     }
@@ -242,6 +250,11 @@ where
         let mut values = vec![zero; nv];
         let mut have_values = false;
         let mut ratios = vec![0.0; n];
+        // The lane each lane's data comes from (idle lanes repeat a live one).
+        let mut src: Vec<usize> = (0..n).collect();
+        // The roads of the lanes, when every lane's job is a road of the model's channels.
+        let mut roads = LaneRoads::<R>::new(m.n_road);
+        let mut road_lanes = false;
         // A lane ended since the data was gathered.
         let mut dirty = true;
         let mut polled = 0;
@@ -274,13 +287,14 @@ where
             let Some(first) = lanes.iter().position(Option::is_some) else {
                 return;
             };
-            if dirty || !fresh.is_empty() {
+            let refreshed = dirty || !fresh.is_empty();
+            if refreshed {
                 dirty = false;
                 fresh.resize(n, false);
                 // Idle lanes repeat a live lane: valid numbers whose results are ignored.
-                let src: Vec<usize> = (0..n)
-                    .map(|i| if lanes[i].is_some() { i } else { first })
-                    .collect();
+                for (i, s) in src.iter_mut().enumerate() {
+                    *s = if lanes[i].is_some() { i } else { first };
+                }
                 let jobs: Vec<&J> = src
                     .iter()
                     .filter_map(|&s| lanes[s].as_ref().map(|l| &l.job))
@@ -307,6 +321,16 @@ where
                         st.u[i][c] = st.u[s][c];
                     }
                 }
+                road_lanes = ni == 2 * m.n_road
+                    && jobs
+                        .iter()
+                        .all(|j| j.road().is_some_and(|r| r.input.channels() == m.n_road));
+                if road_lanes {
+                    roads.load(|i| match jobs[i].road() {
+                        Some(r) => r,
+                        None => unreachable!("every lane's job has a road"),
+                    });
+                }
             }
             if !have_values {
                 return;
@@ -314,7 +338,16 @@ where
             let t = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, Lane::t));
             let h = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.dt));
             let half = R::from(0.5) * h;
-            transpose_in(&st.u, &mut u);
+            let road_of = |i: usize| -> Option<&RoadInput> {
+                let l = lanes.get(src[i])?.as_ref()?;
+                l.job.road().map(|r| r.input)
+            };
+            if !road_lanes {
+                transpose_in(&st.u, &mut u);
+            } else if refreshed {
+                // Otherwise `u` is the input the last step ended with.
+                roads.fill(t, &mut u, road_of);
+            }
             let call = Call {
                 t,
                 x: &x,
@@ -332,6 +365,9 @@ where
             {
                 if lanes.iter().flatten().any(|l| l.job.observes_state()) {
                     scatter(&x, &mut st.x, &mut st.column);
+                    if road_lanes {
+                        scatter(&u, &mut st.u, &mut st.column);
+                    }
                 }
                 scatter(&y, &mut st.y, &mut st.column);
                 for (i, slot) in lanes.iter_mut().enumerate() {
@@ -378,26 +414,38 @@ where
             }
 
             // The inputs of the midpoint and the end of the step, then the step.
-            for (i, slot) in lanes.iter_mut().enumerate() {
-                if let Some(l) = slot {
-                    l.job.input(l.t() + 0.5 * l.dt, &mut st.u[i]);
+            if road_lanes {
+                let road_of = |i: usize| -> Option<&RoadInput> {
+                    let l = lanes.get(src[i])?.as_ref()?;
+                    l.job.road().map(|r| r.input)
+                };
+                roads.fill(t + half, &mut u_mid, road_of);
+                let t_end =
+                    R::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| (l.k + 1) as f64 * l.dt));
+                roads.fill(t_end, &mut u_end, road_of);
+            } else {
+                for (i, slot) in lanes.iter_mut().enumerate() {
+                    if let Some(l) = slot {
+                        l.job.input(l.t() + 0.5 * l.dt, &mut st.u[i]);
+                    }
                 }
-            }
-            transpose_in(&st.u, &mut u_mid);
-            for (i, slot) in lanes.iter_mut().enumerate() {
-                if let Some(l) = slot {
-                    l.job.input((l.k + 1) as f64 * l.dt, &mut st.u[i]);
+                transpose_in(&st.u, &mut u_mid);
+                for (i, slot) in lanes.iter_mut().enumerate() {
+                    if let Some(l) = slot {
+                        l.job.input((l.k + 1) as f64 * l.dt, &mut st.u[i]);
+                    }
                 }
+                transpose_in(&st.u, &mut u_end);
             }
-            transpose_in(&st.u, &mut u_end);
-            // RK4 from k1: the three further stages.
+            // RK4 from k1: the three further stages, each from `x` and the last stage's
+            // slope (`k1` for the first).
             let h6 = h / R::from(6.0);
-            next.copy_from_slice(&x);
-            axpy(&mut next, h6, &k1);
-            k.copy_from_slice(&k1);
-            for (c, us, w) in [(half, &u_mid, 2.0), (half, &u_mid, 2.0), (h, &u_end, 1.0)] {
-                stage_x.copy_from_slice(&x);
-                axpy(&mut stage_x, c, &k);
+            add_scaled(&mut next, &x, h6, &k1);
+            for (stage, (c, us, w)) in [(half, &u_mid, 2.0), (half, &u_mid, 2.0), (h, &u_end, 1.0)]
+                .into_iter()
+                .enumerate()
+            {
+                add_scaled(&mut stage_x, &x, c, if stage == 0 { &k1 } else { &k });
                 let call = Call {
                     t: t + c,
                     x: &stage_x,
@@ -407,7 +455,11 @@ where
                 self.kernel(call, &mut k, None);
                 axpy(&mut next, h6 * R::from(w), &k);
             }
-            x.copy_from_slice(&next);
+            core::mem::swap(&mut x, &mut next);
+            if road_lanes {
+                // The next step starts with this step's end input.
+                core::mem::swap(&mut u, &mut u_end);
+            }
             for l in lanes.iter_mut().flatten() {
                 l.k += 1;
                 l.observed = false;
@@ -467,6 +519,15 @@ fn furthest(x: &[f64], reference: &[f64], limits: &[f64]) -> (f64, usize) {
 fn axpy<R: Real>(y: &mut [R], a: R, x: &[R]) {
     for (y, &x) in y.iter_mut().zip(x) {
         *y = *y + a * x;
+    }
+}
+
+/// `out = x + a·k`, component by component (the copy of `x` and the [`axpy`] in one pass:
+/// the same operations).
+#[inline(always)]
+fn add_scaled<R: Real>(out: &mut [R], x: &[R], a: R, k: &[R]) {
+    for ((o, &x), &k) in out.iter_mut().zip(x).zip(k) {
+        *o = x + a * k;
     }
 }
 

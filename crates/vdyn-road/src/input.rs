@@ -100,6 +100,16 @@ impl RoadInput {
         &self.offsets
     }
 
+    /// Channel `i`: its offset, the profile of its track, and the first channel that reads
+    /// the same (its own index if none). `i < channels()`.
+    pub(crate) fn channel(&self, i: usize) -> (f64, &Profile, usize) {
+        let profile = match self.tracks[i] {
+            Track::Left => &self.road.left,
+            Track::Right => &self.road.right,
+        };
+        (self.offsets[i], profile, self.same_as[i])
+    }
+
     /// One [`Cursor`] per channel, for [`RoadInput::fill_with`].
     pub fn cursors(&self) -> Vec<Cursor> {
         vec![Cursor::default(); self.offsets.len()]

@@ -124,8 +124,27 @@ impl Profile {
     /// The interval of `x` (wrapped into one period) and the position in it, `s ∈ [0, 1)`.
     #[inline]
     fn locate(&self, x: f64) -> (usize, f64) {
+        let (_, k, s) = self.locate_scaled(self.scaled(x));
+        (k, s)
+    }
+
+    /// `x` in intervals from the profile's start, `(x − x0)/dx`.
+    #[inline]
+    pub(crate) fn scaled(&self, x: f64) -> f64 {
+        (x - self.x0) * self.inv_dx
+    }
+
+    /// The first sample's position `x0` and `1/dx`.
+    #[inline]
+    pub(crate) fn scale(&self) -> (f64, f64) {
+        (self.x0, self.inv_dx)
+    }
+
+    /// The interval of a scaled position `u` ([`Profile::scaled`]): its index `⌊u⌋`, that
+    /// index wrapped into one period, and the position in it `u − ⌊u⌋`.
+    #[inline]
+    pub(crate) fn locate_scaled(&self, u: f64) -> (i64, usize, f64) {
         let n = self.samples.len();
-        let u = (x - self.x0) * self.inv_dx;
         // floor(u) without a libm call: truncate, then one down for a negative fraction
         // (`as` saturates and maps NaN to 0); a non-finite `x` reads NaN.
         let t = u as i64;
@@ -141,12 +160,12 @@ impl Profile {
         } else {
             kf.rem_euclid(n.max(1) as i64) as usize
         };
-        (k, s)
+        (kf, k, s)
     }
 
     /// The cubic Hermite segment of interval `k` in monomial form.
     #[inline]
-    fn cubic(&self, k: usize) -> Cubic {
+    pub(crate) fn cubic(&self, k: usize) -> Cubic {
         let n = self.samples.len();
         let k1 = if k + 1 >= n { 0 } else { k + 1 };
         let ([h0, d0], [h1, d1]) = match (self.samples.get(k), self.samples.get(k1)) {
@@ -166,9 +185,11 @@ impl Profile {
 /// One interval's cubic: `h(s) = h₀ + s(h₁ + s(h₂ + s·h₃))` and its exact derivative in `x`,
 /// `dh/dx(s) = d₀ + s(d₁ + s·d₂)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct Cubic {
-    h: [f64; 4],
-    slope: [f64; 3],
+pub(crate) struct Cubic {
+    /// `h₀..h₃`.
+    pub(crate) h: [f64; 4],
+    /// `d₀..d₂`.
+    pub(crate) slope: [f64; 3],
 }
 
 impl Cubic {

@@ -11,13 +11,13 @@ use std::ops::ControlFlow;
 
 use vdyn_lanes::{run_jobs, End, Isa, Job};
 use vdyn_model::ModelAbi;
-use vdyn_road::{Cursor, RoadInput};
+use vdyn_road::{fade_in, Cursor, FadedRoad, RoadInput};
 
 use crate::error::{ConfigError, SimError};
 use crate::meter::{AxleMeter, AxleResult};
 use crate::params::build_params;
 use crate::scenario::Scenario;
-use crate::simulate::{fade_in, state_error, RunawayLimit};
+use crate::simulate::{state_error, RunawayLimit};
 use crate::stability::check_rk4_step;
 
 /// One RK4 scenario as a lane job: everything the lanes need, as values, and the caller's
@@ -169,6 +169,12 @@ impl<T> Job for ScenarioJob<T> {
     fn observe(&mut self, _k: u64, _t: f64, _x: &[f64], _u: &[f64], y: &[f64]) -> ControlFlow<()> {
         self.meter.record_outputs(y);
         ControlFlow::Continue(())
+    }
+    fn road(&self) -> Option<FadedRoad<'_>> {
+        Some(FadedRoad {
+            input: &self.road,
+            ramp_s: self.ramp_s,
+        })
     }
     fn observes_state(&self) -> bool {
         false

@@ -8,14 +8,14 @@
 //! equilibrium stops the run with the time and the coordinate named. The step loop does
 //! not allocate.
 
-use core::f64::consts::PI;
-
 use serde::{Deserialize, Serialize};
 use std::cell::Cell;
 use vdyn_integrate::{DormandPrince45, IntegrateError, Options, Rk4};
 
 use vdyn_model::abi::CallError;
 use vdyn_model::{ModelAbi, ParamSet};
+use vdyn_road::fade_in;
+pub use vdyn_road::ramp;
 
 use crate::error::{ConfigError, SimError};
 use crate::num::Num;
@@ -179,19 +179,6 @@ pub struct RunStats {
     pub rhs_evals: u64,
 }
 
-/// The fade-in factor `r(t)` and its rate.
-#[inline]
-pub fn ramp(t: f64, ramp_s: f64) -> (f64, f64) {
-    if ramp_s <= 0.0 || t >= ramp_s {
-        (1.0, 0.0)
-    } else if t <= 0.0 {
-        (0.0, 0.0)
-    } else {
-        let w = PI / ramp_s;
-        (0.5 * (1.0 - (w * t).cos()), 0.5 * w * (w * t).sin())
-    }
-}
-
 /// The road input with fade-in, cached for the last time asked (RK4 asks twice at the
 /// midpoint, and the outputs ask at the end of the step).
 struct Drive<'a, R: ?Sized> {
@@ -211,20 +198,6 @@ impl<R: RoadSource + ?Sized> Drive<'_, R> {
             fade_in(self.n_road, self.ramp_s, t, &mut self.u);
         }
         &self.u
-    }
-}
-
-/// Heights and rates `u` of a model with `n_road` channels at `t` faded in over `ramp_s`: heights times `r(t)`,
-/// rates `r·ḣ + ṙ·h`.
-#[inline]
-pub(crate) fn fade_in(n_road: usize, ramp_s: f64, t: f64, u: &mut [f64]) {
-    let (r, rdot) = ramp(t, ramp_s);
-    if r != 1.0 && n_road <= u.len() {
-        let (h, hd) = u.split_at_mut(n_road);
-        for (h, hd) in h.iter_mut().zip(hd.iter_mut()) {
-            *hd = r * *hd + rdot * *h;
-            *h *= r;
-        }
     }
 }
 
