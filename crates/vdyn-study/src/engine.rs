@@ -36,7 +36,7 @@ use crate::models::Catalog;
 use crate::record::{FailureRecord, JournalLine, ScenarioRecord};
 use crate::validate::check_rk4_steps;
 use crate::variants::Variants;
-use crate::verdict::{classify_first, run_and_classify};
+use crate::verdict::{run_and_classify, Ladder, Rung};
 use vdyn_lanes::Isa;
 use vdyn_sim::ConfigError;
 use vdyn_sim::Integrator;
@@ -406,46 +406,85 @@ pub fn run(
 /// once as its lanes hold; a lane that finishes takes the next scenario. Every scenario's
 /// numbers are those it has alone (see `vdyn-lanes`), so neither the thread count nor the
 /// company of a scenario changes the results.
-fn lanes_by_model(
+///
+/// A diverged scenario climbs its [`Ladder`] of finer steps in rounds: the scenarios that
+/// need a re-run at one rung are run together, in lanes, once the round before has ended
+/// (a re-run no longer holds up the lanes of the scenarios still running).
+fn lanes_by_model<'k>(
     catalog: &Catalog,
     config: &StudyConfig,
-    missing: &[&ScenarioKey],
+    missing: &[&'k ScenarioKey],
     threads: usize,
     isa: Isa,
     go_on: &(dyn Fn() -> bool + Sync),
     emit: &(dyn Fn(&ScenarioKey, JournalLine) + Sync),
 ) -> Result<(), StudyError> {
-    let mut models: Vec<&str> = Vec::new();
-    for k in missing {
-        if !models.contains(&k.model.as_str()) {
-            models.push(k.model.as_str());
-        }
-    }
-    let queues = models
+    let position: HashMap<String, usize> = missing
         .iter()
-        .map(|&m| {
-            let keys: Vec<&ScenarioKey> =
-                missing.iter().copied().filter(|k| k.model == m).collect();
-            Ok((catalog.get(m)?, keys, AtomicUsize::new(0)))
-        })
-        .collect::<Result<Vec<_>, ConfigError>>()?;
-    rayon::scope(|s| {
-        for _ in 0..threads.max(1) {
-            s.spawn(|_| {
-                for (model, keys, next) in &queues {
-                    let mut take = std::iter::from_fn(|| {
-                        if !go_on() {
-                            return None;
-                        }
-                        keys.get(next.fetch_add(1, Ordering::SeqCst)).copied()
-                    });
-                    let mut done = |key: &ScenarioKey, first| {
-                        emit(key, classify_first(catalog, config, key, first));
-                    };
-                    model.run_lanes(config, &mut take, isa, &mut done, &|| !go_on());
-                }
-            });
+        .enumerate()
+        .map(|(i, k)| (k.id(), i))
+        .collect();
+    let mut round: Vec<Ladder<'k>> = missing.iter().map(|k| Ladder::new(config, k)).collect();
+    while !round.is_empty() && go_on() {
+        // One queue per model and rung (a rung is one configuration), in canonical order.
+        let mut groups: Vec<(&str, usize, Vec<&'k ScenarioKey>)> = Vec::new();
+        for l in &round {
+            let (model, rung) = (l.key().model.as_str(), l.rung());
+            match groups.iter_mut().find(|g| g.0 == model && g.1 == rung) {
+                Some(g) => g.2.push(l.key()),
+                None => groups.push((model, rung, vec![l.key()])),
+            }
         }
-    });
+        let mut configs: Vec<StudyConfig> = Vec::new();
+        for (_, rung, _) in &groups {
+            let ladder = round.iter().find(|l| l.rung() == *rung);
+            configs.push(ladder.map_or_else(|| config.clone(), |l| l.config().clone()));
+        }
+        let queues = groups
+            .iter()
+            .zip(&configs)
+            .map(|((m, _, keys), cfg)| Ok((catalog.get(m)?, cfg, keys, AtomicUsize::new(0))))
+            .collect::<Result<Vec<_>, ConfigError>>()?;
+        let waiting: Mutex<HashMap<String, Ladder<'k>>> = Mutex::new(
+            std::mem::take(&mut round)
+                .into_iter()
+                .map(|l| (l.key().id(), l))
+                .collect(),
+        );
+        let next: Mutex<Vec<Ladder<'k>>> = Mutex::new(Vec::new());
+        rayon::scope(|s| {
+            for _ in 0..threads.max(1) {
+                s.spawn(|_| {
+                    for (model, cfg, keys, taken) in &queues {
+                        let mut take = std::iter::from_fn(|| {
+                            if !go_on() {
+                                return None;
+                            }
+                            keys.get(taken.fetch_add(1, Ordering::SeqCst)).copied()
+                        });
+                        let mut done = |key: &'k ScenarioKey, result| {
+                            let ladder = lock(&waiting).remove(&key.id());
+                            let Some(ladder) = ladder else { return };
+                            match ladder.after(result) {
+                                Rung::Decided(line) => emit(key, line),
+                                Rung::Again(l) => lock(&next).push(*l),
+                            }
+                        };
+                        model.run_lanes(cfg, &mut take, isa, &mut done, &|| !go_on());
+                    }
+                });
+            }
+        });
+        round = next
+            .into_inner()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        // Canonical order, whichever thread finished first.
+        round.sort_by_key(|l| position.get(&l.key().id()).copied());
+    }
     Ok(())
+}
+
+/// The value behind `m`, also after a panic of another holder.
+fn lock<T>(m: &Mutex<T>) -> std::sync::MutexGuard<'_, T> {
+    m.lock().unwrap_or_else(std::sync::PoisonError::into_inner)
 }

@@ -122,63 +122,106 @@ pub fn run_and_classify(catalog: &Catalog, c: &StudyConfig, key: &ScenarioKey) -
     })
 }
 
-/// Classify scenario `key` of `c` from the result of its first run, re-running a diverged
-/// run with finer steps ([`run_scenario`]).
-pub(crate) fn classify_first(
-    catalog: &Catalog,
-    c: &StudyConfig,
-    key: &ScenarioKey,
-    first: Result<ScenarioRecord, SimError>,
-) -> JournalLine {
-    let mut first = Some(first);
-    classify(c, key, |cfg| match first.take() {
-        Some(r) => r,
-        None => run_scenario(catalog, cfg, key).map_err(|e| *e.source),
-    })
-}
-
 /// [`run_and_classify`] with any way `run` of running the scenario under a configuration.
 fn classify(
     c: &StudyConfig,
     key: &ScenarioKey,
     mut run: impl FnMut(&StudyConfig) -> Result<ScenarioRecord, SimError>,
 ) -> JournalLine {
-    let failed = |error: String, out_of_range| {
-        JournalLine::Failed(FailureRecord {
-            key: key.clone(),
-            error,
-            out_of_range,
-        })
-    };
-    let mut cfg = c.clone();
-    let mut attempts: Vec<Attempt> = Vec::new();
-    for _ in 0..=REFINEMENTS {
-        let error = match run(&cfg) {
+    let mut ladder = Ladder::new(c, key);
+    loop {
+        let result = run(ladder.config());
+        match ladder.after(result) {
+            Rung::Decided(line) => return line,
+            Rung::Again(next) => ladder = *next,
+        }
+    }
+}
+
+/// A scenario on its ladder of finer steps: the configuration of its next run and the
+/// divergences so far. Each run's result moves it on ([`Ladder::after`]), so the runs of
+/// many scenarios can be made together (the study engine runs each rung's re-runs in
+/// lanes) and decided exactly as one scenario alone.
+pub(crate) struct Ladder<'k> {
+    key: &'k ScenarioKey,
+    cfg: StudyConfig,
+    attempts: Vec<Attempt>,
+}
+
+/// What a run's result makes of a [`Ladder`].
+pub(crate) enum Rung<'k> {
+    /// The scenario's journal line.
+    Decided(JournalLine),
+    /// It runs again, with the ladder's next (finer) configuration.
+    Again(Box<Ladder<'k>>),
+}
+
+impl<'k> Ladder<'k> {
+    /// Scenario `key` before its first run, under `c`.
+    pub(crate) fn new(c: &StudyConfig, key: &'k ScenarioKey) -> Self {
+        Ladder {
+            key,
+            cfg: c.clone(),
+            attempts: Vec::new(),
+        }
+    }
+
+    /// The scenario.
+    pub(crate) fn key(&self) -> &'k ScenarioKey {
+        self.key
+    }
+
+    /// The configuration of its next run.
+    pub(crate) fn config(&self) -> &StudyConfig {
+        &self.cfg
+    }
+
+    /// Runs that diverged so far (the rung it stands on).
+    pub(crate) fn rung(&self) -> usize {
+        self.attempts.len()
+    }
+
+    /// The ladder after the result of a run with [`Ladder::config`].
+    pub(crate) fn after(mut self, result: Result<ScenarioRecord, SimError>) -> Rung<'k> {
+        let key = self.key;
+        let failed = |error: String, out_of_range| {
+            Rung::Decided(JournalLine::Failed(FailureRecord {
+                key: key.clone(),
+                error,
+                out_of_range,
+            }))
+        };
+        let error = match result {
             Ok(mut record) => {
-                if !attempts.is_empty() {
+                if !self.attempts.is_empty() {
                     record.refined = Some(format!(
                         "{}; with {} the run stays in range: this record",
-                        listed(&attempts),
-                        step_label(&cfg)
+                        listed(&self.attempts),
+                        step_label(&self.cfg)
                     ));
                 }
-                return JournalLine::Done(record);
+                return Rung::Decided(JournalLine::Done(record));
             }
             Err(e) => e,
         };
         let Some(kind) = divergence(&error) else {
-            let text = if attempts.is_empty() {
+            let text = if self.attempts.is_empty() {
                 error.to_string()
             } else {
-                format!("{}; with {}: {error}", listed(&attempts), step_label(&cfg))
+                format!(
+                    "{}; with {}: {error}",
+                    listed(&self.attempts),
+                    step_label(&self.cfg)
+                )
             };
             return failed(text, false);
         };
-        attempts.push(Attempt {
-            step: step_label(&cfg),
+        self.attempts.push(Attempt {
+            step: step_label(&self.cfg),
             error,
             kind,
         });
+        let attempts = &self.attempts;
         if let [.., a, b] = attempts.as_slice() {
             if a.kind == Divergence::Smooth && b.kind == Divergence::Smooth {
                 return failed(
@@ -191,16 +234,20 @@ fn classify(
                 );
             }
         }
-        cfg = finer(&cfg);
+        let next = finer(&self.cfg);
+        if attempts.len() > REFINEMENTS {
+            return failed(
+                format!(
+                    "numerically unstable, not the vehicle's motion: {}. Try a finer step than the finest tried: {}",
+                    listed(attempts),
+                    step_flags(&next)
+                ),
+                false,
+            );
+        }
+        self.cfg = next;
+        Rung::Again(Box::new(self))
     }
-    failed(
-        format!(
-            "numerically unstable, not the vehicle's motion: {}. Try a finer step than the finest tried: {}",
-            listed(&attempts),
-            step_flags(&cfg)
-        ),
-        false,
-    )
 }
 
 /// The command-line flags of the step of `c`.
