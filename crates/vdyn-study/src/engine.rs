@@ -407,9 +407,10 @@ pub fn run(
 /// numbers are those it has alone (see `vdyn-lanes`), so neither the thread count nor the
 /// company of a scenario changes the results.
 ///
-/// A diverged scenario climbs its [`Ladder`] of finer steps in rounds: the scenarios that
-/// need a re-run at one rung are run together, in lanes, once the round before has ended
-/// (a re-run no longer holds up the lanes of the scenarios still running).
+/// Each queue holds its longest runs first. A diverged scenario climbs its [`Ladder`] of
+/// finer steps in rounds: the scenarios that need a re-run at one rung are run together, in
+/// lanes, once the round before has ended (a re-run no longer holds up the lanes of the
+/// scenarios still running).
 fn lanes_by_model<'k>(
     catalog: &Catalog,
     config: &StudyConfig,
@@ -436,9 +437,13 @@ fn lanes_by_model<'k>(
             }
         }
         let mut configs: Vec<StudyConfig> = Vec::new();
-        for (_, rung, _) in &groups {
+        for (_, rung, keys) in &mut groups {
             let ladder = round.iter().find(|l| l.rung() == *rung);
-            configs.push(ladder.map_or_else(|| config.clone(), |l| l.config().clone()));
+            let cfg = ladder.map_or_else(|| config.clone(), |l| l.config().clone());
+            // Longest first (a study's runs cover one distance, so the slow ones take the
+            // most steps), so the lanes that run while the queue drains hold short runs.
+            keys.sort_by_key(|k| std::cmp::Reverse(cfg.record_steps(k.speed_kmh)));
+            configs.push(cfg);
         }
         let queues = groups
             .iter()
