@@ -6,9 +6,10 @@
 //!   faster of two runs of 1 000 samples on a flat road, with outputs and DLC statistics:
 //!   a few milliseconds), divided by the threads. DP45 takes more steps on rough roads, so
 //!   its estimate is a lower bound.
-//! - **Memory**: per worker thread the road of its scenario (both tracks, the transform's
-//!   bins and twiddles: 56 bytes per profile sample, [`ROAD_BYTES_PER_SAMPLE`]) and a
-//!   stack; per scenario its key and its result, held twice while the journal is re-read
+//! - **Memory**: per worker thread the roads of its scenarios (one per SIMD lane of the
+//!   widest instruction set for RK4, [`roads_per_thread`]; of each, both tracks, the
+//!   transform's bins and twiddles: 56 bytes per profile sample, [`ROAD_BYTES_PER_SAMPLE`])
+//!   and a stack; per scenario its key and its result, held twice while the journal is re-read
 //!   (every axle with its batch DLCs), and its journal line. Compared with the memory
 //!   available (`MemAvailable` of `/proc/meminfo`, or a cgroup's limit when smaller).
 //! - **Disk**: the journal lines and tables the run adds, or the file a `simulate` writes,
@@ -223,6 +224,15 @@ pub fn check_scenario_count(
     )))
 }
 
+/// The roads a worker thread holds at once: one per lane of the widest SIMD instruction set
+/// of this CPU for RK4 (the lanes of a vector each run a scenario), one for DP45.
+pub fn roads_per_thread(c: &StudyConfig) -> usize {
+    match c.integrator {
+        Integrator::Rk4 => vdyn_lanes::Isa::best().lanes(),
+        Integrator::Dp45 { .. } => 1,
+    }
+}
+
 /// The estimated cost of computing `todo` (scenarios of `c`) on `threads` threads.
 pub fn study_estimate(
     catalog: &Catalog,
@@ -267,7 +277,8 @@ pub fn study_estimate(
         .map(|s| s.samples as f64)
         .fold(0.0, f64::max);
     let axles = max_axles(catalog, c)?;
-    let memory_bytes = threads as f64 * (ROAD_BYTES_PER_SAMPLE * samples + STACK_BYTES)
+    let roads = roads_per_thread(c) as f64;
+    let memory_bytes = threads as f64 * (roads * ROAD_BYTES_PER_SAMPLE * samples + STACK_BYTES)
         + todo.len() as f64 * result_bytes(axles, c.batches);
     Ok(Estimate {
         scenarios: todo.len() as u64,
@@ -347,6 +358,45 @@ mod tests {
         assert_eq!(duration(312.0 * 86400.0), "310 days");
         assert_eq!(bytes(5.12e8), "510 MB");
         assert_eq!(bytes(3.2e14), "320 TB");
+    }
+
+    #[test]
+    fn every_lane_holds_a_road_in_the_memory_estimate() {
+        let Ok(catalog) = Catalog::new(vdyn_kernels::MODELS) else {
+            panic!("the shipped models are a catalog");
+        };
+        let rk4 = StudyConfig::default();
+        let variants = match crate::variants::Variants::of(&catalog, &rk4) {
+            Ok(v) => v,
+            Err(e) => panic!("{e}"),
+        };
+        let keys = crate::config::scenarios(&rk4, &variants);
+        let todo: Vec<&ScenarioKey> = keys.iter().take(4).collect();
+        let samples = |c: &StudyConfig| match c.road_spec(vdyn_road::RoadClass::C, 1).sampling() {
+            Ok(s) => s.samples as f64,
+            Err(e) => panic!("{e}"),
+        };
+        let road = ROAD_BYTES_PER_SAMPLE * samples(&rk4);
+        let memory = |c: &StudyConfig| match study_estimate(&catalog, c, &todo, 2) {
+            Ok(e) => e.memory_bytes,
+            Err(e) => panic!("{e}"),
+        };
+        let lanes = vdyn_lanes::Isa::best().lanes() as f64;
+        let rk4_memory = memory(&rk4);
+        assert!(
+            rk4_memory >= 2.0 * lanes * road,
+            "{rk4_memory} for {lanes} lanes"
+        );
+        let mut dp45 = rk4.clone();
+        dp45.integrator = Integrator::Dp45 {
+            rtol: 1e-6,
+            atol: 1e-9,
+        };
+        let dp45_memory = memory(&dp45);
+        assert!(
+            (2.0 * road..2.0 * road + 1e8).contains(&dp45_memory),
+            "{dp45_memory}"
+        );
     }
 
     #[test]
