@@ -4,11 +4,10 @@
 use numpy::ndarray::{Array2, ShapeBuilder};
 use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
-use vdyn_sim::{static_outputs, Recorder};
+use vdyn_sim::{static_outputs, Override, Recorder};
 use vdyn_study::{run_with, Catalog, ScenarioKey, StudyConfig};
 
 use vdyn_model::{ModelAbi, ParamSet};
-use vdyn_sim::Override;
 
 use crate::errors::vdyn_err;
 

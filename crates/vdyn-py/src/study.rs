@@ -288,6 +288,7 @@ fn summary<'py>(
     d.set_item("missing", missing)?;
     d.set_item("ignored_lines", o.ignored_lines)?;
     d.set_item("foreign_lines", o.foreign_lines)?;
+    d.set_item("other_format_lines", o.other_format_lines)?;
     let changed: Vec<&str> = o
         .changed_models
         .iter()

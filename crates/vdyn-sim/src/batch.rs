@@ -14,7 +14,7 @@ use vdyn_model::ModelAbi;
 use vdyn_road::{fade_in, Cursor, FadedRoad, RoadInput};
 
 use crate::error::{ConfigError, SimError};
-use crate::meter::{AxleMeter, AxleResult};
+use crate::meter::{AxleMeter, Measured};
 use crate::params::build_params;
 use crate::scenario::Scenario;
 use crate::simulate::{state_error, RunawayLimit};
@@ -77,7 +77,13 @@ fn prepare(model: &'static ModelAbi, sc: &Scenario) -> Result<Prepared, SimError
             None => f64::INFINITY,
         };
     }
-    let meter = AxleMeter::new(&params, s.record_steps(), sc.batches)?;
+    let meter = AxleMeter::new(
+        &params,
+        s.record_steps(),
+        sc.batches,
+        sc.speed_kmh / 3.6,
+        s.dt,
+    )?;
     Ok(Prepared {
         values: params.values().to_vec(),
         road,
@@ -114,9 +120,9 @@ impl<T> ScenarioJob<T> {
         })
     }
 
-    /// The scenario's axle results, or why it has none; `None` when it was aborted (it
+    /// What the scenario measured, or why nothing; `None` when it was aborted (it
     /// stays to be computed).
-    fn finish(self, end: End) -> Option<(T, Result<Vec<AxleResult>, SimError>)> {
+    fn finish(mut self, end: End) -> Option<(T, Result<Measured, SimError>)> {
         let r = match end {
             End::Aborted => return None,
             End::Done | End::Stopped { .. } => self.meter.results(),
@@ -184,13 +190,9 @@ impl<T> Job for ScenarioJob<T> {
     }
 }
 
-/// The axle results of scenario `sc` from one RK4 run of `model` in a lane, or why it has
-/// none.
-pub fn run_one(
-    model: &'static ModelAbi,
-    sc: &Scenario,
-    isa: Isa,
-) -> Result<Vec<AxleResult>, SimError> {
+/// What one RK4 run of `model` in a lane measures in scenario `sc`, or why it measures
+/// nothing.
+pub fn run_one(model: &'static ModelAbi, sc: &Scenario, isa: Isa) -> Result<Measured, SimError> {
     let mut out = None;
     run_in_lanes(
         model,
@@ -205,7 +207,7 @@ pub fn run_one(
 }
 
 /// Run the `scenarios` of `model` in lanes, each tagged by the caller (its key), handing
-/// each scenario's axle results (or error) to `done` with its tag as it ends. Scenarios are
+/// what each scenario measured (or its error) to `done` with its tag as it ends. Scenarios are
 /// taken from the iterator as lanes free up, so the iterator may be shared with other
 /// threads and stop early; a scenario the caller could not describe comes as its error. A
 /// diverged scenario's error is handed on as it is (the study engine classifies it,
@@ -215,7 +217,7 @@ pub fn run_in_lanes<T>(
     model: &'static ModelAbi,
     scenarios: &mut dyn Iterator<Item = (T, Result<Scenario, ConfigError>)>,
     isa: Isa,
-    done: &mut dyn FnMut(T, Result<Vec<AxleResult>, SimError>),
+    done: &mut dyn FnMut(T, Result<Measured, SimError>),
     abort: &dyn Fn() -> bool,
 ) {
     // Scenarios that cannot start are reported at once; the rest become jobs.

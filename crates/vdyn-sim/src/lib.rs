@@ -14,13 +14,16 @@
 //!   [`batch`]: scenarios of one model in SIMD lanes, with the numbers of a lane alone.
 //! - [`AxleMeter`]: per axle, the sum of its wheels' tire forces into
 //!   [`vdyn_dlc::BatchStats`] against the static axle load: DLC = std(F)/F_static with a
-//!   batch-means standard error, and the lift-off fraction. [`AxleTrace`]: time series.
+//!   batch-means standard error, and the lift-off fraction; and every road-damage metric of
+//!   the table [`METRICS`] (fourth-power-law load, dynamic road stress factor, 95th-percentile
+//!   aggregate force) over the same forces. [`AxleTrace`]: time series.
 //! - [`step_cost`]: the measured cost of one step (the study's time estimates).
 #![warn(missing_docs)]
 
 pub mod batch;
 mod error;
 mod meter;
+mod metrics;
 mod modal;
 mod num;
 mod overrides;
@@ -34,7 +37,11 @@ mod trace;
 mod values;
 
 pub use error::{ConfigError, SimError};
-pub use meter::{AxleMeter, AxleResult};
+pub use meter::{AxleMeter, AxleResult, Measured};
+pub use metrics::{
+    gaussian_fourth_moment, metric, metric_bytes_per_sample, Accumulator, Measure, Metric,
+    MetricValues, Sample, Scope, Setup, WheelAt, METRICS,
+};
 pub use modal::{slowest, Decay};
 pub use num::{sig, Num};
 pub use params::{

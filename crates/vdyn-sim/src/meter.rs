@@ -1,11 +1,14 @@
-//! The DLC recorder: per axle, the sum of its wheels' tire forces into batch statistics.
+//! The load recorder: per axle, the sum of its wheels' tire forces into batch statistics
+//! (the DLC), and every road-damage metric of [`crate::METRICS`] over the same forces.
 
 use serde::{Deserialize, Serialize};
 use vdyn_dlc::BatchStats;
 use vdyn_model::ParamSet;
 
 use crate::error::SimError;
+use crate::metrics::{Accumulator, Measure, MetricValues, Sample, Scope, Setup, WheelAt, METRICS};
 use crate::simulate::Recorder;
+use crate::source::model_offsets;
 
 /// DLC results of one axle over one record.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -30,39 +33,71 @@ pub struct AxleResult {
     pub max_n: f64,
     /// DLC of each batch (for paired ΔDLC).
     pub batch_dlcs: Vec<f64>,
+    /// The axle's road-damage metrics by name ([`crate::METRICS`] of [`Scope::Axle`]).
+    #[serde(default, skip_serializing_if = "MetricValues::is_empty")]
+    pub metrics: MetricValues,
+}
+
+/// What a record measured: every axle's results and the vehicle's metrics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measured {
+    /// Per axle, in the model's axle order.
+    pub axles: Vec<AxleResult>,
+    /// The vehicle's road-damage metrics by name ([`crate::METRICS`] of [`Scope::Vehicle`]).
+    pub metrics: MetricValues,
 }
 
 struct Axle {
     name: &'static str,
+    /// Its wheels, as indices into the meter's wheels.
     wheels: Vec<usize>,
     stats: BatchStats,
     liftoff: u64,
 }
 
 /// Records, per axle, the sum of its wheels' tire forces ([`vdyn_model::Wheel::force_output`])
-/// against the axle's static load from the outputs at equilibrium, and counts the samples in
-/// which any of its wheels has lifted off (force ≤ 0).
+/// against the axle's static load from the outputs at equilibrium, counts the samples in
+/// which any of its wheels has lifted off (force ≤ 0), and feeds the wheel and axle forces
+/// of every sample to the metrics of [`crate::METRICS`]. Every buffer is allocated by
+/// [`AxleMeter::new`]; recording a sample allocates nothing.
 pub struct AxleMeter {
     axles: Vec<Axle>,
+    /// Each wheel's force output, in the model's wheel order.
+    outputs: Vec<usize>,
+    /// This sample's wheel and axle forces, N.
+    wheel_f: Vec<f64>,
+    axle_f: Vec<f64>,
+    /// The accumulators of the metrics measured from the force history, in [`METRICS`]
+    /// order.
+    accumulators: Vec<Box<dyn Accumulator>>,
     samples: u64,
 }
 
 impl AxleMeter {
-    /// A meter for every axle of the model of `p` over a record of `n_samples`, in
-    /// `n_batches` batches.
-    pub fn new(p: &ParamSet, n_samples: u64, n_batches: usize) -> Result<Self, SimError> {
+    /// A meter for every axle of the model of `p` over a record of `n_samples` taken every
+    /// `dt` seconds at `speed_m_s`, in `n_batches` batches.
+    pub fn new(
+        p: &ParamSet,
+        n_samples: u64,
+        n_batches: usize,
+        speed_m_s: f64,
+        dt: f64,
+    ) -> Result<Self, SimError> {
         let model = p.model();
         let loads = vdyn_analysis::static_axle_loads(p);
+        let wheel_loads = vdyn_analysis::static_wheel_loads(p);
+        let offsets = model_offsets(p);
         let axles = model
             .axles
             .iter()
-            .zip(loads)
-            .map(|(&name, f_static)| {
+            .zip(&loads)
+            .map(|(&name, &f_static)| {
                 let wheels = model
                     .wheels
                     .iter()
-                    .filter(|w| w.axle == name)
-                    .map(|w| w.force_output)
+                    .enumerate()
+                    .filter(|(_, w)| w.axle == name)
+                    .map(|(i, _)| i)
                     .collect();
                 Ok(Axle {
                     name,
@@ -72,7 +107,41 @@ impl AxleMeter {
                 })
             })
             .collect::<Result<_, SimError>>()?;
-        Ok(AxleMeter { axles, samples: 0 })
+        let wheels: Vec<WheelAt> = model
+            .wheels
+            .iter()
+            .zip(&wheel_loads)
+            .map(|(w, &static_n)| WheelAt {
+                track: model
+                    .roads
+                    .get(w.road)
+                    .map_or(vdyn_model::Track::Left, |r| r.track),
+                offset_m: offsets.get(w.road).copied().unwrap_or(0.0),
+                static_n,
+            })
+            .collect();
+        let setup = Setup {
+            static_axles: &loads,
+            wheels: &wheels,
+            speed_m_s,
+            dt,
+            samples: n_samples,
+        };
+        let accumulators = METRICS
+            .iter()
+            .filter_map(|m| match m.measure {
+                Measure::Sample(start) => Some(start(&setup)),
+                Measure::Gaussian => None,
+            })
+            .collect();
+        Ok(AxleMeter {
+            axles,
+            outputs: model.wheels.iter().map(|w| w.force_output).collect(),
+            wheel_f: vec![0.0; model.wheels.len()],
+            axle_f: vec![0.0; model.axles.len()],
+            accumulators,
+            samples: 0,
+        })
     }
 
     /// Samples recorded so far.
@@ -80,9 +149,12 @@ impl AxleMeter {
         self.samples
     }
 
-    /// The results per axle, in the model's axle order. Fails if any is not finite.
-    pub fn results(&self) -> Result<Vec<AxleResult>, SimError> {
-        self.axles
+    /// The results per axle, in the model's axle order, and the vehicle's metrics. Fails if
+    /// any DLC statistic is not finite; a metric the record cannot give (a record shorter
+    /// than the vehicle) is left out.
+    pub fn results(&mut self) -> Result<Measured, SimError> {
+        let mut axles = self
+            .axles
             .iter()
             .map(|a| {
                 let total = a.stats.total();
@@ -98,6 +170,7 @@ impl AxleMeter {
                     min_n: total.min(),
                     max_n: total.max(),
                     batch_dlcs: a.stats.batch_dlcs().collect(),
+                    metrics: MetricValues::new(),
                 };
                 let all = [r.dlc, r.dlc_stderr, r.dlc_rms, r.mean_n, r.min_n, r.max_n];
                 if all.iter().chain(&r.batch_dlcs).all(|v| v.is_finite()) {
@@ -109,7 +182,36 @@ impl AxleMeter {
                     )))
                 }
             })
-            .collect()
+            .collect::<Result<Vec<_>, SimError>>()?;
+        let dlc: Vec<f64> = axles.iter().map(|a| a.dlc).collect();
+        let mut vehicle = MetricValues::new();
+        let mut acc = self.accumulators.iter_mut();
+        for m in METRICS {
+            let values = match m.measure {
+                Measure::Sample(_) => acc.next().map_or_else(Vec::new, |a| a.finish(&dlc)),
+                Measure::Gaussian => dlc
+                    .iter()
+                    .map(|&s| m.gaussian.map_or(f64::NAN, |g| g(s)))
+                    .collect(),
+            };
+            let finite = |v: &&f64| v.is_finite();
+            match m.scope {
+                Scope::Axle => {
+                    for (a, v) in axles.iter_mut().zip(&values).filter(|(_, v)| finite(v)) {
+                        a.metrics.insert(m.name.to_string(), *v);
+                    }
+                }
+                Scope::Vehicle => {
+                    if let Some(v) = values.first().filter(finite) {
+                        vehicle.insert(m.name.to_string(), *v);
+                    }
+                }
+            }
+        }
+        Ok(Measured {
+            axles,
+            metrics: vehicle,
+        })
     }
 }
 
@@ -124,16 +226,27 @@ impl AxleMeter {
     /// Record one sample from the outputs `y` of a model (its wheels' tire forces).
     #[inline]
     pub fn record_outputs(&mut self, y: &[f64]) {
-        for a in &mut self.axles {
+        for (f, &o) in self.wheel_f.iter_mut().zip(&self.outputs) {
+            *f = y.get(o).copied().unwrap_or(f64::NAN);
+        }
+        for (a, af) in self.axles.iter_mut().zip(&mut self.axle_f) {
             let mut sum = 0.0;
             let mut lifted = false;
             for &w in &a.wheels {
-                let f = y.get(w).copied().unwrap_or(f64::NAN);
+                let f = self.wheel_f[w];
                 sum += f;
                 lifted |= f <= 0.0;
             }
             a.stats.push(sum);
             a.liftoff += u64::from(lifted);
+            *af = sum;
+        }
+        let s = Sample {
+            axles: &self.axle_f,
+            wheels: &self.wheel_f,
+        };
+        for acc in &mut self.accumulators {
+            acc.push(&s);
         }
         self.samples += 1;
     }

@@ -12,6 +12,10 @@ use crate::source::RoadSource;
 /// Samples of one step-cost measurement.
 const PROBE_SAMPLES: f64 = 1000.0;
 
+/// The speed the probe's meter is made for, m/s (80 km/h): the cost of a step does not
+/// depend on it, only the length of the aggregate force's delay lines does.
+const PROBE_SPEED_M_S: f64 = 80.0 / 3.6;
+
 /// The measured time of one sample of `M` with parameters `p` under the integrator and
 /// step of `run`, s; `None` when the probe run fails (the run itself then reports why).
 pub fn step_cost(p: &ParamSet, run: &SimSettings) -> Option<f64> {
@@ -23,7 +27,7 @@ pub fn step_cost(p: &ParamSet, run: &SimSettings) -> Option<f64> {
     };
     let road = Flat(p.model().n_road);
     let probe = || {
-        let mut meter = AxleMeter::new(p, s.record_steps(), 2).ok()?;
+        let mut meter = AxleMeter::new(p, s.record_steps(), 2, PROBE_SPEED_M_S, s.dt).ok()?;
         let t0 = Instant::now();
         let stats = simulate(p, &road, &s, &mut meter).ok()?;
         Some(t0.elapsed().as_secs_f64() / stats.steps.max(1) as f64)

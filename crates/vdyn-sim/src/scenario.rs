@@ -6,7 +6,7 @@ use vdyn_model::{ModelAbi, ParamSet};
 use vdyn_road::{RoadInput, RoadSpec};
 
 use crate::error::{ConfigError, SimError};
-use crate::meter::{AxleMeter, AxleResult};
+use crate::meter::{AxleMeter, Measured};
 use crate::params::{build_params, Override};
 use crate::simulate::{simulate, Integrator, Recorder, RunStats, SimSettings};
 use crate::stability::check_rk4_step;
@@ -48,10 +48,12 @@ impl Scenario {
         simulate(p, &road, &self.settings, recorder)
     }
 
-    /// The axle results of the scenario for `model`, run scalar (any integrator).
-    pub fn run_scalar(&self, model: &'static ModelAbi) -> Result<Vec<AxleResult>, SimError> {
+    /// What the scenario measures for `model`, run scalar (any integrator).
+    pub fn run_scalar(&self, model: &'static ModelAbi) -> Result<Measured, SimError> {
         let p = build_params(model, &self.overrides)?;
-        let mut meter = AxleMeter::new(&p, self.settings.record_steps(), self.batches)?;
+        let s = &self.settings;
+        let speed = self.speed_kmh / 3.6;
+        let mut meter = AxleMeter::new(&p, s.record_steps(), self.batches, speed, s.dt)?;
         self.run_with(&p, &mut meter)?;
         meter.results()
     }

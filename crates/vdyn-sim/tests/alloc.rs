@@ -1,5 +1,6 @@
 //! The step loop allocates nothing: a whole run of the leaf vehicle on an ISO road, with the
-//! fade-in, the outputs and the DLC statistics of every axle at every step, allocates the
+//! fade-in, the outputs, the DLC statistics of every axle and every road-damage metric at
+//! every step, allocates the
 //! same few setup buffers (state, input, outputs, stage vectors) whether it records 2 s or
 //! 20 s.
 
@@ -25,12 +26,24 @@ fn allocations_during(integrator: Integrator, record_s: f64) -> usize {
         record_s,
         runaway_limit: vdyn_sim::RunawayLimit::default(),
     };
-    let mut meter = AxleMeter::new(&p, s.record_steps(), 20).unwrap();
+    let mut meter = AxleMeter::new(&p, s.record_steps(), 20, 80.0 / 3.6, s.dt).unwrap();
     let before = vdyn_alloc_count::thread_allocations();
     let stats = simulate(&p, &input, &s, &mut meter).unwrap();
     let after = vdyn_alloc_count::thread_allocations();
     assert_eq!(stats.samples, (record_s * 1e3).round() as u64);
-    assert_eq!(meter.results().unwrap().len(), p.model().axles.len());
+    let measured = meter.results().unwrap();
+    assert_eq!(measured.axles.len(), p.model().axles.len());
+    // Every metric of the table ran: the record (≥ 44 m) is longer than the vehicle.
+    for m in vdyn_sim::METRICS {
+        let found = match m.scope {
+            vdyn_sim::Scope::Axle => measured
+                .axles
+                .iter()
+                .all(|a| a.metrics.contains_key(m.name)),
+            vdyn_sim::Scope::Vehicle => measured.metrics.contains_key(m.name),
+        };
+        assert!(found, "metric {} missing", m.name);
+    }
     after - before
 }
 

@@ -90,9 +90,10 @@ fn quarter_car_dlc_matches_the_frequency_response() {
             record_s: periods / f_hz,
             runaway_limit: vdyn_sim::RunawayLimit::default(),
         };
-        let mut meter = AxleMeter::new(&p, s.record_steps(), 20).unwrap();
+        let mut meter = AxleMeter::new(&p, s.record_steps(), 20, speed, s.dt).unwrap();
         simulate(&p, &road, &s, &mut meter).unwrap();
-        let r = &meter.results().unwrap()[0];
+        let measured = meter.results().unwrap();
+        let r = &measured.axles[0];
         let expected = force_gain(&p, 2.0 * std::f64::consts::PI * f_hz) * amplitude
             / (2f64.sqrt() * f_static);
         let rel = (r.dlc - expected).abs() / expected;
@@ -102,5 +103,19 @@ fn quarter_car_dlc_matches_the_frequency_response() {
         );
         assert_eq!(r.liftoff_fraction, 0.0);
         assert!(rel < 1e-3, "{f_hz} Hz: relative error {rel}");
+        // A sinusoidal force F = F_static·(1 + a·sin) of amplitude a = √2·DLC over whole
+        // periods: mean((F/F_static)⁴) = 1 + 3a² + 3a⁴/8, lighter-tailed than Gaussian.
+        let a2 = 2.0 * expected * expected;
+        let fourth = 1.0 + 3.0 * a2 + 3.0 * a2 * a2 / 8.0;
+        let measured_fourth = r.metrics["fourth_power"];
+        let rel4 = (measured_fourth - fourth).abs() / (fourth - 1.0);
+        println!("  fourth-power ratio {measured_fourth:.9} simulated, {fourth:.9} closed form, rel. error of its excess {rel4:.2e}");
+        assert!(rel4 < 2e-3, "{f_hz} Hz: fourth-power excess off by {rel4}");
+        let gauss = vdyn_sim::gaussian_fourth_moment(r.dlc);
+        assert_eq!(r.metrics["stress_factor"], gauss);
+        assert!(
+            measured_fourth < gauss,
+            "a sinusoid has a lighter tail than a Gaussian"
+        );
     }
 }

@@ -6,8 +6,7 @@
 //! `cargo bench -p vdyn-study --features bench --bench study_dir`
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use vdyn_study::journal::Journal;
-use vdyn_study::{atomic, FailureRecord, JournalLine, ScenarioKey, StudyDir};
+use vdyn_study::{atomic, journal::Journal, FailureRecord, JournalLine, ScenarioKey, StudyDir};
 
 fn study_dir(c: &mut Criterion) {
     let base = std::env::temp_dir().join(format!("vdyn-bench-dir-{}", std::process::id()));

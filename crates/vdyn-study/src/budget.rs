@@ -8,9 +8,10 @@
 //!   its estimate is a lower bound.
 //! - **Memory**: per worker thread the roads of its scenarios (one per SIMD lane of the
 //!   widest instruction set for RK4, [`roads_per_thread`]; of each, both tracks, the
-//!   transform's bins and twiddles: 56 bytes per profile sample, [`ROAD_BYTES_PER_SAMPLE`])
-//!   and a stack; per scenario its key and its result, held twice while the journal is re-read
-//!   (every axle with its batch DLCs), and its journal line. Compared with the memory
+//!   transform's bins and twiddles: 56 bytes per profile sample, [`ROAD_BYTES_PER_SAMPLE`]),
+//!   as many records' road-damage metric storage (`vdyn_sim::metric_bytes_per_sample` per
+//!   recorded sample) and a stack; per scenario its key and its result, held twice while
+//!   the journal is re-read (every axle with its batch DLCs), and its journal line. Compared with the memory
 //!   available (`MemAvailable` of `/proc/meminfo`, or a cgroup's limit when smaller).
 //! - **Disk**: the journal lines and tables the run adds, or the file a `simulate` writes,
 //!   compared with the free space of the file system (`statvfs`, on Unix).
@@ -26,10 +27,9 @@ use crate::models::Catalog;
 use crate::config::StudyConfig;
 use crate::key::ScenarioKey;
 use crate::models::model_axles;
-use vdyn_sim::step_cost;
-use vdyn_sim::ConfigError;
-use vdyn_sim::{sig, Num};
-use vdyn_sim::{Integrator, SimSettings};
+use vdyn_sim::{
+    metric_bytes_per_sample, sig, step_cost, ConfigError, Integrator, Num, SimSettings,
+};
 
 /// Peak bytes per road-profile sample while a road is generated and driven: two tracks of
 /// (height, slope) pairs, the transform's bins and its twiddles (`2·16 + 16 + 8`).
@@ -38,14 +38,18 @@ pub const ROAD_BYTES_PER_SAMPLE: f64 = 56.0;
 pub const STACK_BYTES: f64 = 2.0 * 1024.0 * 1024.0;
 /// Bytes of one scenario's key and bookkeeping in memory.
 const KEY_BYTES: f64 = 160.0;
-/// Bytes of one axle's result in memory, besides its batch DLCs.
-const AXLE_BYTES: f64 = 160.0;
-/// Bytes of one axle's result in the journal, besides its batch DLCs (JSON text).
-const AXLE_TEXT_BYTES: f64 = 260.0;
+/// Bytes of one axle's result in memory, besides its batch DLCs: 160, and its map of two
+/// road-damage metrics (two B-tree entries with their names) 200.
+const AXLE_BYTES: f64 = 360.0;
+/// Bytes of one axle's result in the journal, besides its batch DLCs (JSON text): 260, and
+/// its metrics (`"metrics":{"fourth_power":…,"stress_factor":…}`) 90; the vehicle's
+/// aggregate force is within the key's bytes.
+const AXLE_TEXT_BYTES: f64 = 350.0;
 /// Bytes of one number in the journal (JSON text).
 const NUMBER_TEXT_BYTES: f64 = 22.0;
-/// Bytes of one axle's rows in the tables (`dlc.csv`, `delta_dlc.csv`, `report.md`).
-const TABLE_ROW_BYTES: f64 = 200.0;
+/// Bytes of one axle's rows in the tables (`dlc.csv`, `delta_dlc.csv`, `report.md`: 200;
+/// `metrics.csv`: two rows of 80).
+const TABLE_ROW_BYTES: f64 = 360.0;
 /// Estimated wall time above which a run is announced with its estimate, s.
 pub const ANNOUNCE_S: f64 = 60.0;
 
@@ -276,9 +280,14 @@ pub fn study_estimate(
         })
         .map(|s| s.samples as f64)
         .fold(0.0, f64::max);
+    let recorded = todo
+        .iter()
+        .map(|k| c.record_steps(k.speed_kmh) as f64)
+        .fold(0.0, f64::max);
     let axles = max_axles(catalog, c)?;
     let roads = roads_per_thread(c) as f64;
-    let memory_bytes = threads as f64 * (roads * ROAD_BYTES_PER_SAMPLE * samples + STACK_BYTES)
+    let per_run = ROAD_BYTES_PER_SAMPLE * samples + metric_bytes_per_sample() * recorded;
+    let memory_bytes = threads as f64 * (roads * per_run + STACK_BYTES)
         + todo.len() as f64 * result_bytes(axles, c.batches);
     Ok(Estimate {
         scenarios: todo.len() as u64,
@@ -403,6 +412,6 @@ mod tests {
     fn a_result_costs_kilobytes() {
         // Six axles, 20 batches: the default study's records.
         let b = result_bytes(6, 20);
-        assert!((3e3..1e4).contains(&b), "{b}");
+        assert!((3e3..2e4).contains(&b), "{b}");
     }
 }

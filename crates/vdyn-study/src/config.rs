@@ -3,14 +3,13 @@
 use serde::{Deserialize, Serialize};
 use vdyn_road::{RoadClass, RoadError, RoadSpec, TrackModel};
 
+use vdyn_sim::{
+    no_duplicates, positive, sig, ConfigError, Integrator, Num, Override, RunawayLimit, Scenario,
+    SimSettings,
+};
+
 use crate::key::ScenarioKey;
 use crate::variants::Variants;
-use vdyn_sim::ConfigError;
-use vdyn_sim::Override;
-use vdyn_sim::Scenario;
-use vdyn_sim::{no_duplicates, positive};
-use vdyn_sim::{sig, Num};
-use vdyn_sim::{Integrator, RunawayLimit, SimSettings};
 
 /// Version of vdyn, recorded in every `study.json`.
 pub const VERSION: &str = env!("CARGO_PKG_VERSION");

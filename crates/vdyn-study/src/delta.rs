@@ -3,10 +3,11 @@
 
 use vdyn_dlc::{delta_dlc_pct, mean_estimate, paired_delta, Estimate};
 
+use vdyn_sim::Override;
+
 use crate::config::{Pair, StudyConfig};
 use crate::record::ScenarioRecord;
 use crate::variants::Variants;
-use vdyn_sim::Override;
 
 /// DLC of one axle of one model at one road class and speed.
 #[derive(Clone, Debug, PartialEq)]
@@ -77,7 +78,7 @@ pub struct Compared {
 
 /// The records of one model with the overrides `own` of a variant, road and speed (one per
 /// seed present), in seed order.
-fn group<'a>(
+pub(crate) fn group<'a>(
     c: &StudyConfig,
     records: &'a [ScenarioRecord],
     (model, own): (&str, &[Override]),
@@ -122,7 +123,8 @@ pub fn uncertainty_method(seeds: usize, batches: usize) -> String {
     }
 }
 
-fn mean(v: impl Iterator<Item = f64>) -> f64 {
+/// The mean of `v` (NaN for none).
+pub(crate) fn mean(v: impl Iterator<Item = f64>) -> f64 {
     let (mut s, mut n) = (0.0, 0usize);
     for x in v {
         s += x;

@@ -99,6 +99,9 @@ pub struct Outcome {
     /// Journal lines of another configuration (another fingerprint, or none), ignored:
     /// their scenarios were computed from this configuration.
     pub foreign_lines: usize,
+    /// Journal lines in another line format (written by an earlier vdyn, before the
+    /// road-damage metrics), ignored: their scenarios computed again by this run.
+    pub other_format_lines: usize,
     /// Journal lines of a model that changed since they were computed (another content
     /// hash), by model: ignored, their scenarios computed again by this run.
     pub changed_lines: ModelHashCounts,
@@ -203,6 +206,7 @@ fn read_journals(
         out.all.lines.extend(l.lines);
         out.all.unreadable += l.unreadable + usize::from(l.truncated_tail);
         out.all.foreign += l.foreign;
+        out.all.other_format += l.other_format;
         for (model, n) in l.changed {
             *out.all.changed.entry(model).or_default() += n;
         }
@@ -273,6 +277,7 @@ pub fn run(
     };
     let ignored_lines = loaded.all.unreadable;
     let foreign_lines = loaded.all.foreign;
+    let other_format_lines = loaded.all.other_format;
     let changed_lines = loaded.all.changed.clone();
     let (complete_len, truncated_tail) = (loaded.own_len, loaded.own_truncated);
     let done = by_id(loaded.all);
@@ -396,6 +401,7 @@ pub fn run(
         reused,
         ignored_lines,
         foreign_lines,
+        other_format_lines,
         changed_lines,
         changed_models: changed,
     })

@@ -12,8 +12,10 @@ use serde::{Deserialize, Serialize};
 
 use crate::config::StudyConfig;
 
-/// The version of the journal line format; lines of an older format are recomputed.
-pub const JOURNAL_FORMAT: u32 = 2;
+/// The version of the journal line format; lines of another format are not used (their
+/// scenarios are computed again). 2: each line carries its model's content hash; 3: and
+/// the road-damage metrics of every axle and of the vehicle (`vdyn_sim::METRICS`).
+pub const JOURNAL_FORMAT: u32 = 3;
 
 /// Every model of a study by name, with its content hash.
 pub type ModelHashes = BTreeMap<String, String>;

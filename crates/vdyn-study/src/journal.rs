@@ -1,7 +1,7 @@
 //! `scenarios.jsonl`: one whole line per finished scenario, each carrying the fingerprint of
 //! the configuration and the content hash of the model that computed it; read back
 //! tolerating a line cut short by an interruption, ignoring lines of any other
-//! configuration and lines of a model that has changed since.
+//! configuration, lines of another line format and lines of a model that has changed since.
 
 use std::fs::{File, OpenOptions};
 use std::io::Write;
@@ -21,6 +21,10 @@ pub struct Loaded {
     pub unreadable: usize,
     /// Lines of another configuration (another fingerprint, or none): ignored, never used.
     pub foreign: usize,
+    /// Lines of this configuration in another line format ([`JOURNAL_FORMAT`]; a journal
+    /// written before the road-damage metrics has format 2): ignored, their scenarios
+    /// recomputed.
+    pub other_format: usize,
     /// Lines of this configuration computed by another version of their model (another
     /// content hash, or none): ignored, their scenarios recomputed; by model name.
     pub changed: ModelHashCounts,
@@ -35,7 +39,8 @@ pub struct Loaded {
 pub type ModelHashCounts = std::collections::BTreeMap<String, usize>;
 
 /// Read the journal at `path` (a missing file is empty), keeping the lines of the
-/// configuration with fingerprint `fingerprint` whose model has the hash in `models`.
+/// configuration with fingerprint `fingerprint`, in this line format, whose model has the
+/// hash in `models`.
 /// The file is not changed.
 pub fn read(path: &Path, fingerprint: &str, models: &ModelHashes) -> Result<Loaded, StudyError> {
     let bytes = match std::fs::read(path) {
@@ -55,6 +60,7 @@ pub fn read(path: &Path, fingerprint: &str, models: &ModelHashes) -> Result<Load
         }
         match serde_json::from_slice::<JournalEntry>(line) {
             Ok(e) if e.config.as_deref() != Some(fingerprint) => out.foreign += 1,
+            Ok(e) if e.format != Some(JOURNAL_FORMAT) => out.other_format += 1,
             Ok(e) => {
                 let model = &e.line.key().model;
                 let current = models.get(model);

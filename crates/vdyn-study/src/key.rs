@@ -4,8 +4,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use vdyn_sim::Num;
-use vdyn_sim::Override;
+use vdyn_sim::{Num, Override};
 
 /// Identifies a scenario: model, the overrides of its parameter variant, road class, speed
 /// and road seed.

@@ -16,9 +16,11 @@
 //!   `scenarios.jsonl` with the configuration's fingerprint when done, so an interrupted
 //!   study resumes; results re-read from the journal in canonical order, bit-identical
 //!   whatever the thread count.
-//! - [`delta_rows`] (paired ΔDLC, Eq. 24), [`dlc_rows`]: the rows of the tables.
+//! - [`delta_rows`] (paired ΔDLC, Eq. 24), [`dlc_rows`], [`metric_rows`] (the road-damage
+//!   metrics of `vdyn_sim::METRICS`): the rows of the tables.
 //! - [`spectral_study`] ([`Method::Spectral`]): the same rows from the models linearised
-//!   at their equilibrium, in the frequency domain ([`vdyn_spectral`]).
+//!   at their equilibrium, in the frequency domain ([`vdyn_spectral`]), with the metrics'
+//!   Gaussian estimates ([`gaussian_metrics`]).
 //! - [`Variants`]: parameter variants as a scenario dimension ([`StudyConfig::variants`],
 //!   a [`grid`] of [`Sweep`]s); [`sensitivity_plan`], [`sensitivity_rows`]: every ranged
 //!   parameter at both ends, the paired changes of ΔDLC and DLC.
@@ -47,6 +49,7 @@ pub mod identity;
 pub mod journal;
 mod key;
 pub mod lock;
+mod metric_rows;
 mod models;
 mod record;
 mod sensitivity;
@@ -66,6 +69,7 @@ pub use error::{ModelChanged, ScenarioError, StudyError};
 pub use holder::Holder;
 pub use key::ScenarioKey;
 pub use lock::{LOCK_FILE, SHARDS_DIR};
+pub use metric_rows::{gaussian_metrics, metric_rows, MetricRow};
 pub use models::{
     axle_force_trace, check_model, model_axles, model_doc, run_in_lanes, run_scenario,
     run_scenario_on, run_with, slowest_decay, Catalog, StudyModel,

@@ -6,24 +6,17 @@
 //! models: the engine, the probes and the reports are compiled once whatever the models.
 
 use vdyn_lanes::Isa;
-use vdyn_model::{ModelAbi, ParamInfo};
-
-use vdyn_model::ParamSet;
+use vdyn_model::{ModelAbi, ParamInfo, ParamSet};
+use vdyn_sim::{
+    batch, build_params, check_rk4_step, has_param, slowest, step_cost, AxleTrace, ConfigError,
+    Decay, Integrator, Measured, Override, Recorder, RunStats, SimError, SimSettings,
+};
 
 use crate::config::StudyConfig;
 use crate::error::ScenarioError;
 use crate::key::ScenarioKey;
 use crate::record::ScenarioRecord;
 use crate::variants::Variants;
-use vdyn_sim::batch;
-use vdyn_sim::check_rk4_step;
-use vdyn_sim::step_cost;
-use vdyn_sim::AxleResult;
-use vdyn_sim::AxleTrace;
-use vdyn_sim::{build_params, has_param, Override};
-use vdyn_sim::{slowest, Decay};
-use vdyn_sim::{ConfigError, SimError};
-use vdyn_sim::{Integrator, Recorder, RunStats, SimSettings};
 
 /// Hands a study model's records (or errors) on as its scenarios end.
 pub(crate) type Done<'a, 'k> = &'a mut dyn FnMut(&'k ScenarioKey, Result<ScenarioRecord, SimError>);
@@ -154,16 +147,12 @@ impl StudyModel {
         key: &ScenarioKey,
         isa: Isa,
     ) -> Result<ScenarioRecord, SimError> {
-        let axles = batch::run_one(self.0, &c.scenario(key)?, isa)?;
-        Ok(record(c, key, axles))
+        let measured = batch::run_one(self.0, &c.scenario(key)?, isa)?;
+        Ok(record(c, key, measured))
     }
 
-    /// The axle results of one scenario run scalar (DP45).
-    pub fn run_scalar(
-        &self,
-        c: &StudyConfig,
-        key: &ScenarioKey,
-    ) -> Result<Vec<AxleResult>, SimError> {
+    /// What one scenario run scalar (DP45) measures.
+    pub fn run_scalar(&self, c: &StudyConfig, key: &ScenarioKey) -> Result<Measured, SimError> {
         c.scenario(key)?.run_scalar(self.0)
     }
 
@@ -285,12 +274,13 @@ pub(crate) fn run_model(
     Ok(record(c, key, m.run_scalar(c, key)?))
 }
 
-/// The record of scenario `key` of `c` with its `axles` results.
-fn record(c: &StudyConfig, key: &ScenarioKey, axles: Vec<AxleResult>) -> ScenarioRecord {
+/// The record of scenario `key` of `c` with what it `measured`.
+fn record(c: &StudyConfig, key: &ScenarioKey, measured: Measured) -> ScenarioRecord {
     ScenarioRecord {
         key: key.clone(),
         samples: c.record_steps(key.speed_kmh),
-        axles,
+        axles: measured.axles,
+        metrics: measured.metrics,
         refined: None,
     }
 }
@@ -323,7 +313,7 @@ pub fn run_in_lanes<'k>(
         model,
         &mut scenarios,
         isa,
-        &mut |key, r| done(key, r.map(|axles| record(c, key, axles))),
+        &mut |key, r| done(key, r.map(|m| record(c, key, m))),
         abort,
     );
 }

@@ -2,8 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
+use vdyn_sim::{AxleResult, MetricValues};
+
 use crate::key::ScenarioKey;
-use vdyn_sim::AxleResult;
 
 /// The results of one finished scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -14,6 +15,9 @@ pub struct ScenarioRecord {
     pub samples: u64,
     /// Per axle, in the model's axle order.
     pub axles: Vec<AxleResult>,
+    /// The vehicle's road-damage metrics by name (`vdyn_sim::METRICS` of the vehicle).
+    #[serde(default, skip_serializing_if = "MetricValues::is_empty")]
+    pub metrics: MetricValues,
     /// Set when the configured step passed a runaway bound and the scenario was recomputed
     /// with a finer step, which stayed in range: what happened, for the report.
     #[serde(default, skip_serializing_if = "Option::is_none")]

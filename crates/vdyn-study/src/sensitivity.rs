@@ -24,11 +24,7 @@ use vdyn_dlc::{delta_dlc_pct, mean_estimate, Estimate};
 use crate::config::StudyConfig;
 use crate::engine::Outcome;
 use crate::record::ScenarioRecord;
-use vdyn_sim::AxleResult;
-use vdyn_sim::ConfigError;
-use vdyn_sim::Integrator;
-use vdyn_sim::Num;
-use vdyn_sim::Override;
+use vdyn_sim::{AxleResult, ConfigError, Integrator, Num, Override};
 
 /// A parameter to perturb, as asked for: `NAME` (its spec range) or `NAME=LO,HI`.
 #[derive(Clone, Debug, PartialEq)]
@@ -560,6 +556,7 @@ mod tests {
             min_n: 1.0,
             max_n: 1.0,
             batch_dlcs: batches.to_vec(),
+            metrics: Default::default(),
         }
     }
 

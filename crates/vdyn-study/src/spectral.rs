@@ -8,15 +8,16 @@ use std::str::FromStr;
 use std::time::Instant;
 
 use vdyn_dlc::delta_dlc_pct;
-use vdyn_spectral::{CellSpectrum, RoadSpectrum, SpectralModel};
+use vdyn_spectral::{AxleSpectrum, CellSpectrum, RoadSpectrum, SpectralModel};
+
+use vdyn_sim::{build_params, ConfigError};
 
 use crate::config::StudyConfig;
 use crate::delta::{DeltaRow, DlcRow};
 use crate::error::StudyError;
+use crate::metric_rows::{gaussian_metrics, MetricRow};
 use crate::models::Catalog;
 use crate::variants::Variants;
-use vdyn_sim::build_params;
-use vdyn_sim::ConfigError;
 
 /// How a study computes its DLC.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -92,6 +93,9 @@ pub struct SpectralOutcome {
     pub dlc: Vec<DlcRow>,
     /// ΔDLC rows in [`crate::delta_rows`]' order, standard errors 0.
     pub delta: Vec<DeltaRow>,
+    /// The road-damage metrics that have a Gaussian value ([`crate::gaussian_metrics`] of
+    /// each axle's spectral DLC), in [`crate::metric_rows`]' order, marked `gaussian`.
+    pub metrics: Vec<MetricRow>,
     /// Wall time of the computation, s.
     pub seconds: f64,
 }
@@ -192,16 +196,24 @@ pub fn spectral_study(catalog: &Catalog, c: &StudyConfig) -> Result<SpectralOutc
         cells,
         dlc: Vec::new(),
         delta: Vec::new(),
+        metrics: Vec::new(),
         seconds: 0.0,
     };
     out.dlc = dlc_rows(c, &variants, &out);
+    out.metrics = metric_rows(c, &variants, &out);
     out.delta = delta_rows(c, &variants, &out);
     out.seconds = t0.elapsed().as_secs_f64();
     Ok(out)
 }
 
-fn dlc_rows(c: &StudyConfig, variants: &Variants, o: &SpectralOutcome) -> Vec<DlcRow> {
-    let mut rows = Vec::new();
+/// Call `f` with every model, variant, road, speed and axle of `o`, in the order of the
+/// time-domain rows (models, variants, roads, speeds, axles).
+fn each_axle(
+    c: &StudyConfig,
+    variants: &Variants,
+    o: &SpectralOutcome,
+    mut f: impl FnMut(&SpectralCell, &AxleSpectrum),
+) {
     for m in &c.models {
         for k in 0..variants.len() {
             for r in &c.roads {
@@ -210,23 +222,51 @@ fn dlc_rows(c: &StudyConfig, variants: &Variants, o: &SpectralOutcome) -> Vec<Dl
                         continue;
                     };
                     for a in &cell.cell.axles {
-                        rows.push(DlcRow {
-                            model: m.clone(),
-                            variant: k,
-                            road: r.clone(),
-                            speed_kmh: v,
-                            axle: a.axle.to_string(),
-                            dlc: a.dlc,
-                            dlc_stderr: 0.0,
-                            liftoff_fraction: a.liftoff_probability,
-                            dlc_rms: a.dlc,
-                            seeds: 0,
-                        });
+                        f(cell, a);
                     }
                 }
             }
         }
     }
+}
+
+fn dlc_rows(c: &StudyConfig, variants: &Variants, o: &SpectralOutcome) -> Vec<DlcRow> {
+    let mut rows = Vec::new();
+    each_axle(c, variants, o, |cell, a| {
+        rows.push(DlcRow {
+            model: cell.model.clone(),
+            variant: cell.variant,
+            road: cell.road.clone(),
+            speed_kmh: cell.speed_kmh,
+            axle: a.axle.to_string(),
+            dlc: a.dlc,
+            dlc_stderr: 0.0,
+            liftoff_fraction: a.liftoff_probability,
+            dlc_rms: a.dlc,
+            seeds: 0,
+        });
+    });
+    rows
+}
+
+/// The Gaussian estimates of the road-damage metrics from each axle's spectral DLC.
+fn metric_rows(c: &StudyConfig, variants: &Variants, o: &SpectralOutcome) -> Vec<MetricRow> {
+    let mut rows = Vec::new();
+    each_axle(c, variants, o, |cell, a| {
+        for (metric, value) in gaussian_metrics(a.dlc) {
+            rows.push(MetricRow {
+                model: cell.model.clone(),
+                variant: cell.variant,
+                road: cell.road.clone(),
+                speed_kmh: cell.speed_kmh,
+                axle: Some(a.axle.to_string()),
+                metric,
+                estimate: "gaussian",
+                value,
+                seeds: 0,
+            });
+        }
+    });
     rows
 }
 

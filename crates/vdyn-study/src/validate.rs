@@ -5,10 +5,7 @@ use crate::models::Catalog;
 
 use crate::config::StudyConfig;
 use crate::variants::{label, Variants};
-use vdyn_sim::no_duplicates;
-use vdyn_sim::ConfigError;
-use vdyn_sim::Integrator;
-use vdyn_sim::Override;
+use vdyn_sim::{no_duplicates, ConfigError, Integrator, Override};
 
 impl StudyConfig {
     /// Check every setting, with the models looked up in `catalog`; on success the road

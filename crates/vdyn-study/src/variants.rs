@@ -2,9 +2,7 @@
 //! sensitivity's perturbations, each a list of overrides, resolved per model against a
 //! catalog so that a model runs only the variants that change its parameters.
 
-use vdyn_sim::ConfigError;
-use vdyn_sim::Num;
-use vdyn_sim::Override;
+use vdyn_sim::{ConfigError, Num, Override};
 
 /// The variants of a study resolved for its models.
 #[derive(Clone, Debug, PartialEq)]

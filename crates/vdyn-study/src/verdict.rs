@@ -292,6 +292,7 @@ mod tests {
                     key: key.clone(),
                     samples: 1,
                     axles: Vec::new(),
+                    metrics: Default::default(),
                     refined: None,
                 }),
             }

@@ -3,9 +3,11 @@
 use std::sync::Mutex;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use vdyn_study::budget::{Estimate, ANNOUNCE_S};
-use vdyn_study::engine::Progress;
-use vdyn_study::ScenarioKey;
+use vdyn_study::{
+    budget::{Estimate, ANNOUNCE_S},
+    engine::Progress,
+    ScenarioKey,
+};
 
 /// An indicatif bar over the scenarios; failures are printed above it as they happen.
 pub struct Bar {

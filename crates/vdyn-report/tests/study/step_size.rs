@@ -2,9 +2,10 @@
 //! same DLCs on road D at 80 km/h (DLC 0.36–0.60, stop contact and tire lift-off on the
 //! tractor tandem): measured ≤ 5e-6 relative.
 
-use crate::common::paper;
 use vdyn_sim::Integrator;
 use vdyn_study::{run_scenario, scenarios, StudyConfig, Variants};
+
+use crate::common::paper;
 
 #[test]
 fn rk4_at_one_millisecond_agrees_with_dp45() {

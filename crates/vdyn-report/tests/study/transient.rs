@@ -1,9 +1,10 @@
 //! The default discarded transient covers at least 5 decay times of the slowest mode of
 //! both semi-trailer variants (the trailer roll modes, ~4.5-4.8 s).
 
-use crate::common::paper;
 use vdyn_report::MIN_TRANSIENT_DECAYS;
 use vdyn_study::{slowest_decay, AIR_MODEL, DEFAULT_TRANSIENT_S, LEAF_MODEL};
+
+use crate::common::paper;
 
 #[test]
 fn default_transient_covers_five_decay_times() {

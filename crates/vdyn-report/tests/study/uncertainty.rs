@@ -2,8 +2,9 @@
 //! why batch means are conservative for one-period records (phases drop out of a whole
 //! period of a linear response to a fixed-amplitude sinusoid sum).
 
-use crate::common::paper;
 use vdyn_study::{delta_rows, dlc_rows, run_scenario, scenarios, Pair, StudyConfig, Variants};
+
+use crate::common::paper;
 
 fn sd(v: &[f64]) -> f64 {
     let m = v.iter().sum::<f64>() / v.len() as f64;

@@ -168,7 +168,9 @@ fn key(model: &ModelAbi, seed: u64) -> ScenarioKey {
 fn study_loop(c: &StudyConfig, p: &ParamSet) -> Result<f64, CliError> {
     let k = key(p.model(), 1);
     let fail = |source| vdyn_study::ScenarioError::new(k.clone(), source);
-    let mut meter = AxleMeter::new(p, c.record_steps(60.0), 20).map_err(fail)?;
+    let speed = k.speed_kmh / 3.6;
+    let mut meter =
+        AxleMeter::new(p, c.record_steps(k.speed_kmh), 20, speed, c.dt_s).map_err(fail)?;
     let t0 = Instant::now();
     let st = vdyn_study::run_with(c, &k, p, &mut meter).map_err(fail)?;
     Ok(st.steps as f64 / t0.elapsed().as_secs_f64())

@@ -301,6 +301,12 @@ fn journal_notes(dir: &StudyDir, outcome: &Outcome) {
             outcome.foreign_lines
         );
     }
+    if outcome.other_format_lines > 0 {
+        eprintln!(
+            "note: {} line(s) in {journals} were written in an earlier journal format (before the road-damage metrics) and were not used: their scenarios count as not done and are computed again",
+            outcome.other_format_lines
+        );
+    }
     for (model, old, new) in &outcome.changed_models {
         let lines = outcome.changed_lines.get(model).copied().unwrap_or(0);
         eprintln!(

@@ -9,8 +9,7 @@ use plotters::coord::combinators::IntoLogRange;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use vdyn_road::spectrum::welch;
-use vdyn_study::engine::Outcome;
-use vdyn_study::{axle_force_trace, Catalog, ScenarioKey};
+use vdyn_study::{axle_force_trace, engine::Outcome, Catalog, ScenarioKey};
 
 use super::{
     compared_models, compared_text, legend_height, legend_width, model_color, model_legend,

@@ -8,8 +8,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use vdyn_report::Tables;
-use vdyn_study::engine::Outcome;
-use vdyn_study::Pair;
+use vdyn_study::{engine::Outcome, Pair};
 
 use super::{title_height, titled, DrawResult, Figure, Ticked, FONT};
 

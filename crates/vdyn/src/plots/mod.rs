@@ -38,10 +38,10 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use vdyn_report::report::pair_labels;
-use vdyn_report::Tables;
-use vdyn_study::engine::Outcome;
-use vdyn_study::{Catalog, SensitivityRow, SpectralOutcome, StudyConfig, StudyDir};
+use vdyn_report::{report::pair_labels, Tables};
+use vdyn_study::{
+    engine::Outcome, Catalog, SensitivityRow, SpectralOutcome, StudyConfig, StudyDir,
+};
 
 use crate::error::CliError;
 
