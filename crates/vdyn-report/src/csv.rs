@@ -1,13 +1,11 @@
-//! `dlc.csv` and `delta_dlc.csv`. Numbers are written in Rust's shortest round-trip form,
+//! `dlc.csv`, `delta_dlc.csv` and `metrics.csv`. Numbers are written in Rust's shortest round-trip form,
 //! so the files are exact and bit-reproducible. A study with parameter variants has a first
 //! column `variant` ([`Variants::label`]). Every column is described in the crate's README
 //! ("Output files").
 
 use std::fmt::Write as _;
 
-use vdyn_study::Method;
-use vdyn_study::Variants;
-use vdyn_study::{DeltaRow, DlcRow};
+use vdyn_study::{DeltaRow, DlcRow, Method, MetricRow, Variants};
 
 /// Header of `dlc.csv`.
 pub const DLC_HEADER: &str = "model,road,speed_kmh,axle,dlc,dlc_stderr,liftoff_fraction";
@@ -15,6 +13,11 @@ pub const DLC_HEADER: &str = "model,road,speed_kmh,axle,dlc,dlc_stderr,liftoff_f
 /// reference of ΔDLC), then per axle, road and speed their DLCs and
 /// `delta_dlc_pct = (dlc_baseline − dlc_variant)/dlc_baseline·100` with its standard error.
 pub const DELTA_HEADER: &str = "axle,road,speed_kmh,baseline_model,variant_model,dlc_baseline,dlc_variant,delta_dlc_pct,delta_dlc_stderr_pct";
+
+/// Header of `metrics.csv`: one road-damage metric (`vdyn_sim::METRICS`) of one axle, or of
+/// the `vehicle`, per row; `estimate` says how it was formed (`sample`: from the simulated
+/// force history; `gaussian`: the Gaussian formula of a DLC).
+pub const METRICS_HEADER: &str = "model,road,speed_kmh,axle,metric,estimate,value";
 
 /// The header `header`, with the `variant` column first when the study varies parameters.
 fn header(header: &str, variants: &Variants) -> String {
@@ -34,14 +37,42 @@ fn variant_cell(variants: &Variants, k: usize) -> String {
     }
 }
 
+/// The text of a table with `header`: the rows of each part by `line`, each after a column
+/// `method` when `methods` (the rows of each method in turn).
+fn table<R>(
+    header_text: &str,
+    parts: &[(Method, &[R])],
+    methods: bool,
+    variants: &Variants,
+    line: impl Fn(&mut String, &R),
+) -> String {
+    let mut s = header(header_text, variants);
+    if methods {
+        s.insert_str(0, "method,");
+    }
+    for (m, rows) in parts {
+        for r in *rows {
+            if methods {
+                let _ = write!(s, "{m},");
+            }
+            line(&mut s, r);
+        }
+    }
+    s
+}
+
 /// The text of `dlc.csv`: one row per model, variant, road, speed and axle (every axle of
 /// the model).
 pub fn dlc_csv(rows: &[DlcRow], variants: &Variants) -> String {
-    let mut s = header(DLC_HEADER, variants);
-    for r in rows {
-        dlc_line(&mut s, r, variants, false);
-    }
-    s
+    table(
+        DLC_HEADER,
+        &[(Method::Time, rows)],
+        false,
+        variants,
+        |s, r| {
+            dlc_line(s, r, variants, false);
+        },
+    )
 }
 
 /// One `dlc.csv` row. `exponent`: a lift-off value below 1e-6 (a Gaussian probability)
@@ -72,23 +103,22 @@ fn dlc_line(s: &mut String, r: &DlcRow, variants: &Variants, exponent: bool) {
 /// spectral row's `dlc_stderr` is 0 and its `liftoff_fraction` the Gaussian probability
 /// (below 1e-6 in exponent form).
 pub fn dlc_csv_methods(parts: &[(Method, &[DlcRow])], variants: &Variants) -> String {
-    let mut s = format!("method,{}", header(DLC_HEADER, variants));
-    for (m, rows) in parts {
-        for r in *rows {
-            let _ = write!(s, "{m},");
-            dlc_line(&mut s, r, variants, true);
-        }
-    }
-    s
+    table(DLC_HEADER, parts, true, variants, |s, r| {
+        dlc_line(s, r, variants, true);
+    })
 }
 
 /// The text of `delta_dlc.csv`: one row per variant, compared axle, road and speed.
 pub fn delta_csv(rows: &[DeltaRow], variants: &Variants) -> String {
-    let mut s = header(DELTA_HEADER, variants);
-    for r in rows {
-        delta_line(&mut s, r, variants);
-    }
-    s
+    table(
+        DELTA_HEADER,
+        &[(Method::Time, rows)],
+        false,
+        variants,
+        |s, r| {
+            delta_line(s, r, variants);
+        },
+    )
 }
 
 fn delta_line(s: &mut String, r: &DeltaRow, variants: &Variants) {
@@ -111,12 +141,27 @@ fn delta_line(s: &mut String, r: &DeltaRow, variants: &Variants) {
 /// The text of `delta_dlc.csv` of a study by `--method spectral` or `both`: a first column
 /// `method`, then [`delta_csv`]'s (a spectral row's standard error is 0).
 pub fn delta_csv_methods(parts: &[(Method, &[DeltaRow])], variants: &Variants) -> String {
-    let mut s = format!("method,{}", header(DELTA_HEADER, variants));
-    for (m, rows) in parts {
-        for r in *rows {
-            let _ = write!(s, "{m},");
-            delta_line(&mut s, r, variants);
-        }
-    }
-    s
+    table(DELTA_HEADER, parts, true, variants, |s, r| {
+        delta_line(s, r, variants);
+    })
+}
+
+/// The text of `metrics.csv`, with a first column `method` when `methods` (a study by
+/// `--method spectral` or `both`): one row per model, variant, road, speed, axle (then the
+/// vehicle) and metric, in table order.
+pub fn metrics_csv(parts: &[(Method, &[MetricRow])], methods: bool, variants: &Variants) -> String {
+    table(METRICS_HEADER, parts, methods, variants, |s, r| {
+        let _ = writeln!(
+            s,
+            "{}{},{},{},{},{},{},{}",
+            variant_cell(variants, r.variant),
+            r.model,
+            r.road,
+            r.speed_kmh,
+            r.axle_label(),
+            r.metric.name,
+            r.estimate,
+            r.value
+        );
+    })
 }

@@ -1,24 +1,19 @@
-//! Write a study's tables: `dlc.csv`, `delta_dlc.csv` and `report.md`.
+//! Write a study's tables: `dlc.csv`, `delta_dlc.csv`, `metrics.csv` and `report.md`.
 
 use std::path::PathBuf;
 
-use vdyn_study::Catalog;
+use vdyn_study::{
+    delta_rows, dlc_rows, engine::Outcome, metric_rows, model_axles, model_doc, pair_rows,
+    sensitivity_csv, sensitivity_rows, slowest_decay, Catalog, Compared, DeltaRow, DlcRow, Method,
+    MetricRow, Pair, Plan, SensitivityRow, SpectralOutcome, StudyConfig, StudyDir, StudyError,
+    Variants,
+};
 
-use crate::csv::{delta_csv, delta_csv_methods, dlc_csv, dlc_csv_methods};
+use vdyn_sim::{sig, Decay, Num};
+
+use crate::csv::{delta_csv, delta_csv_methods, dlc_csv, dlc_csv_methods, metrics_csv};
 use crate::report::{report_md, sensitivity_md};
 use crate::spectral_report::{comparison_md, spectral_md, spectral_sections};
-use vdyn_sim::Decay;
-use vdyn_sim::{sig, Num};
-use vdyn_study::engine::Outcome;
-use vdyn_study::Pair;
-use vdyn_study::StudyConfig;
-use vdyn_study::StudyDir;
-use vdyn_study::StudyError;
-use vdyn_study::Variants;
-use vdyn_study::{delta_rows, dlc_rows, pair_rows, Compared, DeltaRow, DlcRow};
-use vdyn_study::{model_axles, model_doc, slowest_decay};
-use vdyn_study::{sensitivity_csv, sensitivity_rows, Plan, SensitivityRow};
-use vdyn_study::{Method, SpectralOutcome};
 
 /// The tables of a study and the files they were written to.
 #[derive(Debug)]
@@ -27,6 +22,8 @@ pub struct Tables {
     pub dlc: Vec<DlcRow>,
     /// ΔDLC rows.
     pub delta: Vec<DeltaRow>,
+    /// Road-damage metric rows.
+    pub metrics: Vec<MetricRow>,
     /// When the study has models besides its pair with the compared axles (e.g. the other
     /// reading of the paper's leaf semi-trailer): the pair's baseline, then each of them,
     /// compared with the pair's variant; reported side by side. Else empty.
@@ -86,7 +83,13 @@ fn transient_warning(c: &StudyConfig, d: &Decay) -> String {
 }
 
 /// The rows of `o`, the slowest mode of each model and the warnings about the settings.
-type Computed = (Vec<DlcRow>, Vec<DeltaRow>, Vec<Decay>, Vec<String>);
+struct Computed {
+    dlc: Vec<DlcRow>,
+    delta: Vec<DeltaRow>,
+    metrics: Vec<MetricRow>,
+    decays: Vec<Decay>,
+    warnings: Vec<String>,
+}
 
 /// [`Tables::also`] of `o` (`catalog`), the pair's rows being `delta`.
 fn also_compared(
@@ -133,6 +136,7 @@ fn tables(catalog: &Catalog, o: &Outcome) -> Result<Computed, StudyError> {
     let c = &o.config;
     let dlc = dlc_rows(c, &o.variants, &o.records);
     let delta = delta_rows(c, &o.variants, &o.records);
+    let metrics = metric_rows(c, &o.variants, &o.records);
     let mut decays = Vec::new();
     let mut warnings = Vec::new();
     for m in &c.models {
@@ -143,20 +147,30 @@ fn tables(catalog: &Catalog, o: &Outcome) -> Result<Computed, StudyError> {
             decays.push(d);
         }
     }
-    Ok((dlc, delta, decays, warnings))
+    Ok(Computed {
+        dlc,
+        delta,
+        metrics,
+        decays,
+        warnings,
+    })
 }
 
-/// Write `dlc.csv`, `delta_dlc.csv` and the `more` files, each replaced atomically.
+/// Write `dlc.csv`, `delta_dlc.csv`, `metrics.csv` and the `more` files, each replaced
+/// atomically.
 fn write_files<const N: usize>(
     dir: &StudyDir,
     o: &Outcome,
-    dlc: &[DlcRow],
-    delta: &[DeltaRow],
+    t: &Tables,
     more: [(&str, String); N],
 ) -> Result<Vec<PathBuf>, StudyError> {
     let tables = [
-        ("dlc.csv", dlc_csv(dlc, &o.variants)),
-        ("delta_dlc.csv", delta_csv(delta, &o.variants)),
+        ("dlc.csv", dlc_csv(&t.dlc, &o.variants)),
+        ("delta_dlc.csv", delta_csv(&t.delta, &o.variants)),
+        (
+            "metrics.csv",
+            metrics_csv(&[(Method::Time, &t.metrics)], false, &o.variants),
+        ),
     ];
     write_named(dir, tables.into_iter().chain(more))
 }
@@ -180,8 +194,8 @@ fn docs(catalog: &Catalog, c: &StudyConfig) -> Result<Vec<(String, &'static str)
         .collect()
 }
 
-/// Write `dlc.csv`, `delta_dlc.csv` (each with a first column `method`) and `report.md` of
-/// the spectral study `sp` of `c` into `dir`, each replaced atomically.
+/// Write `dlc.csv`, `delta_dlc.csv`, `metrics.csv` (each with a first column `method`) and
+/// `report.md` of the spectral study `sp` of `c` into `dir`, each replaced atomically.
 pub fn write_spectral_tables(
     catalog: &Catalog,
     dir: &StudyDir,
@@ -201,6 +215,10 @@ pub fn write_spectral_tables(
             (
                 "delta_dlc.csv",
                 delta_csv_methods(&[(Method::Spectral, &sp.delta)], &variants),
+            ),
+            (
+                "metrics.csv",
+                metrics_csv(&[(Method::Spectral, &sp.metrics)], true, &variants),
             ),
             ("report.md", spectral_md(c, &variants, sp, &docs)),
         ],
@@ -237,6 +255,17 @@ pub fn write_tables_both(
                     &o.variants,
                 ),
             ),
+            (
+                "metrics.csv",
+                metrics_csv(
+                    &[
+                        (Method::Time, &tables.metrics),
+                        (Method::Spectral, &sp.metrics),
+                    ],
+                    true,
+                    &o.variants,
+                ),
+            ),
             ("report.md", report),
         ],
     )?;
@@ -253,62 +282,63 @@ pub struct SensitivityTables {
 }
 
 /// Compute the sensitivity of `o` (run with the variants of `plan`) and write `dlc.csv`,
-/// `delta_dlc.csv`, `sensitivity.csv` and `report.md` into `dir`, each replaced atomically.
+/// `delta_dlc.csv`, `metrics.csv`, `sensitivity.csv` and `report.md` into `dir`, each
+/// replaced atomically.
 pub fn write_sensitivity(
     catalog: &Catalog,
     dir: &StudyDir,
     o: &Outcome,
     plan: &Plan,
 ) -> Result<SensitivityTables, StudyError> {
-    let (dlc, delta, decays, warnings) = tables(catalog, o)?;
+    let t = tables(catalog, o)?;
     let rows = sensitivity_rows(o, plan);
-    let report = sensitivity_md(o, plan, &rows, &decays);
-    let files = write_files(
+    let report = sensitivity_md(o, plan, &rows, &t.decays);
+    let mut tables = Tables {
+        dlc: t.dlc,
+        delta: t.delta,
+        metrics: t.metrics,
+        also: Vec::new(),
+        decays: t.decays,
+        files: Vec::new(),
+        warnings: t.warnings,
+    };
+    tables.files = write_files(
         dir,
         o,
-        &dlc,
-        &delta,
+        &tables,
         [
             ("sensitivity.csv", sensitivity_csv(&rows)),
             ("report.md", report),
         ],
     )?;
-    Ok(SensitivityTables {
-        tables: Tables {
-            dlc,
-            delta,
-            also: Vec::new(),
-            decays,
-            files,
-            warnings,
-        },
-        rows,
-    })
+    Ok(SensitivityTables { tables, rows })
 }
 
-/// Compute the tables of `o` and write `dlc.csv`, `delta_dlc.csv` and `report.md` into its
+/// Compute the tables of `o` and write `dlc.csv`, `delta_dlc.csv`, `metrics.csv` and
+/// `report.md` into its
 /// directory `dir`, each replaced atomically. The files depend only on the configuration
 /// and the journal; the models are those of `catalog`.
 pub fn write_tables(catalog: &Catalog, dir: &StudyDir, o: &Outcome) -> Result<Tables, StudyError> {
     let (mut tables, report) = time_tables(catalog, o)?;
-    tables.files = write_files(dir, o, &tables.dlc, &tables.delta, [("report.md", report)])?;
+    tables.files = write_files(dir, o, &tables, [("report.md", report)])?;
     Ok(tables)
 }
 
 /// The time-domain tables of `o` (no files yet) and the text of its `report.md`.
 fn time_tables(catalog: &Catalog, o: &Outcome) -> Result<(Tables, String), StudyError> {
-    let (dlc, delta, decays, warnings) = tables(catalog, o)?;
-    let also = also_compared(catalog, o, &delta)?;
+    let t = tables(catalog, o)?;
+    let also = also_compared(catalog, o, &t.delta)?;
     let docs = docs(catalog, &o.config)?;
     let docs: Vec<(&str, &str)> = docs.iter().map(|(m, d)| (m.as_str(), *d)).collect();
-    let report = report_md(o, &dlc, &delta, &also, &decays, &docs);
+    let report = report_md(o, &t.dlc, &t.delta, &t.metrics, &also, &t.decays, &docs);
     let tables = Tables {
-        dlc,
-        delta,
+        dlc: t.dlc,
+        delta: t.delta,
+        metrics: t.metrics,
         also,
-        decays,
+        decays: t.decays,
         files: Vec::new(),
-        warnings,
+        warnings: t.warnings,
     };
     Ok((tables, report))
 }

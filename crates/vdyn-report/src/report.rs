@@ -1,15 +1,14 @@
 //! `report.md`: the study settings, the ΔDLC tables of the paper's Section 5 (one per
 //! compared axle: speed × road, with per-road and per-axle averages), per-axle averages,
-//! DLC ranges per road class, and any failures.
+//! DLC ranges per road class, the road-damage metrics per road class, and any failures.
 
 use std::fmt::Write as _;
 
-use vdyn_sim::Decay;
-use vdyn_sim::Integrator;
-use vdyn_study::engine::Outcome;
-use vdyn_study::{Compared, DeltaRow, DlcRow};
-use vdyn_study::{Pair, StudyConfig, Tracks};
-use vdyn_study::{Plan, SensitivityRow};
+use vdyn_sim::{Decay, Integrator, Measure, Metric, Num, METRICS};
+use vdyn_study::{
+    engine::Outcome, Compared, DeltaRow, DlcRow, MetricRow, Pair, Plan, SensitivityRow,
+    StudyConfig, Tracks,
+};
 
 pub(crate) fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
@@ -179,6 +178,14 @@ fn delta_table(s: &mut String, c: &StudyConfig, axle: &str, rows: &[DeltaRow]) -
     avg
 }
 
+/// The models a range table shows: the ΔDLC pair (baseline, variant), or every model.
+fn compared_models(c: &StudyConfig) -> Vec<&String> {
+    match &c.pair {
+        Some(p) => vec![&p.baseline, &p.variant],
+        None => c.models.iter().collect(),
+    }
+}
+
 /// The DLC ranges of `rows` per road class; `spectral`: the rows are the spectral
 /// method's (lift-off a Gaussian probability, no standard error).
 pub(crate) fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow], spectral: bool) {
@@ -187,10 +194,7 @@ pub(crate) fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow], spect
         "## DLC ranges per road class (axles {}, every finished speed)\n",
         c.compare_axles.join(", ")
     );
-    let models: Vec<&String> = match &c.pair {
-        Some(p) => vec![&p.baseline, &p.variant],
-        None => c.models.iter().collect(),
-    };
+    let models = compared_models(c);
     let _ = write!(s, "| road |");
     for m in &models {
         let _ = write!(
@@ -251,6 +255,133 @@ pub(crate) fn dlc_ranges(s: &mut String, c: &StudyConfig, rows: &[DlcRow], spect
          at most {:.3} % of the DLC here.\n",
         100.0 * gap
     );
+}
+
+/// The road-damage metrics of `rows` per road class: for each compared model and metric,
+/// the range over the compared axles (an axle metric) and the finished speeds; below, every
+/// metric with its unit and formula and, where a metric measured from the force history has
+/// a Gaussian value (`dlc`: the DLC rows of the same study), how far the forces are from
+/// Gaussian. `spectral`: the rows are the spectral method's Gaussian estimates.
+pub(crate) fn damage_ranges(
+    s: &mut String,
+    c: &StudyConfig,
+    rows: &[MetricRow],
+    dlc: &[DlcRow],
+    spectral: bool,
+) {
+    let metrics: Vec<&'static Metric> = METRICS
+        .iter()
+        .filter(|m| rows.iter().any(|r| r.metric.name == m.name))
+        .collect();
+    if metrics.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        s,
+        "## Road damage per road class{} (axles {}, every finished speed)\n",
+        if spectral { ", Gaussian estimates" } else { "" },
+        c.compare_axles.join(", ")
+    );
+    let models = compared_models(c);
+    let _ = write!(s, "| road |");
+    for m in &models {
+        for x in &metrics {
+            let _ = write!(s, " `{m}` {} |", x.name);
+        }
+    }
+    let _ = writeln!(
+        s,
+        "\n| --- |{}",
+        " ---: |".repeat(models.len() * metrics.len())
+    );
+    for r in &c.roads {
+        let _ = write!(s, "| {r} |");
+        for m in &models {
+            for x in &metrics {
+                let v: Vec<f64> = rows
+                    .iter()
+                    .filter(|row| {
+                        &row.model == *m
+                            && &row.road == r
+                            && row.metric.name == x.name
+                            && row
+                                .axle
+                                .as_ref()
+                                .is_none_or(|a| c.compare_axles.contains(a))
+                    })
+                    .map(|row| row.value)
+                    .collect();
+                let lo = v.iter().copied().reduce(f64::min);
+                let hi = v.iter().copied().reduce(f64::max);
+                let range = match (lo, hi) {
+                    (Some(a), Some(b)) => format!("{a:.4}–{b:.4}"),
+                    _ => "–".into(),
+                };
+                let _ = write!(s, " {range} |");
+            }
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s);
+    for x in &metrics {
+        let how = if spectral {
+            "gaussian"
+        } else {
+            x.measure.name()
+        };
+        let _ = writeln!(
+            s,
+            "- `{}` (unit {}, {how}): {}.",
+            x.name, x.unit, x.description
+        );
+    }
+    if !spectral {
+        non_gaussian(s, c, rows, dlc);
+    }
+    let _ = writeln!(s);
+}
+
+/// The largest relative difference of a metric measured from the force history from its
+/// Gaussian value at the cell's DLC (where the force distribution is furthest from
+/// Gaussian) over the compared axles, per metric that has a Gaussian value.
+fn non_gaussian(s: &mut String, c: &StudyConfig, rows: &[MetricRow], dlc: &[DlcRow]) {
+    for x in METRICS
+        .iter()
+        .filter(|m| matches!(m.measure, Measure::Sample(_)))
+    {
+        let Some(g) = x.gaussian else { continue };
+        let worst = rows
+            .iter()
+            .filter(|r| {
+                r.metric.name == x.name
+                    && r.axle.as_ref().is_some_and(|a| c.compare_axles.contains(a))
+            })
+            .filter_map(|r| {
+                let d = dlc.iter().find(|d| {
+                    d.model == r.model
+                        && d.variant == r.variant
+                        && d.road == r.road
+                        && d.speed_kmh == r.speed_kmh
+                        && Some(&d.axle) == r.axle.as_ref()
+                })?;
+                Some((r.value / g(d.dlc) - 1.0, r))
+            })
+            .max_by(|a, b| a.0.abs().total_cmp(&b.0.abs()));
+        if let Some((excess, r)) = worst {
+            let _ = writeln!(
+                s,
+                "- `{}` against its Gaussian value at the measured DLC, axles {}: largest difference {:+.2} % (`{}`, road {}, {} km/h, axle {}); \
+                 above it the forces have a heavier tail than Gaussian (lift-off, stops), below it a lighter one (a dominant sinusoid).",
+                x.name,
+                c.compare_axles.join(", "),
+                100.0 * excess,
+                r.model,
+                r.road,
+                Num(r.speed_kmh),
+                r.axle_label()
+            );
+        }
+    }
 }
 
 /// The ΔDLC tables of `pair` (one per compared axle) and their averages per axle; `of`
@@ -601,6 +732,7 @@ pub fn report_md(
     o: &Outcome,
     dlc: &[DlcRow],
     delta: &[DeltaRow],
+    metrics: &[MetricRow],
     also: &[Compared],
     decays: &[Decay],
     docs: &[(&str, &str)],
@@ -634,6 +766,9 @@ pub fn report_md(
     }
     let first: Vec<DlcRow> = dlc.iter().filter(|r| r.variant == 0).cloned().collect();
     dlc_ranges(&mut s, c, &first, false);
+    let first_metrics: Vec<MetricRow> =
+        metrics.iter().filter(|r| r.variant == 0).cloned().collect();
+    damage_ranges(&mut s, c, &first_metrics, &first, false);
     let refined: Vec<_> = o
         .records
         .iter()

@@ -6,11 +6,9 @@ use std::fmt::Write as _;
 
 use vdyn_spectral::LIFTOFF_FLAG;
 
-use crate::report::{delta_section, dlc_ranges, model_line, opt};
-use vdyn_study::SpectralOutcome;
-use vdyn_study::StudyConfig;
-use vdyn_study::Variants;
-use vdyn_study::{DeltaRow, DlcRow};
+use vdyn_study::{DeltaRow, DlcRow, MetricRow, SpectralOutcome, StudyConfig, Variants};
+
+use crate::report::{damage_ranges, delta_section, dlc_ranges, model_line, opt};
 
 /// A time-domain DLC agrees with the spectral one when they differ by at most the larger of
 /// this many standard errors of the time-domain value…
@@ -47,8 +45,8 @@ pub fn spectral_md(
     s
 }
 
-/// The spectral method's sections: method, ΔDLC tables, DLC ranges, statistical
-/// linearisation and lift-off flags.
+/// The spectral method's sections: method, ΔDLC tables, DLC ranges, the road-damage
+/// metrics' Gaussian estimates, statistical linearisation and lift-off flags.
 pub fn spectral_sections(
     s: &mut String,
     c: &StudyConfig,
@@ -91,6 +89,13 @@ pub fn spectral_sections(
     }
     let first: Vec<DlcRow> = sp.dlc.iter().filter(|r| r.variant == 0).cloned().collect();
     dlc_ranges(s, c, &first, true);
+    let metrics: Vec<MetricRow> = sp
+        .metrics
+        .iter()
+        .filter(|r| r.variant == 0)
+        .cloned()
+        .collect();
+    damage_ranges(s, c, &metrics, &first, true);
     linearisation(s, c, sp);
     liftoff(s, sp);
 }

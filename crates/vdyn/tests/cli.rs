@@ -144,7 +144,7 @@ fn models_json_parses() {
     assert!(String::from_utf8_lossy(&table.stdout).contains("quarter_car"));
 }
 
-const TABLES: [&str; 3] = ["dlc.csv", "delta_dlc.csv", "report.md"];
+const TABLES: [&str; 4] = ["dlc.csv", "delta_dlc.csv", "metrics.csv", "report.md"];
 
 #[test]
 fn a_tiny_study_writes_every_file_without_nan() {
@@ -198,6 +198,9 @@ fn a_tiny_study_writes_every_file_without_nan() {
     assert!(delta.starts_with(
         "axle,road,speed_kmh,baseline_model,variant_model,dlc_baseline,dlc_variant,delta_dlc_pct,delta_dlc_stderr_pct\n"
     ));
+    let metrics = std::fs::read_to_string(d.join("metrics.csv")).unwrap();
+    assert!(metrics.starts_with("model,road,speed_kmh,axle,metric,estimate,value\n"));
+    assert!(metrics.contains(",vehicle,aggregate_p95,sample,"));
     assert_eq!(delta.lines().count(), 1 + 3 * 2 * 2);
     for row in delta.lines().skip(1) {
         assert!(

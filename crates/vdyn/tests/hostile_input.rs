@@ -129,9 +129,20 @@ fn work_beyond_memory_or_time_is_refused_before_it_starts() {
             "use --seeds",
         ],
     );
-    // A tenth of a nanosecond step: ≈ 10¹² steps, far beyond the default 24 h.
+    // A tenth of a nanosecond step: ≈ 10¹² steps, far beyond the default 24 h, and the
+    // record's 1.2e11 samples would need terabytes for the aggregate force's positions:
+    // refused for the memory first.
     refused_quickly(
         &study(&out("dt"), &["--dt", "1e-10"]),
+        &[
+            "integration steps",
+            "TB of memory",
+            "of memory are available",
+        ],
+    );
+    // A transient of three years: 10¹¹ steps within the memory, beyond the default 24 h.
+    refused_quickly(
+        &study(&out("long"), &["--transient", "1e8"]),
         &["integration steps", "--max-hours"],
     );
     // A speed so low that a record never ends.

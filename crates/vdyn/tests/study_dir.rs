@@ -11,7 +11,7 @@ use std::time::Duration;
 
 use common::{bin, lines, scratch, spawn, stderr, study_args, wait_for, QUARTER, SLOW};
 
-const TABLES: [&str; 3] = ["dlc.csv", "delta_dlc.csv", "report.md"];
+const TABLES: [&str; 4] = ["dlc.csv", "delta_dlc.csv", "metrics.csv", "report.md"];
 
 fn slow(out: &Path, extra: &[&str]) -> Vec<String> {
     study_args(out, &[&SLOW[..], &["--threads", "1"], extra].concat())

@@ -4,10 +4,13 @@
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-use crate::common::paper;
 use vdyn_report::write_tables;
-use vdyn_study::engine::{self, Progress, Quiet, RunOptions, JOURNAL_FILE};
-use vdyn_study::{Pair, ScenarioKey, StudyConfig, StudyDir, StudyError};
+use vdyn_study::{
+    engine::{self, Progress, Quiet, RunOptions, JOURNAL_FILE},
+    Pair, ScenarioKey, StudyConfig, StudyDir, StudyError,
+};
+
+use crate::common::paper;
 
 /// A short study: both semi-trailer variants, roads A and C, two speeds, 200 m of road.
 fn tiny() -> StudyConfig {
@@ -33,7 +36,7 @@ fn opts(threads: usize) -> RunOptions<'static> {
     }
 }
 
-const OUTPUTS: [&str; 3] = ["dlc.csv", "delta_dlc.csv", "report.md"];
+const OUTPUTS: [&str; 4] = ["dlc.csv", "delta_dlc.csv", "metrics.csv", "report.md"];
 
 fn run_and_write(dir: &Path, c: &StudyConfig, o: &RunOptions<'_>) -> engine::Outcome {
     let dir = StudyDir::open(dir).unwrap();
@@ -495,6 +498,65 @@ fn a_changed_model_is_recomputed_and_an_unchanged_one_reused() {
     let third = run_and_write(&d, &c, &opts(2));
     assert_eq!((third.computed, third.reused), (0, 8));
     assert!(third.changed_models.is_empty());
+}
+
+/// Rewrite every journal line of `dir` as vdyn wrote it before the road-damage metrics:
+/// line format 2, no `metrics` of the axles or the vehicle.
+fn as_if_written_before_the_metrics(dir: &Path) {
+    let journal = dir.join(JOURNAL_FILE);
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let mut out = String::new();
+    for line in text.lines() {
+        let mut v: serde_json::Value = serde_json::from_str(line).unwrap();
+        v["format"] = 2.into();
+        if let Some(o) = v.as_object_mut() {
+            o.remove("metrics");
+        }
+        for a in v["axles"].as_array_mut().into_iter().flatten() {
+            if let Some(o) = a.as_object_mut() {
+                o.remove("metrics");
+            }
+        }
+        out.push_str(&v.to_string());
+        out.push('\n');
+    }
+    std::fs::write(&journal, out).unwrap();
+}
+
+#[test]
+fn a_study_written_before_the_metrics_resumes_and_recomputes_its_lines() {
+    let c = tiny();
+    let (d, fresh) = (scratch("format2"), scratch("format2-fresh"));
+    let first = run_and_write(&d, &c, &opts(2));
+    assert_eq!(first.computed, 8);
+    // Every line has the metrics: each axle its two, the vehicle its aggregate force.
+    let journal = std::fs::read_to_string(d.join(JOURNAL_FILE)).unwrap();
+    for line in journal.lines() {
+        let v: serde_json::Value = serde_json::from_str(line).unwrap();
+        assert!(
+            v["metrics"]["aggregate_p95"]
+                .as_f64()
+                .is_some_and(|x| x > 1.0),
+            "{line}"
+        );
+        for a in v["axles"].as_array().unwrap() {
+            assert!(a["metrics"]["fourth_power"].as_f64().is_some(), "{line}");
+            assert!(a["metrics"]["stress_factor"].as_f64().is_some(), "{line}");
+        }
+    }
+    as_if_written_before_the_metrics(&d);
+    // The study.json of the earlier vdyn is this one's (its fingerprint is unchanged), so the
+    // study resumes; its lines of format 2 are not used but computed again, and counted.
+    let again = run_and_write(&d, &c, &opts(2));
+    assert_eq!((again.computed, again.reused), (8, 0));
+    assert_eq!(again.other_format_lines, 8);
+    run_and_write(&fresh, &c, &opts(1));
+    assert_same_files(&d, &fresh);
+    let third = run_and_write(&d, &c, &opts(2));
+    assert_eq!(
+        (third.computed, third.reused, third.other_format_lines),
+        (0, 8, 8)
+    );
 }
 
 #[test]

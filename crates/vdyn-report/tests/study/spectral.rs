@@ -2,10 +2,11 @@
 //! A–C (within 2 standard errors or 2 %) in a diagonal of cells, and `--method both` writes
 //! both methods' rows and the comparison.
 
-use vdyn_report::spectral_report::agrees;
-use vdyn_report::write_tables_both;
-use vdyn_study::engine::{self, Quiet};
-use vdyn_study::{spectral_study, StudyConfig, StudyDir};
+use vdyn_report::{spectral_report::agrees, write_tables_both};
+use vdyn_study::{
+    engine::{self, Quiet},
+    spectral_study, StudyConfig, StudyDir,
+};
 
 use crate::common::paper;
 
@@ -77,10 +78,34 @@ fn spectral_agrees_with_the_time_domain_on_roads_a_to_c() {
         let spectral = dlc.lines().filter(|l| l.starts_with("spectral,")).count();
         assert_eq!(time, tables.dlc.len());
         assert_eq!(spectral, time);
+        // The spectral rows of the metrics: every axle metric with a Gaussian value, from the
+        // axle's spectral DLC, marked as such; the aggregate force has none.
+        for r in &sp.metrics {
+            let d = sp
+                .dlc
+                .iter()
+                .find(|x| x.model == r.model && Some(&x.axle) == r.axle.as_ref())
+                .expect("a DLC row for every metric row");
+            assert_eq!(r.estimate, "gaussian");
+            assert_eq!(r.value, vdyn_sim::gaussian_fourth_moment(d.dlc));
+        }
+        assert_eq!(sp.metrics.len(), 2 * sp.dlc.len());
+        let metrics = std::fs::read_to_string(path.join("metrics.csv")).unwrap();
+        assert!(metrics.starts_with("method,model,road,speed_kmh,axle,metric,estimate,value\n"));
+        let time_metrics = metrics.lines().filter(|l| l.starts_with("time,")).count();
+        let spectral_metrics = metrics
+            .lines()
+            .filter(|l| l.starts_with("spectral,"))
+            .count();
+        assert_eq!(spectral_metrics, sp.metrics.len());
+        // Time domain: two per axle, and the vehicle's aggregate force per model.
+        assert_eq!(time_metrics, 2 * tables.dlc.len() + models.len());
         let report = std::fs::read_to_string(path.join("report.md")).unwrap();
         assert!(
             report.contains("## Spectral method")
                 && report.contains("## Time domain against spectral")
+                && report.contains("## Road damage per road class")
+                && report.contains("## Road damage per road class, Gaussian estimates")
         );
         let _ = std::fs::remove_dir_all(&path);
     }
