@@ -24,6 +24,7 @@ mod gauss;
 mod grid;
 mod linear;
 mod model;
+mod resolvent;
 mod response;
 mod solve;
 
@@ -32,8 +33,9 @@ pub use gauss::{normal_cdf, normal_rule, NORMAL_NODES};
 pub use grid::Grid;
 pub use linear::{LinearModel, LINEAR_STEP};
 pub use model::{
-    road_rate_rms, AxleSpectrum, CellSpectrum, Equivalent, SpectralModel, COARSENING, COARSE_TOL,
-    FIXED_POINT_TOL, LIFTOFF_FLAG, MAX_ITERATIONS,
+    road_rate_rms, AxleSpectrum, CellSpectrum, Equivalent, SpectralModel, FIXED_POINT_TOL,
+    LIFTOFF_FLAG, MAX_ITERATIONS,
 };
-pub use response::{Inputs, Prepared, RoadSpectrum, Scratch};
-pub use solve::{hessenberg_solve, work_len};
+pub use resolvent::{Resolvent, MODAL_CONDITION};
+pub use response::{Change, Changing, Inputs, Response, RoadSpectrum, Sweep};
+pub use solve::lu_solve;

@@ -20,6 +20,11 @@ const SMOOTHNESS_RATIO: f64 = 16.0;
 /// order `(16·step)²`, 3e-6).
 const SMOOTHNESS_TOL: f64 = 1e-3;
 
+/// A row of a statistically linearised column whose equivalent differs from the tangent by
+/// at most this share of the column's largest entry is the tangent's: the difference is
+/// the rule's rounding (a kinematic row `q̇ = v` gives 1 ± 1e-16).
+const DEPENDENT_TOL: f64 = 1e-12;
+
 /// The model of a parameter set linearised at its static equilibrium on a flat road.
 #[derive(Clone, Debug)]
 pub struct LinearModel {
@@ -105,6 +110,35 @@ impl LinearModel {
         &self.offsets
     }
 
+    /// The rows of `A` in which the [`LinearModel::nonsmooth`] columns' equivalents at any of
+    /// the rms values `probes` (one list per probe, one rms per such state) differ from the
+    /// tangent by more than rounding: where a statistical linearisation changes `A`
+    /// (the shipped air vehicles: each air column's own acceleration).
+    pub fn dependent_rows(&self, probes: &[Vec<f64>]) -> Vec<usize> {
+        let mut rows = Vec::new();
+        for sigmas in probes {
+            for (&k, &s) in self.nonsmooth.iter().zip(sigmas) {
+                let (col, _) = self.equivalent_columns(k, s);
+                rows.extend(changed_rows(col.as_slice(), &self.tangent.a, k));
+            }
+        }
+        rows.sort_unstable();
+        rows.dedup();
+        rows
+    }
+
+    /// Whether the equivalent `a` (as [`LinearModel::equivalent`]) differs from the tangent
+    /// in the nonsmooth columns only at `rows` (up to rounding, as
+    /// [`LinearModel::dependent_rows`]).
+    pub fn changes_only_in(&self, a: &DMatrix<f64>, rows: &[usize]) -> bool {
+        self.nonsmooth.iter().all(|&k| {
+            let col: Vec<f64> = a.column(k).iter().copied().collect();
+            changed_rows(&col, &self.tangent.a, k)
+                .iter()
+                .all(|i| rows.contains(i))
+        })
+    }
+
     /// The states (indices into `[q, q̇]`) whose columns of `A` are not smooth at the
     /// equilibrium: each is statistically linearised ([`LinearModel::equivalent_columns`]).
     /// The shipped air vehicles: the air columns' rates (orifice law `K·|ẇ|^β`).
@@ -180,4 +214,23 @@ impl LinearModel {
         }
         (a, c)
     }
+}
+
+/// The rows where `col` differs from column `k` of `tangent` by more than rounding
+/// ([`DEPENDENT_TOL`] of the larger column's largest entry), or either is NaN.
+fn changed_rows(col: &[f64], tangent: &DMatrix<f64>, k: usize) -> Vec<usize> {
+    let t = tangent.column(k);
+    let scale = col
+        .iter()
+        .chain(t.iter())
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    col.iter()
+        .zip(t.iter())
+        .enumerate()
+        .filter(|(_, (e, t))| {
+            let d = (*e - *t).abs();
+            d > DEPENDENT_TOL * scale || d.is_nan()
+        })
+        .map(|(i, _)| i)
+        .collect()
 }

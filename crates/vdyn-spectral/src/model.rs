@@ -11,17 +11,13 @@ use crate::error::SpectralError;
 use crate::gauss::normal_cdf;
 use crate::grid::Grid;
 use crate::linear::LinearModel;
-use crate::response::{Inputs, Prepared, RoadSpectrum};
+use crate::response::{Change, Changing, Inputs, Response, RoadSpectrum, Sweep};
 
 /// Largest number of fixed-point iterations of the statistical linearisation.
 pub const MAX_ITERATIONS: usize = 60;
 /// The fixed point is reached when no linearised state's rms moves by more than this
 /// relative amount in an iteration.
 pub const FIXED_POINT_TOL: f64 = 1e-6;
-/// The iteration runs on a grid this many times coarser first…
-pub const COARSENING: f64 = 3.0;
-/// …until no rms moves by more than this in an iteration.
-pub const COARSE_TOL: f64 = 1e-5;
 /// Lift-off probabilities above this are flagged: the linear model's Gaussian tyre force
 /// then crosses zero often enough that the time-domain study (with lift-off) may differ.
 pub const LIFTOFF_FLAG: f64 = 0.01;
@@ -118,23 +114,32 @@ impl CellSpectrum {
     }
 }
 
-/// A model ready for spectral cells: its linearisation and the output rows (axle forces,
-/// wheel forces, linearised states).
+/// A model ready for spectral cells: its linearisation, the output rows (axle forces,
+/// wheel forces) and the [`Response`] at the reference linearisation
+/// ([`SpectralModel::reference_rms`]).
 #[derive(Clone, Debug)]
 pub struct SpectralModel {
     lin: LinearModel,
     axles: Vec<(&'static str, Vec<usize>)>,
     wheels: Vec<usize>,
     static_wheels: Vec<f64>,
-    tracks: Vec<Track>,
+    reference: Vec<f64>,
+    dependent: Vec<usize>,
+    response: Response,
 }
 
+/// The road of the reference linearisation: class C…
+const REFERENCE_ROAD: vdyn_road::RoadClass = vdyn_road::RoadClass::C;
+/// …at 60 km/h.
+const REFERENCE_SPEED_MPS: f64 = 60.0 / 3.6;
+
 impl SpectralModel {
-    /// The model of `p` linearised at its static equilibrium.
+    /// The model of `p` linearised at its static equilibrium, and its response at the
+    /// reference linearisation.
     pub fn new(p: &ParamSet) -> Result<Self, SpectralError> {
         let lin = LinearModel::new(p)?;
         let m = p.model();
-        let axles = m
+        let axles: Vec<(&'static str, Vec<usize>)> = m
             .axles
             .iter()
             .map(|&a| {
@@ -148,11 +153,40 @@ impl SpectralModel {
             .collect();
         let wheels: Vec<usize> = m.wheels.iter().map(|w| w.force_output).collect();
         let static_wheels = wheels.iter().map(|&o| lin.static_outputs()[o]).collect();
+        let road = RoadSpectrum::of(&vdyn_road::RoadSpec::new(REFERENCE_ROAD, 1))?;
+        let reference = vec![road_rate_rms(&road, REFERENCE_SPEED_MPS); lin.nonsmooth().len()];
+        let probes: Vec<Vec<f64>> = [0.1, 1.0, 10.0]
+            .iter()
+            .map(|f| reference.iter().map(|s| s * f).collect())
+            .collect();
+        let dependent = lin.dependent_rows(&probes);
+        let (a, c_eq) = lin.equivalent(&reference);
+        let tracks: Vec<Track> = m.roads.iter().map(|r| r.track).collect();
+        let t = lin.tangent();
+        let d = output_rows(&axles, &wheels, &t.d);
+        let inputs = Inputs {
+            b: &t.b,
+            d: &d,
+            offsets: lin.offsets(),
+            tracks: &tracks,
+        };
+        let changing = Changing {
+            columns: lin.nonsmooth(),
+            rows: &dependent,
+        };
+        let c = output_rows(&axles, &wheels, &c_eq);
+        let response =
+            Response::new(&a, &inputs, &c, changing).ok_or_else(|| SpectralError::NotFinite {
+                model: m.name,
+                what: "the eigenvalues of the reference linearisation did not converge".into(),
+            })?;
         Ok(SpectralModel {
             axles,
             wheels,
             static_wheels,
-            tracks: m.roads.iter().map(|r| r.track).collect(),
+            reference,
+            dependent,
+            response,
             lin,
         })
     }
@@ -162,69 +196,51 @@ impl SpectralModel {
         &self.lin
     }
 
-    /// Output rows over the state (`C`) and the input (`D`): every axle's force and every
-    /// wheel's force (`forces`), then every linearised state.
-    fn rows(&self, c_eq: &DMatrix<f64>, forces: bool) -> (DMatrix<f64>, DMatrix<f64>) {
-        let t = self.lin.tangent();
-        let (ns, ni) = (t.a.nrows(), t.b.ncols());
-        let sl = self.lin.nonsmooth();
-        let (axles, wheels) = if forces {
-            (&self.axles[..], &self.wheels[..])
-        } else {
-            (&[][..], &[][..])
-        };
-        let n = axles.len() + wheels.len() + sl.len();
-        let (mut c, mut d) = (DMatrix::zeros(n, ns), DMatrix::zeros(n, ni));
-        let mut r = 0;
-        for (_, ws) in axles {
-            for &o in ws {
-                c.set_row(r, &(c.row(r) + c_eq.row(o)));
-                d.set_row(r, &(d.row(r) + t.d.row(o)));
-            }
-            r += 1;
-        }
-        for &o in wheels {
-            c.set_row(r, &c_eq.row(o));
-            d.set_row(r, &t.d.row(o));
-            r += 1;
-        }
-        for &k in sl {
-            c[(r, k)] = 1.0;
-            r += 1;
-        }
-        (c, d)
+    /// The rms of the linearised states at which the [`Response`] is decomposed: the road
+    /// rate's ([`road_rate_rms`]) on class C at 60 km/h over `vdyn_road`'s default band. Any
+    /// damped reference gives the same cells (the change from it is exact, a low-rank
+    /// update); a damped one keeps the reference's resolvent bounded on the band.
+    pub fn reference_rms(&self) -> &[f64] {
+        &self.reference
     }
 
-    /// The system with the linearised states at rms `sigmas`, its rows as [`Self::rows`].
-    fn prepared(
-        &self,
-        sigmas: &[f64],
-        road: &RoadSpectrum,
-        forces: bool,
-    ) -> (DMatrix<f64>, Prepared) {
+    /// The change from the reference of the model linearised at the rms `sigmas`, with the
+    /// equivalent `A`.
+    fn change(&self, sigmas: &[f64]) -> Result<(DMatrix<f64>, Change), SpectralError> {
         let (a, c_eq) = self.lin.equivalent(sigmas);
-        let (c, d) = self.rows(&c_eq, forces);
-        let t = self.lin.tangent();
-        let inputs = Inputs {
-            b: &t.b,
-            d: &d,
-            offsets: self.lin.offsets(),
-            tracks: &self.tracks,
-        };
-        let identical = road.tracks == vdyn_road::TrackModel::Identical;
-        let prepared = Prepared::new(&a, &inputs, &c, identical);
-        (a, prepared)
+        if a.iter().any(|v| !v.is_finite()) {
+            return Err(SpectralError::NotFinite {
+                model: self.lin.params().model().name,
+                what: "a statistically linearised column".into(),
+            });
+        }
+        if !self.lin.changes_only_in(&a, &self.dependent) {
+            return Err(SpectralError::NotFinite {
+                model: self.lin.params().model().name,
+                what: format!(
+                    "a statistically linearised column changes outside the rows {:?} its probes found",
+                    self.dependent
+                ),
+            });
+        }
+        let c = output_rows(&self.axles, &self.wheels, &c_eq);
+        let ch = self.response.change(&a, &c);
+        Ok((a, ch))
     }
 
     /// The quadrature for `a` at `speed` over `road`'s band: relative spacing a third of
     /// the smallest damping ratio of the modes near the band (0.25 %–5 %), uniform spacing
-    /// a quarter of the oscillation period `1/span` the wheelbase gives (`coarsening` times
-    /// both).
-    fn grid(&self, a: &DMatrix<f64>, road: &RoadSpectrum, speed: f64, coarsening: f64) -> Grid {
+    /// a quarter of the oscillation period `1/span` the wheelbase gives.
+    fn grid(&self, a: &DMatrix<f64>, road: &RoadSpectrum, speed: f64) -> Grid {
         let (lo, hi) = road.band;
         let (f_lo, f_hi) = (0.5 * lo * speed, 2.0 * hi * speed);
-        // No eigenvalues (the iteration did not converge): the finest relative spacing.
-        let eigen = eigenvalues(a);
+        // A smooth model is its reference; no eigenvalues (the iteration did not converge):
+        // the finest relative spacing.
+        let eigen = if self.lin.nonsmooth().is_empty() {
+            Some(self.response.eigenvalues().to_vec())
+        } else {
+            eigenvalues(a)
+        };
         let eigen_ok = eigen.is_some();
         let zeta = eigen
             .unwrap_or_default()
@@ -247,13 +263,37 @@ impl SpectralModel {
         } else {
             band_step
         };
-        Grid::new(lo, hi, coarsening * relative, coarsening * step)
+        Grid::new(lo, hi, relative, step)
+    }
+
+    /// The quadrature at `speed_mps` over `road`'s band for the linearised states at rms
+    /// `sigma`.
+    fn grid_at(&self, sigma: &[f64], road: &RoadSpectrum, speed_mps: f64) -> Grid {
+        let (a, _) = self.lin.equivalent(sigma);
+        self.grid(&a, road, speed_mps)
+    }
+
+    /// The [`Sweep`] of the response over `grid` at `speed_mps` for `road`'s tracks.
+    fn sweep(
+        &self,
+        grid: &Grid,
+        road: &RoadSpectrum,
+        speed_mps: f64,
+    ) -> Result<Sweep<'_>, SpectralError> {
+        let identical = road.tracks == vdyn_road::TrackModel::Identical;
+        Sweep::new(&self.response, grid, speed_mps, identical).ok_or_else(|| {
+            SpectralError::Response {
+                model: self.lin.params().model().name,
+                speed_mps,
+                what: "a frequency of the band is an eigenvalue of the reference linearisation"
+                    .into(),
+            }
+        })
     }
 
     /// The cell at `speed_mps` on `road`: the statistical linearisation iterated to its
     /// fixed point (from `start`, the rms of the linearised states, or from the road's rate
-    /// rms; on a grid [`COARSENING`] times coarser until the rms move by less than
-    /// [`COARSE_TOL`], then on the full grid to [`FIXED_POINT_TOL`]), then each axle's force
+    /// rms) until no rms moves by more than [`FIXED_POINT_TOL`], then each axle's force
     /// variance. Models smooth at their equilibrium take one pass.
     pub fn cell(
         &self,
@@ -261,21 +301,38 @@ impl SpectralModel {
         speed_mps: f64,
         start: Option<&[f64]>,
     ) -> Result<CellSpectrum, SpectralError> {
-        self.cell_on(road, speed_mps, start, None)
+        check_speed(speed_mps)?;
+        let k = self.lin.nonsmooth().len();
+        let hint = match start {
+            Some(s) if s.len() == k && s.iter().all(|v| v.is_finite() && *v > 0.0) => Hint {
+                sigma: s.to_vec(),
+                slopes: vec![FIRST_SLOPE; k],
+            },
+            _ => self.first_hint(road, speed_mps),
+        };
+        let grid = self.grid_at(&hint.sigma, road, speed_mps);
+        let sweep = self.sweep(&grid, road, speed_mps)?;
+        Ok(self.cell_on(&sweep, road, speed_mps, hint)?.0)
     }
 
-    /// [`Self::cell`] on the quadratures `grids` (full and coarse; `None`: chosen for this
-    /// cell's first linearisation, [`Self::grids`]).
+    /// The start without a neighbouring cell: the road's rate rms for every state.
+    fn first_hint(&self, road: &RoadSpectrum, speed_mps: f64) -> Hint {
+        let k = self.lin.nonsmooth().len();
+        Hint {
+            sigma: vec![road_rate_rms(road, speed_mps); k],
+            slopes: vec![FIRST_SLOPE; k],
+        }
+    }
+
+    /// [`Self::cell`] over the quadrature of `sweep`, from `hint`; with the hint the
+    /// fixed point leaves for a neighbouring cell.
     fn cell_on(
         &self,
+        sweep: &Sweep<'_>,
         road: &RoadSpectrum,
         speed_mps: f64,
-        start: Option<&[f64]>,
-        grids: Option<&(Grid, Grid)>,
-    ) -> Result<CellSpectrum, SpectralError> {
-        if !(speed_mps.is_finite() && speed_mps > 0.0) {
-            return Err(SpectralError::Speed(speed_mps));
-        }
+        hint: Hint,
+    ) -> Result<(CellSpectrum, Hint), SpectralError> {
         let model = self.lin.params().model().name;
         let not_finite = |what: &str| SpectralError::Response {
             model,
@@ -284,34 +341,20 @@ impl SpectralModel {
         };
         let eigen = "a frequency of the band is an eigenvalue of the linearised model";
         let sl = self.lin.nonsmooth();
-        let mut sigma: Vec<f64> = match start {
-            Some(s) if s.len() == sl.len() && s.iter().all(|v| v.is_finite() && *v > 0.0) => {
-                s.to_vec()
-            }
-            _ => vec![road_rate_rms(road, speed_mps); sl.len()],
-        };
-        let own;
-        let (fine, coarse) = match grids {
-            Some(g) => g,
-            None => {
-                own = self.grids(&sigma, road, speed_mps);
-                &own
-            }
-        };
-        let mut on_fine = sl.is_empty();
+        let Hint {
+            mut sigma,
+            mut slopes,
+        } = hint;
+        let mut var = vec![0.0; sl.len()];
         let mut previous: Option<(Vec<f64>, Vec<f64>)> = None;
         let mut iteration = 0;
         loop {
             iteration += 1;
-            // The full grid's passes give every row: the one that shows the fixed point is
-            // the result.
-            let grid = if on_fine { fine } else { coarse };
-            let (a, prepared) = self.prepared(&sigma, road, on_fine);
-            let var = prepared
-                .variances(road, speed_mps, grid)
-                .ok_or_else(|| not_finite(eigen))?;
-            let first_state = var.len() - sl.len();
-            let found: Vec<f64> = var[first_state..].iter().map(|v| v.sqrt()).collect();
+            let (a, ch) = self.change(&sigma)?;
+            if !sweep.state_variances(&ch, road, &mut var) {
+                return Err(not_finite(eigen));
+            }
+            let found: Vec<f64> = var.iter().map(|v| v.sqrt()).collect();
             let moved: Vec<f64> = found
                 .iter()
                 .zip(&sigma)
@@ -327,14 +370,12 @@ impl SpectralModel {
                 .enumerate()
                 .map(|(i, m)| (i, m.abs()))
                 .fold((0, 0.0), |a, b| if b.1 > a.1 { b } else { a });
-            if size <= if on_fine { FIXED_POINT_TOL } else { COARSE_TOL } {
-                if on_fine {
-                    return Ok(self.result(&a, &var, &sigma, iteration, fine.nodes.len()));
-                }
-                // The fine grid's fixed point is near: its own secant from here.
-                on_fine = true;
-                previous = None;
-                continue;
+            if size <= FIXED_POINT_TOL {
+                let var = sweep
+                    .output_variances(&ch, road)
+                    .ok_or_else(|| not_finite(eigen))?;
+                let cell = self.result(&a, &var, &sigma, iteration, sweep.len());
+                return Ok((cell, Hint { sigma, slopes }));
             }
             if iteration >= MAX_ITERATIONS {
                 return Err(SpectralError::NoFixedPoint {
@@ -346,62 +387,78 @@ impl SpectralModel {
                     last: found[worst],
                 });
             }
-            let next = secant_step(&sigma, &moved, previous.as_ref());
+            let next = secant_step(&sigma, &moved, previous.as_ref(), &mut slopes);
             previous = Some((sigma.clone(), moved));
             sigma = next;
         }
     }
 
-    /// The full and the [`COARSENING`] times coarser quadrature at `speed_mps` over
-    /// `road`'s band, for the linearised states at rms `sigma`.
-    fn grids(&self, sigma: &[f64], road: &RoadSpectrum, speed_mps: f64) -> (Grid, Grid) {
-        let (a, _) = self.lin.equivalent(sigma);
-        (
-            self.grid(&a, road, speed_mps, 1.0),
-            self.grid(&a, road, speed_mps, COARSENING),
-        )
-    }
-
-    /// The cells at `speed_mps` on each of `roads`, each started from the previous one's
-    /// linearised rms scaled by the roads' amplitude ratio. For a model smooth at its
-    /// equilibrium, roads that differ in their class only share one pass: its variances
-    /// scale with `Gd(n0)` exactly.
+    /// The cells at `speed_mps` on each of `roads` ([`Self::table`] of one speed).
     pub fn cells(
         &self,
         roads: &[RoadSpectrum],
         speed_mps: f64,
     ) -> Result<Vec<CellSpectrum>, SpectralError> {
-        let mut out: Vec<CellSpectrum> = Vec::with_capacity(roads.len());
-        let mut last: Option<(&RoadSpectrum, Vec<f64>)> = None;
-        // One quadrature per band: chosen at the first road's linearisation.
-        let mut grids: Option<((f64, f64), (Grid, Grid))> = None;
-        for road in roads {
-            let linear = self.lin.nonsmooth().is_empty();
-            let same = |r: &RoadSpectrum| r.band == road.band && r.tracks == road.tracks;
-            let cell = match (&last, out.last()) {
-                (Some((prev, _)), Some(cell)) if linear && same(prev) => {
-                    cell.scaled(road.gd_n0 / prev.gd_n0, &self.static_wheels)
-                }
-                _ => {
-                    let start: Option<Vec<f64>> = last.as_ref().map(|(prev, s)| {
-                        s.iter()
-                            .map(|x| x * (road.gd_n0 / prev.gd_n0).sqrt())
-                            .collect()
-                    });
-                    if grids.as_ref().is_none_or(|(band, _)| *band != road.band) {
-                        let sigma = start.clone().unwrap_or_else(|| {
-                            vec![road_rate_rms(road, speed_mps); self.lin.nonsmooth().len()]
-                        });
-                        grids = Some((road.band, self.grids(&sigma, road, speed_mps)));
+        Ok(self
+            .table(roads, &[speed_mps])?
+            .pop()
+            .expect("one speed, one row"))
+    }
+
+    /// The cells at every speed (m/s) on each of `roads`, one row per speed. Each cell's
+    /// fixed point starts from its neighbours': the same road at the two previous speeds
+    /// (`ln σ` extrapolated linearly in `ln v`), else the previous road at this speed
+    /// (scaled by the roads' PSD ratio through the iteration's slopes), else the previous
+    /// speed. Roads of one band and track model share a speed's quadrature (chosen at the
+    /// first one's start) and its [`Sweep`]. For a model smooth at its equilibrium, roads
+    /// that differ in their class only share one pass: its variances scale with `Gd(n0)`.
+    pub fn table(
+        &self,
+        roads: &[RoadSpectrum],
+        speeds_mps: &[f64],
+    ) -> Result<Vec<Vec<CellSpectrum>>, SpectralError> {
+        let linear = self.lin.nonsmooth().is_empty();
+        let mut table: Vec<Vec<CellSpectrum>> = Vec::with_capacity(speeds_mps.len());
+        let mut hints: Vec<Vec<Hint>> = Vec::with_capacity(speeds_mps.len());
+        for (i, &v) in speeds_mps.iter().enumerate() {
+            check_speed(v)?;
+            let mut row: Vec<CellSpectrum> = Vec::with_capacity(roads.len());
+            let mut row_hints: Vec<Hint> = Vec::with_capacity(roads.len());
+            let mut sweep: Option<(&RoadSpectrum, Sweep<'_>)> = None;
+            for (j, road) in roads.iter().enumerate() {
+                let same = |r: &RoadSpectrum| r.band == road.band && r.tracks == road.tracks;
+                let before = j.checked_sub(1).map(|p| &roads[p]);
+                if let (true, Some(prev), Some(cell)) = (linear, before, row.last()) {
+                    if same(prev) {
+                        row.push(cell.scaled(road.gd_n0 / prev.gd_n0, &self.static_wheels));
+                        row_hints.push(self.first_hint(road, v));
+                        continue;
                     }
-                    let g = grids.as_ref().map(|(_, g)| g);
-                    self.cell_on(road, speed_mps, start.as_deref(), g)?
                 }
-            };
-            last = Some((road, cell.rms()));
-            out.push(cell);
+                let hint = match (i, j) {
+                    (2.., _) => hints[i - 1][j].extrapolated(
+                        speeds_mps[i - 1],
+                        &hints[i - 2][j],
+                        speeds_mps[i - 2],
+                        v,
+                    ),
+                    (_, 1..) => row_hints[j - 1].scaled(road.gd_n0 / roads[j - 1].gd_n0),
+                    (1, 0) => hints[0][0].clone(),
+                    (0, 0) => self.first_hint(road, v),
+                };
+                if sweep.as_ref().is_none_or(|(r, _)| !same(r)) {
+                    let grid = self.grid_at(&hint.sigma, road, v);
+                    sweep = Some((road, self.sweep(&grid, road, v)?));
+                }
+                let (_, s) = sweep.as_ref().expect("a sweep for this road");
+                let (cell, found) = self.cell_on(s, road, v, hint)?;
+                row.push(cell);
+                row_hints.push(found);
+            }
+            table.push(row);
+            hints.push(row_hints);
         }
-        Ok(out)
+        Ok(table)
     }
 
     fn result(
@@ -475,10 +532,19 @@ impl SpectralModel {
         speed_mps: f64,
         grid: &Grid,
     ) -> Option<Vec<f64>> {
-        let (_, prepared) = self.prepared(sigma, road, true);
-        let mut v = prepared.variances(road, speed_mps, grid)?;
+        let (_, ch) = self.change(sigma).ok()?;
+        let sweep = self.sweep(grid, road, speed_mps).ok()?;
+        let mut v = sweep.output_variances(&ch, road)?;
         v.truncate(self.axles.len());
         Some(v)
+    }
+
+    /// The nodes `f/v` (cycles/m) of `freqs_hz` at `speed_mps`, unweighted.
+    fn nodes_of(freqs_hz: &[f64], speed_mps: f64) -> Grid {
+        Grid {
+            nodes: freqs_hz.iter().map(|f| f / speed_mps).collect(),
+            weights: vec![0.0; freqs_hz.len()],
+        }
     }
 
     /// The transfer functions from a unit road height (identical tracks, every channel
@@ -495,20 +561,17 @@ impl SpectralModel {
             band: (0.0, 0.0),
             tracks: vdyn_road::TrackModel::Identical,
         };
-        let (_, prepared) = self.prepared(sigma, &road, true);
-        let (mut scratch, mut y) = prepared.scratch();
-        let mut out = vec![Vec::with_capacity(freqs_hz.len()); self.axles.len()];
-        for &f in freqs_hz {
-            let ok = prepared.respond(f / speed_mps, speed_mps, &mut scratch, &mut y);
-            for (a, o) in out.iter_mut().enumerate() {
-                o.push(if ok {
-                    y[0][a]
-                } else {
-                    Complex::new(f64::NAN, f64::NAN)
-                });
-            }
-        }
-        out
+        let nan = vec![vec![Complex::new(f64::NAN, f64::NAN); freqs_hz.len()]; self.axles.len()];
+        let Ok((_, ch)) = self.change(sigma) else {
+            return nan;
+        };
+        let Ok(sweep) = self.sweep(&Self::nodes_of(freqs_hz, speed_mps), &road, speed_mps) else {
+            return nan;
+        };
+        let y = sweep.responses(&ch);
+        (0..self.axles.len())
+            .map(|a| y.iter().map(|row| row[a]).collect())
+            .collect()
     }
 
     /// The one-sided PSD of each axle's tyre force, N²/Hz, at `freqs_hz` for `road` at
@@ -520,20 +583,18 @@ impl SpectralModel {
         speed_mps: f64,
         freqs_hz: &[f64],
     ) -> Vec<Vec<f64>> {
-        let (_, prepared) = self.prepared(sigma, road, true);
-        let (mut scratch, mut y) = prepared.scratch();
-        let mut psd = vec![0.0; prepared.rows()];
-        let mut out = vec![Vec::with_capacity(freqs_hz.len()); self.axles.len()];
-        for &f in freqs_hz {
-            let n = f / speed_mps;
-            let ok = prepared.respond(n, speed_mps, &mut scratch, &mut y);
-            Prepared::psd(road, n, &y, &mut psd);
-            for (a, o) in out.iter_mut().enumerate() {
-                // G(f) = Gd-weighted PSD per cycle/m over v: per Hz.
-                o.push(if ok { psd[a] / speed_mps } else { f64::NAN });
-            }
-        }
-        out
+        let nan = vec![vec![f64::NAN; freqs_hz.len()]; self.axles.len()];
+        let Ok((_, ch)) = self.change(sigma) else {
+            return nan;
+        };
+        let Ok(sweep) = self.sweep(&Self::nodes_of(freqs_hz, speed_mps), road, speed_mps) else {
+            return nan;
+        };
+        let psd = sweep.output_psd(&ch, road);
+        // G(f) = Gd-weighted PSD per cycle/m over v: per Hz.
+        (0..self.axles.len())
+            .map(|a| psd.iter().map(|row| row[a] / speed_mps).collect())
+            .collect()
     }
 
     /// The modes of the linearised model with the states at rms `sigma`: natural frequency
@@ -551,11 +612,39 @@ impl SpectralModel {
     }
 }
 
+/// Output rows over `m`'s columns (`C` or `D`): every axle's force (the sum of its wheels'
+/// rows), then every wheel's force.
+fn output_rows(
+    axles: &[(&'static str, Vec<usize>)],
+    wheels: &[usize],
+    m: &DMatrix<f64>,
+) -> DMatrix<f64> {
+    let mut out = DMatrix::zeros(axles.len() + wheels.len(), m.ncols());
+    for (r, (_, ws)) in axles.iter().enumerate() {
+        for &o in ws {
+            out.set_row(r, &(out.row(r) + m.row(o)));
+        }
+    }
+    for (r, &o) in wheels.iter().enumerate() {
+        out.set_row(axles.len() + r, &m.row(o));
+    }
+    out
+}
+
 /// The eigenvalues of `a` (`None` when the Schur iteration does not converge in 10 000
 /// steps: nalgebra's unbounded default can loop).
 fn eigenvalues(a: &DMatrix<f64>) -> Option<Vec<Complex<f64>>> {
     let schur = a.clone().try_schur(1e-14, 10_000)?;
     Some(schur.complex_eigenvalues().iter().copied().collect())
+}
+
+/// `Ok` for a positive finite speed.
+fn check_speed(speed_mps: f64) -> Result<(), SpectralError> {
+    if speed_mps.is_finite() && speed_mps > 0.0 {
+        Ok(())
+    } else {
+        Err(SpectralError::Speed(speed_mps))
+    }
 }
 
 /// The rms of the road's rate `ḣ = v·dh/dx` over its band at `speed` m/s: the start of the
@@ -566,26 +655,79 @@ pub fn road_rate_rms(road: &RoadSpectrum, speed: f64) -> f64 {
     TAU * speed * vdyn_road::N0 * (road.gd_n0 * (b - a)).sqrt()
 }
 
+/// The slope `g'` of the fixed-point iteration's residual before any secant: the relaxation
+/// that suits an equivalent damping `∝ σ^0.8`.
+const FIRST_SLOPE: f64 = -2.0;
+
 /// One step of the fixed-point iteration `ln σ ← ln σ + g` solved as `g(ln σ) = 0` per
-/// state by the secant through the previous iterate (`g' = −2` at the first: the
-/// relaxation that suits an equivalent damping `∝ σ^0.8`), steps at most a factor e² and
-/// slopes kept in `[−20, −0.05]` so that it always moves towards the fixed point.
-fn secant_step(sigma: &[f64], moved: &[f64], previous: Option<&(Vec<f64>, Vec<f64>)>) -> Vec<f64> {
+/// state by the secant through the previous iterate (without one: `slopes`, a neighbouring
+/// cell's or [`FIRST_SLOPE`]), steps at most a factor e² and slopes kept in `[−20, −0.05]`
+/// so that it always moves towards the fixed point; `slopes` becomes the ones used.
+fn secant_step(
+    sigma: &[f64],
+    moved: &[f64],
+    previous: Option<&(Vec<f64>, Vec<f64>)>,
+    slopes: &mut [f64],
+) -> Vec<f64> {
     sigma
         .iter()
         .zip(moved)
+        .zip(slopes.iter_mut())
         .enumerate()
-        .map(|(i, (&s, &g))| {
-            let slope = previous
+        .map(|(i, ((&s, &g), slope))| {
+            let secant = previous
                 .and_then(|(ps, pg)| {
                     let dl = s.ln() - ps[i].ln();
                     (dl != 0.0).then(|| (g - pg[i]) / dl)
                 })
-                .filter(|d| d.is_finite())
-                .unwrap_or(-2.0)
-                .clamp(-20.0, -0.05);
-            let step = (-g / slope).clamp(-2.0, 2.0);
+                .filter(|d| d.is_finite());
+            *slope = secant.unwrap_or(*slope).clamp(-20.0, -0.05);
+            let step = (-g / *slope).clamp(-2.0, 2.0);
             s * step.exp()
         })
         .collect()
+}
+
+/// Where a cell's fixed point is searched from: the linearised states' rms and the slopes
+/// of the iteration's residual, both per state.
+#[derive(Clone, Debug)]
+struct Hint {
+    sigma: Vec<f64>,
+    slopes: Vec<f64>,
+}
+
+impl Hint {
+    /// The hint for a road whose PSD is `ratio` times this cell's: the fixed point of
+    /// `ln σ_out = c + ½·ln ratio + (1 + g')·ln σ` moves by `½·ln ratio/(−g')`.
+    fn scaled(&self, ratio: f64) -> Hint {
+        Hint {
+            sigma: self
+                .sigma
+                .iter()
+                .zip(&self.slopes)
+                .map(|(s, g)| s * (0.5 * ratio.ln() / -g).exp())
+                .collect(),
+            slopes: self.slopes.clone(),
+        }
+    }
+
+    /// The hint at `v` from this cell at `v1` and an earlier one at `v0`: `ln σ` linear in
+    /// `ln v`.
+    fn extrapolated(&self, v1: f64, earlier: &Hint, v0: f64, v: f64) -> Hint {
+        let t = (v / v1).ln() / (v1 / v0).ln();
+        let sigma = self
+            .sigma
+            .iter()
+            .zip(&earlier.sigma)
+            .map(|(s1, s0)| s1 * (s1 / s0).powf(t))
+            .collect::<Vec<f64>>();
+        Hint {
+            sigma: if sigma.iter().all(|s| s.is_finite() && *s > 0.0) {
+                sigma
+            } else {
+                self.sigma.clone()
+            },
+            slopes: self.slopes.clone(),
+        }
+    }
 }
