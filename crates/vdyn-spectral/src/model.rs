@@ -163,7 +163,7 @@ impl SpectralModel {
         let (a, c_eq) = lin.equivalent(&reference);
         let tracks: Vec<Track> = m.roads.iter().map(|r| r.track).collect();
         let t = lin.tangent();
-        let d = output_rows(&axles, &wheels, &t.d);
+        let d = wheel_rows(&wheels, &t.d);
         let inputs = Inputs {
             b: &t.b,
             d: &d,
@@ -174,12 +174,22 @@ impl SpectralModel {
             columns: lin.nonsmooth(),
             rows: &dependent,
         };
-        let c = output_rows(&axles, &wheels, &c_eq);
-        let response =
-            Response::new(&a, &inputs, &c, changing).ok_or_else(|| SpectralError::NotFinite {
+        let c = wheel_rows(&wheels, &c_eq);
+        // Each axle's force: the sum of its wheels' rows.
+        let sums: Vec<Vec<usize>> = axles
+            .iter()
+            .map(|(_, ws)| {
+                ws.iter()
+                    .filter_map(|o| wheels.iter().position(|w| w == o))
+                    .collect()
+            })
+            .collect();
+        let response = Response::new(&a, &inputs, &c, &sums, changing).ok_or_else(|| {
+            SpectralError::NotFinite {
                 model: m.name,
                 what: "the eigenvalues of the reference linearisation did not converge".into(),
-            })?;
+            }
+        })?;
         Ok(SpectralModel {
             axles,
             wheels,
@@ -223,7 +233,7 @@ impl SpectralModel {
                 ),
             });
         }
-        let c = output_rows(&self.axles, &self.wheels, &c_eq);
+        let c = wheel_rows(&self.wheels, &c_eq);
         let ch = self.response.change(&a, &c);
         Ok((a, ch))
     }
@@ -470,8 +480,7 @@ impl SpectralModel {
         nodes: usize,
     ) -> CellSpectrum {
         let nw = self.wheels.len();
-        let na = self.axles.len();
-        let wheel_std: Vec<f64> = (0..nw).map(|w| var[na + w].sqrt()).collect();
+        let wheel_std: Vec<f64> = (0..nw).map(|w| var[w].sqrt()).collect();
         let wheel_p: Vec<f64> = wheel_std
             .iter()
             .zip(&self.static_wheels)
@@ -484,7 +493,7 @@ impl SpectralModel {
             .enumerate()
             .map(|(i, (name, ws))| {
                 let static_load_n: f64 = ws.iter().map(|&o| self.lin.static_outputs()[o]).sum();
-                let std_n = var[i].sqrt();
+                let std_n = var[nw + i].sqrt();
                 let wheels: Vec<usize> = (0..m.wheels.len())
                     .filter(|&w| m.wheels[w].axle == *name)
                     .collect();
@@ -535,8 +544,7 @@ impl SpectralModel {
         let (_, ch) = self.change(sigma).ok()?;
         let sweep = self.sweep(grid, road, speed_mps).ok()?;
         let mut v = sweep.output_variances(&ch, road)?;
-        v.truncate(self.axles.len());
-        Some(v)
+        Some(v.split_off(self.wheels.len()))
     }
 
     /// The nodes `f/v` (cycles/m) of `freqs_hz` at `speed_mps`, unweighted.
@@ -569,8 +577,9 @@ impl SpectralModel {
             return nan;
         };
         let y = sweep.responses(&ch);
+        let nw = self.wheels.len();
         (0..self.axles.len())
-            .map(|a| y.iter().map(|row| row[a]).collect())
+            .map(|a| y.iter().map(|row| row[nw + a]).collect())
             .collect()
     }
 
@@ -591,9 +600,10 @@ impl SpectralModel {
             return nan;
         };
         let psd = sweep.output_psd(&ch, road);
+        let nw = self.wheels.len();
         // G(f) = Gd-weighted PSD per cycle/m over v: per Hz.
         (0..self.axles.len())
-            .map(|a| psd.iter().map(|row| row[a] / speed_mps).collect())
+            .map(|a| psd.iter().map(|row| row[nw + a] / speed_mps).collect())
             .collect()
     }
 
@@ -612,23 +622,9 @@ impl SpectralModel {
     }
 }
 
-/// Output rows over `m`'s columns (`C` or `D`): every axle's force (the sum of its wheels'
-/// rows), then every wheel's force.
-fn output_rows(
-    axles: &[(&'static str, Vec<usize>)],
-    wheels: &[usize],
-    m: &DMatrix<f64>,
-) -> DMatrix<f64> {
-    let mut out = DMatrix::zeros(axles.len() + wheels.len(), m.ncols());
-    for (r, (_, ws)) in axles.iter().enumerate() {
-        for &o in ws {
-            out.set_row(r, &(out.row(r) + m.row(o)));
-        }
-    }
-    for (r, &o) in wheels.iter().enumerate() {
-        out.set_row(axles.len() + r, &m.row(o));
-    }
-    out
+/// The wheels' force rows of `m` (`C` or `D` of the outputs).
+fn wheel_rows(wheels: &[usize], m: &DMatrix<f64>) -> DMatrix<f64> {
+    DMatrix::from_fn(wheels.len(), m.ncols(), |r, c| m[(wheels[r], c)])
 }
 
 /// The eigenvalues of `a` (`None` when the Schur iteration does not converge in 10 000

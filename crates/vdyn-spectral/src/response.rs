@@ -88,6 +88,8 @@ pub struct Changing<'a> {
 pub struct Response {
     res: Resolvent,
     rows: usize,
+    /// Outputs after the rows: sums of rows (an axle's force of its wheels').
+    sums: Vec<Vec<usize>>,
     /// `C_r·V`, `rows × n` row-major.
     c: Vec<Complex<f64>>,
     /// The channels as one group (identical tracks) and as the left and right groups.
@@ -165,12 +167,14 @@ pub struct Change {
 }
 
 impl Response {
-    /// The reference `a` (`n × n`), the inputs, the output rows `c` (`rows × n`) and the
-    /// columns that will change; `None` when `a`'s Schur iteration does not converge.
+    /// The reference `a` (`n × n`), the inputs, the output rows `c` (`rows × n`), further
+    /// outputs that are sums of rows (`sums`: the rows of each) and the columns that will
+    /// change; `None` when `a`'s Schur iteration does not converge.
     pub fn new(
         a: &DMatrix<f64>,
         inputs: &Inputs<'_>,
         c: &DMatrix<f64>,
+        sums: &[Vec<usize>],
         changing: Changing<'_>,
     ) -> Option<Self> {
         let res = Resolvent::new(a)?;
@@ -195,6 +199,7 @@ impl Response {
         let (cols, rows) = (changing.columns, changing.rows);
         Some(Response {
             rows: c.nrows(),
+            sums: sums.to_vec(),
             c: (0..c.nrows() * n).map(|k| cv[(k / n, k % n)]).collect(),
             identical,
             sides,
@@ -218,9 +223,9 @@ impl Response {
         })
     }
 
-    /// Number of output rows.
-    pub fn rows(&self) -> usize {
-        self.rows
+    /// Number of outputs: the rows, then the sums.
+    pub fn outputs(&self) -> usize {
+        self.rows + self.sums.len()
     }
 
     /// The eigenvalues of the reference.
@@ -423,8 +428,8 @@ impl<'a> Sweep<'a> {
         out.iter().all(|v| v.is_finite())
     }
 
-    /// The responses of every output row to a unit harmonic of each track group at node
-    /// `i`, into `y` (`groups × rows`, row-major); `false` when singular.
+    /// The responses of every output to a unit harmonic of each track group at node `i`,
+    /// into `y` (`groups × outputs`, row-major); `false` when singular.
     fn respond(&self, i: usize, ch: &Change, w: &mut Work, y: &mut [Complex<f64>]) -> bool {
         let resp = self.resp;
         let (n, ng, k, nr, rows) = (
@@ -453,22 +458,27 @@ impl<'a> Sweep<'a> {
             }
         }
         let feed = &self.feed[i * ng * rows..(i + 1) * ng * rows];
+        let outs = resp.outputs();
         for gi in 0..ng {
             let z = &w.z[gi * n..(gi + 1) * n];
+            let y = &mut y[gi * outs..(gi + 1) * outs];
             for r in 0..rows {
                 let c = &resp.c[r * n..(r + 1) * n];
                 let cz: Complex<f64> = c.iter().zip(z).map(|(c, z)| c * z).sum();
                 let dc: Complex<f64> = (0..k).map(|b| ch.c[r * k + b] * w.s[b * ng + gi]).sum();
-                y[gi * rows + r] = cz + dc + feed[gi * rows + r];
+                y[r] = cz + dc + feed[gi * rows + r];
+            }
+            for (e, sum) in resp.sums.iter().enumerate() {
+                y[rows + e] = sum.iter().map(|&r| y[r]).sum();
             }
         }
         true
     }
 
-    /// The variance of every output row over the sweep against `road`; `None` when a
-    /// response is not finite.
+    /// The variance of every output over the sweep against `road`; `None` when a response
+    /// is not finite.
     pub fn output_variances(&self, ch: &Change, road: &RoadSpectrum) -> Option<Vec<f64>> {
-        let rows = self.resp.rows;
+        let rows = self.resp.outputs();
         let mut w = self.work();
         let mut y = vec![Complex::new(0.0, 0.0); self.groups.len() * rows];
         let mut p = vec![0.0; rows];
@@ -489,10 +499,10 @@ impl<'a> Sweep<'a> {
         var.iter().all(|v| v.is_finite()).then_some(var)
     }
 
-    /// The responses of every output row to a unit harmonic of the first track group at
-    /// each node (`nodes × rows`); NaN where singular.
+    /// The responses of every output to a unit harmonic of the first track group at each
+    /// node (`nodes × outputs`); NaN where singular.
     pub fn responses(&self, ch: &Change) -> Vec<Vec<Complex<f64>>> {
-        let rows = self.resp.rows;
+        let rows = self.resp.outputs();
         let mut w = self.work();
         let mut y = vec![Complex::new(0.0, 0.0); self.groups.len() * rows];
         (0..self.nodes.len())
@@ -506,10 +516,10 @@ impl<'a> Sweep<'a> {
             .collect()
     }
 
-    /// The one-sided PSD of every output row at each node against `road` (units² per
-    /// cycle/m, `nodes × rows`); NaN where singular.
+    /// The one-sided PSD of every output at each node against `road` (units² per cycle/m,
+    /// `nodes × outputs`); NaN where singular.
     pub fn output_psd(&self, ch: &Change, road: &RoadSpectrum) -> Vec<Vec<f64>> {
-        let rows = self.resp.rows;
+        let rows = self.resp.outputs();
         let mut w = self.work();
         let mut y = vec![Complex::new(0.0, 0.0); self.groups.len() * rows];
         let mut p = vec![0.0; rows];
