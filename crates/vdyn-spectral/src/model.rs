@@ -238,32 +238,23 @@ impl SpectralModel {
         Ok((a, ch))
     }
 
-    /// The quadrature for `a` at `speed` over `road`'s band: relative spacing a third of
-    /// the smallest damping ratio of the modes near the band (0.25 %–5 %), uniform spacing
-    /// a quarter of the oscillation period `1/span` the wheelbase gives.
-    fn grid(&self, a: &DMatrix<f64>, road: &RoadSpectrum, speed: f64) -> Grid {
+    /// The quadrature at `speed` over `road`'s band: relative spacing a third of the smallest
+    /// damping ratio of the reference linearisation's modes near the band (0.25 %–5 %),
+    /// uniform spacing a quarter of the oscillation period `1/span` the wheelbase gives.
+    /// One quadrature per speed and band, whatever a cell's fixed point: a cell does not
+    /// depend on where its iteration started.
+    fn grid(&self, road: &RoadSpectrum, speed: f64) -> Grid {
         let (lo, hi) = road.band;
         let (f_lo, f_hi) = (0.5 * lo * speed, 2.0 * hi * speed);
-        // A smooth model is its reference; no eigenvalues (the iteration did not converge):
-        // the finest relative spacing.
-        let eigen = if self.lin.nonsmooth().is_empty() {
-            Some(self.response.eigenvalues().to_vec())
-        } else {
-            eigenvalues(a)
-        };
-        let eigen_ok = eigen.is_some();
-        let zeta = eigen
-            .unwrap_or_default()
+        let zeta = self
+            .response
+            .eigenvalues()
             .iter()
             .filter(|l| l.im > 0.0)
             .filter(|l| (f_lo..=f_hi).contains(&(l.norm() / TAU)))
             .map(|l| -l.re / l.norm())
             .fold(f64::INFINITY, f64::min);
-        let relative = if zeta.is_finite() || eigen_ok {
-            (zeta / 3.0).clamp(0.0025, 0.05)
-        } else {
-            0.0025
-        };
+        let relative = (zeta / 3.0).clamp(0.0025, 0.05);
         let off = self.lin.offsets();
         let span = off.iter().copied().fold(f64::NEG_INFINITY, f64::max)
             - off.iter().copied().fold(f64::INFINITY, f64::min);
@@ -274,13 +265,6 @@ impl SpectralModel {
             band_step
         };
         Grid::new(lo, hi, relative, step)
-    }
-
-    /// The quadrature at `speed_mps` over `road`'s band for the linearised states at rms
-    /// `sigma`.
-    fn grid_at(&self, sigma: &[f64], road: &RoadSpectrum, speed_mps: f64) -> Grid {
-        let (a, _) = self.lin.equivalent(sigma);
-        self.grid(&a, road, speed_mps)
     }
 
     /// The [`Sweep`] of the response over `grid` at `speed_mps` for `road`'s tracks.
@@ -320,7 +304,7 @@ impl SpectralModel {
             },
             _ => self.first_hint(road, speed_mps),
         };
-        let grid = self.grid_at(&hint.sigma, road, speed_mps);
+        let grid = self.grid(road, speed_mps);
         let sweep = self.sweep(&grid, road, speed_mps)?;
         Ok(self.cell_on(&sweep, road, speed_mps, hint)?.0)
     }
@@ -415,13 +399,15 @@ impl SpectralModel {
             .expect("one speed, one row"))
     }
 
-    /// The cells at every speed (m/s) on each of `roads`, one row per speed. Each cell's
-    /// fixed point starts from its neighbours': the same road at the two previous speeds
-    /// (`ln σ` extrapolated linearly in `ln v`), else the previous road at this speed
-    /// (scaled by the roads' PSD ratio through the iteration's slopes), else the previous
-    /// speed. Roads of one band and track model share a speed's quadrature (chosen at the
-    /// first one's start) and its [`Sweep`]. For a model smooth at its equilibrium, roads
-    /// that differ in their class only share one pass: its variances scale with `Gd(n0)`.
+    /// The cells at every speed (m/s) on each of `roads`, one row per speed: each as
+    /// [`Self::cell`] would find it (to the fixed point's tolerance), its iteration started
+    /// from its neighbours' fixed points — the previous road's at this speed times the
+    /// ratio the previous speed saw between the two roads (`ln σ` bilinear), else the same
+    /// road's at the two previous speeds (`ln σ` linear in `ln v`), else the previous
+    /// road's scaled by the roads' PSD ratio through the iteration's slopes, else the
+    /// previous speed's. Roads of one band and track model share a speed's quadrature and
+    /// its [`Sweep`]. For a model smooth at its equilibrium, roads that differ in their
+    /// class only share one pass: its variances scale with `Gd(n0)`.
     pub fn table(
         &self,
         roads: &[RoadSpectrum],
@@ -446,18 +432,19 @@ impl SpectralModel {
                     }
                 }
                 let hint = match (i, j) {
-                    (2.., _) => hints[i - 1][j].extrapolated(
+                    (1.., 1..) => row_hints[j - 1].parallel(&hints[i - 1][j], &hints[i - 1][j - 1]),
+                    (2.., 0) => hints[i - 1][0].extrapolated(
                         speeds_mps[i - 1],
-                        &hints[i - 2][j],
+                        &hints[i - 2][0],
                         speeds_mps[i - 2],
                         v,
                     ),
-                    (_, 1..) => row_hints[j - 1].scaled(road.gd_n0 / roads[j - 1].gd_n0),
+                    (0, 1..) => row_hints[j - 1].scaled(road.gd_n0 / roads[j - 1].gd_n0),
                     (1, 0) => hints[0][0].clone(),
                     (0, 0) => self.first_hint(road, v),
                 };
                 if sweep.as_ref().is_none_or(|(r, _)| !same(r)) {
-                    let grid = self.grid_at(&hint.sigma, road, v);
+                    let grid = self.grid(road, v);
                     sweep = Some((road, self.sweep(&grid, road, v)?));
                 }
                 let (_, s) = sweep.as_ref().expect("a sweep for this road");
@@ -704,6 +691,27 @@ impl Hint {
                 .map(|(s, g)| s * (0.5 * ratio.ln() / -g).exp())
                 .collect(),
             slopes: self.slopes.clone(),
+        }
+    }
+
+    /// The hint from this cell (the previous road at this speed) and the two cells of the
+    /// previous speed, `up` (this road) and `diagonal` (the previous road): `ln σ` changes
+    /// from road to road as it did at the previous speed. The slopes are `up`'s.
+    fn parallel(&self, up: &Hint, diagonal: &Hint) -> Hint {
+        let sigma = self
+            .sigma
+            .iter()
+            .zip(&up.sigma)
+            .zip(&diagonal.sigma)
+            .map(|((s, u), d)| s * u / d)
+            .collect::<Vec<f64>>();
+        Hint {
+            sigma: if sigma.iter().all(|s| s.is_finite() && *s > 0.0) {
+                sigma
+            } else {
+                self.sigma.clone()
+            },
+            slopes: up.slopes.clone(),
         }
     }
 

@@ -7,46 +7,55 @@ use vdyn_analysis::Complex;
 /// every column of `b` (`k × cols`, row-major, overwritten by `x`): Gaussian elimination
 /// with partial pivoting. Returns `false` when a pivot is zero.
 pub fn lu_solve(m: &mut [Complex<f64>], k: usize, b: &mut [Complex<f64>], cols: usize) -> bool {
+    let (m, b) = (&mut m[..k * k], &mut b[..k * cols]);
     for j in 0..k {
-        let p = (j..k)
-            .max_by(|&x, &y| m[x * k + j].norm_sqr().total_cmp(&m[y * k + j].norm_sqr()))
-            .unwrap_or(j);
-        if m[p * k + j].norm_sqr() == 0.0 {
+        let mut p = j;
+        let mut best = m[j * k + j].norm_sqr();
+        for i in j + 1..k {
+            let v = m[i * k + j].norm_sqr();
+            if v > best {
+                (p, best) = (i, v);
+            }
+        }
+        if best == 0.0 || best.is_nan() {
             return false;
         }
         if p != j {
-            for c in 0..k {
-                m.swap(p * k + c, j * k + c);
-            }
-            for c in 0..cols {
-                b.swap(p * cols + c, j * cols + c);
-            }
+            let (top, bottom) = m.split_at_mut(p * k);
+            top[j * k..(j + 1) * k].swap_with_slice(&mut bottom[..k]);
+            let (top, bottom) = b.split_at_mut(p * cols);
+            top[j * cols..(j + 1) * cols].swap_with_slice(&mut bottom[..cols]);
         }
         let inv = m[j * k + j].inv();
-        for i in j + 1..k {
-            let l = m[i * k + j] * inv;
+        let (top, rest) = m.split_at_mut((j + 1) * k);
+        let pivot_row = &top[j * k + j + 1..(j + 1) * k];
+        let (btop, brest) = b.split_at_mut((j + 1) * cols);
+        let pivot_rhs = &btop[j * cols..];
+        for (row, rhs) in rest.chunks_exact_mut(k).zip(brest.chunks_exact_mut(cols)) {
+            let l = row[j] * inv;
             if l == Complex::new(0.0, 0.0) {
                 continue;
             }
-            for c in j + 1..k {
-                let t = m[j * k + c];
-                m[i * k + c] -= l * t;
+            for (x, u) in row[j + 1..].iter_mut().zip(pivot_row) {
+                *x -= l * u;
             }
-            for c in 0..cols {
-                let t = b[j * cols + c];
-                b[i * cols + c] -= l * t;
+            for (x, u) in rhs.iter_mut().zip(pivot_rhs) {
+                *x -= l * u;
             }
         }
     }
     for i in (0..k).rev() {
         let inv = m[i * k + i].inv();
-        for c in 0..cols {
-            let mut s = b[i * cols + c];
-            for l in i + 1..k {
-                s -= m[i * k + l] * b[l * cols + c];
+        let (top, below) = b.split_at_mut((i + 1) * cols);
+        let row = &m[i * k + i + 1..(i + 1) * k];
+        let x = &mut top[i * cols..];
+        for (l, u) in row.iter().enumerate() {
+            let solved = &below[l * cols..(l + 1) * cols];
+            for (x, s) in x.iter_mut().zip(solved) {
+                *x -= u * s;
             }
-            b[i * cols + c] = s * inv;
         }
+        x.iter_mut().for_each(|x| *x *= inv);
     }
     true
 }

@@ -123,3 +123,34 @@ fn quadrature_matches_the_roads_own_sum_of_sinusoids() {
         }
     }
 }
+
+#[test]
+fn table_finds_the_cells_one_cell_at_a_time_finds() {
+    // The table starts each fixed point from its neighbours'; the cells are the same to the
+    // fixed point's tolerance (the quadrature depends on the speed and band only).
+    let p = params("tractor_semitrailer_air");
+    let sm = SpectralModel::new(&p).unwrap();
+    let roads: Vec<RoadSpectrum> = [RoadClass::A, RoadClass::C, RoadClass::E]
+        .iter()
+        .map(|&k| RoadSpectrum::of(&RoadSpec::new(k, 1)).unwrap())
+        .collect();
+    let speeds = [30.0 / 3.6, 60.0 / 3.6, 90.0 / 3.6];
+    let table = sm.table(&roads, &speeds).unwrap();
+    let (mut worst, mut alone_iterations, mut table_iterations) = (0.0f64, 0, 0);
+    for (row, &v) in table.iter().zip(&speeds) {
+        for (cell, road) in row.iter().zip(&roads) {
+            let alone = sm.cell(road, v, None).unwrap();
+            alone_iterations += alone.iterations;
+            table_iterations += cell.iterations;
+            for (a, b) in cell.axles.iter().zip(&alone.axles) {
+                worst = worst.max((a.dlc / b.dlc - 1.0).abs());
+            }
+        }
+    }
+    eprintln!(
+        "table against single cells: largest relative DLC difference {worst:.1e}, \
+         {table_iterations} iterations against {alone_iterations}"
+    );
+    assert!(worst < 1e-5, "{worst:e}");
+    assert!(table_iterations < alone_iterations);
+}
