@@ -50,6 +50,15 @@ impl Cx<'_> {
             c.ride.push((el.name.clone(), delta));
             self.g.leaf(Leaf::Ride(j as u32))
         });
+        if let (Some(ride), Some(stops)) = (ride_leaf, el.law.schema().stops) {
+            let travel = |a: vdyn_spec::laws::Arg| {
+                args[a.index].unwrap_or_else(|| unreachable!("a law's stops are all or none"))
+            };
+            let excursion = self.g.sub(delta, ride);
+            let bump = self.g.sub(travel(stops.compression), excursion);
+            let rebound = self.g.add(travel(stops.rebound), excursion);
+            c.stop_gaps.push([bump, rebound]);
+        }
         let input = LawInput {
             args: &args,
             delta,

@@ -192,6 +192,10 @@ pub struct System {
     pub levels: Vec<Level>,
     /// Ride deflections of stop-bearing elements, in terms of coordinates.
     pub ride: Vec<(String, Id)>,
+    /// Each stop-bearing element's gaps, in the order of [`System::ride`]: to its bump
+    /// stop (the compression travel less the excursion from the ride position) and to its
+    /// rebound stop (the rebound travel plus the excursion); negative in contact.
+    pub stop_gaps: Vec<[Id; 2]>,
     /// Road offsets (parameter expressions), one per road channel.
     pub road_offsets: Vec<Id>,
     /// Wheels in spec order.

@@ -254,7 +254,7 @@ pub fn dest(kind: FnKind, n: usize, n_static: usize, k: usize) -> Dest {
         FnKind::StaticJacobian => Dest::Matrix("j", k / n_static, k % n_static),
         FnKind::MassMatrix => Dest::Matrix("mass", k / n, k % n),
         FnKind::Energy => Dest::Return,
-        FnKind::RideDeflections | FnKind::RoadOffsets => Dest::Vector("out", k),
+        FnKind::RideDeflections | FnKind::StopGaps | FnKind::RoadOffsets => Dest::Vector("out", k),
         FnKind::Contact => Dest::Check(k),
     }
 }

@@ -53,6 +53,8 @@ pub enum FnKind {
     Energy,
     /// Deflections of the ride elements at `q`.
     RideDeflections,
+    /// Each ride element's gaps to its bump and rebound stops at `q`.
+    StopGaps,
     /// Road channel offsets behind the front axle.
     RoadOffsets,
     /// Tire compressions at `q` (each must be positive at the equilibrium).
@@ -61,7 +63,7 @@ pub enum FnKind {
 
 impl FnKind {
     /// Every function, in emission order.
-    pub const ALL: [FnKind; 10] = [
+    pub const ALL: [FnKind; 11] = [
         FnKind::Derivatives,
         FnKind::Outputs,
         FnKind::DerivativesOutputs,
@@ -70,6 +72,7 @@ impl FnKind {
         FnKind::MassMatrix,
         FnKind::Energy,
         FnKind::RideDeflections,
+        FnKind::StopGaps,
         FnKind::RoadOffsets,
         FnKind::Contact,
     ];
@@ -85,6 +88,7 @@ impl FnKind {
             FnKind::MassMatrix => "mass_matrix",
             FnKind::Energy => "energy",
             FnKind::RideDeflections => "ride_deflections",
+            FnKind::StopGaps => "stop_gaps",
             FnKind::RoadOffsets => "road_offsets",
             FnKind::Contact => "check_contact",
         }
@@ -100,6 +104,7 @@ impl FnKind {
             | FnKind::StaticJacobian
             | FnKind::MassMatrix
             | FnKind::RideDeflections
+            | FnKind::StopGaps
             | FnKind::Contact => Reads::Static,
             FnKind::RoadOffsets => Reads::Params,
         }
@@ -121,6 +126,7 @@ impl FnKind {
             FnKind::MassMatrix => sys.mass.clone(),
             FnKind::Energy => vec![sys.energy],
             FnKind::RideDeflections => sys.ride.iter().map(|(_, d)| *d).collect(),
+            FnKind::StopGaps => sys.stop_gaps.iter().flatten().copied().collect(),
             FnKind::RoadOffsets => sys.road_offsets.clone(),
             FnKind::Contact => sys.wheels.iter().map(|w| w.deflection).collect(),
         }

@@ -135,6 +135,51 @@ pub fn state_space(p: &ParamSet, x: &[f64], step: f64) -> StateSpace {
     out
 }
 
+/// The travel stops' gaps around a state ([`vdyn_model::ModelAbi::stop_gaps`]): two per
+/// element of [`vdyn_model::ModelAbi::stops`], to the bump stop and to the rebound stop.
+#[derive(Clone, Debug)]
+pub struct StopGaps {
+    /// The gaps at the state (`2·n_stop`).
+    pub gaps: Vec<f64>,
+    /// `∂gap/∂x` (`2·n_stop × n_state`).
+    pub jacobian: DMatrix<f64>,
+}
+
+/// [`StopGaps`] of the model of `p` at state `x`, the Jacobian by central differences with
+/// the step of [`state_space`] (`step·max(1, |x_k|)`). A state of another length than the
+/// model's, or a kernel call that fails, gives NaN.
+pub fn stop_gaps(p: &ParamSet, x: &[f64], step: f64) -> StopGaps {
+    let m = p.model();
+    let (ns, ng) = (m.n_state, 2 * m.stops.len());
+    let mut out = StopGaps {
+        gaps: vec![f64::NAN; ng],
+        jacobian: DMatrix::from_element(ng, ns, f64::NAN),
+    };
+    if x.len() != ns {
+        return out;
+    }
+    if m.stop_gaps(x, p.values(), &mut out.gaps).is_err() {
+        out.gaps.fill(f64::NAN);
+        return out;
+    }
+    for k in 0..ns {
+        let h = step * x[k].abs().max(1.0);
+        let mut xs = x.to_vec();
+        let col = central_column(
+            h,
+            |d, g, _| {
+                xs[k] = x[k] + d;
+                m.stop_gaps(&xs, p.values(), g).is_ok()
+            },
+            (ng, 0),
+        );
+        if let Some((dg, _)) = col {
+            out.jacobian.set_column(k, &DVector::from_vec(dg));
+        }
+    }
+    out
+}
+
 /// One mode of the linearised model.
 #[derive(Clone, Debug)]
 pub struct Mode {

@@ -436,6 +436,8 @@ pub(crate) fn compile(desc: &KernelDesc) -> Result<&'static ModelAbi, JitError> 
     let out = |kind: FnKind| (&desc.function(kind).block, kind.reads(), Sink::Out);
     let mass = [out(FnKind::MassMatrix)];
     let mass = jit.define(Args::Static, Flavor::SCALAR, 1, &mass, false)?;
+    let gaps = [out(FnKind::StopGaps)];
+    let gaps = jit.define(Args::Static, Flavor::SCALAR, 1, &gaps, false)?;
     let energy = [(
         &desc.function(FnKind::Energy).block,
         Reads::Dynamic,
@@ -484,6 +486,8 @@ pub(crate) fn compile(desc: &KernelDesc) -> Result<&'static ModelAbi, JitError> 
         energy: unsafe { std::mem::transmute::<*const u8, EnergyFn>(addr(energy)) },
         // SAFETY: as above.
         road_offsets: unsafe { std::mem::transmute::<*const u8, OffsetsFn>(addr(offsets)) },
+        // SAFETY: as above (the mass matrix's signature: state, values, out).
+        stop_gaps: unsafe { std::mem::transmute::<*const u8, MassFn>(addr(gaps)) },
     };
     let lane_fns = |ids: &KernelIds, lanes| LaneFns {
         lanes,
@@ -572,6 +576,7 @@ pub(crate) fn compile(desc: &KernelDesc) -> Result<&'static ModelAbi, JitError> 
                 .collect(),
         ),
         axles: leak_slice(lay.axles.iter().map(|a| leak(a)).collect()),
+        stops: leak_slice(lay.ride.iter().map(|r| leak(&r.element)).collect()),
         params: leak_slice(
             lay.params
                 .iter()

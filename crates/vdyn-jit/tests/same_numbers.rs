@@ -87,6 +87,7 @@ fn same_model(name: &str, compiled: &'static ModelAbi) {
     assert_eq!(jit.coordinates, compiled.coordinates);
     assert_eq!(jit.outputs, compiled.outputs);
     assert_eq!(jit.axles, compiled.axles);
+    assert_eq!(jit.stops, compiled.stops);
     assert_eq!(jit.params.len(), compiled.params.len());
     // Parameter programs: the same random changes give the same values and equilibria.
     let (a, b) = (param_sets(jit, 16, 3), param_sets(compiled, 16, 3));
@@ -121,7 +122,9 @@ fn same_model(name: &str, compiled: &'static ModelAbi) {
             let mut off = vec![0.0; m.n_road];
             m.road_offsets(v, &mut off).unwrap();
             let e = m.energy(x, u, v).unwrap();
-            [dx, y, dx2, y2, mass, off, vec![e]]
+            let mut gaps = vec![0.0; 2 * m.stops.len()];
+            m.stop_gaps(x, v, &mut gaps).unwrap();
+            [dx, y, dx2, y2, mass, off, vec![e], gaps]
         };
         let (j, c) = (run(jit), run(compiled));
         for (k, (a, b)) in j.iter().zip(&c).enumerate() {

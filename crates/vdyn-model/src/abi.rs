@@ -115,6 +115,13 @@ pub struct ScalarFns {
     /// # Safety
     /// As [`ScalarFn`].
     pub road_offsets: unsafe extern "C" fn(v: *const f64, out: *mut f64),
+    /// `(x, v, out)`: the gaps of every travel stop at the state's coordinates, two per
+    /// element of [`ModelAbi::stops`] (`2·stops.len()` doubles; see
+    /// [`crate::LaneModel::stop_gaps_in`]).
+    ///
+    /// # Safety
+    /// As [`ScalarFn`].
+    pub stop_gaps: unsafe extern "C" fn(x: *const f64, v: *const f64, out: *mut f64),
 }
 
 /// The entry points of a model in `lanes` lanes of one instruction set.
@@ -163,6 +170,9 @@ pub struct ModelAbi {
     pub wheels: &'static [Wheel],
     /// Axle names, front to rear.
     pub axles: &'static [&'static str],
+    /// The elements with travel stops (bump and rebound, measured from the static ride
+    /// position), in spec order: their gaps are [`ScalarFns::stop_gaps`].
+    pub stops: &'static [&'static str],
     /// Every parameter, in spec order (the first values of the kernel values).
     pub params: &'static [ParamInfo],
     /// The parameter programs over the kernel values (`n_values`) and the equilibrium
@@ -412,6 +422,18 @@ impl ModelAbi {
         Ok(())
     }
 
+    /// The gaps of every travel stop at the coordinates of `x`, into `out`
+    /// (`2·stops.len()`: to the bump stop, to the rebound stop, per element of
+    /// [`ModelAbi::stops`]; negative in contact).
+    pub fn stop_gaps(&self, x: &[f64], v: &[f64], out: &mut [f64]) -> Result<(), SizeMismatch> {
+        SizeMismatch::check("x", x.len(), self.n_state)?;
+        SizeMismatch::check("values", v.len(), self.n_values)?;
+        SizeMismatch::check("stop gaps", out.len(), 2 * self.stops.len())?;
+        // SAFETY: every buffer has the model's size (checked).
+        unsafe { (self.scalar.stop_gaps)(x.as_ptr(), v.as_ptr(), out.as_mut_ptr()) };
+        Ok(())
+    }
+
     /// Index of parameter `name` in [`ModelAbi::params`] (and in the kernel values).
     pub fn param_index(&self, name: &str) -> Option<usize> {
         self.params.iter().position(|p| p.name == name)
@@ -562,6 +584,17 @@ unsafe extern "C" fn scalar_road_offsets<M: LaneModel>(v: *const f64, out: *mut 
     }
 }
 
+unsafe extern "C" fn scalar_stop_gaps<M: LaneModel>(x: *const f64, v: *const f64, out: *mut f64) {
+    // SAFETY: the `ScalarFns::stop_gaps` contract: `n_state`, `n_values` and `2·stops.len()`
+    // doubles.
+    unsafe {
+        let x = core::slice::from_raw_parts(x, M::N_STATE);
+        let v = &*v.cast::<M::Values<f64>>();
+        let out = core::slice::from_raw_parts_mut(out, 2 * M::abi().stops.len());
+        M::stop_gaps_in(x, v, out);
+    }
+}
+
 unsafe extern "C" fn scalar_energy<M: LaneModel>(
     x: *const f64,
     u: *const f64,
@@ -586,6 +619,7 @@ pub const fn scalar_fns<M: LaneModel>() -> ScalarFns {
         mass_matrix: scalar_mass_matrix::<M>,
         energy: scalar_energy::<M>,
         road_offsets: scalar_road_offsets::<M>,
+        stop_gaps: scalar_stop_gaps::<M>,
     }
 }
 

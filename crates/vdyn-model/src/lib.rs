@@ -346,6 +346,11 @@ pub unsafe trait LaneModel: Model {
     fn road_offsets_in(v: &Self::Values<f64>, out: &mut [f64]);
     /// [`Model::energy`] from kernel values.
     fn energy_in(x: &Self::StateOf<f64>, u: &Self::InputOf<f64>, v: &Self::Values<f64>) -> f64;
+    /// The gaps of every travel stop ([`abi::ModelAbi::stops`]) at the coordinates of `x` (a
+    /// state, `N_STATE`), two per stop-bearing element into `out`: to its bump stop (the
+    /// compression travel less the excursion from the static ride position) and to its
+    /// rebound stop (the rebound travel plus the excursion); negative in contact.
+    fn stop_gaps_in(x: &[f64], v: &Self::Values<f64>, out: &mut [f64]);
     /// The model as data: the kernel ABI table ([`abi::ModelAbi`]).
     fn abi() -> &'static ModelAbi;
     /// [`Model::derivatives_outputs`] in `R`.

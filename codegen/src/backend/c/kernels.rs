@@ -104,6 +104,20 @@ pub fn proto(d: &KernelDesc, c: &Names, kind: FnKind) -> Proto {
                 "Deflections at q of the elements measured from the static ride position.",
                 vec!["q", "p", "out"],
             ),
+            FnKind::StopGaps => (
+                "int",
+                format!(
+                    "{q}, {params_t}, {}",
+                    array(
+                        "",
+                        "out",
+                        &format!("2 * {}", c.constant("N_RIDE")),
+                        lay.ride.len()
+                    )
+                ),
+                "Gaps at q of each element measured from the static ride position to its bump\n   stop (compression travel less the excursion) and its rebound stop (rebound travel\n   plus the excursion), two per element; negative in contact.",
+                vec!["q", "p", "out"],
+            ),
             FnKind::RoadOffsets => (
                 "int",
                 format!(
@@ -142,14 +156,14 @@ fn pointers(d: &KernelDesc, kind: FnKind) -> (Vec<&'static str>, bool) {
         FnKind::StaticJacobian => vec!["q", "p", "j"],
         FnKind::MassMatrix => vec!["q", "p", "mass"],
         FnKind::Energy => vec!["x", "u", "p"],
-        FnKind::RideDeflections => vec!["q", "p", "out"],
+        FnKind::RideDeflections | FnKind::StopGaps => vec!["q", "p", "out"],
         FnKind::RoadOffsets => vec!["p", "out"],
         FnKind::Contact => vec!["q", "p"],
     };
     let empty = |a: &str| match a {
         "u" => lay.n_input() == 0,
         "y" => lay.outputs.is_empty(),
-        "out" if kind == FnKind::RideDeflections => lay.ride.is_empty(),
+        "out" if matches!(kind, FnKind::RideDeflections | FnKind::StopGaps) => lay.ride.is_empty(),
         "out" => lay.n_road() == 0,
         _ => false,
     };

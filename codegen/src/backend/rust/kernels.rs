@@ -165,6 +165,18 @@ fn function(d: &KernelDesc, f: &Function) -> TokenStream {
                 }
             }
         }
+        FnKind::StopGaps => {
+            let outs = assigns(f.kind, (n, lay.n_static()), &results);
+            quote! {
+                /// Gaps at `q` of each element in [`RIDE_ELEMENTS`] to its bump stop (the
+                /// compression travel less the excursion from the ride position) and to its
+                /// rebound stop (the rebound travel plus the excursion); negative in contact.
+                pub fn stop_gaps<R: Real>(q: &Coords<R>, p: &Values<R>, out: &mut [R; 2 * N_RIDE]) {
+                    #body
+                    #(#outs)*
+                }
+            }
+        }
         FnKind::RoadOffsets => {
             let outs = assigns(f.kind, (n, lay.n_static()), &results);
             quote! {

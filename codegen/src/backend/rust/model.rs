@@ -25,6 +25,7 @@ pub fn items() -> TokenStream {
             roads: &ROADS,
             wheels: &WHEELS,
             axles: &AXLES,
+            stops: &RIDE_ELEMENTS,
             params: &PARAMS,
             programs: &::vdyn_model::abi::ParamFns {
                 defaults: abi_defaults,
@@ -108,6 +109,17 @@ pub fn items() -> TokenStream {
                 }
             }
             fn energy_in(x: &State, u: &Input, v: &Values) -> f64 { energy(x, u, v) }
+            fn stop_gaps_in(x: &[f64], v: &Values, out: &mut [f64]) {
+                let mut q = [0.0; N_COORD];
+                for (q, x) in q.iter_mut().zip(x) {
+                    *q = *x;
+                }
+                let mut gaps = [0.0; 2 * N_RIDE];
+                stop_gaps(&q, v, &mut gaps);
+                for (d, s) in out.iter_mut().zip(gaps.iter()) {
+                    *d = *s;
+                }
+            }
             fn road_offsets_in(v: &Values, out: &mut [f64]) {
                 let mut o = [0.0; N_ROAD];
                 road_offsets(v, &mut o);
