@@ -13,8 +13,10 @@
 //!   over a [`Grid`]; the linearised states' rms iterated with their equivalent slopes to a
 //!   fixed point; the DLC and the Gaussian lift-off probability per axle.
 //!
-//! Tyre lift-off and travel stops stay linear: the Gaussian lift-off probability says how
-//! often the linear answer is outside its assumption ([`LIFTOFF_FLAG`]).
+//! Tyre lift-off and travel stops stay linear: the Gaussian probabilities of lift-off and of
+//! contact with a travel stop (each stop's excursion from the ride position against its
+//! gaps, [`StopSpectrum`]) say how often the linear answer is outside its assumption
+//! ([`LIFTOFF_FLAG`], [`STOP_CONTACT_FLAG`]).
 //!
 //! [`ParamSet`]: vdyn_model::ParamSet
 #![warn(missing_docs)]
@@ -33,8 +35,8 @@ pub use gauss::{normal_cdf, normal_rule, NORMAL_NODES};
 pub use grid::Grid;
 pub use linear::{LinearModel, LINEAR_STEP};
 pub use model::{
-    road_rate_rms, AxleSpectrum, CellSpectrum, Equivalent, SpectralModel, FIXED_POINT_TOL,
-    LIFTOFF_FLAG, MAX_ITERATIONS,
+    road_rate_rms, AxleSpectrum, CellSpectrum, Equivalent, SpectralModel, StopSpectrum,
+    FIXED_POINT_TOL, LIFTOFF_FLAG, MAX_ITERATIONS, STOP_CONTACT_FLAG,
 };
 pub use resolvent::{Resolvent, MODAL_CONDITION};
 pub use response::{Change, Changing, Inputs, Response, RoadSpectrum, Sweep};

@@ -10,7 +10,7 @@ use vdyn_model::{ParamSet, Track};
 use crate::error::SpectralError;
 use crate::gauss::normal_cdf;
 use crate::grid::Grid;
-use crate::linear::LinearModel;
+use crate::linear::{LinearModel, LINEAR_STEP};
 use crate::response::{Change, Changing, Inputs, Response, RoadSpectrum, Sweep};
 
 /// Largest number of fixed-point iterations of the statistical linearisation.
@@ -21,6 +21,10 @@ pub const FIXED_POINT_TOL: f64 = 1e-6;
 /// Lift-off probabilities above this are flagged: the linear model's Gaussian tyre force
 /// then crosses zero often enough that the time-domain study (with lift-off) may differ.
 pub const LIFTOFF_FLAG: f64 = 0.01;
+/// Stop-contact probabilities above this are flagged, as lift-off: the linear model's
+/// Gaussian excursion then reaches a travel stop (a stiffer rate the linearisation does not
+/// have) often enough that the time-domain study may differ.
+pub const STOP_CONTACT_FLAG: f64 = 0.01;
 
 /// The tyre force of one axle in one cell.
 #[derive(Clone, Debug, PartialEq)]
@@ -37,8 +41,34 @@ pub struct AxleSpectrum {
     /// wheels' `Φ(−F_static/σ)`; equal to the axle's when its wheels move together, as on
     /// identical tracks).
     pub liftoff_probability: f64,
+    /// Gaussian probability that a travel stop moving with the axle is in contact (the
+    /// largest [`StopSpectrum::contact_probability`] of the stops whose
+    /// [`StopSpectrum::axles`] name it; 0 without one).
+    pub stop_contact_probability: f64,
     /// Its wheels (indices into the model's wheels).
     pub wheels: Vec<usize>,
+}
+
+/// One travel stop in one cell: the Gaussian excursion of its element from the static ride
+/// position (the linear model's mean), against the gaps to its stops.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StopSpectrum {
+    /// The element, as in the spec ([`vdyn_model::ModelAbi::stops`]).
+    pub element: &'static str,
+    /// Gap to the bump stop at the equilibrium: the compression travel (m, or rad for an
+    /// angle).
+    pub bump_gap: f64,
+    /// Gap to the rebound stop at the equilibrium: the rebound travel.
+    pub rebound_gap: f64,
+    /// Standard deviation of the excursion.
+    pub std: f64,
+    /// Gaussian probability that the element is in contact with either stop:
+    /// `Φ(−bump/σ) + Φ(−rebound/σ)`.
+    pub contact_probability: f64,
+    /// The axles it moves with (indices into the model's axles): those whose wheels' tyre
+    /// forces depend on a state its excursion depends on (none for a stop on a body of its
+    /// own, as an equalizer's rocker).
+    pub axles: Vec<usize>,
 }
 
 /// A statistically linearised state at the fixed point.
@@ -63,6 +93,8 @@ pub struct CellSpectrum {
     pub wheel_std_n: Vec<f64>,
     /// Gaussian lift-off probability of each wheel, `Φ(−F_static/σ)`.
     pub wheel_liftoff: Vec<f64>,
+    /// Every travel stop, in the model's order ([`vdyn_model::ModelAbi::stops`]).
+    pub stops: Vec<StopSpectrum>,
     /// The statistically linearised states (empty for a model smooth at its equilibrium).
     pub equivalents: Vec<Equivalent>,
     /// Fixed-point iterations (1 without statistical linearisation; 0 for a cell scaled from
@@ -77,41 +109,6 @@ impl CellSpectrum {
     pub fn rms(&self) -> Vec<f64> {
         self.equivalents.iter().map(|e| e.rms).collect()
     }
-
-    /// The cell of a linear model on a road whose PSD is `ratio` times this one's: every
-    /// standard deviation times `√ratio`, the lift-off probabilities anew (`static_wheels`:
-    /// the wheels' static loads).
-    fn scaled(&self, ratio: f64, static_wheels: &[f64]) -> CellSpectrum {
-        let k = ratio.sqrt();
-        let wheel_std_n: Vec<f64> = self.wheel_std_n.iter().map(|s| s * k).collect();
-        let wheel_liftoff: Vec<f64> = wheel_std_n
-            .iter()
-            .zip(static_wheels)
-            .map(|(s, f)| normal_cdf(-f / s))
-            .collect();
-        let axles = self
-            .axles
-            .iter()
-            .map(|a| AxleSpectrum {
-                std_n: a.std_n * k,
-                dlc: a.dlc * k,
-                liftoff_probability: a
-                    .wheels
-                    .iter()
-                    .map(|&w| wheel_liftoff[w])
-                    .fold(0.0, f64::max),
-                ..a.clone()
-            })
-            .collect();
-        CellSpectrum {
-            axles,
-            wheel_std_n,
-            wheel_liftoff,
-            equivalents: self.equivalents.clone(),
-            iterations: 0,
-            nodes: self.nodes,
-        }
-    }
 }
 
 /// A model ready for spectral cells: its linearisation, the output rows (axle forces,
@@ -123,9 +120,33 @@ pub struct SpectralModel {
     axles: Vec<(&'static str, Vec<usize>)>,
     wheels: Vec<usize>,
     static_wheels: Vec<f64>,
+    stops: Vec<Stop>,
+    /// The stops' excursions over the states (`stops × n_state`).
+    excursion: DMatrix<f64>,
     reference: Vec<f64>,
     dependent: Vec<usize>,
     response: Response,
+}
+
+/// A travel stop of the model: its gaps at the equilibrium and the axles it moves with.
+#[derive(Clone, Debug)]
+struct Stop {
+    element: &'static str,
+    bump_gap: f64,
+    rebound_gap: f64,
+    axles: Vec<usize>,
+}
+
+/// A state's entry in a row counts for the stops' axles when it exceeds this share of the
+/// row's largest entry (central differences give independent states exact zeros).
+const SHARED_STATE_TOL: f64 = 1e-9;
+
+/// The states (indices) whose entries of `row` exceed [`SHARED_STATE_TOL`] of its largest.
+fn states_of(row: &[f64]) -> Vec<usize> {
+    let scale = row.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    (0..row.len())
+        .filter(|&k| row[k].abs() > SHARED_STATE_TOL * scale)
+        .collect()
 }
 
 /// The road of the reference linearisation: class C…
@@ -153,6 +174,7 @@ impl SpectralModel {
             .collect();
         let wheels: Vec<usize> = m.wheels.iter().map(|w| w.force_output).collect();
         let static_wheels = wheels.iter().map(|&o| lin.static_outputs()[o]).collect();
+        let (stops, excursion) = stops_of(p, &lin, &axles)?;
         let road = RoadSpectrum::of(&vdyn_road::RoadSpec::new(REFERENCE_ROAD, 1))?;
         let reference = vec![road_rate_rms(&road, REFERENCE_SPEED_MPS); lin.nonsmooth().len()];
         let probes: Vec<Vec<f64>> = [0.1, 1.0, 10.0]
@@ -163,7 +185,7 @@ impl SpectralModel {
         let (a, c_eq) = lin.equivalent(&reference);
         let tracks: Vec<Track> = m.roads.iter().map(|r| r.track).collect();
         let t = lin.tangent();
-        let d = wheel_rows(&wheels, &t.d);
+        let d = output_rows(&wheels, &t.d, &DMatrix::zeros(stops.len(), t.d.ncols()));
         let inputs = Inputs {
             b: &t.b,
             d: &d,
@@ -174,7 +196,7 @@ impl SpectralModel {
             columns: lin.nonsmooth(),
             rows: &dependent,
         };
-        let c = wheel_rows(&wheels, &c_eq);
+        let c = output_rows(&wheels, &c_eq, &excursion);
         // Each axle's force: the sum of its wheels' rows.
         let sums: Vec<Vec<usize>> = axles
             .iter()
@@ -194,6 +216,8 @@ impl SpectralModel {
             axles,
             wheels,
             static_wheels,
+            stops,
+            excursion,
             reference,
             dependent,
             response,
@@ -233,7 +257,7 @@ impl SpectralModel {
                 ),
             });
         }
-        let c = wheel_rows(&self.wheels, &c_eq);
+        let c = output_rows(&self.wheels, &c_eq, &self.excursion);
         let ch = self.response.change(&a, &c);
         Ok((a, ch))
     }
@@ -426,7 +450,7 @@ impl SpectralModel {
                 let before = j.checked_sub(1).map(|p| &roads[p]);
                 if let (true, Some(prev), Some(cell)) = (linear, before, row.last()) {
                     if same(prev) {
-                        row.push(cell.scaled(road.gd_n0 / prev.gd_n0, &self.static_wheels));
+                        row.push(self.scaled(cell, road.gd_n0 / prev.gd_n0));
                         row_hints.push(self.first_hint(road, v));
                         continue;
                     }
@@ -458,6 +482,8 @@ impl SpectralModel {
         Ok(table)
     }
 
+    /// The cell of the output variances `var` (the wheels, the stops, the axles) with the
+    /// linearised states at rms `sigma` and the equivalent `a`.
     fn result(
         &self,
         a: &DMatrix<f64>,
@@ -466,35 +492,6 @@ impl SpectralModel {
         iterations: usize,
         nodes: usize,
     ) -> CellSpectrum {
-        let nw = self.wheels.len();
-        let wheel_std: Vec<f64> = (0..nw).map(|w| var[w].sqrt()).collect();
-        let wheel_p: Vec<f64> = wheel_std
-            .iter()
-            .zip(&self.static_wheels)
-            .map(|(s, f)| normal_cdf(-f / s))
-            .collect();
-        let m = self.lin.params().model();
-        let axles = self
-            .axles
-            .iter()
-            .enumerate()
-            .map(|(i, (name, ws))| {
-                let static_load_n: f64 = ws.iter().map(|&o| self.lin.static_outputs()[o]).sum();
-                let std_n = var[nw + i].sqrt();
-                let wheels: Vec<usize> = (0..m.wheels.len())
-                    .filter(|&w| m.wheels[w].axle == *name)
-                    .collect();
-                let liftoff_probability = wheels.iter().map(|&w| wheel_p[w]).fold(0.0, f64::max);
-                AxleSpectrum {
-                    axle: name,
-                    static_load_n,
-                    std_n,
-                    dlc: std_n / static_load_n,
-                    liftoff_probability,
-                    wheels,
-                }
-            })
-            .collect();
         let tangent = &self.lin.tangent().a;
         let equivalents = self
             .lin
@@ -508,10 +505,86 @@ impl SpectralModel {
                 tangent_self_slope: tangent[(k, k)],
             })
             .collect();
+        let std: Vec<f64> = var.iter().map(|v| v.sqrt()).collect();
+        self.cell_of(&std, equivalents, iterations, nodes)
+    }
+
+    /// The cell of a smooth model on a road whose PSD is `ratio` times `cell`'s: every
+    /// standard deviation times `√ratio`, the probabilities anew.
+    fn scaled(&self, cell: &CellSpectrum, ratio: f64) -> CellSpectrum {
+        let k = ratio.sqrt();
+        let std: Vec<f64> = cell
+            .wheel_std_n
+            .iter()
+            .chain(cell.stops.iter().map(|s| &s.std))
+            .chain(cell.axles.iter().map(|a| &a.std_n))
+            .map(|s| s * k)
+            .collect();
+        self.cell_of(&std, cell.equivalents.clone(), 0, cell.nodes)
+    }
+
+    /// The cell of the standard deviations `std` of the outputs (the wheels, the stops,
+    /// the axles): DLC, the Gaussian lift-off and stop-contact probabilities.
+    fn cell_of(
+        &self,
+        std: &[f64],
+        equivalents: Vec<Equivalent>,
+        iterations: usize,
+        nodes: usize,
+    ) -> CellSpectrum {
+        let (nw, ns) = (self.wheels.len(), self.stops.len());
+        let wheel_std = std[..nw].to_vec();
+        let wheel_p: Vec<f64> = wheel_std
+            .iter()
+            .zip(&self.static_wheels)
+            .map(|(s, f)| upper_tail(*f, *s))
+            .collect();
+        let stops: Vec<StopSpectrum> = self
+            .stops
+            .iter()
+            .zip(&std[nw..nw + ns])
+            .map(|(s, &sd)| StopSpectrum {
+                element: s.element,
+                bump_gap: s.bump_gap,
+                rebound_gap: s.rebound_gap,
+                std: sd,
+                contact_probability: upper_tail(s.bump_gap, sd) + upper_tail(s.rebound_gap, sd),
+                axles: s.axles.clone(),
+            })
+            .collect();
+        let m = self.lin.params().model();
+        let axles = self
+            .axles
+            .iter()
+            .enumerate()
+            .map(|(i, (name, ws))| {
+                let static_load_n: f64 = ws.iter().map(|&o| self.lin.static_outputs()[o]).sum();
+                let std_n = std[nw + ns + i];
+                let wheels: Vec<usize> = (0..m.wheels.len())
+                    .filter(|&w| m.wheels[w].axle == *name)
+                    .collect();
+                let liftoff_probability = wheels.iter().map(|&w| wheel_p[w]).fold(0.0, f64::max);
+                let stop_contact_probability = stops
+                    .iter()
+                    .filter(|s| s.axles.contains(&i))
+                    .map(|s| s.contact_probability)
+                    .fold(0.0, f64::max);
+                AxleSpectrum {
+                    axle: name,
+                    static_load_n,
+                    std_n,
+                    dlc: std_n / static_load_n,
+                    liftoff_probability,
+                    stop_contact_probability,
+                    wheels,
+                }
+            })
+            .collect();
         CellSpectrum {
             axles,
             wheel_std_n: wheel_std,
             wheel_liftoff: wheel_p,
+            stops,
             equivalents,
             iterations,
             nodes,
@@ -531,7 +604,7 @@ impl SpectralModel {
         let (_, ch) = self.change(sigma).ok()?;
         let sweep = self.sweep(grid, road, speed_mps).ok()?;
         let mut v = sweep.output_variances(&ch, road)?;
-        Some(v.split_off(self.wheels.len()))
+        Some(v.split_off(self.wheels.len() + self.stops.len()))
     }
 
     /// The nodes `f/v` (cycles/m) of `freqs_hz` at `speed_mps`, unweighted.
@@ -564,7 +637,7 @@ impl SpectralModel {
             return nan;
         };
         let y = sweep.responses(&ch);
-        let nw = self.wheels.len();
+        let nw = self.wheels.len() + self.stops.len();
         (0..self.axles.len())
             .map(|a| y.iter().map(|row| row[nw + a]).collect())
             .collect()
@@ -587,7 +660,7 @@ impl SpectralModel {
             return nan;
         };
         let psd = sweep.output_psd(&ch, road);
-        let nw = self.wheels.len();
+        let nw = self.wheels.len() + self.stops.len();
         // G(f) = Gd-weighted PSD per cycle/m over v: per Hz.
         (0..self.axles.len())
             .map(|a| psd.iter().map(|row| row[nw + a] / speed_mps).collect())
@@ -609,9 +682,79 @@ impl SpectralModel {
     }
 }
 
-/// The wheels' force rows of `m` (`C` or `D` of the outputs).
-fn wheel_rows(wheels: &[usize], m: &DMatrix<f64>) -> DMatrix<f64> {
-    DMatrix::from_fn(wheels.len(), m.ncols(), |r, c| m[(wheels[r], c)])
+/// The response's rows over `m`'s columns: each wheel's force row of `m` (`C` or `D` of the
+/// outputs), then the rows of `extra` (the stops' excursions over the same columns).
+fn output_rows(wheels: &[usize], m: &DMatrix<f64>, extra: &DMatrix<f64>) -> DMatrix<f64> {
+    let nw = wheels.len();
+    DMatrix::from_fn(nw + extra.nrows(), m.ncols(), |r, c| {
+        if r < nw {
+            m[(wheels[r], c)]
+        } else {
+            extra[(r - nw, c)]
+        }
+    })
+}
+
+/// `P(X > gap)` for `X ~ N(0, σ²)`: `Φ(−gap/σ)`; for `σ = 0`, 0 when the gap is positive
+/// and 1 when it is not.
+fn upper_tail(gap: f64, sigma: f64) -> f64 {
+    if sigma > 0.0 {
+        normal_cdf(-gap / sigma)
+    } else if gap > 0.0 {
+        0.0
+    } else {
+        1.0
+    }
+}
+
+/// The travel stops of the model of `p` ([`vdyn_analysis::stop_gaps`] at its equilibrium):
+/// each stop's gaps, the axles it moves with (a wheel force of the axle and its excursion
+/// share a state in the tangent), and the excursions' rows over the states (`−∂gap_bump/∂x`).
+fn stops_of(
+    p: &ParamSet,
+    lin: &LinearModel,
+    axles: &[(&'static str, Vec<usize>)],
+) -> Result<(Vec<Stop>, DMatrix<f64>), SpectralError> {
+    let m = p.model();
+    let sg = vdyn_analysis::stop_gaps(p, p.equilibrium(), LINEAR_STEP);
+    if sg
+        .gaps
+        .iter()
+        .chain(sg.jacobian.iter())
+        .any(|v| !v.is_finite())
+    {
+        return Err(SpectralError::NotFinite {
+            model: m.name,
+            what: "the travel stops' gaps".into(),
+        });
+    }
+    let excursion = DMatrix::from_fn(m.stops.len(), m.n_state, |j, k| -sg.jacobian[(2 * j, k)]);
+    let c = &lin.tangent().c;
+    let row = |mat: &DMatrix<f64>, r: usize| mat.row(r).iter().copied().collect::<Vec<f64>>();
+    let stops = m
+        .stops
+        .iter()
+        .enumerate()
+        .map(|(j, &element)| {
+            let moves = states_of(&row(&excursion, j));
+            let axles = axles
+                .iter()
+                .enumerate()
+                .filter(|(_, (_, ws))| {
+                    ws.iter()
+                        .any(|&o| states_of(&row(c, o)).iter().any(|k| moves.contains(k)))
+                })
+                .map(|(i, _)| i)
+                .collect();
+            Stop {
+                element,
+                bump_gap: sg.gaps[2 * j],
+                rebound_gap: sg.gaps[2 * j + 1],
+                axles,
+            }
+        })
+        .collect();
+    Ok((stops, excursion))
 }
 
 /// The eigenvalues of `a` (`None` when the Schur iteration does not converge in 10 000
