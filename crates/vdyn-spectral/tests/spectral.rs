@@ -154,3 +154,20 @@ fn table_finds_the_cells_one_cell_at_a_time_finds() {
     assert!(worst < 1e-5, "{worst:e}");
     assert!(table_iterations < alone_iterations);
 }
+
+#[test]
+fn every_shipped_model_has_cells() {
+    // The reference's Schur decomposition and a cell for every shipped model (the 4-axle
+    // air vehicle's complex Schur iteration does not converge: its real one does).
+    let road = RoadSpectrum::of(&RoadSpec::new(RoadClass::C, 1)).unwrap();
+    for m in vdyn_kernels::MODELS {
+        let p = ParamSet::new(m).expect("defaults");
+        let sm = SpectralModel::new(&p).unwrap_or_else(|e| panic!("{}: {e}", m.name));
+        let cell = sm.cell(&road, 60.0 / 3.6, None).unwrap();
+        assert!(
+            cell.axles.iter().all(|a| a.dlc > 0.0 && a.dlc.is_finite()),
+            "{}",
+            m.name
+        );
+    }
+}
