@@ -75,18 +75,26 @@ pub fn dlc_csv(rows: &[DlcRow], variants: &Variants) -> String {
     )
 }
 
-/// One `dlc.csv` row. `exponent`: a lift-off value below 1e-6 (a Gaussian probability)
-/// in exponent form, shortest round-trip (`2.2e-272`, not 272 zeros).
-fn dlc_line(s: &mut String, r: &DlcRow, variants: &Variants, exponent: bool) {
-    let lift = r.liftoff_fraction;
-    let lift = if exponent && lift > 0.0 && lift < 1e-6 {
-        format!("{lift:e}")
-    } else {
-        lift.to_string()
+/// One `dlc.csv` row. `methods` (a file of [`dlc_csv_methods`]): probabilities below 1e-6
+/// (Gaussian ones) in exponent form, shortest round-trip (`2.2e-272`, not 272 zeros), and
+/// the `stop_contact` column (empty for a simulated row).
+fn dlc_line(s: &mut String, r: &DlcRow, variants: &Variants, methods: bool) {
+    let probability = |p: f64| {
+        if methods && p > 0.0 && p < 1e-6 {
+            format!("{p:e}")
+        } else {
+            p.to_string()
+        }
+    };
+    let lift = probability(r.liftoff_fraction);
+    let stop = match (methods, r.stop_contact) {
+        (false, _) => String::new(),
+        (true, None) => ",".to_string(),
+        (true, Some(p)) => format!(",{}", probability(p)),
     };
     let _ = writeln!(
         s,
-        "{}{},{},{},{},{},{},{}",
+        "{}{},{},{},{},{},{},{}{}",
         variant_cell(variants, r.variant),
         r.model,
         r.road,
@@ -94,18 +102,26 @@ fn dlc_line(s: &mut String, r: &DlcRow, variants: &Variants, exponent: bool) {
         r.axle,
         r.dlc,
         r.dlc_stderr,
-        lift
+        lift,
+        stop
     );
 }
 
 /// The text of `dlc.csv` of a study by `--method spectral` or `both`: a first column
 /// `method` (`time`, `spectral`), then [`dlc_csv`]'s, the rows of each method in turn. A
-/// spectral row's `dlc_stderr` is 0 and its `liftoff_fraction` the Gaussian probability
-/// (below 1e-6 in exponent form).
+/// spectral row's `dlc_stderr` is 0, its `liftoff_fraction` the Gaussian probability, and a
+/// last column `stop_contact` the Gaussian probability that a travel stop moving with the
+/// axle is in contact (empty for a time-domain row; both below 1e-6 in exponent form).
 pub fn dlc_csv_methods(parts: &[(Method, &[DlcRow])], variants: &Variants) -> String {
-    table(DLC_HEADER, parts, true, variants, |s, r| {
-        dlc_line(s, r, variants, true);
-    })
+    table(
+        &format!("{DLC_HEADER},stop_contact"),
+        parts,
+        true,
+        variants,
+        |s, r| {
+            dlc_line(s, r, variants, true);
+        },
+    )
 }
 
 /// The text of `delta_dlc.csv`: one row per variant, compared axle, road and speed.

@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use vdyn_spectral::LIFTOFF_FLAG;
+use vdyn_spectral::{LIFTOFF_FLAG, STOP_CONTACT_FLAG};
 
 use vdyn_study::{DeltaRow, DlcRow, MetricRow, SpectralOutcome, StudyConfig, Variants};
 
@@ -98,6 +98,7 @@ pub fn spectral_sections(
     damage_ranges(s, c, &metrics, &first, true);
     linearisation(s, c, sp);
     liftoff(s, sp);
+    stop_contact(s, sp);
 }
 
 fn linearisation(s: &mut String, c: &StudyConfig, sp: &SpectralOutcome) {
@@ -148,27 +149,78 @@ fn linearisation(s: &mut String, c: &StudyConfig, sp: &SpectralOutcome) {
     let _ = writeln!(s);
 }
 
+/// A section of the axle cells whose Gaussian probability of something exceeds a flag.
+struct Flag<'a> {
+    /// What (the section is "Gaussian {what} above {flag} %").
+    what: &'a str,
+    /// The sentence when no cell is flagged.
+    clear: String,
+    /// What a flagged cell means (after "N axle cells: ").
+    means: &'a str,
+    /// The probability of a row.
+    value: fn(&DlcRow) -> f64,
+    /// The flag.
+    flag: f64,
+}
+
 fn liftoff(s: &mut String, sp: &SpectralOutcome) {
-    let flagged: Vec<&DlcRow> = sp
-        .dlc
+    flagged(
+        s,
+        sp,
+        &Flag {
+            what: "lift-off",
+            clear: format!(
+                "No cell: the linear model's tire forces stay positive with probability above {} % everywhere.",
+                100.0 * (1.0 - LIFTOFF_FLAG)
+            ),
+            means: "there the linear answer's assumption (every tire in contact) fails often enough that \
+                    the time-domain study, which lets tires lift off, can differ.",
+            value: |r| r.liftoff_fraction,
+            flag: LIFTOFF_FLAG,
+        },
+    );
+}
+
+fn stop_contact(s: &mut String, sp: &SpectralOutcome) {
+    flagged(
+        s,
+        sp,
+        &Flag {
+            what: "stop contact",
+            clear: format!(
+                "No cell: every travel stop that moves with an axle stays clear of its stops with probability above {} % everywhere.",
+                100.0 * (1.0 - STOP_CONTACT_FLAG)
+            ),
+            means: "there a travel stop that moves with the axle is reached often enough that the \
+                    time-domain study, whose stops are stiffer than the linear model, can differ.",
+            value: |r| r.stop_contact.unwrap_or(0.0),
+            flag: STOP_CONTACT_FLAG,
+        },
+    );
+    // Stops on no axle (an equalizer's rocker): the largest probability of any cell.
+    let worst = sp
+        .cells
         .iter()
-        .filter(|r| r.liftoff_fraction > LIFTOFF_FLAG)
-        .collect();
-    let _ = writeln!(s, "## Gaussian lift-off above {} %\n", 100.0 * LIFTOFF_FLAG);
-    if flagged.is_empty() {
+        .flat_map(|c| c.cell.stops.iter().map(move |st| (c, st)))
+        .filter(|(_, st)| st.axles.is_empty())
+        .max_by(|a, b| a.1.contact_probability.total_cmp(&b.1.contact_probability));
+    if let Some((c, st)) = worst {
         let _ = writeln!(
             s,
-            "No cell: the linear model's tire forces stay positive with probability above {} % everywhere.\n",
-            100.0 * (1.0 - LIFTOFF_FLAG)
+            "Stops that move with no axle: the largest contact probability is {:.2e} (`{}` of `{}`, road {}, {} km/h).\n",
+            st.contact_probability, st.element, c.model, c.road, c.speed_kmh
         );
+    }
+}
+
+fn flagged(s: &mut String, sp: &SpectralOutcome, f: &Flag<'_>) {
+    let flagged: Vec<&DlcRow> = sp.dlc.iter().filter(|r| (f.value)(r) > f.flag).collect();
+    let _ = writeln!(s, "## Gaussian {} above {} %\n", f.what, 100.0 * f.flag);
+    if flagged.is_empty() {
+        let _ = writeln!(s, "{}\n", f.clear);
         return;
     }
-    let _ = writeln!(
-        s,
-        "{} axle cells: there the linear answer's assumption (every tire in contact) fails often enough that \
-         the time-domain study, which lets tires lift off, can differ.\n",
-        flagged.len()
-    );
+    let _ = writeln!(s, "{} axle cells: {}\n", flagged.len(), f.means);
     let _ = writeln!(
         s,
         "| model | road | speeds (km/h) | axles | largest probability |"
@@ -189,7 +241,7 @@ fn liftoff(s: &mut String, sp: &SpectralOutcome) {
         let mut axles: Vec<&str> = sel.iter().map(|r| r.axle.as_str()).collect();
         axles.sort_unstable();
         axles.dedup();
-        let worst = sel.iter().map(|r| r.liftoff_fraction).fold(0.0, f64::max);
+        let worst = sel.iter().map(|r| (f.value)(r)).fold(0.0, f64::max);
         let speeds: Vec<String> = speeds.iter().map(f64::to_string).collect();
         let _ = writeln!(
             s,

@@ -29,6 +29,9 @@ pub struct DlcRow {
     pub dlc_stderr: f64,
     /// Fraction of samples with a lifted wheel on this axle, mean over seeds.
     pub liftoff_fraction: f64,
+    /// The Gaussian probability that a travel stop moving with the axle is in contact
+    /// (spectral rows; `None` for simulated ones, which do not count stop contact).
+    pub stop_contact: Option<f64>,
     /// The paper's `rms(F − F_static)/F_static`, mean over seeds.
     pub dlc_rms: f64,
     /// Seeds pooled.
@@ -179,6 +182,7 @@ fn dlc_rows_of(
                     dlc: e.value,
                     dlc_stderr: e.stderr,
                     liftoff_fraction: mean(per.iter().map(|x| x.liftoff_fraction)),
+                    stop_contact: None,
                     dlc_rms: mean(per.iter().map(|x| x.dlc_rms)),
                     seeds: per.len(),
                 });

@@ -89,7 +89,8 @@ pub struct SpectralOutcome {
     /// Every cell, in the order models, variants, speeds, roads.
     pub cells: Vec<SpectralCell>,
     /// DLC rows in [`crate::dlc_rows`]' order; `dlc_stderr` is 0 (an expectation has no
-    /// sampling error) and `liftoff_fraction` the Gaussian lift-off probability.
+    /// sampling error), `liftoff_fraction` the Gaussian lift-off probability and
+    /// `stop_contact` the Gaussian stop-contact probability.
     pub dlc: Vec<DlcRow>,
     /// ΔDLC rows in [`crate::delta_rows`]' order, standard errors 0.
     pub delta: Vec<DeltaRow>,
@@ -110,7 +111,7 @@ impl SpectralOutcome {
 }
 
 /// The spectral cells of one model with the overrides `overrides`, every speed and road of
-/// `c` ([`SpectralModel::cells`]).
+/// `c` ([`SpectralModel::table`]), in the order speeds, roads.
 pub fn model_cells(
     catalog: &Catalog,
     c: &StudyConfig,
@@ -134,22 +135,21 @@ pub fn model_cells(
             Ok(RoadSpectrum::of(&c.road_spec(class, seed)).map_err(ConfigError::from)?)
         })
         .collect::<Result<Vec<_>, StudyError>>()?;
-    let mut out = Vec::new();
-    for &v in &c.speeds_kmh {
-        let cells = sm.cells(&roads, v / 3.6).map_err(|e| {
-            fail(format!(
-                "the spectral method failed for `{model}` at {v} km/h: {e}"
-            ))
-        })?;
-        out.extend(
+    let speeds: Vec<f64> = c.speeds_kmh.iter().map(|v| v / 3.6).collect();
+    let table = sm
+        .table(&roads, &speeds)
+        .map_err(|e| fail(format!("the spectral method failed for `{model}`: {e}")))?;
+    Ok(c.speeds_kmh
+        .iter()
+        .zip(table)
+        .flat_map(|(&v, row)| {
             c.roads
                 .iter()
                 .cloned()
-                .zip(cells)
-                .map(|(r, cell)| (r, v, cell)),
-        );
-    }
-    Ok(out)
+                .zip(row)
+                .map(move |(r, cell)| (r, v, cell))
+        })
+        .collect())
 }
 
 /// The spectral study of `c` (validated) over the models of `catalog`.
@@ -242,6 +242,7 @@ fn dlc_rows(c: &StudyConfig, variants: &Variants, o: &SpectralOutcome) -> Vec<Dl
             dlc: a.dlc,
             dlc_stderr: 0.0,
             liftoff_fraction: a.liftoff_probability,
+            stop_contact: Some(a.stop_contact_probability),
             dlc_rms: a.dlc,
             seeds: 0,
         });

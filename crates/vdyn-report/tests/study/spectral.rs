@@ -71,9 +71,19 @@ fn spectral_agrees_with_the_time_domain_on_roads_a_to_c() {
             );
         }
         let dlc = std::fs::read_to_string(path.join("dlc.csv")).unwrap();
-        assert!(
-            dlc.starts_with("method,model,road,speed_kmh,axle,dlc,dlc_stderr,liftoff_fraction\n")
-        );
+        assert!(dlc.starts_with(
+            "method,model,road,speed_kmh,axle,dlc,dlc_stderr,liftoff_fraction,stop_contact\n"
+        ));
+        // A time-domain row has no stop-contact value, a spectral row a probability.
+        assert!(dlc
+            .lines()
+            .filter(|l| l.starts_with("time,"))
+            .all(|l| l.ends_with(',')));
+        assert!(dlc.lines().filter(|l| l.starts_with("spectral,")).all(|l| l
+            .rsplit(',')
+            .next()
+            .and_then(|p| p.parse::<f64>().ok())
+            .is_some_and(|p| (0.0..=1.0).contains(&p))));
         let time = dlc.lines().filter(|l| l.starts_with("time,")).count();
         let spectral = dlc.lines().filter(|l| l.starts_with("spectral,")).count();
         assert_eq!(time, tables.dlc.len());
@@ -106,6 +116,7 @@ fn spectral_agrees_with_the_time_domain_on_roads_a_to_c() {
                 && report.contains("## Time domain against spectral")
                 && report.contains("## Road damage per road class")
                 && report.contains("## Road damage per road class, Gaussian estimates")
+                && report.contains("## Gaussian stop contact above 1 %")
         );
         let _ = std::fs::remove_dir_all(&path);
     }
