@@ -80,6 +80,27 @@ fn central_column(
     Some((df, dy))
 }
 
+/// [`central_column`] along state `k` of `x` with the step `step·max(1, |x_k|)`: `eval`
+/// writes its two results at a perturbed state.
+fn state_column(
+    x: &[f64],
+    k: usize,
+    step: f64,
+    mut eval: impl FnMut(&[f64], &mut [f64], &mut [f64]) -> bool,
+    sizes: (usize, usize),
+) -> Option<(Vec<f64>, Vec<f64>)> {
+    let h = step * x[k].abs().max(1.0);
+    let mut xs = x.to_vec();
+    central_column(
+        h,
+        |d, f, y| {
+            xs[k] = x[k] + d;
+            eval(&xs, f, y)
+        },
+        sizes,
+    )
+}
+
 /// [`StateSpace`] of the model of `p` at state `x` and a flat road, by central differences
 /// with the step `step·max(1, |x_k|)` per state and `step` per input. A model linear around
 /// `x` (the quarter car) gives its matrices to rounding (`step = 1e-4`: about 1e-13
@@ -102,16 +123,7 @@ pub fn state_space(p: &ParamSet, x: &[f64], step: f64) -> StateSpace {
         m.derivatives_outputs(0.0, x, u, p.values(), f, y).is_ok()
     };
     for k in 0..ns {
-        let h = step * x[k].abs().max(1.0);
-        let mut xs = x.to_vec();
-        let col = central_column(
-            h,
-            |d, f, y| {
-                xs[k] = x[k] + d;
-                call(&xs, &u0, f, y)
-            },
-            (ns, ny),
-        );
+        let col = state_column(x, k, step, |xs, f, y| call(xs, &u0, f, y), (ns, ny));
         if let Some((df, dy)) = col {
             out.a.set_column(k, &DVector::from_vec(df));
             out.c.set_column(k, &DVector::from_vec(dy));
@@ -163,17 +175,9 @@ pub fn stop_gaps(p: &ParamSet, x: &[f64], step: f64) -> StopGaps {
         return out;
     }
     for k in 0..ns {
-        let h = step * x[k].abs().max(1.0);
-        let mut xs = x.to_vec();
-        let col = central_column(
-            h,
-            |d, g, _| {
-                xs[k] = x[k] + d;
-                m.stop_gaps(&xs, p.values(), g).is_ok()
-            },
-            (ng, 0),
-        );
-        if let Some((dg, _)) = col {
+        let gaps =
+            |xs: &[f64], g: &mut [f64], _: &mut [f64]| m.stop_gaps(xs, p.values(), g).is_ok();
+        if let Some((dg, _)) = state_column(x, k, step, gaps, (ng, 0)) {
             out.jacobian.set_column(k, &DVector::from_vec(dg));
         }
     }

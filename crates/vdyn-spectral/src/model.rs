@@ -847,15 +847,8 @@ impl Hint {
             .zip(&up.sigma)
             .zip(&diagonal.sigma)
             .map(|((s, u), d)| s * u / d)
-            .collect::<Vec<f64>>();
-        Hint {
-            sigma: if sigma.iter().all(|s| s.is_finite() && *s > 0.0) {
-                sigma
-            } else {
-                self.sigma.clone()
-            },
-            slopes: up.slopes.clone(),
-        }
+            .collect();
+        self.moved_to(sigma, &up.slopes)
     }
 
     /// The hint at `v` from this cell at `v1` and an earlier one at `v0`: `ln σ` linear in
@@ -867,14 +860,20 @@ impl Hint {
             .iter()
             .zip(&earlier.sigma)
             .map(|(s1, s0)| s1 * (s1 / s0).powf(t))
-            .collect::<Vec<f64>>();
+            .collect();
+        self.moved_to(sigma, &self.slopes)
+    }
+
+    /// The hint at the rms `sigma` with `slopes`, or at this one's rms when `sigma` is not
+    /// positive and finite (an extrapolation from a degenerate neighbour).
+    fn moved_to(&self, sigma: Vec<f64>, slopes: &[f64]) -> Hint {
         Hint {
             sigma: if sigma.iter().all(|s| s.is_finite() && *s > 0.0) {
                 sigma
             } else {
                 self.sigma.clone()
             },
-            slopes: self.slopes.clone(),
+            slopes: slopes.to_vec(),
         }
     }
 }

@@ -1,7 +1,9 @@
 //! The spectral method against closed forms: the quarter car's transfer function, the
 //! orifice law's equivalent damping, and the quadrature against the road's own sum.
 
-use vdyn_analysis::Complex;
+mod common;
+
+use common::QuarterCar;
 use vdyn_model::{ModelAbi, ParamSet};
 use vdyn_road::{RoadClass, RoadSpec};
 use vdyn_spectral::{Grid, RoadSpectrum, SpectralModel};
@@ -21,15 +23,7 @@ fn params(name: &str) -> ParamSet {
 #[test]
 fn quarter_car_matches_its_closed_form_transfer_function() {
     let p = params("quarter_car");
-    let get = |n: &str| p.get(n).expect(n);
-    let (ms, mu, ks, cs, kt, ct) = (
-        get("ms"),
-        get("mu"),
-        get("ks"),
-        get("cs"),
-        get("kt"),
-        get("ct"),
-    );
+    let qc = QuarterCar::of(&p);
     let sm = SpectralModel::new(&p).unwrap();
     assert!(sm.linear().nonsmooth().is_empty());
     let freqs: Vec<f64> = (0..=60)
@@ -38,12 +32,7 @@ fn quarter_car_matches_its_closed_form_transfer_function() {
     let h = sm.axle_transfer(&[], 20.0, &freqs);
     let mut worst = 0.0f64;
     for (f, got) in freqs.iter().zip(&h[0]) {
-        let s = Complex::new(0.0, core::f64::consts::TAU * f);
-        let susp = cs * s + ks;
-        let tyre = ct * s + kt;
-        let body = susp * ms * s * s / (ms * s * s + susp);
-        let zu = tyre / (mu * s * s + body + tyre);
-        let want = tyre * (Complex::new(1.0, 0.0) - zu);
+        let want = qc.tyre_force(*f);
         worst = worst.max((got - want).norm() / want.norm());
     }
     eprintln!(

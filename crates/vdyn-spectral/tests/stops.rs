@@ -1,9 +1,9 @@
 //! Stop contact: the travel stops' gaps as the kernel gives them, and the Gaussian
 //! probability of contact against a quarter car's closed-form suspension deflection.
 
-use core::f64::consts::TAU;
+mod common;
 
-use vdyn_analysis::Complex;
+use common::QuarterCar;
 use vdyn_model::{ModelAbi, ParamSet};
 use vdyn_road::{RoadClass, RoadSpec};
 use vdyn_spectral::{normal_cdf, RoadSpectrum, SpectralModel, STOP_CONTACT_FLAG};
@@ -46,23 +46,7 @@ fn stop_contact_matches_the_closed_form_deflection() {
         "{gaps:?}"
     );
 
-    let get = |n: &str| p.get(n).expect(n);
-    let (ms, mu, ks, cs, kt, ct) = (
-        get("ms"),
-        get("mu"),
-        get("ks"),
-        get("cs"),
-        get("kt"),
-        get("ct"),
-    );
-    // The spring's deflection z_hub − z_top per unit road height.
-    let deflection = |f: f64| {
-        let s = Complex::new(0.0, TAU * f);
-        let (susp, tyre) = (cs * s + ks, ct * s + kt);
-        let body = susp * ms * s * s / (ms * s * s + susp);
-        let zu = tyre / (mu * s * s + body + tyre);
-        zu * (ms * s * s) / (ms * s * s + susp)
-    };
+    let qc = QuarterCar::of(&p);
     let sm = SpectralModel::new(&p).unwrap();
     for (class, kmh) in [(RoadClass::C, 40.0), (RoadClass::E, 100.0)] {
         let road = RoadSpectrum::of(&RoadSpec::new(class, 1)).unwrap();
@@ -81,7 +65,7 @@ fn stop_contact_matches_the_closed_form_deflection() {
                     i if i % 2 == 1 => 4.0,
                     _ => 2.0,
                 };
-                w * h / 3.0 * n * deflection(v * n).norm_sqr() * vdyn_road::gd(road.gd_n0, n)
+                w * h / 3.0 * n * qc.deflection(v * n).norm_sqr() * vdyn_road::gd(road.gd_n0, n)
             })
             .sum();
         let sigma = var.sqrt();
