@@ -83,6 +83,12 @@ fn tangent(
             g.add(t1, t2)
         }
         Node::Neg(a) => g.neg(d(a)),
+        Node::Div(a, b) if g.as_const(a) == Some(1.0) => {
+            // (1/b)' = -(1/b)²·b'
+            let e2 = g.powi(e, 2);
+            let t = g.mul(e2, d(b));
+            g.neg(t)
+        }
         Node::Div(a, b) => {
             // (a/b)' = a'/b - (a/b)·b'/b
             let t1 = g.div(d(a), b);
@@ -112,8 +118,7 @@ fn tangent(
             if g.as_const(da) == Some(0.0) {
                 zero
             } else {
-                let fp = f.derivative(g, a, e);
-                g.mul(fp, da)
+                f.chain(g, a, e, da)
             }
         }
         Node::Select(a, b, t, el) => g.select_gt(a, b, d(t), d(el)),

@@ -7,7 +7,7 @@
 //! of the graph, not a pass. Children are always created before their parents, so node ids
 //! are a topological order.
 
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// Index of a node in a [`Graph`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -81,6 +81,12 @@ impl Deps {
         self.0 == 0
     }
 
+    /// True when the node is fixed while a model runs: parameters, constants and static ride
+    /// deflections only (what the kernels can read from the cache).
+    pub fn fixed(self) -> bool {
+        self.0 & !Self::RIDE == 0
+    }
+
     /// True when the node depends on time `t`.
     pub fn on_time(self) -> bool {
         self.0 & Self::TIME != 0
@@ -103,6 +109,13 @@ pub struct Graph {
     nodes: Vec<Node>,
     deps: Vec<Deps>,
     index: HashMap<Node, Id>,
+    /// The signed sums built, by their terms and counts (sorted).
+    sums: HashMap<Vec<(Id, i32)>, Id>,
+    /// The terms and counts of each signed sum built (of two terms or more), by its node
+    /// (without its sign).
+    sum_parts: HashMap<Id, Vec<(Id, i32)>>,
+    /// The signed sums each term is part of, in the order they were built.
+    sums_with: HashMap<Id, Vec<Id>>,
 }
 
 impl Graph {
@@ -192,6 +205,31 @@ impl Graph {
             let two = self.constant(2.0);
             return self.mul(two, a);
         }
+        // a·v + b·v with parameter-only a, b is (a + b)·v (distributivity; the sum hoisted):
+        // the partials of frame points, `l·cos(pitch) + lk·cos(pitch)`.
+        if let (Some((pa, va, na)), Some((pb, vb, nb))) = (self.scaled_term(a), self.scaled_term(b))
+        {
+            if va == vb {
+                let k = match (na, nb) {
+                    (false, false) => self.add(pa, pb),
+                    (false, true) => self.sub(pa, pb),
+                    (true, false) => self.sub(pb, pa),
+                    (true, true) => {
+                        let s = self.add(pa, pb);
+                        self.neg(s)
+                    }
+                };
+                return self.mul(k, va);
+            }
+        }
+        // (-x) + (-y) is -(x + y): one negation, which a user absorbs (the same value to
+        // the bit). Not for a parameter-only negation, which the kernels read from the cache.
+        if let (Node::Neg(x), Node::Neg(y)) = (self.node(a), self.node(b)) {
+            if !self.deps(a).fixed() && !self.deps(b).fixed() {
+                let s = self.add(x, y);
+                return self.neg(s);
+            }
+        }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
         self.intern(Node::Add(a, b))
     }
@@ -200,6 +238,24 @@ impl Graph {
     pub fn sub(&mut self, a: Id, b: Id) -> Id {
         if a == b {
             return self.constant(0.0);
+        }
+        // a - (c + p), p parameter-only, is (a - c) - p when a - c was built (an air
+        // spring's deflection from its damper's: the seats differ by a level).
+        if let Node::Add(x, y) = self.node(b) {
+            for (c, p) in [(x, y), (y, x)] {
+                if !self.deps(p).fixed() || self.deps(c).fixed() {
+                    continue;
+                }
+                let nc = self.lookup(Node::Neg(c));
+                let (lo, hi) = match nc {
+                    Some(nc) if a <= nc => (a, nc),
+                    Some(nc) => (nc, a),
+                    None => continue,
+                };
+                if let Some(ac) = self.lookup(Node::Add(lo, hi)) {
+                    return self.sub(ac, p);
+                }
+            }
         }
         let nb = self.neg(b);
         self.add(a, nb)
@@ -228,8 +284,49 @@ impl Graph {
         if a == b {
             return self.powi(a, 2);
         }
+        // Fixed factors gather (`c·(p·y)` is `(c·p)·y`, the product hoisted, or one
+        // constant), and constants stay outside varying products (`(c·x)·y` is `c·(x·y)`),
+        // so that the `2` of a square's tangent meets the `½` of a root's.
+        for (c, x) in [(a, b), (b, a)] {
+            if !self.deps(c).fixed() || self.deps(x).fixed() {
+                continue;
+            }
+            if let Node::Mul(p, y) = self.node(x) {
+                for (p, y) in [(p, y), (y, p)] {
+                    if self.deps(p).fixed() {
+                        let k = self.mul(c, p);
+                        return self.mul(k, y);
+                    }
+                }
+            }
+        }
+        for (cx, y) in [(a, b), (b, a)] {
+            if self.deps(y).fixed() {
+                continue;
+            }
+            if let Node::Mul(c, x) = self.node(cx) {
+                for (c, x) in [(c, x), (x, c)] {
+                    if self.as_const(c).is_some() && !self.deps(x).fixed() {
+                        let xy = self.mul(x, y);
+                        return self.mul(c, xy);
+                    }
+                }
+            }
+        }
         let (a, b) = if a <= b { (a, b) } else { (b, a) };
         self.intern(Node::Mul(a, b))
+    }
+
+    /// `x·p` as one product even when `p` is a negation (which [`Graph::mul`] pulls out):
+    /// for a parameter-only `-p`, read from the cache.
+    pub fn scaled(&mut self, x: Id, p: Id) -> Id {
+        match self.node(p) {
+            Node::Neg(_) => {
+                let (a, b) = if x <= p { (x, p) } else { (p, x) };
+                self.intern(Node::Mul(a, b))
+            }
+            _ => self.mul(x, p),
+        }
     }
 
     /// `-a`.
@@ -257,6 +354,13 @@ impl Graph {
             let q = self.div(x, b);
             return self.neg(q);
         }
+        // A negative constant over b is the negation of its magnitude over b, so that
+        // `-1/a` and `1/a` share one quotient.
+        if let Some(x) = self.as_const(a).filter(|x| *x < 0.0) {
+            let m = self.constant(-x);
+            let q = self.div(m, b);
+            return self.neg(q);
+        }
         self.intern(Node::Div(a, b))
     }
 
@@ -269,6 +373,11 @@ impl Graph {
         }
         if let Some(x) = self.as_const(a) {
             return self.constant(x.powi(n));
+        }
+        // (-x)^n is x^n for even n, -(x^n) for odd n (the same value to the bit).
+        if let Node::Neg(x) = self.node(a) {
+            let p = self.powi(x, n);
+            return if n % 2 == 0 { p } else { self.neg(p) };
         }
         self.intern(Node::Powi(a, n))
     }
@@ -349,31 +458,197 @@ impl Graph {
     }
 
     /// `Σ ±t` of signed terms, collected like terms first: a term and its negation cancel,
-    /// a term repeated is one product with its count (`t + t` is `2·t`). The terms that
-    /// vary are added latest-built first, so that sums over sets sharing their latest terms
-    /// (the forces on one body, reaching several coordinates through a joint) share that
-    /// partial sum; the parameter-only terms are added last, as one sum to hoist. Exact in
-    /// real arithmetic.
+    /// a term repeated is one product with its count (`t + t` is `2·t`). A term that is a
+    /// sum built here before stands for its terms, and sums built before whose terms are
+    /// among this one's (the largest first) are reused as one term each: a coordinate's
+    /// forces reach another through a joint as the sums already made. A sum whose negation
+    /// was built before is that sum's negation (`b - a` after `a - b`). The terms that vary
+    /// are added latest-built first, so that sums over sets sharing their latest terms share
+    /// that partial sum; the parameter-only terms are added last, as one sum to hoist.
+    /// Exact in real arithmetic.
     pub fn signed_sum(&mut self, terms: impl IntoIterator<Item = (bool, Id)>) -> Id {
-        let mut order: Vec<Id> = Vec::new();
         let mut count: HashMap<Id, i32> = HashMap::new();
         for (negated, t) in terms {
             let (base, sign) = match self.node(t) {
                 Node::Neg(x) => (x, !negated),
                 _ => (t, negated),
             };
-            let c = count.entry(base).or_insert_with(|| {
-                order.push(base);
-                0
-            });
-            *c += if sign { -1 } else { 1 };
+            let s = if sign { -1 } else { 1 };
+            match self.sum_parts.get(&base) {
+                Some(parts) => {
+                    for &(u, c) in parts {
+                        *count.entry(u).or_default() += s * c;
+                    }
+                }
+                None => *count.entry(base).or_default() += s,
+            }
         }
+        let mut key: Vec<(Id, i32)> = count.into_iter().filter(|&(_, c)| c != 0).collect();
+        key.sort_unstable();
+        if let Some(&sum) = self.sums.get(&key) {
+            return sum;
+        }
+        let negated: Vec<(Id, i32)> = key.iter().map(|&(t, c)| (t, -c)).collect();
+        if let Some(&sum) = self.sums.get(&negated) {
+            return self.neg(sum);
+        }
+        let mut rest: HashMap<Id, i32> = key.iter().copied().collect();
+        while let Some((s, k)) = self.largest_cover(&key, &rest) {
+            for &(u, c) in &self.sum_parts[&s] {
+                *rest.get_mut(&u).expect("a cover's terms are the sum's") -= k * c;
+            }
+            *rest.entry(s).or_default() += k;
+        }
+        let count: HashMap<Id, i32> = rest.into_iter().filter(|&(_, c)| c != 0).collect();
+        let mut order: Vec<Id> = count.keys().copied().collect();
+        order.sort_unstable();
         let (params, mut varying): (Vec<Id>, Vec<Id>) =
-            order.into_iter().partition(|&t| self.deps(t).params_only());
+            order.into_iter().partition(|&t| self.deps(t).fixed());
         varying.sort_unstable_by(|a, b| b.cmp(a));
         let varying = self.counted_sum(&varying, &count);
         let params = self.counted_sum(&params, &count);
-        self.add(varying, params)
+        let sum = self.add(varying, params);
+        self.remember_sum(key, sum);
+        sum
+    }
+
+    /// The largest sum built before (two terms or more) whose terms, with one sign `k`, are
+    /// among `rest`'s, as `(sum, k)`.
+    fn largest_cover(&self, key: &[(Id, i32)], rest: &HashMap<Id, i32>) -> Option<(Id, i32)> {
+        let mut best: Option<(usize, Id, i32)> = None;
+        for &(t, _) in key {
+            if rest.get(&t).copied().unwrap_or(0) == 0 {
+                continue;
+            }
+            for &s in self.sums_with.get(&t).into_iter().flatten() {
+                let parts = &self.sum_parts[&s];
+                if best.is_some_and(|(n, b, _)| {
+                    (n, std::cmp::Reverse(b)) >= (parts.len(), std::cmp::Reverse(s))
+                }) {
+                    continue;
+                }
+                let r = |u: Id| rest.get(&u).copied().unwrap_or(0);
+                let k = (r(parts[0].0) * parts[0].1).signum();
+                let fits = k != 0
+                    && parts
+                        .iter()
+                        .all(|&(u, c)| r(u) * k * c > 0 && r(u).abs() >= c.abs());
+                if fits {
+                    best = Some((parts.len(), s, k));
+                }
+            }
+        }
+        best.map(|(_, s, k)| (s, k))
+    }
+
+    /// Record a signed sum of the (sorted, nonzero) terms `key` built as `sum`.
+    fn remember_sum(&mut self, key: Vec<(Id, i32)>, sum: Id) {
+        let (base, sign) = match self.node(sum) {
+            Node::Neg(x) => (x, -1),
+            _ => (sum, 1),
+        };
+        if key.len() >= 2
+            && !self.sum_parts.contains_key(&base)
+            && !matches!(self.node(base), Node::Const(_))
+        {
+            let parts: Vec<(Id, i32)> = key.iter().map(|&(u, c)| (u, sign * c)).collect();
+            for &(u, _) in &parts {
+                self.sums_with.entry(u).or_default().push(base);
+            }
+            self.sum_parts.insert(base, parts);
+        }
+        self.sums.entry(key).or_insert(sum);
+    }
+
+    /// `Σ ±p·f` over signed products `(negated, p, f)`, as `Σ_p p·(Σ ±f)`: the factors `f`
+    /// of the same `p` up to sign added before one product (distributivity, exact in real
+    /// arithmetic), a unit `p`'s factors terms of the outer sum; every sum a
+    /// [`Graph::signed_sum`], groups and their factors in the order they came.
+    pub fn signed_dot(&mut self, terms: impl IntoIterator<Item = (bool, Id, Id)>) -> Id {
+        // Per magnitude of `p`: the sign of its first term, and the factors with their signs
+        // relative to it.
+        type Group = (Id, bool, Vec<(bool, Id)>);
+        let mut groups: Vec<Group> = Vec::new();
+        let mut group_of: HashMap<Id, usize> = HashMap::new();
+        for (negated, p, f) in terms {
+            let (base, flipped) = self.unsigned(p);
+            let i = *group_of.entry(base).or_insert_with(|| {
+                groups.push((base, negated, Vec::new()));
+                groups.len() - 1
+            });
+            let sign = negated != groups[i].1;
+            groups[i].2.push((sign != flipped, f));
+        }
+        // Products `(a·v)·s` with a parameter-only `a` by their varying factor `v`: more than
+        // one is `v·(Σ ±a·s)` (two partials `w·cos φ` and `b·cos φ`: one product by cos φ).
+        let mut products: Vec<(bool, Id)> = Vec::new();
+        type ByVarying = (Id, Vec<(bool, Id, Id)>);
+        let mut by_varying: Vec<ByVarying> = Vec::new();
+        for (p, sign, factors) in groups {
+            if self.as_const(p) == Some(1.0) {
+                products.extend(factors.into_iter().map(|(n, f)| (n != sign, f)));
+                continue;
+            }
+            let s = self.signed_sum(factors);
+            let (a, v) = self.split_parameters(p);
+            match by_varying.iter_mut().find(|(w, _)| *w == v) {
+                Some((_, list)) => list.push((sign, a, s)),
+                None => by_varying.push((v, vec![(sign, a, s)])),
+            }
+        }
+        for (v, list) in by_varying {
+            if let [(sign, a, s)] = list[..] {
+                let p = self.mul(a, v);
+                products.push((sign, self.mul(p, s)));
+            } else {
+                let inner: Vec<(bool, Id)> = list
+                    .into_iter()
+                    .map(|(sign, a, s)| (sign, self.mul(a, s)))
+                    .collect();
+                let inner = self.signed_sum(inner);
+                products.push((false, self.mul(v, inner)));
+            }
+        }
+        self.signed_sum(products)
+    }
+
+    /// `±p·v` with a parameter-only `p` and a varying `v`, as `(p, v, negated)`.
+    fn scaled_term(&self, x: Id) -> Option<(Id, Id, bool)> {
+        let (m, negated) = match self.node(x) {
+            Node::Neg(m) => (m, true),
+            _ => (x, false),
+        };
+        let Node::Mul(a, b) = self.node(m) else {
+            return None;
+        };
+        [(a, b), (b, a)]
+            .into_iter()
+            .find(|&(p, v)| self.deps(p).fixed() && !self.deps(v).fixed())
+            .map(|(p, v)| (p, v, negated))
+    }
+
+    /// A product as `(a, v)` with `a` its parameter-only factor (1 for none) and `v` the rest.
+    fn split_parameters(&mut self, p: Id) -> (Id, Id) {
+        if let Node::Mul(x, y) = self.node(p) {
+            for (a, v) in [(x, y), (y, x)] {
+                if self.deps(a).fixed() && !self.deps(v).fixed() {
+                    return (a, v);
+                }
+            }
+        }
+        (self.constant(1.0), p)
+    }
+
+    /// A node as `(magnitude, negated)`: `-x` is `(x, true)`, a negative constant `c` is
+    /// `(|c|, true)`.
+    pub fn unsigned(&mut self, id: Id) -> (Id, bool) {
+        match self.node(id) {
+            Node::Neg(x) => (x, true),
+            Node::Const(bits) if f64::from_bits(bits) < 0.0 => {
+                (self.constant(-f64::from_bits(bits)), true)
+            }
+            _ => (id, false),
+        }
     }
 
     /// `Σ count(t)·t` over `terms` as the sum of the positive terms minus the sum of the
@@ -398,6 +673,18 @@ impl Graph {
             }
         }
         self.sub(positive, negative)
+    }
+
+    /// Every node at or below `roots`.
+    pub fn reachable(&self, roots: &[Id]) -> HashSet<Id> {
+        let mut seen = HashSet::new();
+        let mut stack = roots.to_vec();
+        while let Some(id) = stack.pop() {
+            if seen.insert(id) {
+                stack.extend(self.children(id));
+            }
+        }
+        seen
     }
 
     /// The children of a node.
@@ -511,6 +798,12 @@ pub fn node_children(node: Node) -> [Option<Id>; 4] {
     }
 }
 
+/// The leaves of coordinates `0..N`, for tests.
+#[cfg(test)]
+pub(crate) fn coords<const N: usize>(g: &mut Graph) -> [Id; N] {
+    std::array::from_fn(|k| g.leaf(Leaf::Coord(k as u32)))
+}
+
 /// A chain `n` levels deep, `e = sin(e) + x`, for the tests of deep graphs.
 #[cfg(test)]
 pub(crate) fn deep_chain(g: &mut Graph, n: usize) -> Id {
@@ -543,11 +836,7 @@ mod tests {
     #[test]
     fn signed_sums_collect_like_terms_and_share_their_latest_terms() {
         let mut g = Graph::new();
-        let (x, y, z) = (
-            g.leaf(Leaf::Coord(0)),
-            g.leaf(Leaf::Coord(1)),
-            g.leaf(Leaf::Coord(2)),
-        );
+        let [x, y, z] = coords(&mut g);
         let p = g.leaf(Leaf::Param(0));
         let nx = g.neg(x);
         // x - x cancels, y + y is 2·y, the parameter comes last.
@@ -583,6 +872,95 @@ mod tests {
         let three = g.constant(3.0);
         let six = g.mul(two, three);
         assert_eq!(g.as_const(six), Some(6.0));
+    }
+
+    #[test]
+    fn negations_and_constants_gather() {
+        let mut g = Graph::new();
+        let (x, y) = (g.leaf(Leaf::Coord(0)), g.leaf(Leaf::Coord(1)));
+        let p = g.leaf(Leaf::Param(0));
+        let (nx, ny) = (g.neg(x), g.neg(y));
+        // (-x) + (-y) is -(x + y); with a parameter-only negation (a cache read) it stays.
+        let xy = g.add(x, y);
+        assert_eq!(g.add(nx, ny), g.neg(xy));
+        let np = g.neg(p);
+        let sum = g.add(np, nx);
+        assert_eq!(g.node(sum), Node::Add(nx, np));
+        // -1/p is -(1/p).
+        let (m1, one) = (g.constant(-1.0), g.constant(1.0));
+        let inv = g.div(one, p);
+        assert_eq!(g.div(m1, p), g.neg(inv));
+        // p·x + q·x and p·x - q·x are one product by x.
+        let q = g.leaf(Leaf::Param(1));
+        let (px_, qx) = (g.mul(p, x), g.mul(q, x));
+        let (pq, p_q) = (g.add(p, q), g.sub(p, q));
+        assert_eq!(g.add(px_, qx), g.mul(pq, x));
+        assert_eq!(g.sub(px_, qx), g.mul(p_q, x));
+        // a - (c + p) reuses a - c.
+        let c_p = g.add(y, p);
+        let x_y = g.sub(x, y);
+        let x_yp = g.sub(x, c_p);
+        assert_eq!(x_yp, g.sub(x_y, p));
+        // ½·(2·(x·y)), (2·x)·y and ½·(p·x) gather their constants.
+        let (half, two) = (g.constant(0.5), g.constant(2.0));
+        let x_y = g.mul(x, y);
+        let two_x = g.mul(two, x);
+        let two_x_y = g.mul(two_x, y);
+        assert_eq!(two_x_y, g.mul(two, x_y));
+        assert_eq!(g.mul(half, two_x_y), x_y);
+        let px = g.mul(p, x);
+        let hp = g.mul(half, p);
+        assert_eq!(g.mul(half, px), g.mul(hp, x));
+    }
+
+    #[test]
+    fn dots_share_factors_and_a_difference_is_its_reverse_negated() {
+        let mut g = Graph::new();
+        let [x, y, z] = coords(&mut g);
+        let one = g.constant(1.0);
+        let nx = g.neg(x);
+        // z - x·y + (-x)·z: one product x·(y + z), the unit factor's term spliced.
+        let d = g.signed_dot([(false, one, z), (true, x, y), (false, nx, z)]);
+        let yz = g.add(y, z);
+        let p = g.mul(x, yz);
+        let np = g.neg(p);
+        assert_eq!(d, g.add(z, np));
+        // y - z after z - y is its negation.
+        let zy = g.signed_sum([(false, z), (true, y)]);
+        let yz = g.signed_sum([(false, y), (true, z)]);
+        assert_eq!(yz, g.neg(zy));
+    }
+
+    #[test]
+    fn sums_reuse_sums_of_their_terms_and_products_share_a_varying_factor() {
+        let mut g = Graph::new();
+        let t: Vec<Id> = (0..5).map(|k| g.leaf(Leaf::Coord(k))).collect();
+        let ab = g.signed_sum([(false, t[0]), (false, t[1])]);
+        let cd = g.signed_sum([(false, t[2]), (false, t[3])]);
+        // a + b + c + d + e is (a + b) + (c + d) + e: two sums reused.
+        let all = g.signed_sum([
+            (false, t[4]),
+            (false, t[3]),
+            (false, t[2]),
+            (false, t[1]),
+            (false, t[0]),
+        ]);
+        let mut seen = std::collections::HashSet::new();
+        let mut stack = vec![all];
+        while let Some(id) = stack.pop() {
+            if seen.insert(id) {
+                stack.extend(g.children(id));
+            }
+        }
+        assert!(seen.contains(&ab) && seen.contains(&cd));
+        // w·cos·f + b·cos·h is cos·(w·f + b·h).
+        let (w, b) = (g.leaf(Leaf::Param(0)), g.leaf(Leaf::Param(1)));
+        let c = g.cos(t[0]);
+        let (wc, bc) = (g.mul(w, c), g.mul(b, c));
+        let d = g.signed_dot([(false, wc, t[1]), (false, bc, t[2])]);
+        let (wf, bh) = (g.mul(w, t[1]), g.mul(b, t[2]));
+        let inner = g.signed_sum([(false, wf), (false, bh)]);
+        assert_eq!(d, g.mul(c, inner));
     }
 
     #[test]

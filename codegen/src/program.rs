@@ -26,8 +26,7 @@ pub struct Program {
 pub fn lower(mut sys: System) -> Program {
     let n = sys.coords.len();
     let g = &mut sys.graph;
-    let ldl = mass::factor(g, &sys.mass, n);
-    let accel = mass::solve(g, &ldl, &sys.rhs);
+    let (accel, pivots) = mass::accelerations(g, &sys.mass, &sys.rhs, n);
     let names: Vec<String> = sys.coords.iter().map(|c| format!("a_{}", c.name)).collect();
     for (k, &a) in accel.iter().enumerate() {
         sys.hints.entry(a).or_insert_with(|| names[k].clone());
@@ -41,6 +40,7 @@ pub fn lower(mut sys: System) -> Program {
     // Cheaper kernels: divisions by parameter-only values become cached reciprocals.
     let roots: Vec<Id> = accel.iter().chain(&outputs).copied().collect();
     let rewritten = crate::rewrite::reciprocals(g, &roots, &mut sys.hints);
+    let rewritten = crate::rewrite::negated_roots(g, &rewritten, &mut sys.hints);
     let (accel, outputs) = (rewritten[..n].to_vec(), rewritten[n..].to_vec());
     // Over the static unknowns `[q, s]`: the coordinates, then the levels' parameters.
     let n_static = sys.static_residual.len();
@@ -60,7 +60,7 @@ pub fn lower(mut sys: System) -> Program {
         }
     }
     Program {
-        pivots: ldl.d,
+        pivots,
         sys,
         accel,
         outputs,

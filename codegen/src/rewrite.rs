@@ -6,6 +6,9 @@
 //!   costs a fraction of a division (16 cycles for 8 lanes of `vdivpd` against 4 for
 //!   `vmulpd` on AVX-512). Divisions by state-dependent values (the solve's pivots of a
 //!   configuration-dependent mass matrix) stay.
+//! - **Negated roots.** A root `-(x·p)` (or `-(x·p + y)`) with a parameter-only factor `p`,
+//!   used by no other node, becomes `x·(-p)` (or `x·(-p) - y`): the negation moves into the
+//!   cache (the same value to the bit).
 
 use std::collections::{HashMap, HashSet};
 
@@ -82,6 +85,75 @@ pub fn reciprocals(g: &mut Graph, roots: &[Id], hints: &mut HashMap<Id, String>)
         .collect()
 }
 
+/// `roots` with every root `-(x·p)` or `-(x·p + y)` that no other node of theirs uses, `p`
+/// parameter-only, as `x·(-p)` or `x·(-p) - y`; a name hint moves with the root.
+pub fn negated_roots(g: &mut Graph, roots: &[Id], hints: &mut HashMap<Id, String>) -> Vec<Id> {
+    let mut seen = HashSet::new();
+    let mut inner = HashSet::new();
+    let mut stack = roots.to_vec();
+    while let Some(id) = stack.pop() {
+        if seen.insert(id) {
+            inner.extend(g.children(id));
+            stack.extend(g.children(id));
+        }
+    }
+    roots
+        .iter()
+        .map(|&r| {
+            let Node::Neg(m) = g.node(r) else { return r };
+            if inner.contains(&r) {
+                return r;
+            }
+            // -(x·p) is x·(-p); -(x·p + y) is x·(-p) - y.
+            let (product, rest) = match g.node(m) {
+                Node::Mul(..) => (m, None),
+                Node::Add(a, b) if is_scaled(g, a) => (a, Some(b)),
+                Node::Add(a, b) if is_scaled(g, b) => (b, Some(a)),
+                _ => return r,
+            };
+            let Some(scaled) = negated_product(g, product) else {
+                return r;
+            };
+            let new = match rest {
+                Some(y) => g.sub(scaled, y),
+                None => scaled,
+            };
+            if let Some(h) = hints.get(&r).cloned() {
+                hints.entry(new).or_insert(h);
+            }
+            new
+        })
+        .collect()
+}
+
+/// True for a product `x·p` of a varying `x` and a parameter-only `p`.
+fn is_scaled(g: &Graph, m: Id) -> bool {
+    match g.node(m) {
+        Node::Mul(a, b) => {
+            let (da, db) = (g.deps(a).params_only(), g.deps(b).params_only());
+            da != db
+        }
+        _ => false,
+    }
+}
+
+/// `x·(-p)` for a product `x·p` of a varying `x` and a parameter-only `p`.
+fn negated_product(g: &mut Graph, m: Id) -> Option<Id> {
+    if !is_scaled(g, m) {
+        return None;
+    }
+    let Node::Mul(a, b) = g.node(m) else {
+        return None;
+    };
+    let (x, p) = if g.deps(b).params_only() {
+        (a, b)
+    } else {
+        (b, a)
+    };
+    let np = g.neg(p);
+    Some(g.scaled(x, np))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -106,5 +178,33 @@ mod tests {
             _ => 0.7,
         };
         assert!((eval(&g, r[0], &leaf) - (0.7f64 / 3.0).sin()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn a_negated_root_product_takes_the_negated_parameter() {
+        let mut g = Graph::new();
+        let (p, q) = (g.leaf(Leaf::Param(0)), g.leaf(Leaf::Coord(0)));
+        let qp = g.mul(q, p);
+        let root = g.neg(qp);
+        let s = g.sin(q);
+        let sp = g.mul(s, p);
+        let used = g.neg(sp);
+        let other = g.add(used, q);
+        let r = negated_roots(&mut g, &[root, used, other], &mut HashMap::new());
+        let np = g.neg(p);
+        assert!(matches!(g.node(r[0]), Node::Mul(a, b) if (a, b) == (q, np) || (a, b) == (np, q)));
+        // A negation another root uses stays.
+        assert_eq!(r[1], used);
+        let leaf = |l: Leaf| match l {
+            Leaf::Param(_) => 3.0,
+            _ => 0.7,
+        };
+        assert_eq!(eval(&g, r[0], &leaf), -(0.7 * 3.0));
+        // -(q·p + sin q) is q·(-p) - sin q.
+        let sum = g.add(qp, s);
+        let root = g.neg(sum);
+        let r = negated_roots(&mut g, &[root], &mut HashMap::new());
+        let scaled = g.scaled(q, np);
+        assert_eq!(r[0], g.sub(scaled, s));
     }
 }

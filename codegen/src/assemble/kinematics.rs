@@ -167,15 +167,24 @@ impl Cx<'_> {
 
     /// `x·sin(pitch) + y·sin(roll)` of a body.
     fn on_body_offset(&mut self, body: usize, x: &ExprNode, y: &ExprNode) -> Result<Id, Fail> {
+        let (a, b) = self.on_body_offsets(body, x, y)?;
+        Ok(self.g.add(a, b))
+    }
+
+    /// `(x·sin(pitch), y·sin(roll))` of a body.
+    fn on_body_offsets(
+        &mut self,
+        body: usize,
+        x: &ExprNode,
+        y: &ExprNode,
+    ) -> Result<(Id, Id), Fail> {
         let x = self.lower_params(x);
         let y = self.lower_params(y);
         let pitch = self.pose(body, Pose::Pitch)?;
         let roll = self.pose(body, Pose::Roll)?;
         let sp = self.g.sin(pitch);
         let sr = self.g.sin(roll);
-        let a = self.g.mul(x, sp);
-        let b = self.g.mul(y, sr);
-        Ok(self.g.add(a, b))
+        Ok((self.g.mul(x, sp), self.g.mul(y, sr)))
     }
 
     /// A point's height in coordinates (resolved once).
@@ -189,9 +198,12 @@ impl Cx<'_> {
         let point = &self.spec.points[p];
         let id = match &point.def {
             PointDef::OnBody { body, x, y, plus } => {
+                // (z + x·sin(pitch)) + y·sin(roll): a left and a right point at one `x`
+                // share the first sum, and so do their rates.
                 let z = self.pose(*body, Pose::Z)?;
-                let off = self.on_body_offset(*body, &x.node, &y.node)?;
-                let base = self.g.add(z, off);
+                let (along, across) = self.on_body_offsets(*body, &x.node, &y.node)?;
+                let base = self.g.add(z, along);
+                let base = self.g.add(base, across);
                 match plus {
                     Some(extra) => {
                         let e = self.lower(&extra.node)?;

@@ -1,14 +1,23 @@
 //! The mass matrix, the convective terms and the kinetic energy from the inertias:
-//! `M_kl = Σ (I·∂p/∂q_k)·∂p/∂q_l` over every inertia `I` on a pose `p` (each entry's terms
-//! summed with like terms collected, [`crate::ir::Graph::signed_sum`]), `ṗ = Σ_k ∂p/∂q_k·q̇_k`,
-//! `γ_p = d/dt(ṗ)` at fixed rates, `T = Σ ½·I·ṗ²`; the right-hand side is `Q - Σ I·(∂p/∂q)·γ_p`.
+//! `M_kl = Σ (I·∂p/∂q_k)·∂p/∂q_l` over every inertia `I` on a pose `p`, `ṗ = dp/dt`,
+//! `γ_p = d/dt(ṗ)` at fixed rates, `T = Σ ½·I·ṗ²`; the right-hand side is
+//! `Q - Σ I·(∂p/∂q)·γ_p`.
+//!
+//! A pose that is a function of one argument, `p = f(u)` (a walking beam's `asin`), has the
+//! partials `f'(u)·∂u/∂q_k`: its terms are written with the factor once,
+//! `(I·f'²)·(∂u/∂q_k·∂u/∂q_l)` and `∂u/∂q_k·(I·f'·γ_p)`. An entry's terms with the same
+//! product of partials up to sign (the left and right beams on one axle pair) are added
+//! before one product, `P·(Σ ±I·f'²)`; the rest as `(I·J_k)·J_l` with `I·J_k` once per
+//! row. The rate `ṗ` is the pose's own time derivative, so it shares the element rates'
+//! nodes (`f'(u)·u̇`). Each entry's sum collects like terms ([`crate::ir::Graph::signed_sum`]).
+//! All of it exact in real arithmetic (distributivity and the chain rule).
 
 use vdyn_spec::Diagnostic;
 
 use super::kinematics::Fail;
 use super::{Cx, Inertia};
-use crate::calculus::{partial, time_derivative};
-use crate::ir::{Id, Leaf};
+use crate::calculus::{partial, time_derivative, NotDifferentiable};
+use crate::ir::{Graph, Id, Leaf, Node};
 
 /// The inertia side of the equations of motion.
 pub(super) struct Inertial {
@@ -20,7 +29,31 @@ pub(super) struct Inertial {
     pub kinetic: Id,
 }
 
+/// One inertia's share of the mass matrix: its weight `I·f'²` and the partials `∂u/∂q_k`
+/// of the pose's argument (`f' = 1`, `u = p` for a pose that is no function of one argument).
+struct Share {
+    weight: Id,
+    inner: Vec<(usize, Id)>,
+}
+
 impl Cx<'_> {
+    /// The pose's partials as `(f', [(k, ∂u/∂q_k)])`, nonzero partials only.
+    fn factored_partials(&mut self, pose: Id) -> Result<(Id, Vec<(usize, Id)>), NotDifferentiable> {
+        let n = self.coords.len();
+        let (scale, arg) = match self.g.node(pose) {
+            Node::Unary(f, u) => (f.derivative(&mut self.g, u, pose), u),
+            _ => (self.g.constant(1.0), pose),
+        };
+        let mut inner = Vec::new();
+        for k in 0..n {
+            let d = partial(&mut self.g, arg, Leaf::Coord(k as u32))?;
+            if self.g.as_const(d) != Some(0.0) {
+                inner.push((k, d));
+            }
+        }
+        Ok((scale, inner))
+    }
+
     /// The mass matrix, the right-hand sides `forces - convective` and the kinetic energy.
     pub(super) fn mass_matrix(
         &mut self,
@@ -31,9 +64,11 @@ impl Cx<'_> {
         let n = self.coords.len();
         let zero = self.g.constant(0.0);
         let mut kinetic = zero;
-        // The terms of each entry, summed at the end with like terms collected.
-        let mut entries: Vec<Vec<(bool, Id)>> = vec![Vec::new(); n * n];
-        let mut rhs = forces.to_vec();
+        let mut shares = Vec::with_capacity(inertias.len());
+        // The convective terms `(∂u/∂q_k, I·f'·γ)` of each coordinate, subtracted from its
+        // force at the end in one sum by shared partials, like terms collected (the left
+        // and right beams' cancel).
+        let mut convective: Vec<Vec<(bool, Id, Id)>> = vec![Vec::new(); n];
         for &Inertia {
             pose,
             span,
@@ -41,75 +76,140 @@ impl Cx<'_> {
         } in inertias
         {
             let fail = |nd| Fail::Derivative(nd).diagnostic(span, "this entry's pose");
-            let jac: Result<Vec<Id>, _> = (0..n)
-                .map(|k| partial(&mut self.g, pose, Leaf::Coord(k as u32)))
-                .collect();
-            let jac = match jac {
-                Ok(jac) => jac,
+            let (scale, inner) = match self.factored_partials(pose) {
+                Ok(p) if p.1.is_empty() => continue,
+                Ok(p) => p,
                 Err(nd) => {
                     errors.push(fail(nd));
                     continue;
                 }
             };
-            let nz: Vec<usize> = (0..n)
-                .filter(|&k| self.g.as_const(jac[k]) != Some(0.0))
-                .collect();
-            if nz.is_empty() {
-                continue;
-            }
-            // `I·J_k` once per coordinate, shared by its row; one product per pair `k ≤ l`,
-            // the same node in both halves.
-            let weighted: Vec<Id> = nz.iter().map(|&k| self.g.mul(inertia, jac[k])).collect();
-            for (a, &k) in nz.iter().enumerate() {
-                for &l in &nz[a..] {
-                    let t = self.g.mul(weighted[a], jac[l]);
-                    entries[k * n + l].push((false, t));
-                    if l != k {
-                        entries[l * n + k].push((false, t));
-                    }
+            // ṗ = dp/dt and γ = d/dt(ṗ) at fixed rates.
+            let at_fixed_rates = |g: &mut Graph, l| {
+                Ok(match l {
+                    Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
+                    _ => None,
+                })
+            };
+            let pdot = time_derivative(&mut self.g, pose, &at_fixed_rates);
+            let gamma = pdot.and_then(|pd| {
+                time_derivative(&mut self.g, pd, &at_fixed_rates).map(|gm| (pd, gm))
+            });
+            let (pdot, gamma) = match gamma {
+                Ok(pg) => pg,
+                Err(nd) => {
+                    errors.push(fail(nd));
+                    continue;
                 }
-            }
-            // γ = d/dt(ṗ) at fixed rates.
-            let pdot = {
-                let terms: Vec<Id> = nz
-                    .iter()
-                    .map(|&k| {
-                        let v = self.g.leaf(Leaf::Vel(k as u32));
-                        self.g.mul(jac[k], v)
-                    })
-                    .collect();
-                self.g.sum(terms)
             };
             let half = self.g.constant(0.5);
             let p2 = self.g.powi(pdot, 2);
             let ke = self.g.mul(inertia, p2);
             let ke = self.g.mul(half, ke);
             kinetic = self.g.add(kinetic, ke);
-            let gamma = time_derivative(&mut self.g, pdot, &|g, l| {
-                Ok(match l {
-                    Leaf::Coord(k) => Some(g.leaf(Leaf::Vel(k))),
-                    _ => None,
-                })
-            });
-            let gamma = match gamma {
-                Ok(gamma) => gamma,
-                Err(nd) => {
-                    errors.push(fail(nd));
-                    continue;
-                }
-            };
             if self.g.as_const(gamma) != Some(0.0) {
+                // I·J_k·γ = ∂u/∂q_k·(I·f'·γ).
                 let ig = self.g.mul(inertia, gamma);
-                for &k in &nz {
-                    let t = self.g.mul(jac[k], ig);
-                    rhs[k] = self.g.sub(rhs[k], t);
+                let ig = self.g.mul(scale, ig);
+                for &(k, d) in &inner {
+                    convective[k].push((true, d, ig));
                 }
             }
+            let s2 = self.g.powi(scale, 2);
+            shares.push(Share {
+                weight: self.g.mul(inertia, s2),
+                inner,
+            });
         }
-        let mass = entries
-            .into_iter()
-            .map(|terms| self.g.signed_sum(terms))
+        let mass = self.mass_entries(&shares, n);
+        let rhs = forces
+            .iter()
+            .zip(convective)
+            .map(|(&q, c)| {
+                let c = self.g.signed_dot(c);
+                self.g.add(q, c)
+            })
             .collect();
         Inertial { mass, rhs, kinetic }
     }
+
+    /// `M_kl = Σ w·J_k·J_l` over the shares: the terms whose product `J_k·J_l` (up to sign)
+    /// more than one share has, as `P·(Σ ±w)`; the others as `(w·J_k)·J_l`, `w·J_k` once
+    /// per row and one product per pair `k ≤ l`, the same node in both halves.
+    fn mass_entries(&mut self, shares: &[Share], n: usize) -> Vec<Id> {
+        let mut terms: Vec<Vec<EntryTerm>> = vec![Vec::new(); n * n];
+        for (share, s) in shares.iter().enumerate() {
+            for (a, &(k, dk)) in s.inner.iter().enumerate() {
+                for (b, &(l, dl)) in s.inner.iter().enumerate().skip(a) {
+                    let p = self.g.mul(dk, dl);
+                    let (product, negated) = match self.g.node(p) {
+                        Node::Neg(x) => (x, true),
+                        _ => (p, false),
+                    };
+                    terms[k * n + l].push(EntryTerm {
+                        share,
+                        a,
+                        b,
+                        product,
+                        negated,
+                    });
+                }
+            }
+        }
+        let weighted: Vec<Vec<Id>> = shares
+            .iter()
+            .map(|s| {
+                s.inner
+                    .iter()
+                    .map(|&(_, d)| self.g.mul(s.weight, d))
+                    .collect()
+            })
+            .collect();
+        let mut mass = vec![self.g.constant(0.0); n * n];
+        for k in 0..n {
+            for l in k..n {
+                let entry = &terms[k * n + l];
+                let mut sum: Vec<(bool, Id)> = Vec::new();
+                let mut done = vec![false; entry.len()];
+                for (t, term) in entry.iter().enumerate() {
+                    if done[t] {
+                        continue;
+                    }
+                    let group: Vec<usize> = (t..entry.len())
+                        .filter(|&u| !done[u] && entry[u].product == term.product)
+                        .collect();
+                    let value = if let [_] = group[..] {
+                        let d = shares[term.share].inner[term.b].1;
+                        self.g.mul(weighted[term.share][term.a], d)
+                    } else {
+                        let ws: Vec<(bool, Id)> = group
+                            .iter()
+                            .map(|&u| (entry[u].negated, shares[entry[u].share].weight))
+                            .collect();
+                        let w = self.g.signed_sum(ws);
+                        self.g.mul(term.product, w)
+                    };
+                    sum.push((false, value));
+                    for u in group {
+                        done[u] = true;
+                    }
+                }
+                let e = self.g.signed_sum(sum);
+                mass[k * n + l] = e;
+                mass[l * n + k] = e;
+            }
+        }
+        mass
+    }
+}
+
+/// A term `w·J_k·J_l` of entry `(k, l)`: the share, the positions `a`, `b` of `k`, `l` in its
+/// partials, and the product `J_k·J_l` as magnitude and sign.
+#[derive(Clone, Copy)]
+struct EntryTerm {
+    share: usize,
+    a: usize,
+    b: usize,
+    product: Id,
+    negated: bool,
 }

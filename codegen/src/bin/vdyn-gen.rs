@@ -120,7 +120,7 @@ fn run(spec: &std::path::Path, mode: Mode, out: Option<PathBuf>) -> Result<(), E
             for (name, v) in &g.levels {
                 println!("  {name:<28} solved {v:+.6e}");
             }
-            println!("derivatives: {} ops as trees, {} after CSE, {} per call after hoisting {} parameter-only ops", s.derivatives_tree_ops, s.derivatives_dag_ops, s.derivatives_kernel_ops, s.hoisted_ops);
+            println!("derivatives: {} ops as trees, {} after CSE, {} per call after hoisting {} fixed (parameter- or ride-only) ops", s.derivatives_tree_ops, s.derivatives_dag_ops, s.derivatives_kernel_ops, s.hoisted_ops);
             println!(
                 "outputs: {} ops per call; IR nodes {}",
                 s.outputs_kernel_ops, s.graph_nodes

@@ -77,6 +77,18 @@ impl FnKind {
         FnKind::Contact,
     ];
 
+    /// What the function reads from the cache: the functions the statics run before the
+    /// ride deflections are set read only parameter-only slots.
+    pub fn hoist(self) -> Hoist {
+        match self {
+            FnKind::StaticResidual
+            | FnKind::StaticJacobian
+            | FnKind::RideDeflections
+            | FnKind::Contact => Hoist::Parameters,
+            _ => Hoist::Cache,
+        }
+    }
+
     /// The function's name in generated code.
     pub fn name(self) -> &'static str {
         match self {
@@ -189,7 +201,7 @@ pub fn describe(spec: &vdyn_spec::Spec, prog: &Program) -> KernelDesc {
             .iter()
             .map(|&kind| Function {
                 kind,
-                block: sch.block(&kind.roots(prog), Hoist::Cache),
+                block: sch.block(&kind.roots(prog), kind.hoist()),
             })
             .collect();
         let bound_roots: Vec<Id> = sys.bounds.iter().map(|b| b.value).collect();

@@ -59,6 +59,26 @@ pub enum Expr {
     NegMulAdd(Box<[Expr; 3]>),
 }
 
+impl Expr {
+    /// The operations evaluating the expression takes: one per operator, function call and
+    /// choice, two for a multiply-add; leaves, constants, variables and cache reads none.
+    pub fn ops(&self) -> usize {
+        match self {
+            Expr::Const(_) | Expr::Leaf(_) | Expr::Var(_) | Expr::Cache(_) => 0,
+            Expr::Add(a, b)
+            | Expr::Sub(a, b)
+            | Expr::Mul(a, b)
+            | Expr::Div(a, b)
+            | Expr::Powf(a, b) => 1 + a.ops() + b.ops(),
+            Expr::Neg(a) | Expr::Powi(a, _) | Expr::Call(_, a) => 1 + a.ops(),
+            Expr::Select(v) => 1 + v.iter().map(Expr::ops).sum::<usize>(),
+            Expr::MulAdd(v) | Expr::MulSub(v) | Expr::NegMulAdd(v) => {
+                2 + v.iter().map(Expr::ops).sum::<usize>()
+            }
+        }
+    }
+}
+
 /// `x + y`, as a multiply-add when either side is a product.
 fn add(x: Expr, y: Expr) -> Expr {
     match (x, y) {
@@ -128,7 +148,9 @@ pub struct Block {
     pub stmts: Vec<Stmt>,
     /// One expression per root.
     pub results: Vec<Expr>,
-    /// Arithmetic operations in the block (cache reads excluded; a `sin_cos` counts two).
+    /// Arithmetic operations the block performs, counted in its statements and results
+    /// ([`Expr::ops`]; a `sin_cos` counts two, cache reads none): a negation the block
+    /// writes as a subtraction (`a + (-b)` as `a - b`) is no operation of its own.
     pub ops: usize,
 }
 
@@ -191,11 +213,15 @@ impl CacheSlots {
     }
 }
 
-/// Whether parameter-only nodes are read from the cache.
+/// Which fixed nodes are read from the cache.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Hoist {
-    /// Kernels: non-trivial parameter-only nodes become cache reads.
+    /// Kernels: non-trivial nodes of parameters and static ride deflections become cache
+    /// reads (the cache is filled again after the statics set the ride deflections).
     Cache,
+    /// The functions the statics run before the ride deflections are set (static residual
+    /// and Jacobian, contact, ride deflections): parameter-only nodes only.
+    Parameters,
     /// Parameter programs (derived values, bounds, the cache fill): compute everything.
     Nothing,
 }
@@ -205,7 +231,8 @@ pub struct Scheduler<'g> {
     g: &'g Graph,
     hints: &'g HashMap<Id, String>,
     layout: &'g Layout,
-    /// Hoisted nodes, shared by every block scheduled with [`Hoist::Cache`].
+    /// Hoisted nodes, shared by every block scheduled with [`Hoist::Cache`] or
+    /// [`Hoist::Parameters`].
     pub cache: CacheSlots,
 }
 
@@ -245,7 +272,12 @@ impl<'g> Scheduler<'g> {
 
     /// True when `id` is read from the cache under `hoist`.
     fn hoisted(&self, id: Id, hoist: Hoist) -> bool {
-        hoist == Hoist::Cache && is_interior(self.g, id) && self.g.deps(id).params_only()
+        is_interior(self.g, id)
+            && match hoist {
+                Hoist::Cache => self.g.deps(id).fixed(),
+                Hoist::Parameters => self.g.deps(id).params_only(),
+                Hoist::Nothing => false,
+            }
     }
 
     /// Schedule a block computing `roots`.
@@ -254,6 +286,9 @@ impl<'g> Scheduler<'g> {
         // Reachable nodes and use counts, stopping at leaves, constants and cache reads.
         let mut seen = HashSet::new();
         let mut uses: HashMap<Id, usize> = HashMap::new();
+        // Uses of a negation as the operand of a sum whose other operand is no negation:
+        // each is written as a subtraction.
+        let mut absorbed: HashMap<Id, usize> = HashMap::new();
         let mut reads = BTreeSet::new();
         let mut stack: Vec<Id> = roots.to_vec();
         for &r in roots {
@@ -276,6 +311,13 @@ impl<'g> Scheduler<'g> {
                 *uses.entry(c).or_default() += 1;
                 stack.push(c);
             }
+            if let Node::Add(a, b) = g.node(id) {
+                for (x, y) in [(a, b), (b, a)] {
+                    if self.negation(x, hoist) && !self.negation(y, hoist) {
+                        *absorbed.entry(x).or_default() += 1;
+                    }
+                }
+            }
         }
         let reads: Vec<Leaf> = reads.into_iter().collect();
         let mut order: Vec<Id> = seen
@@ -290,7 +332,10 @@ impl<'g> Scheduler<'g> {
         let mut to_bind = Vec::new();
         for &id in &order {
             let named = self.hints.contains_key(&id);
-            let shared = uses.get(&id).copied().unwrap_or(0) >= 2;
+            let n_uses = uses.get(&id).copied().unwrap_or(0);
+            // A negation used only in sums is written as their subtractions, never computed.
+            let subtracted = absorbed.get(&id).copied().unwrap_or(0) == n_uses;
+            let shared = n_uses >= 2 && !subtracted;
             let paired = self.partner(id, &in_block).is_some();
             let d = 1 + g
                 .children(id)
@@ -360,18 +405,31 @@ impl<'g> Scheduler<'g> {
                 }
             }
         }
-        let results = roots
+        let results: Vec<Expr> = roots
             .iter()
             .map(|&r| self.expr(r, &bound, hoist, false))
             .collect();
+        let ops = stmts
+            .iter()
+            .map(|s| match s {
+                Stmt::Let { expr, .. } => expr.ops(),
+                Stmt::SinCos { arg, .. } => 2 + arg.ops(),
+            })
+            .chain(results.iter().map(Expr::ops))
+            .sum();
         Block {
             reads,
             leaf_vars,
             vars,
             stmts,
+            ops,
             results,
-            ops: order.len(),
         }
+    }
+
+    /// True for a negation computed in the block (not a cache read).
+    fn negation(&self, id: Id, hoist: Hoist) -> bool {
+        matches!(self.g.node(id), Node::Neg(_)) && !self.hoisted(id, hoist)
     }
 
     /// The expression of node `id`; `top`: spell the node itself even when it is bound.
@@ -393,13 +451,21 @@ impl<'g> Scheduler<'g> {
         let operand = |me: &mut Self, x: Id| Box::new(me.expr(x, bound, hoist, false));
         match g.node(id) {
             Node::Add(a, b) => {
-                let ea = *operand(self, a);
-                // a + (-b) reads better as a - b.
-                if let Node::Neg(nb) = g.node(b) {
-                    if !bound.contains_key(&b) && !self.hoisted(b, hoist) {
-                        return sub(ea, *operand(self, nb));
-                    }
+                // a + (-b) is a - b, and (-a) + b is b - a: the same value to the bit, one
+                // operation instead of two.
+                let unbound_neg = |me: &Self, x: Id| match g.node(x) {
+                    Node::Neg(n) if !bound.contains_key(&x) && !me.hoisted(x, hoist) => Some(n),
+                    _ => None,
+                };
+                if let Some(nb) = unbound_neg(self, b) {
+                    let ea = *operand(self, a);
+                    return sub(ea, *operand(self, nb));
                 }
+                if let Some(na) = unbound_neg(self, a) {
+                    let ea = *operand(self, na);
+                    return sub(*operand(self, b), ea);
+                }
+                let ea = *operand(self, a);
                 add(ea, *operand(self, b))
             }
             Node::Mul(a, b) => Expr::Mul(operand(self, a), operand(self, b)),
@@ -451,6 +517,38 @@ mod tests {
     }
 
     #[test]
+    fn negations_in_sums_are_subtractions_and_no_operations() {
+        let mut g = Graph::new();
+        let [x, y, z] = crate::ir::coords(&mut g);
+        let nx = g.neg(x);
+        // -x shared by two sums: never computed, both are subtractions.
+        let a = g.add(y, nx);
+        let b = g.add(z, nx);
+        // (-(y·z)) + x is x - y·z.
+        let yz = g.mul(y, z);
+        let nyz = g.neg(yz);
+        let c = g.add(nyz, x);
+        // -x also used outside a sum: computed once, a variable.
+        let s = g.unary(Unary::Exp, nx);
+        let hints = HashMap::new();
+        let layout = test_layout(3);
+        let mut sch = Scheduler::new(&g, &hints, &layout);
+        let blk = sch.block(&[a, b, c], Hoist::Cache);
+        assert!(blk.stmts.is_empty());
+        let leaf = |k| Box::new(Expr::Leaf(Leaf::Coord(k)));
+        assert_eq!(blk.results[0], Expr::Sub(leaf(1), leaf(0)));
+        assert_eq!(blk.results[1], Expr::Sub(leaf(2), leaf(0)));
+        assert_eq!(
+            blk.results[2],
+            Expr::NegMulAdd(Box::new([*leaf(1), *leaf(2), *leaf(0)]))
+        );
+        assert_eq!(blk.ops, 4);
+        let blk = sch.block(&[a, b, s], Hoist::Cache);
+        assert_eq!(blk.vars[0].node, nx);
+        assert_eq!(blk.ops, 4);
+    }
+
+    #[test]
     fn parameter_only_work_is_hoisted_only_in_kernels() {
         let mut g = Graph::new();
         let m = g.leaf(Leaf::Param(0));
@@ -473,6 +571,22 @@ mod tests {
         let p = sch.block(&[r], Hoist::Nothing);
         assert_eq!(p.ops, 2);
         assert_eq!(sch.cache.len(), 1);
+    }
+
+    #[test]
+    fn ride_deflections_are_hoisted_only_where_they_are_set() {
+        let mut g = Graph::new();
+        let (ride, travel) = (g.leaf(Leaf::Ride(0)), g.leaf(Leaf::Param(0)));
+        let stop = g.add(ride, travel);
+        let q = g.leaf(Leaf::Coord(0));
+        let r = g.sub(q, stop);
+        let hints = HashMap::new();
+        let layout = test_layout(1);
+        let mut sch = Scheduler::new(&g, &hints, &layout);
+        // A kernel reads the stop's position from the cache, the statics compute it.
+        assert_eq!(sch.block(&[r], Hoist::Cache).ops, 1);
+        assert_eq!(sch.cache.nodes, vec![g.lookup(Node::Neg(stop)).unwrap()]);
+        assert_eq!(sch.block(&[r], Hoist::Parameters).ops, 2);
     }
 
     #[test]

@@ -1,8 +1,9 @@
-//! Operation counts of a described model.
+//! Operation counts of a described model. A negation that is written as a subtraction
+//! (`a + (-b)` as `a - b`) counts no operation, here as in the kernels' blocks.
 
 use std::collections::{HashMap, HashSet};
 
-use crate::ir::{Graph, Id};
+use crate::ir::{Graph, Id, Node};
 
 use super::schedule::is_interior;
 
@@ -23,7 +24,7 @@ pub struct Stats {
     pub outputs_kernel_ops: usize,
     /// Operations of the fused `derivatives_outputs` per call.
     pub fused_kernel_ops: usize,
-    /// Parameter-only operations hoisted into the cache fill.
+    /// Fixed (parameter- or ride-only) operations hoisted into the cache fill.
     pub hoisted_ops: usize,
     /// IR nodes built in all.
     pub graph_nodes: usize,
@@ -48,7 +49,10 @@ pub fn tree_ops(g: &Graph, roots: &[Id]) -> f64 {
             continue;
         }
         let own = if is_interior(g, id) { 1.0 } else { 0.0 };
-        let v = own + g.children(id).map(|c| memo[&c]).sum::<f64>();
+        let v = own
+            + g.children(id)
+                .map(|c| memo[&c] - if subtracts(g, id, c) { 1.0 } else { 0.0 })
+                .sum::<f64>();
         memo.insert(id, v);
     }
     roots.iter().map(|r| memo[r]).sum()
@@ -56,17 +60,25 @@ pub fn tree_ops(g: &Graph, roots: &[Id]) -> f64 {
 
 /// Distinct arithmetic operations (DAG nodes) needed for a set of roots, hoisting nothing.
 pub fn dag_ops(g: &Graph, roots: &[Id]) -> usize {
-    let mut seen = HashSet::new();
-    let mut stack: Vec<Id> = roots.to_vec();
-    let mut n = 0;
-    while let Some(id) = stack.pop() {
-        if !seen.insert(id) {
-            continue;
-        }
-        if is_interior(g, id) {
-            n += 1;
-        }
-        stack.extend(g.children(id));
+    let seen = g.reachable(roots);
+    // Negations some use needs computed (not written as a subtraction).
+    let mut computed: HashSet<Id> = roots.iter().copied().collect();
+    for &id in &seen {
+        computed.extend(g.children(id).filter(|&c| !subtracts(g, id, c)));
     }
-    n
+    seen.iter()
+        .filter(|&&id| {
+            is_interior(g, id) && (!matches!(g.node(id), Node::Neg(_)) || computed.contains(&id))
+        })
+        .count()
+}
+
+/// True when `parent` writes its operand `child`, a negation, as a subtraction (a sum with
+/// one negated operand: `a + (-b)` is `a - b`), so that the negation is no operation.
+fn subtracts(g: &Graph, parent: Id, child: Id) -> bool {
+    let neg = |x: Id| matches!(g.node(x), Node::Neg(_));
+    match g.node(parent) {
+        Node::Add(a, b) => neg(child) && !(neg(a) && neg(b)),
+        _ => false,
+    }
 }

@@ -18,12 +18,14 @@ pub(super) fn build(g: &mut Graph, i: &LawInput, mode: Mode) -> LawOutput {
         (Mode::Dynamic, Some(ride), Some(travel_c)) => {
             let travel_r = i.arg(STOP_REBOUND);
             let k_stop = i.arg(K_STOP);
-            let e = g.sub(i.delta, ride);
+            // e - c = δ - (δ_ride + c) and -e - r = (δ_ride - r) - δ: the stops' positions
+            // are fixed (read from the cache).
             let zero = g.constant(0.0);
-            let over_c = g.sub(e, travel_c);
+            let at_c = g.add(ride, travel_c);
+            let over_c = g.sub(i.delta, at_c);
             let bump = g.max(over_c, zero);
-            let ne = g.neg(e);
-            let over_r = g.sub(ne, travel_r);
+            let at_r = g.sub(ride, travel_r);
+            let over_r = g.sub(at_r, i.delta);
             let rebound = g.max(over_r, zero);
             let into_stops = g.sub(bump, rebound);
             let extra_rate = g.sub(k_stop, k);

@@ -76,9 +76,16 @@ impl Programs {
                 return Err(ParamError::Invalid(b.message));
             }
         }
-        // SAFETY: as above (the cache reads parameters only and writes its slots).
-        unsafe { (self.cache)(core::ptr::null(), v.as_mut_ptr(), out.as_mut_ptr()) };
+        self.fill_cache(v);
         Ok(())
+    }
+
+    /// The cache (of parameters and the static ride deflections), in place.
+    fn fill_cache(&self, v: &mut [f64]) {
+        let mut out = vec![0.0; self.bounds.len()];
+        // SAFETY: `v` has `n_values` doubles; the cache reads parameters and ride slots and
+        // writes its own slots (no `q`, no results).
+        unsafe { (self.cache)(core::ptr::null(), v.as_mut_ptr(), out.as_mut_ptr()) };
     }
 
     /// Everything from the set parameters in `v`, in place; the equilibrium and iterations.
@@ -133,6 +140,8 @@ impl Programs {
         // SAFETY: `ride` has one value per ride element.
         unsafe { (self.ride)(q.as_ptr(), v.as_mut_ptr(), ride.as_mut_ptr()) };
         v[self.ride_at..self.ride_at + self.n_ride].copy_from_slice(&ride);
+        // The cache slots of ride deflections, now that they are set.
+        self.fill_cache(v);
         let mut x = vec![0.0; self.n_state];
         x[..n].copy_from_slice(q);
         Ok((x, iterations))

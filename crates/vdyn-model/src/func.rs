@@ -2,7 +2,7 @@
 //!
 //! The spec parser reads function names from here, the spec evaluator and the generator's
 //! build-time checks evaluate with [`Unary::apply`] and [`Binary::apply`], the IR
-//! differentiates with [`Unary::derivative`] and lowers `min`/`max` with [`Binary::expand`],
+//! differentiates with [`Unary::chain`] (over [`Unary::derivative`]) and lowers `min`/`max` with [`Binary::expand`],
 //! and generated code calls `R::<name>` or `vdyn_model::math::<name>`, the very functions
 //! [`Unary::apply`] and [`Unary::apply_real`] call. So every stage agrees on every value:
 //! `sign(NaN)` is 0 and `min`/`max` are branch-free choices everywhere.
@@ -211,6 +211,31 @@ impl Unary {
             Unary::Sign => alg.constant(0.0),
         }
     }
+
+    /// The chain rule `f'(x)·dx`, written in `alg` given `x`, `fx = f(x)` and the tangent
+    /// `dx`, in as few operations as the function allows: `sqrt` as `(½·dx)/fx` (whose `½`
+    /// cancels the `2` of a square's tangent), `ln` as `dx/x`, the rest as
+    /// [`Unary::derivative`] times `dx`.
+    pub fn chain<A: Algebra>(
+        self,
+        alg: &mut A,
+        x: A::Value,
+        fx: A::Value,
+        dx: A::Value,
+    ) -> A::Value {
+        match self {
+            Unary::Sqrt => {
+                let half = alg.constant(0.5);
+                let h = alg.mul(half, dx);
+                alg.div(h, fx)
+            }
+            Unary::Ln => alg.div(dx, x),
+            _ => {
+                let d = self.derivative(alg, x, fx);
+                alg.mul(d, dx)
+            }
+        }
+    }
 }
 
 /// A function of two arguments, defined as a branch-free choice (so its derivative is the
@@ -334,6 +359,22 @@ mod tests {
                 assert!(
                     (fd - d).abs() <= 1e-6 * (1.0 + d.abs()),
                     "{}'({x}) = {d}, central difference {fd}",
+                    f.name()
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn the_chain_rule_is_the_derivative_times_the_tangent() {
+        for &f in Unary::ALL {
+            for &x in samples(f) {
+                let dx = -1.7;
+                let c = f.chain(&mut Numeric, x, f.apply(x), dx);
+                let d = f.derivative(&mut Numeric, x, f.apply(x)) * dx;
+                assert!(
+                    (c - d).abs() <= 1e-14 * (1.0 + d.abs()),
+                    "{}: chain {c}, derivative times tangent {d}",
                     f.name()
                 );
             }

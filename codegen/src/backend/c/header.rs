@@ -50,7 +50,7 @@ pub fn header(d: &KernelDesc, c: &Names) -> String {
         (
             "N_CACHE",
             lay.cache.len(),
-            "cache slots (hoisted parameter-only work)",
+            "cache slots (hoisted fixed work: parameters and ride deflections)",
         ),
         (
             "N_CHECKS",

@@ -119,7 +119,7 @@ fn validate(d: &KernelDesc, c: &Names) -> String {
 fn fill_cache(d: &KernelDesc, c: &Names) -> String {
     let lay = &d.layout;
     let pr = Printer::new(lay, &d.params.cache, c, Access::Values);
-    let doc = "The cache of parameter-only work the kernels read (it reads parameters only).";
+    let doc = "The cache of fixed work the kernels read (it reads parameters and the static\n   ride deflections).";
     program(c, doc, ("void", "fill_cache", ""), &pr, |results| {
         results
             .iter()
@@ -198,6 +198,8 @@ fn refresh(d: &KernelDesc, c: &Names) -> String {
         for (k, r) in lay.ride.iter().enumerate() {
             s.push_str(&format!("    p->v.{} = ride[{k}];\n", r.ident));
         }
+        // The cache slots of ride deflections, now that they are set.
+        s.push_str(&format!("    {p}_fill_cache(&p->v);\n"));
     }
     s.push_str(&format!(
         "    p->statics_iterations = iterations;\n    for (k = 0; k < {n}; k++) {{\n        p->equilibrium[k] = q[k];\n        p->equilibrium[{n} + k] = 0.0;\n    }}\n    return 0;\n}}\n\n"

@@ -91,7 +91,7 @@ pub fn items(d: &KernelDesc) -> TokenStream {
     let ops_lit = index(st.derivatives_kernel_ops);
     let fused_lit = index(st.fused_kernel_ops);
     let stats_doc = format!(
-        "Operations per `derivatives` call: {} as expression trees, {} after CSE, {} after hoisting {} parameter-only operations into the cache.",
+        "Operations per `derivatives` call: {} as expression trees, {} after CSE, {} after hoisting {} fixed (parameter- or ride-only) operations into the cache.",
         st.derivatives_tree_ops, st.derivatives_dag_ops, st.derivatives_kernel_ops, st.hoisted_ops
     );
     quote! {
@@ -125,7 +125,7 @@ pub fn items(d: &KernelDesc) -> TokenStream {
         pub const N_WHEEL: usize = #nwheel_lit;
         /// Number of axles.
         pub const N_AXLE: usize = #naxle_lit;
-        /// Number of cache slots (hoisted parameter-only work).
+        /// Number of cache slots (hoisted fixed work: parameters and ride deflections).
         pub const N_CACHE: usize = #ncache_lit;
         #[doc = #stats_doc]
         pub const OPS_PER_CALL: usize = #ops_lit;

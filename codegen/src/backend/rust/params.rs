@@ -244,6 +244,12 @@ fn refresh(d: &KernelDesc) -> TokenStream {
         )
     };
     let n_coord = n_coord.into_iter();
+    // The cache slots of ride deflections, now that they are set.
+    let refill = if lay.ride.is_empty() {
+        quote!()
+    } else {
+        quote!(self.fill_cache();)
+    };
     let rederive = if lay.levels.is_empty() {
         quote!()
     } else {
@@ -254,13 +260,17 @@ fn refresh(d: &KernelDesc) -> TokenStream {
         fn derive_and_cache(&mut self) -> Result<(), ::vdyn_model::ParamError> {
             #(#derived)*
             self.validate()?;
-            {
-                // The cache reads parameters only, never itself: a copy is consistent.
-                let p = self.values;
-                #(#cache_stmts)*
-                #(#cache_assigns)*
-            }
+            self.fill_cache();
             Ok(())
+        }
+
+        /// The cache (of parameters and the static ride deflections).
+        fn fill_cache(&mut self) {
+            // The cache reads parameters and ride deflections, never itself: a copy is
+            // consistent.
+            let p = self.values;
+            #(#cache_stmts)*
+            #(#cache_assigns)*
         }
 
         /// Recompute derived values, the cache and the statics (with the parameters they
@@ -283,6 +293,7 @@ fn refresh(d: &KernelDesc) -> TokenStream {
             let mut ride = [0.0; N_RIDE];
             ride_deflections(&q, &self.values, &mut ride);
             #(#ride_assigns)*
+            #refill
             self.iterations = iterations;
             let mut x = [0.0; N_STATE];
             x[..N_COORD].copy_from_slice(&q);
