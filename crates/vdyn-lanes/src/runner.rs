@@ -338,15 +338,11 @@ where
             let t = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, Lane::t));
             let h = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.dt));
             let half = R::from(0.5) * h;
-            let road_of = |i: usize| -> Option<&RoadInput> {
-                let l = lanes.get(src[i])?.as_ref()?;
-                l.job.road().map(|r| r.input)
-            };
             if !road_lanes {
                 transpose_in(&st.u, &mut u);
             } else if refreshed {
                 // Otherwise `u` is the input the last step ended with.
-                roads.fill(t, &mut u, road_of);
+                roads.fill(t, &mut u, |i| lane_road(&lanes, &src, i));
             }
             let call = Call {
                 t,
@@ -415,10 +411,7 @@ where
 
             // The inputs of the midpoint and the end of the step, then the step.
             if road_lanes {
-                let road_of = |i: usize| -> Option<&RoadInput> {
-                    let l = lanes.get(src[i])?.as_ref()?;
-                    l.job.road().map(|r| r.input)
-                };
+                let road_of = |i: usize| lane_road(&lanes, &src, i);
                 roads.fill(t + half, &mut u_mid, road_of);
                 let t_end =
                     R::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| (l.k + 1) as f64 * l.dt));
@@ -520,6 +513,17 @@ fn axpy<R: Real>(y: &mut [R], a: R, x: &[R]) {
     for (y, &x) in y.iter_mut().zip(x) {
         *y = *y + a * x;
     }
+}
+
+/// The road input of lane `i`, which takes its data from lane `src[i]`.
+#[inline(always)]
+fn lane_road<'a, J: Job>(
+    lanes: &'a [Option<Lane<J>>],
+    src: &[usize],
+    i: usize,
+) -> Option<&'a RoadInput> {
+    let l = lanes.get(*src.get(i)?)?.as_ref()?;
+    l.job.road().map(|r| r.input)
 }
 
 /// `out = x + a·k`, component by component (the copy of `x` and the [`axpy`] in one pass:

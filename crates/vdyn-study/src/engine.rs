@@ -434,27 +434,23 @@ fn lanes_by_model<'k>(
     let mut round: Vec<Ladder<'k>> = missing.iter().map(|k| Ladder::new(config, k)).collect();
     while !round.is_empty() && go_on() {
         // One queue per model and rung (a rung is one configuration), in canonical order.
-        let mut groups: Vec<(&str, usize, Vec<&'k ScenarioKey>)> = Vec::new();
+        let mut groups: Vec<(&str, usize, &StudyConfig, Vec<&'k ScenarioKey>)> = Vec::new();
         for l in &round {
             let (model, rung) = (l.key().model.as_str(), l.rung());
             match groups.iter_mut().find(|g| g.0 == model && g.1 == rung) {
-                Some(g) => g.2.push(l.key()),
-                None => groups.push((model, rung, vec![l.key()])),
+                Some(g) => g.3.push(l.key()),
+                None => groups.push((model, rung, l.config(), vec![l.key()])),
             }
         }
-        let mut configs: Vec<StudyConfig> = Vec::new();
-        for (_, rung, keys) in &mut groups {
-            let ladder = round.iter().find(|l| l.rung() == *rung);
-            let cfg = ladder.map_or_else(|| config.clone(), |l| l.config().clone());
-            // Longest first (a study's runs cover one distance, so the slow ones take the
-            // most steps), so the lanes that run while the queue drains hold short runs.
-            keys.sort_by_key(|k| std::cmp::Reverse(cfg.record_steps(k.speed_kmh)));
-            configs.push(cfg);
-        }
         let queues = groups
-            .iter()
-            .zip(&configs)
-            .map(|((m, _, keys), cfg)| Ok((catalog.get(m)?, cfg, keys, AtomicUsize::new(0))))
+            .into_iter()
+            .map(|(m, _, cfg, mut keys)| {
+                // Longest first (a study's runs cover one distance, so the slow ones take
+                // the most steps), so the lanes that run while the queue drains hold short
+                // runs.
+                keys.sort_by_key(|k| std::cmp::Reverse(cfg.record_steps(k.speed_kmh)));
+                Ok((catalog.get(m)?, cfg.clone(), keys, AtomicUsize::new(0)))
+            })
             .collect::<Result<Vec<_>, ConfigError>>()?;
         let waiting: Mutex<HashMap<String, Ladder<'k>>> = Mutex::new(
             std::mem::take(&mut round)
