@@ -590,7 +590,7 @@ impl Graph {
                 continue;
             }
             let s = self.signed_sum(factors);
-            let (a, v) = self.split_parameters(p);
+            let (a, v) = self.coefficient_and_monomial(p);
             match by_varying.iter_mut().find(|(w, _)| *w == v) {
                 Some((_, list)) => list.push((sign, a, s)),
                 None => by_varying.push((v, vec![(sign, a, s)])),
@@ -625,6 +625,35 @@ impl Graph {
             .into_iter()
             .find(|&(p, v)| self.deps(p).fixed() && !self.deps(v).fixed())
             .map(|(p, v)| (p, v, negated))
+    }
+
+    /// A value as `(a, v)`, `a` fixed and `v` varying (1 when the value is fixed): through
+    /// negations (`-x` as `(a, -v)`) and divisions by fixed values (`x/b` as `(a/b, v)`), a
+    /// product with a fixed factor is split there, any other varying value is `(1, value)`.
+    /// Exact in real arithmetic.
+    pub fn coefficient_and_monomial(&mut self, p: Id) -> (Id, Id) {
+        if self.deps(p).fixed() {
+            return (p, self.constant(1.0));
+        }
+        let (mut x, mut negated, mut divisors) = (p, false, Vec::new());
+        loop {
+            match self.node(x) {
+                Node::Neg(y) => {
+                    negated = !negated;
+                    x = y;
+                }
+                Node::Div(y, b) if self.deps(b).fixed() => {
+                    divisors.push(b);
+                    x = y;
+                }
+                _ => break,
+            }
+        }
+        let (mut a, v) = self.split_parameters(x);
+        for b in divisors {
+            a = self.div(a, b);
+        }
+        (a, if negated { self.neg(v) } else { v })
     }
 
     /// A product as `(a, v)` with `a` its parameter-only factor (1 for none) and `v` the rest.
@@ -961,6 +990,54 @@ mod tests {
         let (wf, bh) = (g.mul(w, t[1]), g.mul(b, t[2]));
         let inner = g.signed_sum([(false, wf), (false, bh)]);
         assert_eq!(d, g.mul(c, inner));
+    }
+
+    #[test]
+    fn monomials_are_split_through_negations_and_fixed_divisors() {
+        let mut g = Graph::new();
+        let [x, y] = coords(&mut g);
+        let (p, q, w) = (
+            g.leaf(Leaf::Param(0)),
+            g.leaf(Leaf::Param(1)),
+            g.leaf(Leaf::Param(2)),
+        );
+        let c = g.cos(x);
+        // -(p·cos x)/q is (p/q)·(-cos x), exactly.
+        let pc = g.mul(p, c);
+        let e = g.div(pc, q);
+        let e = g.neg(e);
+        let (a, v) = g.coefficient_and_monomial(e);
+        assert_eq!(a, g.div(p, q));
+        assert_eq!(v, g.neg(c));
+        let value = |g: &Graph, id| {
+            crate::eval::eval(g, id, &|l| match l {
+                Leaf::Coord(0) => 0.7,
+                Leaf::Coord(1) => -1.3,
+                Leaf::Param(0) => 2.5,
+                Leaf::Param(1) => 3.0,
+                Leaf::Param(2) => 0.4,
+                _ => unreachable!(),
+            })
+        };
+        let av = g.mul(a, v);
+        assert!((value(&g, av) - value(&g, e)).abs() <= 1e-15);
+        // A fixed value is its own coefficient.
+        let one = g.constant(1.0);
+        assert_eq!(g.coefficient_and_monomial(p), (p, one));
+        // So a dot's partials `w·cos x` and `(p·cos x)/q` share one product by cos x.
+        let wc = g.mul(w, c);
+        let d = g.signed_dot([(false, wc, y), (false, e, x)]);
+        let products = g
+            .reachable(&[d])
+            .into_iter()
+            .filter(|&n| matches!(g.node(n), Node::Mul(a, b) if a == c || b == c))
+            .count();
+        assert_eq!(products, 1, "{:?}", g.node(d));
+        let (wy, ex) = (g.mul(wc, y), g.mul(e, x));
+        let direct = g.add(wy, ex);
+        assert!(
+            (value(&g, d) - value(&g, direct)).abs() <= 1e-15 * (1.0 + value(&g, direct).abs())
+        );
     }
 
     #[test]

@@ -169,29 +169,75 @@ impl Cx<'_> {
         for k in 0..n {
             for l in k..n {
                 let entry = &terms[k * n + l];
-                let mut sum: Vec<(bool, Id)> = Vec::new();
+                // The terms with one product up to sign, each group `P·(Σ ±w)` (or the one
+                // term's `(w·J_k)·J_l`), and `P` split as `±c·v`: its fixed factor `c` and its
+                // varying monomial `v`.
+                let mut groups: Vec<Group> = Vec::new();
                 let mut done = vec![false; entry.len()];
                 for (t, term) in entry.iter().enumerate() {
                     if done[t] {
                         continue;
                     }
-                    let group: Vec<usize> = (t..entry.len())
+                    let members: Vec<usize> = (t..entry.len())
                         .filter(|&u| !done[u] && entry[u].product == term.product)
                         .collect();
-                    let value = if let [_] = group[..] {
+                    let ws: Vec<(bool, Id)> = members
+                        .iter()
+                        .map(|&u| (entry[u].negated, shares[entry[u].share].weight))
+                        .collect();
+                    let weight = self.g.signed_sum(ws);
+                    let value = if let [_] = members[..] {
                         let d = shares[term.share].inner[term.b].1;
                         self.g.mul(weighted[term.share][term.a], d)
                     } else {
-                        let ws: Vec<(bool, Id)> = group
+                        self.g.mul(term.product, weight)
+                    };
+                    let inner = &shares[term.share].inner;
+                    let (ck, vk) = self.g.coefficient_and_monomial(inner[term.a].1);
+                    let (cl, vl) = self.g.coefficient_and_monomial(inner[term.b].1);
+                    let v = self.g.mul(vk, vl);
+                    let (monomial, v_negated) = self.g.unsigned(v);
+                    let coefficient = self.g.mul(ck, cl);
+                    groups.push(Group {
+                        value,
+                        monomial,
+                        // P = ±(ck·cl)·monomial, the sign of the first term's J_k·J_l
+                        // against P and of its monomial.
+                        scale: (term.negated != v_negated, coefficient),
+                        weight,
+                    });
+                    for u in members {
+                        done[u] = true;
+                    }
+                }
+                // Groups with one monomial: `v·Σ ±(c·Σ ±w)`, the fixed factors summed
+                // beside it (the semi-trailer's frame and its rockers on both pitches:
+                // `cos φ1·cos φ2` once).
+                let mut sum: Vec<(bool, Id)> = Vec::new();
+                let mut merged = vec![false; groups.len()];
+                for (i, group) in groups.iter().enumerate() {
+                    if merged[i] {
+                        continue;
+                    }
+                    let same: Vec<usize> = (i..groups.len())
+                        .filter(|&j| !merged[j] && groups[j].monomial == group.monomial)
+                        .collect();
+                    let value = if let [_] = same[..] {
+                        group.value
+                    } else {
+                        let cs: Vec<(bool, Id)> = same
                             .iter()
-                            .map(|&u| (entry[u].negated, shares[entry[u].share].weight))
+                            .map(|&j| {
+                                let (negated, c) = groups[j].scale;
+                                (negated, self.g.mul(c, groups[j].weight))
+                            })
                             .collect();
-                        let w = self.g.signed_sum(ws);
-                        self.g.mul(term.product, w)
+                        let c = self.g.signed_sum(cs);
+                        self.g.mul(group.monomial, c)
                     };
                     sum.push((false, value));
-                    for u in group {
-                        done[u] = true;
+                    for j in same {
+                        merged[j] = true;
                     }
                 }
                 let e = self.g.signed_sum(sum);
@@ -201,6 +247,15 @@ impl Cx<'_> {
         }
         mass
     }
+}
+
+/// The terms of an entry with one product `P` of partials up to sign: their value, `P`'s
+/// varying monomial `v` and the fixed factor `(negated, c)` with `P = ±c·v`, and `Σ ±w`.
+struct Group {
+    value: Id,
+    monomial: Id,
+    scale: (bool, Id),
+    weight: Id,
 }
 
 /// A term `w·J_k·J_l` of entry `(k, l)`: the share, the positions `a`, `b` of `k`, `l` in its
