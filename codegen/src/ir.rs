@@ -485,6 +485,7 @@ impl Graph {
         }
         let mut key: Vec<(Id, i32)> = count.into_iter().filter(|&(_, c)| c != 0).collect();
         key.sort_unstable();
+        let key = self.gather_monomials(key);
         if let Some(&sum) = self.sums.get(&key) {
             return sum;
         }
@@ -510,6 +511,57 @@ impl Graph {
         let sum = self.add(varying, params);
         self.remember_sum(key, sum);
         sum
+    }
+
+    /// Terms `a·v` with a fixed `a` and one varying `v` (two or more, `v` itself among them
+    /// as `1·v`) as one term `(Σ ±a)·v`, the sum of the fixed factors hoisted
+    /// (distributivity: the rockers' and the frame's `lk1·φ̇²·sin φ` in one product). `key`
+    /// sorted, and so the result.
+    fn gather_monomials(&mut self, key: Vec<(Id, i32)>) -> Vec<(Id, i32)> {
+        let mut by_monomial: Vec<(Id, Vec<(Id, i32)>)> = Vec::new();
+        let mut rest: Vec<(Id, i32)> = Vec::new();
+        for &(t, c) in &key {
+            if self.deps(t).fixed() {
+                rest.push((t, c));
+                continue;
+            }
+            let (a, v) = self.split_parameters(t);
+            match by_monomial.iter_mut().find(|(w, _)| *w == v) {
+                Some((_, list)) => list.push((a, c)),
+                None => by_monomial.push((v, vec![(a, c)])),
+            }
+        }
+        if by_monomial.iter().all(|(_, list)| list.len() < 2) {
+            return key;
+        }
+        let mut count: HashMap<Id, i32> = rest.into_iter().collect();
+        for (v, list) in by_monomial {
+            if let [(a, c)] = list[..] {
+                let t = if self.as_const(a) == Some(1.0) {
+                    v
+                } else {
+                    self.mul(a, v)
+                };
+                *count.entry(t).or_default() += c;
+                continue;
+            }
+            let coefficients: Vec<(bool, Id)> = list
+                .iter()
+                .flat_map(|&(a, c)| std::iter::repeat_n((c < 0, a), c.unsigned_abs() as usize))
+                .collect();
+            let a = self.signed_sum(coefficients);
+            let t = self.mul(a, v);
+            let (base, negated) = match self.node(t) {
+                Node::Neg(x) => (x, true),
+                _ => (t, false),
+            };
+            if self.as_const(base) != Some(0.0) {
+                *count.entry(base).or_default() += if negated { -1 } else { 1 };
+            }
+        }
+        let mut key: Vec<(Id, i32)> = count.into_iter().filter(|&(_, c)| c != 0).collect();
+        key.sort_unstable();
+        key
     }
 
     /// The largest sum built before (two terms or more) whose terms, with one sign `k`, are
@@ -601,15 +653,34 @@ impl Graph {
                 let p = self.mul(a, v);
                 products.push((sign, self.mul(p, s)));
             } else {
-                let inner: Vec<(bool, Id)> = list
-                    .into_iter()
-                    .map(|(sign, a, s)| (sign, self.mul(a, s)))
-                    .collect();
+                let inner = self.distributed(&list);
                 let inner = self.signed_sum(inner);
                 products.push((false, self.mul(v, inner)));
             }
         }
         self.signed_sum(products)
+    }
+
+    /// The terms `±a·s` of `list` (`a` fixed), each sum `s` distributed into `Σ ±a·s_j` when
+    /// two terms of them, of one `s` or of two, have one varying monomial (which
+    /// [`Graph::signed_sum`] then gathers into one product: the frame's and the rockers'
+    /// `lk1·φ̇1²·sin φ1` on the semi-trailer's pitch); else `a·s` as they are.
+    fn distributed(&mut self, list: &[(bool, Id, Id)]) -> Vec<(bool, Id)> {
+        let mut expanded = Vec::new();
+        let mut monomials = HashSet::new();
+        let mut collide = false;
+        for &(sign, a, s) in list {
+            for (negated, t) in self.sum_terms(s) {
+                let (_, v) = self.split_parameters(t);
+                collide |= !self.deps(v).fixed() && !monomials.insert(v);
+                expanded.push((sign != negated, a, t));
+            }
+        }
+        let pairs: Vec<(bool, Id, Id)> = if collide { expanded } else { list.to_vec() };
+        pairs
+            .into_iter()
+            .map(|(sign, a, t)| (sign, self.mul(a, t)))
+            .collect()
     }
 
     /// `±p·v` with a parameter-only `p` and a varying `v`, as `(p, v, negated)`.
@@ -625,6 +696,25 @@ impl Graph {
             .into_iter()
             .find(|&(p, v)| self.deps(p).fixed() && !self.deps(v).fixed())
             .map(|(p, v)| (p, v, negated))
+    }
+
+    /// The terms of a sum, through its additions and negations, as `(negated, term)` in the
+    /// order an infix walk meets them (a value that is no sum is its own one term).
+    /// Iterative, so a sum of any depth is safe.
+    pub fn sum_terms(&self, e: Id) -> Vec<(bool, Id)> {
+        let mut terms = Vec::new();
+        let mut stack = vec![(false, e)];
+        while let Some((negated, x)) = stack.pop() {
+            match self.node(x) {
+                Node::Add(a, b) => {
+                    stack.push((negated, b));
+                    stack.push((negated, a));
+                }
+                Node::Neg(a) => stack.push((!negated, a)),
+                _ => terms.push((negated, x)),
+            }
+        }
+        terms
     }
 
     /// A value as `(a, v)`, `a` fixed and `v` varying (1 when the value is fixed): through
@@ -1038,6 +1128,55 @@ mod tests {
         assert!(
             (value(&g, d) - value(&g, direct)).abs() <= 1e-15 * (1.0 + value(&g, direct).abs())
         );
+    }
+
+    #[test]
+    fn terms_of_one_monomial_gather_and_dots_distribute_over_sums_that_share_one() {
+        let mut g = Graph::new();
+        let [x, y, z] = coords(&mut g);
+        let [a, b, p, q]: [Id; 4] = std::array::from_fn(|i| g.leaf(Leaf::Param(i as u32)));
+        let value = |g: &Graph, id| {
+            crate::eval::eval(g, id, &|l| match l {
+                Leaf::Coord(k) => [0.3, -0.8, 1.1][k as usize],
+                Leaf::Param(i) => [2.0, -0.7, 1.9, 0.45][i as usize],
+                _ => unreachable!(),
+            })
+        };
+        let close = |u: f64, w: f64| (u - w).abs() <= 1e-14 * (1.0 + w.abs());
+        let products_by = |g: &Graph, root: Id, v: Id| {
+            g.reachable(&[root])
+                .into_iter()
+                .filter(|&n| matches!(g.node(n), Node::Mul(l, r) if l == v || r == v))
+                .count()
+        };
+        // p·sin x + q·sin x - sin x is one product (p + q - 1)·sin x.
+        let sx = g.sin(x);
+        let (psx, qsx) = (g.mul(p, sx), g.mul(q, sx));
+        let sum = g.signed_sum([(false, psx), (false, qsx), (true, sx)]);
+        assert_eq!(products_by(&g, sum, sx), 1);
+        let (u, w) = (g.add(psx, qsx), g.sub(psx, sx));
+        let direct = g.add(u, w);
+        let direct = g.sub(direct, psx);
+        assert!(close(value(&g, sum), value(&g, direct)));
+        // a·cos z·(p·sin x + sin y) + b·cos z·(q·sin x - sin y): the sums distributed, sin x
+        // and sin y in one product each: cos z·((a·p + b·q)·sin x + (a - b)·sin y).
+        let sy = g.sin(y);
+        let s1 = g.signed_sum([(false, psx), (false, sy)]);
+        let s2 = g.signed_sum([(false, qsx), (true, sy)]);
+        let cz = g.cos(z);
+        let (acz, bcz) = (g.mul(a, cz), g.mul(b, cz));
+        let d = g.signed_dot([(false, acz, s1), (false, bcz, s2)]);
+        assert_eq!(products_by(&g, d, sx), 1);
+        assert_eq!(products_by(&g, d, sy), 1);
+        let (t1, t2) = (g.mul(acz, s1), g.mul(bcz, s2));
+        let direct = g.add(t1, t2);
+        assert!(close(value(&g, d), value(&g, direct)));
+        // A sum's terms through its additions and negations.
+        let n = g.neg(s2);
+        let e = g.add(s1, n);
+        let terms = g.sum_terms(e);
+        assert_eq!(terms.len(), 4);
+        assert!(terms.contains(&(true, qsx)) && terms.contains(&(false, sy)));
     }
 
     #[test]

@@ -108,11 +108,20 @@ impl Cx<'_> {
             let ke = self.g.mul(half, ke);
             kinetic = self.g.add(kinetic, ke);
             if self.g.as_const(gamma) != Some(0.0) {
-                // I·J_k·γ = ∂u/∂q_k·(I·f'·γ).
-                let ig = self.g.mul(inertia, gamma);
-                let ig = self.g.mul(scale, ig);
-                for &(k, d) in &inner {
-                    convective[k].push((true, d, ig));
+                // I·J_k·γ = ∂u/∂q_k·(I·f'·γ); a pose's own partials (f' = 1) with a fixed
+                // inertia by the terms of γ, `Σ ±(I·γ_j)`, so that the terms of bodies on
+                // one joint gather by their monomials (distributivity).
+                let terms = if self.g.as_const(scale) == Some(1.0) && self.g.deps(inertia).fixed() {
+                    self.g.sum_terms(gamma)
+                } else {
+                    vec![(false, gamma)]
+                };
+                for (negated, t) in terms {
+                    let ig = self.g.mul(inertia, t);
+                    let ig = self.g.mul(scale, ig);
+                    for &(k, d) in &inner {
+                        convective[k].push((!negated, d, ig));
+                    }
                 }
             }
             let s2 = self.g.powi(scale, 2);
