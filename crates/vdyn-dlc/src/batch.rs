@@ -63,6 +63,27 @@ impl BatchStats {
         }
     }
 
+    /// Add a stretch of samples accumulated elsewhere ([`crate::LaneLoad`]) from the start of
+    /// a batch: a complete batch, or the record's last samples. The same statistics as
+    /// pushing its samples one by one.
+    pub fn push_batch(&mut self, s: LoadStats) -> Result<(), DlcError> {
+        if self.current.count() > 0
+            || s.count() > self.batch_len
+            || s.f_static() != self.current.f_static()
+        {
+            return Err(DlcError::BadBatching {
+                batch_len: s.count(),
+                batches: self.done.len(),
+            });
+        }
+        if s.count() == self.batch_len {
+            self.done.push(s);
+        } else {
+            self.current = s;
+        }
+        Ok(())
+    }
+
     /// Samples per batch.
     pub fn batch_len(&self) -> u64 {
         self.batch_len

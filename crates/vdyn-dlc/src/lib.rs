@@ -5,6 +5,7 @@
 //! - DLC: `std(F)/F_static` ([`LoadStats::dlc`], Sweatman/Cebon) is what vdyn reports; the
 //!   paper's `rms(F − F_static)/F_static` (Eqs 22–23) is [`LoadStats::dlc_rms`]. They agree
 //!   while the mean force is the static load, and differ when it is not (lift-off).
+//! - [`LaneLoad`]: the same statistics in SIMD lanes, one record per lane.
 //! - [`BatchStats`]: a record in contiguous batches ([`DEFAULT_BATCHES`] = 20), giving the
 //!   DLC with a batch-means standard error as an [`Estimate`].
 //! - [`delta_dlc_pct`] (Eq. 24), and [`paired_delta`] for its standard error from paired
@@ -30,9 +31,11 @@
 mod batch;
 mod error;
 mod estimate;
+mod lanes;
 mod load;
 
 pub use batch::{BatchStats, DEFAULT_BATCHES};
 pub use error::DlcError;
 pub use estimate::{combine, delta_dlc_pct, mean_estimate, paired_delta, Estimate};
+pub use lanes::LaneLoad;
 pub use load::LoadStats;

@@ -56,9 +56,7 @@ impl LoadStats {
     #[inline]
     pub fn push(&mut self, f: f64) {
         self.n += 1;
-        let d = f - self.mean;
-        self.mean += d / self.n as f64;
-        self.m2 += d * (f - self.mean);
+        (self.mean, self.m2) = welford(self.n as f64, self.mean, self.m2, f);
         self.min = self.min.min(f);
         self.max = self.max.max(f);
         self.liftoff += u64::from(f <= 0.0);
@@ -144,6 +142,26 @@ impl LoadStats {
         self.rms_dynamic() / self.f_static
     }
 
+    /// The statistics of samples accumulated elsewhere ([`crate::LaneLoad`]): `n` samples
+    /// with mean `mean`, sum of squared deviations `m2`, extremes `min`, `max` and `liftoff`
+    /// of them ≤ 0.
+    pub(crate) fn from_parts(
+        f_static: f64,
+        n: u64,
+        [mean, m2, min, max]: [f64; 4],
+        liftoff: u64,
+    ) -> Self {
+        LoadStats {
+            f_static,
+            n,
+            mean,
+            m2,
+            min,
+            max,
+            liftoff,
+        }
+    }
+
     fn or_nan(&self, v: f64) -> f64 {
         if self.n == 0 {
             f64::NAN
@@ -151,4 +169,14 @@ impl LoadStats {
             v
         }
     }
+}
+
+/// One Welford step: the mean and the sum of squared deviations after the `n`-th sample `f`
+/// (`n` counted with it), from those before. The one formula of the scalar and the lane
+/// statistics.
+#[inline(always)]
+pub(crate) fn welford<R: vdyn_model::Real>(n: R, mean: R, m2: R, f: R) -> (R, R) {
+    let d = f - mean;
+    let mean = mean + d / n;
+    (mean, m2 + d * (f - mean))
 }

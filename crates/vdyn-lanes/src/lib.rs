@@ -13,5 +13,5 @@ pub mod eval;
 pub mod runner;
 pub mod timing;
 
-pub use runner::{run_jobs, End, Job};
+pub use runner::{run_jobs, run_jobs_with, End, Job, ObserveLanes, Observer, PerJob, Shown};
 pub use vdyn_model::isa::{run, Isa, LaneTask};

@@ -53,8 +53,12 @@ pub trait Job {
         None
     }
     /// The state reached by step `k` (time `t`), with its input and outputs, for every
-    /// `k ≥ observe_from()`; `Break` ends the run.
-    fn observe(&mut self, k: u64, t: f64, x: &[f64], u: &[f64], y: &[f64]) -> ControlFlow<()>;
+    /// `k ≥ observe_from()`; `Break` ends the run. Called by [`run_jobs`] (the [`PerJob`]
+    /// observer); a job run with an [`Observer`] of its own ([`run_jobs_with`]) is not shown
+    /// its states and need not implement it.
+    fn observe(&mut self, _k: u64, _t: f64, _x: &[f64], _u: &[f64], _y: &[f64]) -> ControlFlow<()> {
+        ControlFlow::Continue(())
+    }
     /// Whether [`Job::observe`] reads the state and input (when no lane's job does, the
     /// runner does not copy them out of the lanes at every observed step; `observe` then
     /// sees those of the last copy).
@@ -92,14 +96,27 @@ pub enum End {
 }
 
 /// Run every job of `jobs` on `model` in the lanes of `isa` (or of the widest available, or
-/// one portable lane when the model has no entry points for it), handing each to `finish`
-/// with how it ended, in the order they end. `abort` is asked every [`ABORT_POLL`] steps:
-/// once it says yes, every running job ends with [`End::Aborted`] and no further job is
-/// taken.
+/// one portable lane when the model has no entry points for it), showing each job its states
+/// ([`Job::observe`]) and handing it to `finish` with how it ended, in the order they end.
+/// `abort` is asked every [`ABORT_POLL`] steps: once it says yes, every running job ends
+/// with [`End::Aborted`] and no further job is taken.
 pub fn run_jobs<J: Job>(
     model: &ModelAbi,
     isa: Isa,
     jobs: impl Iterator<Item = J>,
+    finish: impl FnMut(J, End),
+    abort: &dyn Fn() -> bool,
+) {
+    run_jobs_with(model, isa, jobs, &PerJob, finish, abort);
+}
+
+/// [`run_jobs`] with the states shown to `observer` in the lanes' vectors instead of to each
+/// job (its [`Job::observe`] is not called).
+pub fn run_jobs_with<J: Job, O: Observer<J>>(
+    model: &ModelAbi,
+    isa: Isa,
+    jobs: impl Iterator<Item = J>,
+    observer: &O,
     finish: impl FnMut(J, End),
     abort: &dyn Fn() -> bool,
 ) {
@@ -110,10 +127,117 @@ pub fn run_jobs<J: Job>(
             model,
             fns,
             jobs,
+            observer,
             finish,
             abort,
         },
     );
+}
+
+/// What the runner shows the lanes' states to: the same observation of every lane's job, in
+/// vectors of the runner's lane type (a lane's numbers must not depend on the other
+/// lanes').
+pub trait Observer<J> {
+    /// Its state in one runner with lanes of `R`.
+    type Lanes<R: Real>: ObserveLanes<R, J>;
+    /// That state for a runner of `model` in lanes of `R`.
+    fn lanes<R: Real>(&self, model: &ModelAbi) -> Self::Lanes<R>;
+}
+
+/// An [`Observer`]'s state in the lanes of one runner. Its methods that compute with `R`
+/// must be `#[inline(always)]`: the lane types compile to vector instructions only inside
+/// the runner's instruction-set context.
+pub trait ObserveLanes<R: Real, J> {
+    /// Lane `lane` has taken `job` (at its step 0).
+    fn enter(&mut self, lane: usize, job: &mut J);
+    /// The states the lanes reached, in vectors; [`Shown::live`] are the lanes whose state
+    /// is shown (their jobs' step `k ≥ observe_from`, shown once each). Called once for every
+    /// step that any lane shows.
+    fn observe(&mut self, shown: &mut Shown<'_, R, J>);
+    /// Lane `lane`'s `job` ends with `end` (before it is handed to `finish`).
+    fn leave(&mut self, lane: usize, job: &mut J, end: &End);
+}
+
+/// The states of the lanes at one step, as an [`ObserveLanes`] is shown them.
+pub struct Shown<'s, R, J> {
+    /// Per lane: whether its state is shown (a lane not shown has a stale or idle one).
+    pub live: &'s [bool],
+    /// The states, inputs and outputs, one vector per component.
+    pub x: &'s [R],
+    /// The inputs.
+    pub u: &'s [R],
+    /// The outputs.
+    pub y: &'s [R],
+    lanes: &'s mut [Option<Lane<J>>],
+}
+
+impl<R, J> Shown<'_, R, J> {
+    /// The job of lane `i` (none for an idle lane).
+    pub fn job(&mut self, i: usize) -> Option<&mut J> {
+        self.lanes.get_mut(i)?.as_mut().map(|l| &mut l.job)
+    }
+    /// The step lane `i`'s state was reached by (0 for an idle lane).
+    pub fn step(&self, i: usize) -> u64 {
+        self.lanes
+            .get(i)
+            .and_then(Option::as_ref)
+            .map_or(0, |l| l.k)
+    }
+    /// End lane `i`'s run after this step ([`End::Stopped`]).
+    pub fn stop(&mut self, i: usize) {
+        if let Some(Some(l)) = self.lanes.get_mut(i) {
+            l.stop = true;
+        }
+    }
+}
+
+/// The default [`Observer`]: every job is shown its own state ([`Job::observe`]), copied out
+/// of the lanes.
+pub struct PerJob;
+
+impl<J: Job> Observer<J> for PerJob {
+    type Lanes<R: Real> = PerJobLanes;
+    fn lanes<R: Real>(&self, model: &ModelAbi) -> PerJobLanes {
+        let n = R::LANES;
+        PerJobLanes {
+            u: vec![vec![0.0; model.n_input()]; n],
+            x: vec![vec![0.0; model.n_state]; n],
+            y: vec![vec![0.0; model.n_output]; n],
+            column: vec![0.0; n],
+        }
+    }
+}
+
+/// [`PerJob`]'s state: per lane a state, an input and an output copied out of the vectors.
+pub struct PerJobLanes {
+    u: Vec<Vec<f64>>,
+    x: Vec<Vec<f64>>,
+    y: Vec<Vec<f64>>,
+    column: Vec<f64>,
+}
+
+impl<R: Real, J: Job> ObserveLanes<R, J> for PerJobLanes {
+    fn enter(&mut self, _lane: usize, _job: &mut J) {}
+
+    #[inline(always)]
+    fn observe(&mut self, s: &mut Shown<'_, R, J>) {
+        let state = s.lanes.iter().flatten().any(|l| l.job.observes_state());
+        if state {
+            scatter(s.x, &mut self.x, &mut self.column);
+            scatter(s.u, &mut self.u, &mut self.column);
+        }
+        scatter(s.y, &mut self.y, &mut self.column);
+        for (i, slot) in s.lanes.iter_mut().enumerate() {
+            let Some(l) = slot else { continue };
+            if s.live.get(i) == Some(&true) {
+                let t = l.t();
+                let flow = l.job.observe(l.k, t, &self.x[i], &self.u[i], &self.y[i]);
+                l.stop |= flow.is_break();
+            }
+        }
+    }
+
+    fn leave(&mut self, _lane: usize, _job: &mut J, _end: &End) {}
 }
 
 /// The instruction set to run `model` on when `isa` is asked for, and its entry points: `isa`
@@ -131,10 +255,11 @@ pub fn lane_fns(model: &ModelAbi, isa: Isa) -> (Isa, LaneFns) {
 /// Steps between two questions to `abort`.
 pub const ABORT_POLL: u64 = 1024;
 
-struct Runner<'a, I, F> {
+struct Runner<'a, I, O, F> {
     model: &'a ModelAbi,
     fns: LaneFns,
     jobs: I,
+    observer: &'a O,
     finish: F,
     abort: &'a dyn Fn() -> bool,
 }
@@ -149,20 +274,14 @@ struct Lane<J> {
     observe_from: u64,
     /// The state reached by step `k` was shown already.
     observed: bool,
+    /// The observer ended the run ([`Shown::stop`]).
+    stop: bool,
 }
 
 impl<J> Lane<J> {
     fn t(&self) -> f64 {
         self.k as f64 * self.dt
     }
-}
-
-/// Scalar staging of the lanes' data: per lane a state, an input and an output.
-struct Staging {
-    u: Vec<Vec<f64>>,
-    x: Vec<Vec<f64>>,
-    y: Vec<Vec<f64>>,
-    column: Vec<f64>,
 }
 
 /// The first buffer of `job` that does not have `model`'s size.
@@ -184,12 +303,7 @@ struct Call<'b, R> {
     v: &'b [R],
 }
 
-impl<I, F, J> Runner<'_, I, F>
-where
-    J: Job,
-    I: Iterator<Item = J>,
-    F: FnMut(J, End),
-{
+impl<I, O, F> Runner<'_, I, O, F> {
     /// `dx = f(t, x, u)` in every lane, and the outputs into `y` when given.
     #[inline(always)]
     fn kernel<R: Real>(&self, c: Call<'_, R>, dx: &mut [R], y: Option<&mut [R]>) {
@@ -216,10 +330,11 @@ where
     }
 }
 
-impl<I, F, J> LaneTask for Runner<'_, I, F>
+impl<I, O, F, J> LaneTask for Runner<'_, I, O, F>
 where
     J: Job,
     I: Iterator<Item = J>,
+    O: Observer<J>,
     F: FnMut(J, End),
 {
     type Output = ();
@@ -232,13 +347,12 @@ where
         }
         let m = self.model;
         let (ns, ni, no, nv) = (m.n_state, m.n_input(), m.n_output, m.n_values);
+        let mut observer = self.observer.lanes::<R>(m);
         let mut lanes: Vec<Option<Lane<J>>> = (0..n).map(|_| None).collect();
-        let mut st = Staging {
-            u: vec![vec![0.0; ni]; n],
-            x: vec![vec![0.0; ns]; n],
-            y: vec![vec![0.0; no]; n],
-            column: vec![0.0; n],
-        };
+        // Per lane: its start state (new lanes) and the input its job writes.
+        let mut start = vec![vec![0.0; ns]; n];
+        let mut inputs = vec![vec![0.0; ni]; n];
+        let mut column = vec![0.0; n];
         let zero = R::from(0.0);
         let mut x = vec![zero; ns];
         let (mut u, mut u_mid, mut u_end) = (vec![zero; ni], vec![zero; ni], vec![zero; ni]);
@@ -249,7 +363,13 @@ where
         let (mut reference, mut inv_limit) = (vec![zero; ns], vec![zero; ns]);
         let mut values = vec![zero; nv];
         let mut have_values = false;
-        let mut ratios = vec![0.0; n];
+        let (mut worst_of, mut sum_of) = (vec![0.0; n], vec![0.0; n]);
+        // Per lane: its steps taken as a float and its step (0 in idle lanes), so that
+        // `t = k·dt` is one product in lanes, the product the scalar count gives.
+        let (mut steps_taken, mut h) = (zero, zero);
+        let mut live = vec![false; n];
+        // The state of a lane that left its limits.
+        let mut state = vec![0.0; ns];
         // The lane each lane's data comes from (idle lanes repeat a live one).
         let mut src: Vec<usize> = (0..n).collect();
         // The roads of the lanes, when every lane's job is a road of the model's channels.
@@ -270,14 +390,16 @@ where
                         (self.finish)(job, End::Mismatch(e));
                         continue;
                     }
-                    st.x[i].copy_from_slice(job.start());
-                    job.input(0.0, &mut st.u[i]);
+                    start[i].copy_from_slice(job.start());
+                    job.input(0.0, &mut inputs[i]);
+                    observer.enter(i, &mut job);
                     *slot = Some(Lane {
                         k: 0,
                         steps: job.steps(),
                         dt: job.dt(),
                         observe_from: job.observe_from(),
                         observed: false,
+                        stop: false,
                         job,
                     });
                     fresh.resize(n, false);
@@ -307,20 +429,21 @@ where
                     reference[c] = R::from_fn(|i| jobs[i].reference()[c]);
                     inv_limit[c] = R::from_fn(|i| 1.0 / jobs[i].limits()[c]);
                     // Running lanes keep their state, new lanes take their start state.
-                    x[c].store(&mut st.column);
+                    x[c].store(&mut column);
                     for (i, &f) in fresh.iter().enumerate() {
                         if f {
-                            st.column[i] = st.x[i][c];
+                            column[i] = start[i][c];
                         }
                     }
-                    let col = &st.column;
+                    let col = &column;
                     x[c] = R::from_fn(|i| col[src[i]]);
                 }
                 for (i, &s) in src.iter().enumerate() {
-                    for c in 0..ni {
-                        st.u[i][c] = st.u[s][c];
-                    }
+                    copy_row(&mut inputs, s, i);
                 }
+                let lane = |i: usize| lanes[i].as_ref();
+                steps_taken = R::from_fn(|i| lane(i).map_or(0.0, |l| l.k as f64));
+                h = R::from_fn(|i| lane(i).map_or(0.0, |l| l.dt));
                 road_lanes = ni == 2 * m.n_road
                     && jobs
                         .iter()
@@ -335,11 +458,10 @@ where
             if !have_values {
                 return;
             }
-            let t = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, Lane::t));
-            let h = R::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| l.dt));
+            let t = steps_taken * h;
             let half = R::from(0.5) * h;
             if !road_lanes {
-                transpose_in(&st.u, &mut u);
+                transpose_in(&inputs, &mut u);
             } else if refreshed {
                 // Otherwise `u` is the input the last step ended with.
                 roads.fill(t, &mut u, |i| lane_road(&lanes, &src, i));
@@ -353,41 +475,44 @@ where
             self.kernel(call, &mut k1, Some(&mut y));
 
             // Show each lane the state its last step reached; end the lanes that are done.
-            let mut ended = false;
-            if lanes
-                .iter()
-                .flatten()
-                .any(|l| !l.observed && (l.k >= l.observe_from || l.k >= l.steps))
-            {
-                if lanes.iter().flatten().any(|l| l.job.observes_state()) {
-                    scatter(&x, &mut st.x, &mut st.column);
-                    if road_lanes {
-                        scatter(&u, &mut st.u, &mut st.column);
-                    }
+            let mut any_live = false;
+            let mut any_end = false;
+            for (l, s) in lanes.iter().zip(live.iter_mut()) {
+                *s = false;
+                if let Some(l) = l.as_ref().filter(|l| !l.observed) {
+                    *s = l.k >= l.observe_from;
+                    any_live |= *s;
+                    any_end |= l.k >= l.steps;
                 }
-                scatter(&y, &mut st.y, &mut st.column);
+            }
+            if any_live {
+                observer.observe(&mut Shown {
+                    live: &live,
+                    x: &x,
+                    u: &u,
+                    y: &y,
+                    lanes: &mut lanes,
+                });
+            }
+            let mut ended = false;
+            if any_live || any_end {
                 for (i, slot) in lanes.iter_mut().enumerate() {
-                    let Some(l) = slot else { continue };
-                    if l.observed {
+                    let Some(l) = slot.as_mut().filter(|l| !l.observed) else {
                         continue;
-                    }
+                    };
                     l.observed = true;
-                    let mut end = None;
-                    if l.k >= l.observe_from {
-                        let flow = l.job.observe(l.k, l.t(), &st.x[i], &st.u[i], &st.y[i]);
-                        if flow.is_break() {
-                            end = Some(End::Stopped { k: l.k });
-                        }
+                    let end = if l.stop {
+                        End::Stopped { k: l.k }
+                    } else if l.k >= l.steps {
+                        End::Done
+                    } else {
+                        continue;
+                    };
+                    if let Some(mut l) = slot.take() {
+                        observer.leave(i, &mut l.job, &end);
+                        (self.finish)(l.job, end);
                     }
-                    if end.is_none() && l.k >= l.steps {
-                        end = Some(End::Done);
-                    }
-                    if let Some(end) = end {
-                        if let Some(l) = slot.take() {
-                            (self.finish)(l.job, end);
-                        }
-                        ended = true;
-                    }
+                    ended = true;
                 }
             }
             if ended {
@@ -400,8 +525,9 @@ where
             if polled >= ABORT_POLL {
                 polled = 0;
                 if (self.abort)() {
-                    for slot in lanes.iter_mut() {
-                        if let Some(l) = slot.take() {
+                    for (i, slot) in lanes.iter_mut().enumerate() {
+                        if let Some(mut l) = slot.take() {
+                            observer.leave(i, &mut l.job, &End::Aborted);
                             (self.finish)(l.job, End::Aborted);
                         }
                     }
@@ -410,25 +536,24 @@ where
             }
 
             // The inputs of the midpoint and the end of the step, then the step.
+            let t_end = (steps_taken + R::from(1.0)) * h;
             if road_lanes {
                 let road_of = |i: usize| lane_road(&lanes, &src, i);
                 roads.fill(t + half, &mut u_mid, road_of);
-                let t_end =
-                    R::from_fn(|i| lanes[i].as_ref().map_or(0.0, |l| (l.k + 1) as f64 * l.dt));
                 roads.fill(t_end, &mut u_end, road_of);
             } else {
                 for (i, slot) in lanes.iter_mut().enumerate() {
                     if let Some(l) = slot {
-                        l.job.input(l.t() + 0.5 * l.dt, &mut st.u[i]);
+                        l.job.input(l.t() + 0.5 * l.dt, &mut inputs[i]);
                     }
                 }
-                transpose_in(&st.u, &mut u_mid);
+                transpose_in(&inputs, &mut u_mid);
                 for (i, slot) in lanes.iter_mut().enumerate() {
                     if let Some(l) = slot {
-                        l.job.input((l.k + 1) as f64 * l.dt, &mut st.u[i]);
+                        l.job.input((l.k + 1) as f64 * l.dt, &mut inputs[i]);
                     }
                 }
-                transpose_in(&st.u, &mut u_end);
+                transpose_in(&inputs, &mut u_end);
             }
             // RK4 from k1: the three further stages, each from `x` and the last stage's
             // slope (`k1` for the first).
@@ -453,36 +578,36 @@ where
                 // The next step starts with this step's end input.
                 core::mem::swap(&mut u, &mut u_end);
             }
+            steps_taken = steps_taken + R::from(1.0);
             for l in lanes.iter_mut().flatten() {
                 l.k += 1;
                 l.observed = false;
             }
 
-            // Limits, in lanes: the largest |x - reference| / limit (NaN wins).
-            let mut worst = zero;
-            for c in 0..ns {
-                let d = (x[c] - reference[c]).abs() * inv_limit[c];
-                worst = R::select_gt(worst, d, worst, d);
-            }
-            worst.store(&mut ratios);
+            // Limits, in lanes: the largest |x - reference| / limit, and their sum, which is
+            // NaN when any is (every term is non-negative or NaN).
+            let (worst, sum) = limit_ratios(&x, &reference, &inv_limit);
+            worst.store(&mut worst_of);
+            sum.store(&mut sum_of);
             // Past the limit, or NaN.
-            let past = |i: usize| ratios[i] > 1.0 || ratios[i].is_nan();
+            let past = |i: usize| worst_of[i] > 1.0 || sum_of[i].is_nan();
             if (0..n).any(|i| lanes[i].is_some() && past(i)) {
-                scatter(&x, &mut st.x, &mut st.column);
                 for (i, slot) in lanes.iter_mut().enumerate() {
                     if slot.is_some() && past(i) {
                         if let Some(mut l) = slot.take() {
+                            for (v, xc) in state.iter_mut().zip(&x) {
+                                *v = xc.lane(i);
+                            }
                             let (ratio, component) =
-                                furthest(&st.x[i], l.job.reference(), l.job.limits());
-                            l.job.left(l.k, &st.x[i]);
-                            (self.finish)(
-                                l.job,
-                                End::Left {
-                                    k: l.k,
-                                    ratio,
-                                    component,
-                                },
-                            );
+                                furthest(&state, l.job.reference(), l.job.limits());
+                            l.job.left(l.k, &state);
+                            let end = End::Left {
+                                k: l.k,
+                                ratio,
+                                component,
+                            };
+                            observer.leave(i, &mut l.job, &end);
+                            (self.finish)(l.job, end);
                         }
                     }
                 }
@@ -490,6 +615,26 @@ where
             }
         }
     }
+}
+
+/// Per lane, the largest `|x_c - reference_c|·inv_limit_c` over the components and their sum,
+/// in four independent running maxima and sums (one dependency chain would bound the loop by
+/// the compare latency).
+#[inline(always)]
+fn limit_ratios<R: Real>(x: &[R], reference: &[R], inv_limit: &[R]) -> (R, R) {
+    let zero = R::from(0.0);
+    let (mut worst, mut sum) = ([zero; 4], [zero; 4]);
+    for (c, ((&x, &r), &inv)) in x.iter().zip(reference).zip(inv_limit).enumerate() {
+        let d = (x - r).abs() * inv;
+        let j = c % 4;
+        worst[j] = R::select_gt(worst[j], d, worst[j], d);
+        sum[j] = sum[j] + d;
+    }
+    let max = |a: R, b: R| R::select_gt(a, b, a, b);
+    (
+        max(max(worst[0], worst[1]), max(worst[2], worst[3])),
+        (sum[0] + sum[1]) + (sum[2] + sum[3]),
+    )
 }
 
 /// The component furthest past its limit: `(ratio, index)`, the first NaN ratio if any.
@@ -532,6 +677,19 @@ fn lane_road<'a, J: Job>(
 fn add_scaled<R: Real>(out: &mut [R], x: &[R], a: R, k: &[R]) {
     for ((o, &x), &k) in out.iter_mut().zip(x).zip(k) {
         *o = x + a * k;
+    }
+}
+
+/// Row `to` of `rows` becomes a copy of row `from`.
+fn copy_row(rows: &mut [Vec<f64>], from: usize, to: usize) {
+    if from == to {
+        return;
+    }
+    let (low, high) = rows.split_at_mut(from.max(to));
+    let (a, b) = (low.get_mut(from.min(to)), high.first_mut());
+    if let (Some(a), Some(b)) = (a, b) {
+        let (src, dst) = if from < to { (a, b) } else { (b, a) };
+        dst.copy_from_slice(src);
     }
 }
 

@@ -345,10 +345,7 @@ pub(crate) fn damage_ranges(
 /// Gaussian value at the cell's DLC (where the force distribution is furthest from
 /// Gaussian) over the compared axles, per metric that has a Gaussian value.
 fn non_gaussian(s: &mut String, c: &StudyConfig, rows: &[MetricRow], dlc: &[DlcRow]) {
-    for x in METRICS
-        .iter()
-        .filter(|m| matches!(m.measure, Measure::Sample(_)))
-    {
+    for x in METRICS.iter().filter(|m| m.measure == Measure::Sample) {
         let Some(g) = x.gaussian else { continue };
         let worst = rows
             .iter()

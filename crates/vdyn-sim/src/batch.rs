@@ -5,16 +5,15 @@
 //!
 //! A scenario is a lane [`Job`]: its parameters, the static equilibrium as start and as the
 //! reference of the runaway bounds (coordinates by unit, rates only finite), its road faded
-//! in, the transient steps unobserved, then every recorded step into its [`AxleMeter`].
+//! in, the transient steps unobserved, then every recorded step into its [`Record`], which
+//! the runner's lanes fill in vectors ([`LaneMeter`]).
 
-use std::ops::ControlFlow;
-
-use vdyn_lanes::{run_jobs, End, Isa, Job};
-use vdyn_model::ModelAbi;
+use vdyn_lanes::{run_jobs_with, End, Isa, Job, ObserveLanes, Observer, Shown};
+use vdyn_model::{ModelAbi, Real};
 use vdyn_road::{fade_in, Cursor, FadedRoad, RoadInput};
 
 use crate::error::{ConfigError, SimError};
-use crate::meter::{AxleMeter, Measured};
+use crate::meter::{LaneMeter, Measured, Record};
 use crate::params::build_params;
 use crate::scenario::Scenario;
 use crate::simulate::{state_error, RunawayLimit};
@@ -37,7 +36,8 @@ struct ScenarioJob<T> {
     start: Vec<f64>,
     limits: Vec<f64>,
     runaway: RunawayLimit,
-    meter: AxleMeter,
+    /// Its record: here before and after the run, in a lane of the meter during it.
+    record: Option<Record>,
     /// The state past the runaway bounds, when the run left them.
     left: Option<Vec<f64>>,
 }
@@ -49,7 +49,7 @@ struct Prepared {
     road: RoadInput,
     start: Vec<f64>,
     limits: Vec<f64>,
-    meter: AxleMeter,
+    record: Record,
 }
 
 /// Scenario `sc` for `model`: parameters with the overrides, the stability check of the
@@ -77,7 +77,7 @@ fn prepare(model: &'static ModelAbi, sc: &Scenario) -> Result<Prepared, SimError
             None => f64::INFINITY,
         };
     }
-    let meter = AxleMeter::new(
+    let record = Record::new(
         &params,
         s.record_steps(),
         sc.batches,
@@ -89,7 +89,7 @@ fn prepare(model: &'static ModelAbi, sc: &Scenario) -> Result<Prepared, SimError
         road,
         start,
         limits,
-        meter,
+        record,
     })
 }
 
@@ -115,7 +115,7 @@ impl<T> ScenarioJob<T> {
             start: p.start,
             limits: p.limits,
             runaway: s.runaway_limit,
-            meter: p.meter,
+            record: Some(p.record),
             left: None,
         })
     }
@@ -125,7 +125,10 @@ impl<T> ScenarioJob<T> {
     fn finish(mut self, end: End) -> Option<(T, Result<Measured, SimError>)> {
         let r = match end {
             End::Aborted => return None,
-            End::Done | End::Stopped { .. } => self.meter.results(),
+            End::Done | End::Stopped { .. } => match &mut self.record {
+                Some(r) => r.results(),
+                None => Err(SimError::NotRun),
+            },
             End::Left { k, .. } => {
                 // Named like the scalar check names it.
                 let x = self.left.as_deref().unwrap_or(&self.start);
@@ -171,19 +174,11 @@ impl<T> Job for ScenarioJob<T> {
         self.road.fill_with(t, u, &mut self.cursors);
         fade_in(self.model.n_road, self.ramp_s, t, u);
     }
-    #[inline]
-    fn observe(&mut self, _k: u64, _t: f64, _x: &[f64], _u: &[f64], y: &[f64]) -> ControlFlow<()> {
-        self.meter.record_outputs(y);
-        ControlFlow::Continue(())
-    }
     fn road(&self) -> Option<FadedRoad<'_>> {
         Some(FadedRoad {
             input: &self.road,
             ramp_s: self.ramp_s,
         })
-    }
-    fn observes_state(&self) -> bool {
-        false
     }
     fn left(&mut self, _k: u64, x: &[f64]) {
         self.left = Some(x.to_vec());
@@ -240,5 +235,30 @@ pub fn run_in_lanes<T>(
             (done.borrow_mut())(tag, r);
         }
     };
-    run_jobs(model, isa, &mut jobs, &mut finish, abort);
+    run_jobs_with(model, isa, &mut jobs, &Meters, &mut finish, abort);
+}
+
+/// The observer of scenario jobs: their records filled in a [`LaneMeter`].
+struct Meters;
+
+impl<T> Observer<ScenarioJob<T>> for Meters {
+    type Lanes<R: Real> = LaneMeter<R>;
+    fn lanes<R: Real>(&self, model: &ModelAbi) -> LaneMeter<R> {
+        LaneMeter::new(model)
+    }
+}
+
+impl<R: Real, T> ObserveLanes<R, ScenarioJob<T>> for LaneMeter<R> {
+    fn enter(&mut self, lane: usize, job: &mut ScenarioJob<T>) {
+        if let Some(r) = job.record.take() {
+            LaneMeter::enter(self, lane, r);
+        }
+    }
+    #[inline(always)]
+    fn observe(&mut self, shown: &mut Shown<'_, R, ScenarioJob<T>>) {
+        self.record(shown.y, shown.live);
+    }
+    fn leave(&mut self, lane: usize, job: &mut ScenarioJob<T>, _end: &End) {
+        job.record = LaneMeter::leave(self, lane);
+    }
 }

@@ -37,10 +37,10 @@ mod trace;
 mod values;
 
 pub use error::{ConfigError, SimError};
-pub use meter::{AxleMeter, AxleResult, Measured};
+pub use meter::{AxleMeter, AxleResult, LaneMeter, Measured, Record};
 pub use metrics::{
-    gaussian_fourth_moment, metric, metric_bytes_per_sample, Accumulator, Measure, Metric,
-    MetricValues, Sample, Scope, Setup, WheelAt, METRICS,
+    gaussian_fourth_moment, metric, metric_bytes_per_sample, Measure, Metric, MetricValues, Scope,
+    Setup, WheelAt, METRICS,
 };
 pub use modal::{slowest, Decay};
 pub use num::{sig, Num};

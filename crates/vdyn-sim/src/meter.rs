@@ -2,11 +2,11 @@
 //! (the DLC), and every road-damage metric of [`crate::METRICS`] over the same forces.
 
 use serde::{Deserialize, Serialize};
-use vdyn_dlc::BatchStats;
-use vdyn_model::ParamSet;
+use vdyn_dlc::{BatchStats, LaneLoad};
+use vdyn_model::{ModelAbi, ParamSet, Real};
 
 use crate::error::SimError;
-use crate::metrics::{Accumulator, Measure, MetricValues, Sample, Scope, Setup, WheelAt, METRICS};
+use crate::metrics::{Measure, MetricLanes, MetricValues, Records, Scope, Setup, WheelAt, METRICS};
 use crate::simulate::Recorder;
 use crate::source::model_offsets;
 
@@ -47,35 +47,29 @@ pub struct Measured {
     pub metrics: MetricValues,
 }
 
+/// One axle's part of a record.
+#[derive(Debug)]
 struct Axle {
     name: &'static str,
-    /// Its wheels, as indices into the meter's wheels.
-    wheels: Vec<usize>,
     stats: BatchStats,
+    /// Samples in which any of its wheels had lifted off.
     liftoff: u64,
 }
 
-/// Records, per axle, the sum of its wheels' tire forces ([`vdyn_model::Wheel::force_output`])
-/// against the axle's static load from the outputs at equilibrium, counts the samples in
-/// which any of its wheels has lifted off (force ≤ 0), and feeds the wheel and axle forces
-/// of every sample to the metrics of [`crate::METRICS`]. Every buffer is allocated by
-/// [`AxleMeter::new`]; recording a sample allocates nothing.
-pub struct AxleMeter {
+/// One run's record, as the meter fills it: per axle its batches, and every metric's
+/// buffers, all allocated when it is made ([`Record::new`]). It is filled in a lane of a
+/// [`LaneMeter`] (between [`LaneMeter::enter`] and [`LaneMeter::leave`]); [`AxleMeter`] is one
+/// in a lane of `f64`.
+#[derive(Debug)]
+pub struct Record {
     axles: Vec<Axle>,
-    /// Each wheel's force output, in the model's wheel order.
-    outputs: Vec<usize>,
-    /// This sample's wheel and axle forces, N.
-    wheel_f: Vec<f64>,
-    axle_f: Vec<f64>,
-    /// The accumulators of the metrics measured from the force history, in [`METRICS`]
-    /// order.
-    accumulators: Vec<Box<dyn Accumulator>>,
+    metrics: Records,
     samples: u64,
 }
 
-impl AxleMeter {
-    /// A meter for every axle of the model of `p` over a record of `n_samples` taken every
-    /// `dt` seconds at `speed_m_s`, in `n_batches` batches.
+impl Record {
+    /// A record for every axle of the model of `p` of `n_samples` taken every `dt` seconds
+    /// at `speed_m_s`, in `n_batches` batches.
     pub fn new(
         p: &ParamSet,
         n_samples: u64,
@@ -92,16 +86,8 @@ impl AxleMeter {
             .iter()
             .zip(&loads)
             .map(|(&name, &f_static)| {
-                let wheels = model
-                    .wheels
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, w)| w.axle == name)
-                    .map(|(i, _)| i)
-                    .collect();
                 Ok(Axle {
                     name,
-                    wheels,
                     stats: BatchStats::for_record(f_static, n_samples, n_batches)?,
                     liftoff: 0,
                 })
@@ -127,19 +113,9 @@ impl AxleMeter {
             dt,
             samples: n_samples,
         };
-        let accumulators = METRICS
-            .iter()
-            .filter_map(|m| match m.measure {
-                Measure::Sample(start) => Some(start(&setup)),
-                Measure::Gaussian => None,
-            })
-            .collect();
-        Ok(AxleMeter {
+        Ok(Record {
             axles,
-            outputs: model.wheels.iter().map(|w| w.force_output).collect(),
-            wheel_f: vec![0.0; model.wheels.len()],
-            axle_f: vec![0.0; model.axles.len()],
-            accumulators,
+            metrics: Records::new(&setup),
             samples: 0,
         })
     }
@@ -153,6 +129,7 @@ impl AxleMeter {
     /// any DLC statistic is not finite; a metric the record cannot give (a record shorter
     /// than the vehicle) is left out.
     pub fn results(&mut self) -> Result<Measured, SimError> {
+        let samples = self.samples;
         let mut axles = self
             .axles
             .iter()
@@ -165,7 +142,7 @@ impl AxleMeter {
                     dlc: dlc.value,
                     dlc_stderr: dlc.stderr,
                     dlc_rms: total.dlc_rms(),
-                    liftoff_fraction: a.liftoff as f64 / self.samples.max(1) as f64,
+                    liftoff_fraction: a.liftoff as f64 / samples.max(1) as f64,
                     mean_n: total.mean(),
                     min_n: total.min(),
                     max_n: total.max(),
@@ -185,10 +162,9 @@ impl AxleMeter {
             .collect::<Result<Vec<_>, SimError>>()?;
         let dlc: Vec<f64> = axles.iter().map(|a| a.dlc).collect();
         let mut vehicle = MetricValues::new();
-        let mut acc = self.accumulators.iter_mut();
         for m in METRICS {
             let values = match m.measure {
-                Measure::Sample(_) => acc.next().map_or_else(Vec::new, |a| a.finish(&dlc)),
+                Measure::Sample => self.metrics.finish(m, samples),
                 Measure::Gaussian => dlc
                     .iter()
                     .map(|&s| m.gaussian.map_or(f64::NAN, |g| g(s)))
@@ -215,39 +191,226 @@ impl AxleMeter {
     }
 }
 
+/// A lane's record while it is filled: its axles' batches (the running batch is in the
+/// meter's vectors) and how many samples its running batch still takes.
+#[derive(Debug)]
+struct Slot {
+    axles: Vec<Axle>,
+    samples: u64,
+    left_in_batch: u64,
+}
+
+/// Records of one model in every lane of `R` (see [`Record`]): per axle, the sum of its
+/// wheels' tire forces ([`vdyn_model::Wheel::force_output`]) into batch statistics against the
+/// axle's static load, the samples in which any of its wheels has lifted off (force ≤ 0), and
+/// every metric of [`crate::METRICS`] over the wheel and axle forces, computed for all lanes
+/// at once with the arithmetic of one lane, so a lane's results are those of the record
+/// alone. Taking a sample allocates nothing; the methods that compute in lanes are inlined
+/// into their caller (see [`vdyn_lanes::ObserveLanes`]).
+#[derive(Debug)]
+pub struct LaneMeter<R> {
+    /// Each wheel's force output, in the model's wheel order.
+    outputs: Vec<usize>,
+    /// Per axle: its wheels.
+    axle_wheels: Vec<Vec<usize>>,
+    slots: Vec<Option<Slot>>,
+    /// Per axle, the running batch of every lane; the lift-offs.
+    loads: Vec<LaneLoad<R>>,
+    lifted: Vec<R>,
+    metrics: MetricLanes<R>,
+    /// This sample's wheel and axle forces, N.
+    wheel_f: Vec<R>,
+    axle_f: Vec<R>,
+}
+
+impl<R: Real> LaneMeter<R> {
+    /// A meter for the model `model` with no records.
+    pub fn new(model: &ModelAbi) -> Self {
+        let axles = model.axles.len();
+        let wheels = model.wheels.len();
+        let zero = R::from(0.0);
+        LaneMeter {
+            outputs: model.wheels.iter().map(|w| w.force_output).collect(),
+            axle_wheels: model
+                .axles
+                .iter()
+                .map(|&name| {
+                    let on_axle = model.wheels.iter().enumerate();
+                    on_axle
+                        .filter(|(_, w)| w.axle == name)
+                        .map(|(i, _)| i)
+                        .collect()
+                })
+                .collect(),
+            slots: (0..R::LANES).map(|_| None).collect(),
+            loads: vec![LaneLoad::new(); axles],
+            lifted: vec![zero; axles],
+            metrics: MetricLanes::new(axles, wheels),
+            wheel_f: vec![zero; wheels],
+            axle_f: vec![zero; axles],
+        }
+    }
+
+    /// Lane `i` fills `record` (a new one, with no samples) from now on.
+    pub fn enter(&mut self, i: usize, record: Record) {
+        let Some(slot) = self.slots.get_mut(i) else {
+            return;
+        };
+        let left_in_batch = record
+            .axles
+            .first()
+            .map_or(u64::MAX, |a| a.stats.batch_len());
+        for (a, l) in record.axles.iter().zip(&mut self.lifted) {
+            l.set_lane(i, a.liftoff as f64);
+        }
+        for l in &mut self.loads {
+            // An empty running batch.
+            let _ = l.take(i, 1.0);
+        }
+        self.metrics.enter(i, record.metrics);
+        *slot = Some(Slot {
+            axles: record.axles,
+            samples: record.samples,
+            left_in_batch,
+        });
+    }
+
+    /// The record lane `i` filled (none for an empty lane), which leaves it.
+    pub fn leave(&mut self, i: usize) -> Option<Record> {
+        let mut slot = self.slots.get_mut(i)?.take()?;
+        for (a, (l, lifted)) in slot
+            .axles
+            .iter_mut()
+            .zip(self.loads.iter_mut().zip(&self.lifted))
+        {
+            let partial = l.take(i, a.stats.total().f_static());
+            if partial.count() > 0 {
+                // The running batch started empty: it cannot be refused.
+                let _ = a.stats.push_batch(partial);
+            }
+            a.liftoff = lifted.lane(i) as u64;
+        }
+        Some(Record {
+            axles: slot.axles,
+            metrics: self.metrics.leave(i)?,
+            samples: slot.samples,
+        })
+    }
+
+    /// One sample from the outputs `y` of the model (its wheels' tire forces), in the lanes
+    /// where `live` is true.
+    #[inline(always)]
+    pub fn record(&mut self, y: &[R], live: &[bool]) {
+        let (zero, one) = (R::from(0.0), R::from(1.0));
+        let live_mask = R::from_fn(|i| {
+            let filled = self.slots.get(i).is_some_and(Option::is_some);
+            if filled && live.get(i) == Some(&true) {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        for (f, &o) in self.wheel_f.iter_mut().zip(&self.outputs) {
+            *f = y.get(o).copied().unwrap_or(R::from(f64::NAN));
+        }
+        for (((wheels, af), load), lifted) in self
+            .axle_wheels
+            .iter()
+            .zip(&mut self.axle_f)
+            .zip(&mut self.loads)
+            .zip(&mut self.lifted)
+        {
+            let mut sum = zero;
+            let mut any = zero;
+            for &w in wheels {
+                let f = self.wheel_f.get(w).copied().unwrap_or(zero);
+                sum = sum + f;
+                // 1 where this wheel is off the road (a NaN force counts: its mean is NaN).
+                any = R::select_gt(f, zero, any, one);
+            }
+            load.push(sum, live_mask);
+            *lifted = *lifted + any * live_mask;
+            *af = sum;
+        }
+        self.metrics
+            .push(&self.axle_f, &self.wheel_f, live, live_mask);
+        for i in 0..R::LANES {
+            let Some(Some(slot)) = self.slots.get_mut(i) else {
+                continue;
+            };
+            if live.get(i) != Some(&true) {
+                continue;
+            }
+            slot.samples += 1;
+            slot.left_in_batch -= 1;
+            if slot.left_in_batch == 0 {
+                // A batch is complete: into the lane's record, and a new one begins.
+                for (a, l) in slot.axles.iter_mut().zip(&mut self.loads) {
+                    let b = l.take(i, a.stats.total().f_static());
+                    let _ = a.stats.push_batch(b);
+                    slot.left_in_batch = a.stats.batch_len();
+                }
+            }
+        }
+    }
+}
+
+/// Records, per axle, the sum of its wheels' tire forces against the axle's static load, and
+/// every metric of [`crate::METRICS`] over the same forces: one [`Record`] filled in a
+/// [`LaneMeter`] of one `f64` lane (the scalar runs; the lane runs give the same numbers).
+/// Every buffer is allocated by [`AxleMeter::new`]; recording a sample allocates nothing.
+pub struct AxleMeter {
+    lane: LaneMeter<f64>,
+    /// The record, once it has left the lane ([`AxleMeter::results`]).
+    record: Option<Record>,
+}
+
+impl AxleMeter {
+    /// A meter for every axle of the model of `p` over a record of `n_samples` taken every
+    /// `dt` seconds at `speed_m_s`, in `n_batches` batches.
+    pub fn new(
+        p: &ParamSet,
+        n_samples: u64,
+        n_batches: usize,
+        speed_m_s: f64,
+        dt: f64,
+    ) -> Result<Self, SimError> {
+        let mut lane = LaneMeter::new(p.model());
+        lane.enter(0, Record::new(p, n_samples, n_batches, speed_m_s, dt)?);
+        Ok(AxleMeter { lane, record: None })
+    }
+
+    /// Samples recorded so far.
+    pub fn samples(&self) -> u64 {
+        match (&self.record, self.lane.slots.first()) {
+            (Some(r), _) => r.samples,
+            (None, Some(Some(s))) => s.samples,
+            _ => 0,
+        }
+    }
+
+    /// The results per axle, in the model's axle order, and the vehicle's metrics
+    /// ([`Record::results`]). Ends the record: later samples are not taken.
+    pub fn results(&mut self) -> Result<Measured, SimError> {
+        if let Some(r) = self.lane.leave(0) {
+            self.record = Some(r);
+        }
+        match &mut self.record {
+            Some(r) => r.results(),
+            None => Err(SimError::NotRun),
+        }
+    }
+
+    /// Record one sample from the outputs `y` of a model (its wheels' tire forces).
+    #[inline]
+    pub fn record_outputs(&mut self, y: &[f64]) {
+        self.lane.record(y, &[true]);
+    }
+}
+
 impl Recorder for AxleMeter {
     #[inline]
     fn record(&mut self, _t: f64, _x: &[f64], _u: &[f64], y: &[f64]) {
         self.record_outputs(y);
-    }
-}
-
-impl AxleMeter {
-    /// Record one sample from the outputs `y` of a model (its wheels' tire forces).
-    #[inline]
-    pub fn record_outputs(&mut self, y: &[f64]) {
-        for (f, &o) in self.wheel_f.iter_mut().zip(&self.outputs) {
-            *f = y.get(o).copied().unwrap_or(f64::NAN);
-        }
-        for (a, af) in self.axles.iter_mut().zip(&mut self.axle_f) {
-            let mut sum = 0.0;
-            let mut lifted = false;
-            for &w in &a.wheels {
-                let f = self.wheel_f[w];
-                sum += f;
-                lifted |= f <= 0.0;
-            }
-            a.stats.push(sum);
-            a.liftoff += u64::from(lifted);
-            *af = sum;
-        }
-        let s = Sample {
-            axles: &self.axle_f,
-            wheels: &self.wheel_f,
-        };
-        for acc in &mut self.accumulators {
-            acc.push(&s);
-        }
-        self.samples += 1;
     }
 }

@@ -16,14 +16,16 @@
 //! Positions: one per recorded sample, spaced `v·dt`, at `x = v·t − a_max` (where the rear
 //! tire is then), from the first at which every tire's force at `x` lies in the record; the
 //! first `a_max/(v·dt)` samples give none. Each tire's force at `x` is read from a delay line
-//! (one ring of samples for every wheel, a sample's wheels side by side) of its last `⌈(a_max − a_j)/(v·dt)⌉ + 2` forces, linearly interpolated between the two
-//! samples around `t_j(x)` (the delays are constant: their integer and fractional parts
-//! are computed once). The percentile is linear between order statistics (`h = 0.95·(n−1)`,
+//! (one ring of samples for every wheel, a sample's wheels side by side, written twice so
+//! that a read never wraps) of its last `⌈(a_max − a_j)/(v·dt)⌉ + 2` forces, linearly
+//! interpolated between the two samples around `t_j(x)` (the delays are constant: their
+//! integer and fractional parts are computed once). In lanes, every lane keeps its own ring
+//! and delays; the interpolation and the sums run in vectors. The percentile is linear between order statistics (`h = 0.95·(n−1)`,
 //! Hyndman–Fan type 7), by selection in the stored values (no sorting, no allocation).
 
-use vdyn_model::Track;
+use vdyn_model::{Real, Track};
 
-use super::{Accumulator, Measure, Metric, Sample, Scope, Setup};
+use super::{Measure, Metric, Scope, Setup};
 
 /// The percentile.
 const PERCENTILE: f64 = 0.95;
@@ -36,13 +38,14 @@ pub(super) const METRIC: Metric = Metric {
                   sum_j F_j(x)^4 / sum_j F_static,j^4 of the tires j in one wheel path (the \
                   larger path), each tire read as it passes x (Cole & Cebon 1992)",
     scope: Scope::Vehicle,
-    measure: Measure::Sample(start),
+    measure: Measure::Sample,
     gaussian: None,
     // A(x) of both wheel paths at every position.
     bytes_per_sample: 16.0,
 };
 
 /// One tire in its wheel path's delay line.
+#[derive(Debug)]
 struct Tire {
     /// Index in the model's wheel order.
     wheel: usize,
@@ -53,16 +56,18 @@ struct Tire {
 }
 
 /// One wheel path: its tires, `1/Σ F_static⁴`, and `A` at every position so far.
+#[derive(Debug)]
 struct Path {
     tires: Vec<Tire>,
     inv_static4: f64,
     values: Vec<f64>,
 }
 
-/// The delay lines of every wheel, and the paths.
-struct Aggregate {
-    /// The last `len` samples of every wheel's force, a sample's wheels side by side (a
-    /// ring of samples: slot `head` is the newest).
+/// One record's delay lines of every wheel, and its paths.
+#[derive(Debug)]
+pub(super) struct Record {
+    /// The last `len` samples of every wheel's force, a sample's wheels side by side, twice
+    /// (slots `j` and `j + len` hold the same sample; slot `head` is the newest).
     ring: Vec<f64>,
     wheels: usize,
     len: usize,
@@ -74,126 +79,219 @@ struct Aggregate {
     paths: Vec<Path>,
 }
 
-fn start(setup: &Setup<'_>) -> Box<dyn Accumulator> {
-    let step = setup.speed_m_s * setup.dt;
-    let a_max = setup
-        .wheels
-        .iter()
-        .map(|w| w.offset_m)
-        .fold(0.0_f64, f64::max);
-    let delay = |a: f64| ((a_max - a) / step).max(0.0);
-    let longest = setup
-        .wheels
-        .iter()
-        .map(|w| delay(w.offset_m))
-        .fold(0.0_f64, f64::max);
-    // A non-finite delay (no speed) gives no positions.
-    let skip = if longest.is_finite() {
-        longest.ceil() as usize
-    } else {
-        usize::MAX
-    };
-    let len = skip.saturating_add(2).min(setup.samples as usize + 2);
-    let positions = (setup.samples as usize).saturating_sub(skip);
-    let paths = [Track::Left, Track::Right]
-        .into_iter()
-        .filter_map(|track| {
-            let tires: Vec<Tire> = setup
-                .wheels
-                .iter()
-                .enumerate()
-                .filter(|(_, w)| w.track == track)
-                .map(|(wheel, w)| {
-                    let d = delay(w.offset_m);
-                    let whole = d.floor();
-                    Tire {
-                        wheel,
-                        whole: whole as usize,
-                        frac: d - whole,
-                    }
-                })
-                .collect();
-            let static4: f64 = setup
-                .wheels
-                .iter()
-                .filter(|w| w.track == track)
-                .map(|w| w.static_n.powi(4))
-                .sum();
-            (!tires.is_empty()).then(|| Path {
-                tires,
-                inv_static4: 1.0 / static4,
-                values: Vec::with_capacity(positions),
-            })
-        })
-        .collect();
-    Box::new(Aggregate {
-        ring: vec![0.0; setup.wheels.len() * len],
-        wheels: setup.wheels.len(),
-        len,
-        head: len - 1,
-        taken: 0,
-        skip,
-        paths,
-    })
-}
-
-impl Aggregate {
-    /// The force of `wheel` `back` samples before the newest (`back < len`).
-    #[inline]
-    fn past(&self, wheel: usize, back: usize) -> f64 {
-        let i = if back <= self.head {
-            self.head - back
+impl Record {
+    pub(super) fn new(setup: &Setup<'_>) -> Self {
+        let step = setup.speed_m_s * setup.dt;
+        let a_max = setup
+            .wheels
+            .iter()
+            .map(|w| w.offset_m)
+            .fold(0.0_f64, f64::max);
+        let delay = |a: f64| ((a_max - a) / step).max(0.0);
+        let longest = setup
+            .wheels
+            .iter()
+            .map(|w| delay(w.offset_m))
+            .fold(0.0_f64, f64::max);
+        // A non-finite delay (no speed) gives no positions.
+        let skip = if longest.is_finite() {
+            longest.ceil() as usize
         } else {
-            self.head + self.len - back
+            usize::MAX
         };
-        self.ring[i * self.wheels + wheel]
+        let len = skip.saturating_add(2).min(setup.samples as usize + 2);
+        let positions = (setup.samples as usize).saturating_sub(skip);
+        let paths = [Track::Left, Track::Right]
+            .into_iter()
+            .filter_map(|track| {
+                let tires: Vec<Tire> = setup
+                    .wheels
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, w)| w.track == track)
+                    .map(|(wheel, w)| {
+                        let d = delay(w.offset_m);
+                        let whole = d.floor();
+                        Tire {
+                            wheel,
+                            whole: whole as usize,
+                            frac: d - whole,
+                        }
+                    })
+                    .collect();
+                let static4: f64 = setup
+                    .wheels
+                    .iter()
+                    .filter(|w| w.track == track)
+                    .map(|w| w.static_n.powi(4))
+                    .sum();
+                (!tires.is_empty()).then(|| Path {
+                    tires,
+                    inv_static4: 1.0 / static4,
+                    values: Vec::with_capacity(positions),
+                })
+            })
+            .collect();
+        Record {
+            ring: vec![0.0; 2 * setup.wheels.len() * len],
+            wheels: setup.wheels.len(),
+            len,
+            head: len - 1,
+            taken: 0,
+            skip,
+            paths,
+        }
     }
-}
 
-impl Accumulator for Aggregate {
-    #[inline]
-    fn push(&mut self, s: &Sample<'_>) {
+    /// Take one sample: wheel `w`'s force is `force(w)`. Whether the record has a position
+    /// for it.
+    #[inline(always)]
+    fn take(&mut self, force: impl Fn(usize) -> f64) -> bool {
         self.head = if self.head + 1 == self.len {
             0
         } else {
             self.head + 1
         };
-        let at = self.head * self.wheels;
-        if let Some(slot) = self.ring.get_mut(at..at + self.wheels) {
-            slot.copy_from_slice(s.wheels);
+        for at in [self.head, self.head + self.len] {
+            let at = at * self.wheels;
+            if let Some(slot) = self.ring.get_mut(at..at + self.wheels) {
+                for (w, f) in slot.iter_mut().enumerate() {
+                    *f = force(w);
+                }
+            }
         }
         self.taken += 1;
-        if self.taken <= self.skip {
+        self.taken > self.skip
+    }
+
+    /// The force of tire `t` of path `p`, `extra` samples before its passage (0 or 1).
+    #[inline(always)]
+    fn passing(&self, p: usize, t: usize, extra: usize) -> f64 {
+        let Some(tire) = self.paths.get(p).and_then(|p| p.tires.get(t)) else {
+            return 0.0;
+        };
+        // `back < len`, so the slot is in the ring's second copy or the newest of the first.
+        let slot = (self.head + self.len).wrapping_sub(tire.whole + extra);
+        self.ring
+            .get(slot.wrapping_mul(self.wheels).wrapping_add(tire.wheel))
+            .copied()
+            .unwrap_or(0.0)
+    }
+
+    /// The value: the larger path's percentile (NaN without positions).
+    pub(super) fn finish(&mut self) -> f64 {
+        self.paths
+            .iter_mut()
+            .map(|p| percentile(&mut p.values, PERCENTILE))
+            .fold(f64::NAN, f64::max)
+    }
+}
+
+/// The records of every lane.
+#[derive(Debug)]
+pub(super) struct Lanes<R> {
+    records: Vec<Option<Record>>,
+    /// Per path and tire, every lane's fraction of a sample; per path, `1/Σ F_static⁴`.
+    frac: Vec<Vec<R>>,
+    inv_static4: Vec<R>,
+    /// This sample's `A` of every path.
+    aggregate: Vec<R>,
+    /// This sample's wheel forces, wheel by wheel (`w·LANES + i`).
+    forces: Vec<f64>,
+    /// The lanes with a position this sample.
+    ready: Vec<bool>,
+}
+
+impl<R: Real> Lanes<R> {
+    pub(super) fn new(wheels: usize) -> Self {
+        Lanes {
+            records: (0..R::LANES).map(|_| None).collect(),
+            frac: Vec::new(),
+            inv_static4: Vec::new(),
+            aggregate: Vec::new(),
+            forces: vec![0.0; wheels * R::LANES],
+            ready: vec![false; R::LANES],
+        }
+    }
+
+    /// Lane `i` continues `r`.
+    pub(super) fn enter(&mut self, i: usize, r: Record) {
+        self.frac.resize_with(r.paths.len(), Vec::new);
+        self.inv_static4.resize(r.paths.len(), R::from(0.0));
+        self.aggregate.resize(r.paths.len(), R::from(0.0));
+        for ((frac, inv), p) in self
+            .frac
+            .iter_mut()
+            .zip(&mut self.inv_static4)
+            .zip(&r.paths)
+        {
+            frac.resize(p.tires.len(), R::from(0.0));
+            for (f, t) in frac.iter_mut().zip(&p.tires) {
+                f.set_lane(i, t.frac);
+            }
+            inv.set_lane(i, p.inv_static4);
+        }
+        if let Some(slot) = self.records.get_mut(i) {
+            *slot = Some(r);
+        }
+    }
+
+    /// One sample of the wheel forces `wheels`, in the lanes of `live`.
+    #[inline(always)]
+    pub(super) fn push(&mut self, wheels: &[R], live: &[bool]) {
+        let n = R::LANES;
+        for (w, f) in wheels.iter().enumerate() {
+            if let Some(out) = self.forces.get_mut(w * n..(w + 1) * n) {
+                f.store(out);
+            }
+        }
+        let forces = &self.forces;
+        let mut any = false;
+        for (i, (rec, ready)) in self.records.iter_mut().zip(&mut self.ready).enumerate() {
+            *ready = false;
+            if let Some(r) = rec.as_mut().filter(|_| live.get(i) == Some(&true)) {
+                *ready = r.take(|w| forces.get(w * n + i).copied().unwrap_or(0.0));
+                any |= *ready;
+            }
+        }
+        if !any {
             return;
         }
-        for p in 0..self.paths.len() {
-            let mut sum = 0.0;
-            for t in &self.paths[p].tires {
+        let (zero, records) = (R::from(0.0), &self.records);
+        let at = |i: usize, p: usize, t: usize, extra: usize| {
+            records
+                .get(i)
+                .and_then(Option::as_ref)
+                .map_or(0.0, |r| r.passing(p, t, extra))
+        };
+        let paths = self.frac.iter().zip(&self.inv_static4);
+        for (p, ((frac, &inv), a)) in paths.zip(&mut self.aggregate).enumerate() {
+            let mut sum = zero;
+            for (t, &frac) in frac.iter().enumerate() {
                 // The tire passed x between `whole + 1` and `whole` samples ago.
-                let newer = self.past(t.wheel, t.whole);
-                let older = if t.frac > 0.0 {
-                    self.past(t.wheel, t.whole + 1)
-                } else {
-                    newer
-                };
-                let f = newer + t.frac * (older - newer);
+                let newer = R::from_fn(|i| at(i, p, t, 0));
+                let older = R::select_gt(frac, zero, R::from_fn(|i| at(i, p, t, 1)), newer);
+                let f = newer + frac * (older - newer);
                 let f2 = f * f;
-                sum += f2 * f2;
+                sum = sum + f2 * f2;
             }
-            let path = &mut self.paths[p];
-            if path.values.len() < path.values.capacity() {
-                path.values.push(sum * path.inv_static4);
+            *a = sum * inv;
+        }
+        for (i, rec) in self.records.iter_mut().enumerate() {
+            let Some(r) = rec.as_mut().filter(|_| self.ready.get(i) == Some(&true)) else {
+                continue;
+            };
+            for (path, a) in r.paths.iter_mut().zip(&self.aggregate) {
+                if path.values.len() < path.values.capacity() {
+                    path.values.push(a.lane(i));
+                }
             }
         }
     }
 
-    fn finish(&mut self, _dlc: &[f64]) -> Vec<f64> {
-        let worst = self
-            .paths
-            .iter_mut()
-            .map(|p| percentile(&mut p.values, PERCENTILE))
-            .fold(f64::NAN, f64::max);
-        vec![worst]
+    /// Lane `i`'s record, which leaves it.
+    pub(super) fn leave(&mut self, i: usize) -> Option<Record> {
+        self.records.get_mut(i)?.take()
     }
 }
 

@@ -2,10 +2,13 @@
 //! description (formula and source), how it accumulates over a record and how it finishes,
 //! and its Gaussian value from the DLC where one exists (what the spectral method reports).
 //!
-//! The meter ([`crate::AxleMeter`]) runs every metric of [`METRICS`] in the step loop, the
-//! journal stores each value under its name, and the study's `metrics.csv` and `report.md`
-//! iterate the same table. **Adding a metric** touches two files: a file here with its
-//! [`Metric`] and its [`Accumulator`], and one line in [`METRICS`] (this file).
+//! The meter ([`crate::AxleMeter`], and in SIMD lanes [`crate::LaneMeter`]) runs every metric
+//! of [`METRICS`] in the step loop, the journal stores each value under its name, and the
+//! study's `metrics.csv` and `report.md` iterate the same table. **Adding a metric** touches
+//! two files: a file here with its [`Metric`] and, measured from the force history, its
+//! record and lane accumulator (a `Record` of one run, `Lanes` of every lane's in vectors,
+//! the arithmetic written once, generic over the lane type), and in this file one line in
+//! [`METRICS`] and its fields in `Records` and `MetricLanes`.
 //!
 //! Forces enter as seen by the road: each wheel's total tire force, and each axle's as the
 //! sum of its wheels; both against their static values at the equilibrium.
@@ -16,7 +19,7 @@ mod stress_factor;
 
 use std::collections::BTreeMap;
 
-use vdyn_model::Track;
+use vdyn_model::{Real, Track};
 
 /// Every metric, in the order of the tables.
 pub static METRICS: &[Metric] = &[
@@ -38,11 +41,11 @@ pub enum Scope {
 }
 
 /// How the time domain measures a metric.
-#[derive(Clone, Copy)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Measure {
-    /// Accumulated over the simulated force history: the accumulator of one record, every
-    /// buffer allocated when it is made (none in the step loop).
-    Sample(fn(&Setup<'_>) -> Box<dyn Accumulator>),
+    /// Accumulated over the simulated force history (every buffer allocated when the record
+    /// is made; none in the step loop).
+    Sample,
     /// From the measured DLC by the metric's Gaussian formula ([`Metric::gaussian`]).
     Gaussian,
 }
@@ -51,7 +54,7 @@ impl Measure {
     /// The name in the tables' `estimate` column: `sample` or `gaussian`.
     pub fn name(&self) -> &'static str {
         match self {
-            Measure::Sample(_) => "sample",
+            Measure::Sample => "sample",
             Measure::Gaussian => "gaussian",
         }
     }
@@ -121,24 +124,86 @@ pub struct Setup<'a> {
     pub samples: u64,
 }
 
-/// The forces of one recorded sample, N.
-#[derive(Clone, Copy, Debug)]
-pub struct Sample<'a> {
-    /// Each axle's force (the sum of its wheels'), in the model's axle order.
-    pub axles: &'a [f64],
-    /// Each wheel's tire force, in the model's wheel order.
-    pub wheels: &'a [f64],
+/// `new` in the lanes where `live` is 1, `old` where it is 0.
+#[inline(always)]
+pub(crate) fn keep<R: Real>(live: R, new: R, old: R) -> R {
+    R::select_gt(live, R::from(0.5), new, old)
 }
 
-/// A metric over one record.
-pub trait Accumulator: Send {
-    /// Take one sample (allocation-free).
-    fn push(&mut self, s: &Sample<'_>);
+/// One record's metrics measured from the force history ([`Measure::Sample`]).
+#[derive(Debug)]
+pub(crate) struct Records {
+    fourth_power: fourth_power::Record,
+    aggregate: aggregate::Record,
+}
 
-    /// The values at the end of the record: one per axle ([`Scope::Axle`]) or one
-    /// ([`Scope::Vehicle`]); `dlc` is each axle's DLC. A value that the record cannot give
-    /// (a record shorter than the vehicle) is NaN and left out of the results.
-    fn finish(&mut self, dlc: &[f64]) -> Vec<f64>;
+impl Records {
+    /// For a record of `setup`, every buffer allocated.
+    pub(crate) fn new(setup: &Setup<'_>) -> Self {
+        Records {
+            fourth_power: fourth_power::Record::new(setup),
+            aggregate: aggregate::Record::new(setup),
+        }
+    }
+
+    /// The values of metric `m` after `samples` samples: one per axle ([`Scope::Axle`]) or
+    /// one ([`Scope::Vehicle`]), NaN where the record cannot give one (a record shorter than
+    /// the vehicle); none for a metric not measured from the history.
+    pub(crate) fn finish(&mut self, m: &Metric, samples: u64) -> Vec<f64> {
+        if *m == fourth_power::METRIC {
+            self.fourth_power.finish(samples)
+        } else if *m == aggregate::METRIC {
+            vec![self.aggregate.finish()]
+        } else {
+            Vec::new()
+        }
+    }
+}
+
+/// The [`Records`] of every lane of `R`, their running sums in vectors.
+#[derive(Debug)]
+pub(crate) struct MetricLanes<R> {
+    fourth_power: fourth_power::Lanes<R>,
+    aggregate: aggregate::Lanes<R>,
+    /// Each lane's records (the aggregate's are with its lanes).
+    fourth_power_records: Vec<Option<fourth_power::Record>>,
+}
+
+impl<R: Real> MetricLanes<R> {
+    /// For a vehicle of `axles` axles and `wheels` wheels.
+    pub(crate) fn new(axles: usize, wheels: usize) -> Self {
+        MetricLanes {
+            fourth_power: fourth_power::Lanes::new(axles),
+            aggregate: aggregate::Lanes::new(wheels),
+            fourth_power_records: (0..R::LANES).map(|_| None).collect(),
+        }
+    }
+
+    /// Lane `i` continues `r`.
+    pub(crate) fn enter(&mut self, i: usize, r: Records) {
+        self.fourth_power.enter(i, &r.fourth_power);
+        self.aggregate.enter(i, r.aggregate);
+        if let Some(slot) = self.fourth_power_records.get_mut(i) {
+            *slot = Some(r.fourth_power);
+        }
+    }
+
+    /// One sample of the axle and wheel forces, N, in the lanes of `live` (1 in `live_mask`).
+    #[inline(always)]
+    pub(crate) fn push(&mut self, axles: &[R], wheels: &[R], live: &[bool], live_mask: R) {
+        self.fourth_power.push(axles, live_mask);
+        self.aggregate.push(wheels, live);
+    }
+
+    /// Lane `i`'s records, which leave it.
+    pub(crate) fn leave(&mut self, i: usize) -> Option<Records> {
+        let mut fourth_power = self.fourth_power_records.get_mut(i)?.take()?;
+        self.fourth_power.leave(i, &mut fourth_power);
+        Some(Records {
+            fourth_power,
+            aggregate: self.aggregate.leave(i)?,
+        })
+    }
 }
 
 /// `E[(F/F_static)⁴]` of Gaussian forces `F ~ N(F_static, (s·F_static)²)` with DLC `s`:
@@ -162,7 +227,7 @@ mod tests {
 
     /// The values of `metric` over a record of `samples` taken every `dt` at `speed`, the
     /// wheels' forces at sample `k` given by `force(k, wheel)` (axle `i`'s force the sum of
-    /// the wheels `axles[i]`).
+    /// the wheels `axles[i]`), in one lane of `f64`.
     fn run(
         metric: &Metric,
         wheels: &[WheelAt],
@@ -181,10 +246,9 @@ mod tests {
             dt,
             samples,
         };
-        let Measure::Sample(start) = metric.measure else {
-            panic!("{} is not measured from the force history", metric.name);
-        };
-        let mut acc = start(&setup);
+        assert_eq!(metric.measure, Measure::Sample, "{}", metric.name);
+        let mut lanes = MetricLanes::<f64>::new(axles.len(), wheels.len());
+        lanes.enter(0, Records::new(&setup));
         let mut w = vec![0.0; wheels.len()];
         let mut a = vec![0.0; axles.len()];
         for k in 0..samples {
@@ -194,12 +258,10 @@ mod tests {
             for (f, ws) in a.iter_mut().zip(axles) {
                 *f = ws.iter().map(|&i| w[i]).sum();
             }
-            acc.push(&Sample {
-                axles: &a,
-                wheels: &w,
-            });
+            lanes.push(&a, &w, &[true], 1.0);
         }
-        acc.finish(&vec![0.0; axles.len()])
+        let mut records = lanes.leave(0).expect("the lane's records");
+        records.finish(metric, samples)
     }
 
     fn wheel(track: Track, offset_m: f64, static_n: f64) -> WheelAt {
@@ -247,7 +309,7 @@ mod tests {
         let axles: [&[usize]; 2] = [&[0, 1], &[2, 3]];
         for m in METRICS {
             let values = match m.measure {
-                Measure::Sample(_) => run(m, &wheels, &axles, (2000, 1e-3, 20.0), |_, w| {
+                Measure::Sample => run(m, &wheels, &axles, (2000, 1e-3, 20.0), |_, w| {
                     wheels[w].static_n
                 }),
                 Measure::Gaussian => vec![m.gaussian.map_or(f64::NAN, |g| g(0.0)); 2],
