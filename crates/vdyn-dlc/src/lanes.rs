@@ -44,14 +44,15 @@ impl<R: Real> LaneLoad<R> {
     #[inline(always)]
     pub fn push(&mut self, f: R, live: R) {
         let (zero, half) = (R::from(0.0), R::from(0.5));
-        let keep = |new: R, old: R| R::select_gt(live, half, new, old);
         let n = self.n + live;
         let (mean, m2) = welford(n, self.mean, self.m2, f);
-        self.mean = keep(mean, self.mean);
-        self.m2 = keep(m2, self.m2);
+        self.mean = R::select_gt(live, half, mean, self.mean);
+        self.m2 = R::select_gt(live, half, m2, self.m2);
         self.n = n;
-        self.min = keep(R::select_gt(self.min, f, f, self.min), self.min);
-        self.max = keep(R::select_gt(f, self.max, f, self.max), self.max);
+        let min = R::select_gt(self.min, f, f, self.min);
+        let max = R::select_gt(f, self.max, f, self.max);
+        self.min = R::select_gt(live, half, min, self.min);
+        self.max = R::select_gt(live, half, max, self.max);
         self.liftoff = self.liftoff + R::select_gt(f, zero, zero, live);
     }
 

@@ -363,7 +363,6 @@ where
         let (mut reference, mut inv_limit) = (vec![zero; ns], vec![zero; ns]);
         let mut values = vec![zero; nv];
         let mut have_values = false;
-        let (mut worst_of, mut sum_of) = (vec![0.0; n], vec![0.0; n]);
         // Per lane: its steps taken as a float and its step (0 in idle lanes), so that
         // `t = k·dt` is one product in lanes, the product the scalar count gives.
         let (mut steps_taken, mut h) = (zero, zero);
@@ -556,14 +555,12 @@ where
                 transpose_in(&inputs, &mut u_end);
             }
             // RK4 from k1: the three further stages, each from `x` and the last stage's
-            // slope (`k1` for the first).
+            // slope, and the sum `next` built as the slopes come (one pass over the state
+            // per stage; the operations of `vdyn-integrate`'s RK4, component by component).
             let h6 = h / R::from(6.0);
-            add_scaled(&mut next, &x, h6, &k1);
-            for (stage, (c, us, w)) in [(half, &u_mid, 2.0), (half, &u_mid, 2.0), (h, &u_end, 1.0)]
-                .into_iter()
-                .enumerate()
-            {
-                add_scaled(&mut stage_x, &x, c, if stage == 0 { &k1 } else { &k });
+            let h3 = h6 * R::from(2.0);
+            first_stage(&mut next, &mut stage_x, &x, &k1, (h6, half));
+            for (c, us, step) in [(half, &u_mid, half), (half, &u_mid, h)] {
                 let call = Call {
                     t: t + c,
                     x: &stage_x,
@@ -571,8 +568,16 @@ where
                     v: &values,
                 };
                 self.kernel(call, &mut k, None);
-                axpy(&mut next, h6 * R::from(w), &k);
+                next_stage(&mut next, &mut stage_x, &x, &k, (h3, step));
             }
+            let call = Call {
+                t: t + h,
+                x: &stage_x,
+                u: &u_end,
+                v: &values,
+            };
+            self.kernel(call, &mut k, None);
+            let (worst, sum) = last_stage(&mut next, &k, h6, &reference, &inv_limit);
             core::mem::swap(&mut x, &mut next);
             if road_lanes {
                 // The next step starts with this step's end input.
@@ -584,14 +589,11 @@ where
                 l.observed = false;
             }
 
-            // Limits, in lanes: the largest |x - reference| / limit, and their sum, which is
-            // NaN when any is (every term is non-negative or NaN).
-            let (worst, sum) = limit_ratios(&x, &reference, &inv_limit);
-            worst.store(&mut worst_of);
-            sum.store(&mut sum_of);
-            // Past the limit, or NaN.
-            let past = |i: usize| worst_of[i] > 1.0 || sum_of[i].is_nan();
-            if (0..n).any(|i| lanes[i].is_some() && past(i)) {
+            // Past the limit, or NaN (the sum is not above -1 only when it is NaN).
+            let past_mask = (R::gt_mask(worst, R::from(1.0)) | !R::gt_mask(sum, R::from(-1.0)))
+                & (u32::MAX >> (32 - n));
+            let past = |i: usize| past_mask & (1 << i) != 0;
+            if past_mask != 0 && (0..n).any(|i| lanes[i].is_some() && past(i)) {
                 for (i, slot) in lanes.iter_mut().enumerate() {
                     if slot.is_some() && past(i) {
                         if let Some(mut l) = slot.take() {
@@ -617,22 +619,46 @@ where
     }
 }
 
-/// Per lane, the largest `|x_c - reference_c|·inv_limit_c` over the components and their sum,
-/// in four independent running maxima and sums (one dependency chain would bound the loop by
-/// the compare latency).
+/// The first pass after `k1`: `next = x + w·k1` and the second stage's `x + c·k1`.
 #[inline(always)]
-fn limit_ratios<R: Real>(x: &[R], reference: &[R], inv_limit: &[R]) -> (R, R) {
+fn first_stage<R: Real>(next: &mut [R], stage_x: &mut [R], x: &[R], k1: &[R], (w, c): (R, R)) {
+    for (((n, s), &x), &k) in next.iter_mut().zip(stage_x.iter_mut()).zip(x).zip(k1) {
+        *n = x + w * k;
+        *s = x + c * k;
+    }
+}
+
+/// A middle pass: `next += w·k` and the next stage's `x + c·k`.
+#[inline(always)]
+fn next_stage<R: Real>(next: &mut [R], stage_x: &mut [R], x: &[R], k: &[R], (w, c): (R, R)) {
+    for (((n, s), &x), &k) in next.iter_mut().zip(stage_x.iter_mut()).zip(x).zip(k) {
+        *n = *n + w * k;
+        *s = x + c * k;
+    }
+}
+
+/// The last pass: `next += w·k`, the step's end; and per lane the largest
+/// `|next_c - reference_c|·inv_limit_c` over the components and their sum, in four
+/// independent running maxima and sums (one dependency chain would bound the loop by the
+/// compare latency).
+#[inline(always)]
+fn last_stage<R: Real>(next: &mut [R], k: &[R], w: R, reference: &[R], inv_limit: &[R]) -> (R, R) {
     let zero = R::from(0.0);
     let (mut worst, mut sum) = ([zero; 4], [zero; 4]);
-    for (c, ((&x, &r), &inv)) in x.iter().zip(reference).zip(inv_limit).enumerate() {
-        let d = (x - r).abs() * inv;
+    let parts = next.iter_mut().zip(k).zip(reference).zip(inv_limit);
+    for (c, (((n, &k), &r), &inv)) in parts.enumerate() {
+        *n = *n + w * k;
+        let d = (*n - r).abs() * inv;
         let j = c % 4;
         worst[j] = R::select_gt(worst[j], d, worst[j], d);
         sum[j] = sum[j] + d;
     }
-    let max = |a: R, b: R| R::select_gt(a, b, a, b);
+    let (w01, w23) = (
+        R::select_gt(worst[0], worst[1], worst[0], worst[1]),
+        R::select_gt(worst[2], worst[3], worst[2], worst[3]),
+    );
     (
-        max(max(worst[0], worst[1]), max(worst[2], worst[3])),
+        R::select_gt(w01, w23, w01, w23),
         (sum[0] + sum[1]) + (sum[2] + sum[3]),
     )
 }
@@ -652,14 +678,6 @@ fn furthest(x: &[f64], reference: &[f64], limits: &[f64]) -> (f64, usize) {
     best
 }
 
-/// `y += a·x`, component by component (the operation order of `vdyn-integrate`'s RK4).
-#[inline(always)]
-fn axpy<R: Real>(y: &mut [R], a: R, x: &[R]) {
-    for (y, &x) in y.iter_mut().zip(x) {
-        *y = *y + a * x;
-    }
-}
-
 /// The road input of lane `i`, which takes its data from lane `src[i]`.
 #[inline(always)]
 fn lane_road<'a, J: Job>(
@@ -669,15 +687,6 @@ fn lane_road<'a, J: Job>(
 ) -> Option<&'a RoadInput> {
     let l = lanes.get(*src.get(i)?)?.as_ref()?;
     l.job.road().map(|r| r.input)
-}
-
-/// `out = x + a·k`, component by component (the copy of `x` and the [`axpy`] in one pass:
-/// the same operations).
-#[inline(always)]
-fn add_scaled<R: Real>(out: &mut [R], x: &[R], a: R, k: &[R]) {
-    for ((o, &x), &k) in out.iter_mut().zip(x).zip(k) {
-        *o = x + a * k;
-    }
 }
 
 /// Row `to` of `rows` becomes a copy of row `from`.

@@ -180,3 +180,45 @@ fn every_lane_type_equals_the_reference_bit_for_bit_and_the_scalar_kernel_to_rou
         with_model!(name, |M| check::<M>());
     }
 }
+
+/// Loads, stores and lane masks of every lane type: what they read and write, lane by lane.
+struct Primitives<'a>(&'a [f64]);
+
+impl vdyn_lanes::LaneTask for Primitives<'_> {
+    type Output = (usize, Vec<f64>, Vec<f64>, u32, u32);
+
+    #[inline(always)]
+    fn run<R: vdyn_model::Real>(self) -> Self::Output {
+        let n = R::LANES;
+        let full = R::load(self.0);
+        // A short slice: the lanes past its end are 0.
+        let short = R::load(&self.0[..n - 1]);
+        let mut out = vec![-1.0; n + 1];
+        full.store(&mut out);
+        let mut part = vec![-1.0; n - 1];
+        short.store(&mut part);
+        part.push(short.lane(n - 1));
+        let gt = R::gt_mask(full, R::from(0.5));
+        let nan = R::gt_mask(R::from(f64::NAN), full) | R::gt_mask(full, R::from(f64::NAN));
+        (n, out, part, gt, nan)
+    }
+}
+
+#[test]
+fn loads_stores_and_masks_are_the_lanes_of_every_instruction_set() {
+    let values = [0.25, 1.5, -3.0, f64::NAN, 0.5, 7.0, 0.75, -0.0, 9.0];
+    for isa in Isa::ALL.into_iter().filter(|i| i.available()) {
+        let (n, out, part, gt, nan) = vdyn_lanes::run(isa, Primitives(&values));
+        assert_eq!(n, isa.lanes(), "{isa:?}");
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        let mut expected = values[..n].to_vec();
+        expected.push(-1.0);
+        assert_eq!(bits(&out), bits(&expected), "{isa:?}: store of a load");
+        let mut expected = values[..n - 1].to_vec();
+        expected.push(0.0);
+        assert_eq!(bits(&part), bits(&expected), "{isa:?}: a short load");
+        let want = (0..n).fold(0, |m, i| m | (u32::from(values[i] > 0.5) << i));
+        assert_eq!(gt, want, "{isa:?}: greater than 0.5");
+        assert_eq!(nan, 0, "{isa:?}: no lane compares greater with NaN");
+    }
+}

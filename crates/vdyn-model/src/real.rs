@@ -76,6 +76,12 @@ pub trait Real:
     fn set_lane(&mut self, i: usize, v: f64);
     /// Write lanes `0..min(LANES, out.len())` into `out`.
     fn store(self, out: &mut [f64]);
+    /// Lanes `0..LANES` from `from` (0 for a lane past its end): one vector load when it
+    /// holds a vector.
+    fn load(from: &[f64]) -> Self;
+    /// Bit `i` set where lane `i` of `a` is greater than lane `i` of `b` (clear where either
+    /// is NaN): a condition on every lane tested at once.
+    fn gt_mask(a: Self, b: Self) -> u32;
 }
 
 impl Real for f64 {
@@ -177,6 +183,14 @@ impl Real for f64 {
         if let Some(o) = out.first_mut() {
             *o = self;
         }
+    }
+    #[inline(always)]
+    fn load(from: &[f64]) -> f64 {
+        from.first().copied().unwrap_or(0.0)
+    }
+    #[inline(always)]
+    fn gt_mask(a: f64, b: f64) -> u32 {
+        u32::from(a > b)
     }
 }
 
@@ -377,6 +391,14 @@ impl<const N: usize> Real for Lanes<N> {
         for (o, v) in out.iter_mut().zip(self.0) {
             *o = v;
         }
+    }
+    #[inline(always)]
+    fn load(from: &[f64]) -> Self {
+        Lanes::from_fn(|i| from.get(i).copied().unwrap_or(0.0))
+    }
+    #[inline(always)]
+    fn gt_mask(a: Self, b: Self) -> u32 {
+        (0..N).fold(0, |m, i| m | (u32::from(a.0[i] > b.0[i]) << i))
     }
 }
 

@@ -132,6 +132,9 @@ impl<R: Real> LaneRoads<R> {
         }
         let (heights, rates) = u.split_at_mut(n);
         let x_front = self.speed * t;
+        let (zero, one) = (R::from(0.0), R::from(1.0));
+        // Every lane's bit.
+        let every = u32::MAX >> (32 - lanes);
         for c in 0..n {
             let j = self.copy_of[c];
             if j < c {
@@ -142,28 +145,38 @@ impl<R: Real> LaneRoads<R> {
             // `(x − x0)/dx` at `x = x_front − offset`, in the scalar look-up's order.
             let scaled = (x_front - self.offset[c] - self.x0[c]) * self.inv_dx[c];
             let first = c * lanes;
-            let mut s = scaled - R::from_fn(|i| self.interval[first + i]);
-            s.store(&mut self.s);
-            let mut entered = false;
-            for i in 0..lanes {
-                if !(0.0..1.0).contains(&self.s[i]) {
+            let mut s = scaled - R::load(&self.interval[first..first + lanes]);
+            // The lanes with `s` in [0, 1) (not NaN), tested in lanes.
+            let inside = R::gt_mask(one, s) & !R::gt_mask(zero, s);
+            if inside != every {
+                s.store(&mut self.s);
+                for i in (0..lanes).filter(|i| inside & (1 << i) == 0) {
                     self.enter(c, i, scaled.lane(i), road_of(i));
-                    entered = true;
                 }
+                s = R::load(&self.s);
             }
-            if entered {
-                s = R::from_fn(|i| self.s[i]);
-            }
-            let k = |j: usize| {
-                let from = (c * COEFFICIENTS + j) * lanes;
-                R::from_fn(|i| self.cubic[from + i])
-            };
-            let (h0, h1, h2, h3) = (k(0), k(1), k(2), k(3));
-            let (d0, d1, d2) = (k(4), k(5), k(6));
+            let (h0, h1, h2, h3) = (
+                self.coefficient(c, 0),
+                self.coefficient(c, 1),
+                self.coefficient(c, 2),
+                self.coefficient(c, 3),
+            );
+            let (d0, d1, d2) = (
+                self.coefficient(c, 4),
+                self.coefficient(c, 5),
+                self.coefficient(c, 6),
+            );
             heights[c] = h0 + s * (h1 + s * (h2 + s * h3));
             rates[c] = self.speed * (d0 + s * (d1 + s * d2));
         }
         self.fade(t, heights, rates);
+    }
+
+    /// Coefficient `j` of channel `c`'s cubics, in lanes.
+    #[inline(always)]
+    fn coefficient(&self, c: usize, j: usize) -> R {
+        let from = (c * COEFFICIENTS + j) * R::LANES;
+        R::load(self.cubic.get(from..from + R::LANES).unwrap_or(&[]))
     }
 
     /// Lane `i` of channel `c` at scaled position `scaled` left its interval: look up the
@@ -190,11 +203,15 @@ impl<R: Real> LaneRoads<R> {
     /// the others keep their values.
     #[inline(always)]
     fn fade(&self, t: R, heights: &mut [R], rates: &mut [R]) {
-        if (0..R::LANES).all(|i| t.lane(i) >= self.ramp_until) {
+        // Every lane past the longest fade-in (`t ≥ ramp_until`, a NaN `t` included).
+        if R::gt_mask(R::from(self.ramp_until), t) == 0 {
             return;
         }
-        let r = R::from_fn(|i| ramp(t.lane(i), self.ramp_s[i]).0);
-        let rdot = R::from_fn(|i| ramp(t.lane(i), self.ramp_s[i]).1);
+        let mut times = [0.0; 16];
+        t.store(&mut times);
+        let at = |i: usize| ramp(times.get(i).copied().unwrap_or(0.0), self.ramp_s[i]);
+        let r = R::from_fn(|i| at(i).0);
+        let rdot = R::from_fn(|i| at(i).1);
         let one = R::from(1.0);
         for (h, hd) in heights.iter_mut().zip(rates.iter_mut()) {
             let (h0, hd0) = (*h, *hd);

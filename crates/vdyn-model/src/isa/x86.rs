@@ -216,8 +216,14 @@ macro_rules! lane_type {
                 Self::select(a.gt(b), t, e)
             }
             #[inline(always)]
-            fn from_fn(f: impl FnMut(usize) -> f64) -> Self {
-                Self::from_array(core::array::from_fn(f))
+            fn from_fn(mut f: impl FnMut(usize) -> f64) -> Self {
+                // A plain loop rather than `core::array::from_fn`, whose wrapper closure the
+                // compiler may keep out of line (outside the instruction-set context).
+                let mut a = [0.0; $n];
+                for (i, v) in a.iter_mut().enumerate() {
+                    *v = f(i);
+                }
+                Self::from_array(a)
             }
             #[inline(always)]
             fn lane(self, i: usize) -> f64 {
@@ -233,9 +239,27 @@ macro_rules! lane_type {
             }
             #[inline(always)]
             fn store(self, out: &mut [f64]) {
-                for (o, v) in out.iter_mut().zip(self.to_array()) {
-                    *o = v;
+                if out.len() >= $n {
+                    // SAFETY: module docs; `out` holds at least `$n` doubles.
+                    unsafe { $store(out.as_mut_ptr(), self.0) };
+                } else {
+                    for (o, v) in out.iter_mut().zip(self.to_array()) {
+                        *o = v;
+                    }
                 }
+            }
+            #[inline(always)]
+            fn load(from: &[f64]) -> Self {
+                if from.len() >= $n {
+                    // SAFETY: module docs; `from` holds at least `$n` doubles.
+                    $name(unsafe { $load(from.as_ptr()) })
+                } else {
+                    Self::from_fn(|i| from.get(i).copied().unwrap_or(0.0))
+                }
+            }
+            #[inline(always)]
+            fn gt_mask(a: Self, b: Self) -> u32 {
+                a.gt_bits(b)
             }
         }
 
@@ -271,6 +295,15 @@ lane_type!(
 #[derive(Clone, Copy)]
 #[repr(transparent)]
 pub(crate) struct M4(__m256d);
+
+impl F64x4 {
+    /// Bit `i` set where lane `i` of `self` is greater than that of `o` (ordered).
+    #[inline(always)]
+    fn gt_bits(self, o: Self) -> u32 {
+        // SAFETY: module docs.
+        unsafe { _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(self.0, o.0)) as u32 }
+    }
+}
 
 // SAFETY (every `unsafe` block below): module docs — the instructions are AVX2, and the
 // types exist only inside functions that run with AVX2 and FMA enabled.
@@ -368,6 +401,15 @@ impl Simd for F64x4 {
 #[derive(Clone, Copy)]
 #[repr(transparent)]
 pub(crate) struct M8(__mmask8);
+
+impl F64x8 {
+    /// Bit `i` set where lane `i` of `self` is greater than that of `o` (ordered).
+    #[inline(always)]
+    fn gt_bits(self, o: Self) -> u32 {
+        // SAFETY: module docs.
+        u32::from(unsafe { _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, o.0) })
+    }
+}
 
 // SAFETY (every `unsafe` block below): module docs — the instructions are AVX-512F, and the
 // types exist only inside functions that run with AVX-512F enabled.

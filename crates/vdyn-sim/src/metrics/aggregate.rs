@@ -164,18 +164,21 @@ impl Record {
         self.taken > self.skip
     }
 
-    /// The force of tire `t` of path `p`, `extra` samples before its passage (0 or 1).
+    /// Lane `i`'s forces of every tire (paths in order, tires in order: entry `j·n + i`) at
+    /// the samples just after and just before its passage: `newer` and `older`.
     #[inline(always)]
-    fn passing(&self, p: usize, t: usize, extra: usize) -> f64 {
-        let Some(tire) = self.paths.get(p).and_then(|p| p.tires.get(t)) else {
-            return 0.0;
-        };
-        // `back < len`, so the slot is in the ring's second copy or the newest of the first.
-        let slot = (self.head + self.len).wrapping_sub(tire.whole + extra);
-        self.ring
-            .get(slot.wrapping_mul(self.wheels).wrapping_add(tire.wheel))
-            .copied()
-            .unwrap_or(0.0)
+    fn stage(&self, i: usize, n: usize, newer: &mut [f64], older: &mut [f64]) {
+        // `whole + 1 < len`: both slots lie in the ring's two copies.
+        let base = self.head + self.len;
+        let tires = self.paths.iter().flat_map(|p| &p.tires);
+        for (j, t) in tires.enumerate() {
+            let at = base.wrapping_sub(t.whole) * self.wheels + t.wheel;
+            let read = |at: usize| self.ring.get(at).copied().unwrap_or(0.0);
+            if let (Some(a), Some(b)) = (newer.get_mut(j * n + i), older.get_mut(j * n + i)) {
+                *a = read(at);
+                *b = read(at.wrapping_sub(self.wheels));
+            }
+        }
     }
 
     /// The value: the larger path's percentile (NaN without positions).
@@ -198,6 +201,9 @@ pub(super) struct Lanes<R> {
     aggregate: Vec<R>,
     /// This sample's wheel forces, wheel by wheel (`w·LANES + i`).
     forces: Vec<f64>,
+    /// Every tire's forces around its passage, tire by tire (`j·LANES + i`, [`Record::stage`]).
+    newer: Vec<f64>,
+    older: Vec<f64>,
     /// The lanes with a position this sample.
     ready: Vec<bool>,
 }
@@ -210,6 +216,8 @@ impl<R: Real> Lanes<R> {
             inv_static4: Vec::new(),
             aggregate: Vec::new(),
             forces: vec![0.0; wheels * R::LANES],
+            newer: vec![0.0; wheels * R::LANES],
+            older: vec![0.0; wheels * R::LANES],
             ready: vec![false; R::LANES],
         }
     }
@@ -251,26 +259,27 @@ impl<R: Real> Lanes<R> {
             *ready = false;
             if let Some(r) = rec.as_mut().filter(|_| live.get(i) == Some(&true)) {
                 *ready = r.take(|w| forces.get(w * n + i).copied().unwrap_or(0.0));
+                if *ready {
+                    r.stage(i, n, &mut self.newer, &mut self.older);
+                }
                 any |= *ready;
             }
         }
         if !any {
             return;
         }
-        let (zero, records) = (R::from(0.0), &self.records);
-        let at = |i: usize, p: usize, t: usize, extra: usize| {
-            records
-                .get(i)
-                .and_then(Option::as_ref)
-                .map_or(0.0, |r| r.passing(p, t, extra))
-        };
+        let zero = R::from(0.0);
+        let mut j = 0;
         let paths = self.frac.iter().zip(&self.inv_static4);
-        for (p, ((frac, &inv), a)) in paths.zip(&mut self.aggregate).enumerate() {
+        for ((frac, &inv), a) in paths.zip(&mut self.aggregate) {
             let mut sum = zero;
-            for (t, &frac) in frac.iter().enumerate() {
+            for &frac in frac {
                 // The tire passed x between `whole + 1` and `whole` samples ago.
-                let newer = R::from_fn(|i| at(i, p, t, 0));
-                let older = R::select_gt(frac, zero, R::from_fn(|i| at(i, p, t, 1)), newer);
+                let at = j * n..(j + 1) * n;
+                j += 1;
+                let newer = R::load(self.newer.get(at.clone()).unwrap_or(&[]));
+                let older = R::load(self.older.get(at).unwrap_or(&[]));
+                let older = R::select_gt(frac, zero, older, newer);
                 let f = newer + frac * (older - newer);
                 let f2 = f * f;
                 sum = sum + f2 * f2;
