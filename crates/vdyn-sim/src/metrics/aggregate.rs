@@ -15,12 +15,14 @@
 //!
 //! Positions: one per recorded sample, spaced `v·dt`, at `x = v·t − a_max` (where the rear
 //! tire is then), from the first at which every tire's force at `x` lies in the record; the
-//! first `a_max/(v·dt)` samples give none. Each tire's force at `x` is read from a delay line
-//! (one ring of samples for every wheel, a sample's wheels side by side, written twice so
-//! that a read never wraps) of its last `⌈(a_max − a_j)/(v·dt)⌉ + 2` forces, linearly
-//! interpolated between the two samples around `t_j(x)` (the delays are constant: their
-//! integer and fractional parts are computed once). In lanes, every lane keeps its own ring
-//! and delays; the interpolation and the sums run in vectors. The percentile is linear between order statistics (`h = 0.95·(n−1)`,
+//! first `a_max/(v·dt)` samples give none. Each tire's force at `x` is read from its own delay
+//! line, a ring of its last `⌊(a_max − a_j)/(v·dt)⌋ + 2` forces, linearly interpolated
+//! between the two samples around `t_j(x)` (the delays are constant: their integer and
+//! fractional parts are computed once; the rings hold only what each tire needs, about half
+//! of one ring of every wheel at the longest delay, and are read next to where they are
+//! written, so they stay in the cache). In lanes, every lane keeps its own rings; the
+//! interpolation and the sums run in vectors. The percentile is linear between order
+//! statistics (`h = 0.95·(n−1)`,
 //! Hyndman–Fan type 7), by selection in the stored values (no sorting, no allocation).
 
 use vdyn_model::{Real, Track};
@@ -44,34 +46,37 @@ pub(super) const METRIC: Metric = Metric {
     bytes_per_sample: 16.0,
 };
 
-/// One tire in its wheel path's delay line.
+/// One tire and its delay line.
 #[derive(Debug)]
 struct Tire {
     /// Index in the model's wheel order.
     wheel: usize,
-    /// Its delay behind the rear tire's passage, whole samples …
-    whole: usize,
-    /// … and the fraction of a sample beyond them.
+    /// Where its ring starts in [`Record::rings`], and its length: `whole + 2` samples (its
+    /// delay behind the rear tire's passage in whole samples, and the two around it).
+    start: usize,
+    len: usize,
+    /// The ring's slot of the newest sample.
+    newest: usize,
+    /// The fraction of a sample beyond the whole delay.
     frac: f64,
 }
 
-/// One wheel path: its tires, `1/Σ F_static⁴`, and `A` at every position so far.
+/// One wheel path: its tires (a range of [`Record::tires`]), `1/Σ F_static⁴`, and `A` at
+/// every position so far.
 #[derive(Debug)]
 struct Path {
-    tires: Vec<Tire>,
+    tires: core::ops::Range<usize>,
     inv_static4: f64,
     values: Vec<f64>,
 }
 
-/// One record's delay lines of every wheel, and its paths.
+/// One record's delay lines of every tire, and its paths.
 #[derive(Debug)]
 pub(super) struct Record {
-    /// The last `len` samples of every wheel's force, a sample's wheels side by side, twice
-    /// (slots `j` and `j + len` hold the same sample; slot `head` is the newest).
-    ring: Vec<f64>,
-    wheels: usize,
-    len: usize,
-    head: usize,
+    /// Every tire's ring, one after another.
+    rings: Vec<f64>,
+    /// The tires, path by path.
+    tires: Vec<Tire>,
     /// Samples taken so far.
     taken: usize,
     /// Samples before the first position with every tire's force in the record.
@@ -99,86 +104,86 @@ impl Record {
         } else {
             usize::MAX
         };
-        let len = skip.saturating_add(2).min(setup.samples as usize + 2);
+        // No ring longer than the record (a delay beyond it gives no positions).
+        let most = setup.samples as usize + 2;
         let positions = (setup.samples as usize).saturating_sub(skip);
-        let paths = [Track::Left, Track::Right]
-            .into_iter()
-            .filter_map(|track| {
-                let tires: Vec<Tire> = setup
-                    .wheels
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, w)| w.track == track)
-                    .map(|(wheel, w)| {
-                        let d = delay(w.offset_m);
-                        let whole = d.floor();
-                        Tire {
-                            wheel,
-                            whole: whole as usize,
-                            frac: d - whole,
-                        }
-                    })
-                    .collect();
-                let static4: f64 = setup
-                    .wheels
-                    .iter()
-                    .filter(|w| w.track == track)
-                    .map(|w| w.static_n.powi(4))
-                    .sum();
-                (!tires.is_empty()).then(|| Path {
-                    tires,
+        let (mut tires, mut paths, mut start) = (Vec::new(), Vec::new(), 0);
+        for track in [Track::Left, Track::Right] {
+            let first = tires.len();
+            let mut static4 = 0.0;
+            for (wheel, w) in setup.wheels.iter().enumerate() {
+                if w.track != track {
+                    continue;
+                }
+                let d = delay(w.offset_m);
+                let whole = d.floor();
+                let len = if whole.is_finite() {
+                    (whole as usize).saturating_add(2).min(most)
+                } else {
+                    most
+                };
+                tires.push(Tire {
+                    wheel,
+                    start,
+                    len,
+                    newest: len - 1,
+                    frac: d - whole,
+                });
+                start += len;
+                static4 += w.static_n.powi(4);
+            }
+            if tires.len() > first {
+                paths.push(Path {
+                    tires: first..tires.len(),
                     inv_static4: 1.0 / static4,
                     values: Vec::with_capacity(positions),
-                })
-            })
-            .collect();
+                });
+            }
+        }
         Record {
-            ring: vec![0.0; 2 * setup.wheels.len() * len],
-            wheels: setup.wheels.len(),
-            len,
-            head: len - 1,
+            rings: vec![0.0; start],
+            tires,
             taken: 0,
             skip,
             paths,
         }
     }
 
-    /// Take one sample: wheel `w`'s force is `force(w)`. Whether the record has a position
-    /// for it.
+    /// Take one sample (wheel `w`'s force is `force(w)`), and write lane `i`'s forces of
+    /// every tire (entry `j·n + i` of tire `j`) at the samples just after and just before its
+    /// passage into `newer` and `older`. Whether the record has a position for it.
     #[inline(always)]
-    fn take(&mut self, force: impl Fn(usize) -> f64) -> bool {
-        self.head = if self.head + 1 == self.len {
-            0
-        } else {
-            self.head + 1
-        };
-        for at in [self.head, self.head + self.len] {
-            let at = at * self.wheels;
-            if let Some(slot) = self.ring.get_mut(at..at + self.wheels) {
-                for (w, f) in slot.iter_mut().enumerate() {
-                    *f = force(w);
-                }
+    fn take(
+        &mut self,
+        force: impl Fn(usize) -> f64,
+        (i, n): (usize, usize),
+        newer: &mut [f64],
+        older: &mut [f64],
+    ) -> bool {
+        for (j, t) in self.tires.iter_mut().enumerate() {
+            // The newest sample goes where the oldest was; the samples `whole + 1` and
+            // `whole` back are the ring's next two slots.
+            t.newest = if t.newest + 1 == t.len {
+                0
+            } else {
+                t.newest + 1
+            };
+            let ahead = |k: usize| {
+                let s = t.newest + k;
+                t.start + if s >= t.len { s - t.len } else { s }
+            };
+            let (slot, back1, back0) = (t.start + t.newest, ahead(1), ahead(2));
+            if let Some(f) = self.rings.get_mut(slot) {
+                *f = force(t.wheel);
+            }
+            let read = |at: usize| self.rings.get(at).copied().unwrap_or(0.0);
+            if let (Some(a), Some(b)) = (newer.get_mut(j * n + i), older.get_mut(j * n + i)) {
+                *a = read(back0);
+                *b = read(back1);
             }
         }
         self.taken += 1;
         self.taken > self.skip
-    }
-
-    /// Lane `i`'s forces of every tire (paths in order, tires in order: entry `j·n + i`) at
-    /// the samples just after and just before its passage: `newer` and `older`.
-    #[inline(always)]
-    fn stage(&self, i: usize, n: usize, newer: &mut [f64], older: &mut [f64]) {
-        // `whole + 1 < len`: both slots lie in the ring's two copies.
-        let base = self.head + self.len;
-        let tires = self.paths.iter().flat_map(|p| &p.tires);
-        for (j, t) in tires.enumerate() {
-            let at = base.wrapping_sub(t.whole) * self.wheels + t.wheel;
-            let read = |at: usize| self.ring.get(at).copied().unwrap_or(0.0);
-            if let (Some(a), Some(b)) = (newer.get_mut(j * n + i), older.get_mut(j * n + i)) {
-                *a = read(at);
-                *b = read(at.wrapping_sub(self.wheels));
-            }
-        }
     }
 
     /// The value: the larger path's percentile (NaN without positions).
@@ -234,7 +239,10 @@ impl<R: Real> Lanes<R> {
             .zip(&r.paths)
         {
             frac.resize(p.tires.len(), R::from(0.0));
-            for (f, t) in frac.iter_mut().zip(&p.tires) {
+            for (f, t) in frac
+                .iter_mut()
+                .zip(r.tires.get(p.tires.clone()).unwrap_or(&[]))
+            {
                 f.set_lane(i, t.frac);
             }
             inv.set_lane(i, p.inv_static4);
@@ -258,10 +266,8 @@ impl<R: Real> Lanes<R> {
         for (i, (rec, ready)) in self.records.iter_mut().zip(&mut self.ready).enumerate() {
             *ready = false;
             if let Some(r) = rec.as_mut().filter(|_| live.get(i) == Some(&true)) {
-                *ready = r.take(|w| forces.get(w * n + i).copied().unwrap_or(0.0));
-                if *ready {
-                    r.stage(i, n, &mut self.newer, &mut self.older);
-                }
+                let force = |w: usize| forces.get(w * n + i).copied().unwrap_or(0.0);
+                *ready = r.take(force, (i, n), &mut self.newer, &mut self.older);
                 any |= *ready;
             }
         }
