@@ -182,14 +182,8 @@ impl Cx<'_> {
                 // term's `(w·J_k)·J_l`), and `P` split as `±c·v`: its fixed factor `c` and its
                 // varying monomial `v`.
                 let mut groups: Vec<Group> = Vec::new();
-                let mut done = vec![false; entry.len()];
-                for (t, term) in entry.iter().enumerate() {
-                    if done[t] {
-                        continue;
-                    }
-                    let members: Vec<usize> = (t..entry.len())
-                        .filter(|&u| !done[u] && entry[u].product == term.product)
-                        .collect();
+                for members in groups_by(entry, |t| t.product) {
+                    let term = entry[members[0]];
                     let ws: Vec<(bool, Id)> = members
                         .iter()
                         .map(|&u| (entry[u].negated, shares[entry[u].share].weight))
@@ -215,24 +209,14 @@ impl Cx<'_> {
                         scale: (term.negated != v_negated, coefficient),
                         weight,
                     });
-                    for u in members {
-                        done[u] = true;
-                    }
                 }
                 // Groups with one monomial: `v·Σ ±(c·Σ ±w)`, the fixed factors summed
                 // beside it (the semi-trailer's frame and its rockers on both pitches:
                 // `cos φ1·cos φ2` once).
                 let mut sum: Vec<(bool, Id)> = Vec::new();
-                let mut merged = vec![false; groups.len()];
-                for (i, group) in groups.iter().enumerate() {
-                    if merged[i] {
-                        continue;
-                    }
-                    let same: Vec<usize> = (i..groups.len())
-                        .filter(|&j| !merged[j] && groups[j].monomial == group.monomial)
-                        .collect();
-                    let value = if let [_] = same[..] {
-                        group.value
+                for same in groups_by(&groups, |g| g.monomial) {
+                    let value = if let [one] = same[..] {
+                        groups[one].value
                     } else {
                         let cs: Vec<(bool, Id)> = same
                             .iter()
@@ -242,12 +226,9 @@ impl Cx<'_> {
                             })
                             .collect();
                         let c = self.g.signed_sum(cs);
-                        self.g.mul(group.monomial, c)
+                        self.g.mul(groups[same[0]].monomial, c)
                     };
                     sum.push((false, value));
-                    for j in same {
-                        merged[j] = true;
-                    }
                 }
                 let e = self.g.signed_sum(sum);
                 mass[k * n + l] = e;
@@ -256,6 +237,20 @@ impl Cx<'_> {
         }
         mass
     }
+}
+
+/// The positions of `items` grouped by `key`, each group in order and the groups in the order
+/// of their first item.
+fn groups_by<T, K: PartialEq>(items: &[T], key: impl Fn(&T) -> K) -> Vec<Vec<usize>> {
+    let mut groups: Vec<(K, Vec<usize>)> = Vec::new();
+    for (i, item) in items.iter().enumerate() {
+        let k = key(item);
+        match groups.iter_mut().find(|(g, _)| *g == k) {
+            Some((_, members)) => members.push(i),
+            None => groups.push((k, vec![i])),
+        }
+    }
+    groups.into_iter().map(|(_, members)| members).collect()
 }
 
 /// The terms of an entry with one product `P` of partials up to sign: their value, `P`'s
