@@ -12,6 +12,8 @@
 //! nodes (`f'(u)·u̇`). Each entry's sum collects like terms ([`crate::ir::Graph::signed_sum`]).
 //! All of it exact in real arithmetic (distributivity and the chain rule).
 
+use std::collections::HashSet;
+
 use vdyn_spec::Diagnostic;
 
 use super::kinematics::Fail;
@@ -69,6 +71,7 @@ impl Cx<'_> {
         // force at the end in one sum by shared partials, like terms collected (the left
         // and right beams' cancel).
         let mut convective: Vec<Vec<(bool, Id, Id)>> = vec![Vec::new(); n];
+        let mut accelerated: Vec<Accelerated> = Vec::new();
         for &Inertia {
             pose,
             span,
@@ -108,21 +111,16 @@ impl Cx<'_> {
             let ke = self.g.mul(half, ke);
             kinetic = self.g.add(kinetic, ke);
             if self.g.as_const(gamma) != Some(0.0) {
-                // I·J_k·γ = ∂u/∂q_k·(I·f'·γ); a pose's own partials (f' = 1) with a fixed
-                // inertia by the terms of γ, `Σ ±(I·γ_j)`, so that the terms of bodies on
-                // one joint gather by their monomials (distributivity).
-                let terms = if self.g.as_const(scale) == Some(1.0) && self.g.deps(inertia).fixed() {
-                    self.g.sum_terms(gamma)
-                } else {
-                    vec![(false, gamma)]
-                };
-                for (negated, t) in terms {
-                    let ig = self.g.mul(inertia, t);
-                    let ig = self.g.mul(scale, ig);
-                    for &(k, d) in &inner {
-                        convective[k].push((!negated, d, ig));
-                    }
-                }
+                // I·J_k·γ = ∂u/∂q_k·(I·f'·γ).
+                let ig = self.g.mul(inertia, gamma);
+                let product = self.g.mul(scale, ig);
+                accelerated.push(Accelerated {
+                    inner: inner.clone(),
+                    scale,
+                    inertia,
+                    gamma,
+                    product,
+                });
             }
             let s2 = self.g.powi(scale, 2);
             shares.push(Share {
@@ -130,6 +128,7 @@ impl Cx<'_> {
                 inner,
             });
         }
+        self.convective_terms(&accelerated, &mut convective);
         let mass = self.mass_entries(&shares, n);
         let rhs = forces
             .iter()
@@ -140,6 +139,55 @@ impl Cx<'_> {
             })
             .collect();
         Inertial { mass, rhs, kinetic }
+    }
+
+    /// The convective terms `(∂u/∂q_k, I·f'·γ)` of every inertia with a nonzero `γ`. A pose's
+    /// own partials (`f' = 1`) with a fixed inertia enter by the terms of `γ`, `Σ ±I·γ_j`,
+    /// when one of those terms' varying monomials is also another such inertia's, so that
+    /// bodies on one joint gather by their monomials (distributivity: the semi-trailer's frame
+    /// and its rockers); the others as one product `I·f'·γ`.
+    fn convective_terms(
+        &mut self,
+        accelerated: &[Accelerated],
+        convective: &mut [Vec<(bool, Id, Id)>],
+    ) {
+        let g = &mut self.g;
+        let terms: Vec<Option<Vec<(bool, Id)>>> = accelerated
+            .iter()
+            .map(|a| {
+                (g.as_const(a.scale) == Some(1.0) && g.deps(a.inertia).fixed())
+                    .then(|| g.sum_terms(a.gamma))
+            })
+            .collect();
+        let mut monomials: Vec<HashSet<Id>> = vec![HashSet::new(); terms.len()];
+        for (t, m) in terms.iter().zip(&mut monomials) {
+            for &(_, x) in t.iter().flatten() {
+                let v = g.coefficient_and_monomial(x).1;
+                if !g.deps(v).fixed() {
+                    m.insert(v);
+                }
+            }
+        }
+        for (i, a) in accelerated.iter().enumerate() {
+            let shared = monomials[i].iter().any(|v| {
+                monomials
+                    .iter()
+                    .enumerate()
+                    .any(|(j, m)| j != i && m.contains(v))
+            });
+            let products: Vec<(bool, Id)> = match &terms[i] {
+                Some(t) if shared => t
+                    .iter()
+                    .map(|&(negated, t)| (negated, g.mul(a.inertia, t)))
+                    .collect(),
+                _ => vec![(false, a.product)],
+            };
+            for (negated, ig) in products {
+                for &(k, d) in &a.inner {
+                    convective[k].push((!negated, d, ig));
+                }
+            }
+        }
     }
 
     /// `M_kl = Σ w·J_k·J_l` over the shares: the terms whose product `J_k·J_l` (up to sign)
@@ -237,6 +285,16 @@ impl Cx<'_> {
         }
         mass
     }
+}
+
+/// An inertia whose pose accelerates at fixed rates: its partials `(k, ∂u/∂q_k)`, `f'`, the
+/// inertia, `γ` and `I·f'·γ`.
+struct Accelerated {
+    inner: Vec<(usize, Id)>,
+    scale: Id,
+    inertia: Id,
+    gamma: Id,
+    product: Id,
 }
 
 /// The positions of `items` grouped by `key`, each group in order and the groups in the order
