@@ -8,15 +8,18 @@
 //! in, the transient steps unobserved, then every recorded step into its [`Record`], which
 //! the runner's lanes fill in vectors ([`LaneMeter`]).
 
+use std::time::Instant;
+
 use vdyn_lanes::{run_jobs_with, End, Isa, Job, ObserveLanes, Observer, Shown};
-use vdyn_model::{ModelAbi, Real};
+use vdyn_model::{ModelAbi, ParamSet, Real};
 use vdyn_road::{fade_in, Cursor, FadedRoad, RoadInput};
 
 use crate::error::{ConfigError, SimError};
 use crate::meter::{LaneMeter, Measured, Record};
 use crate::params::build_params;
+use crate::probe::PROBE_SPEED_M_S;
 use crate::scenario::Scenario;
-use crate::simulate::{state_error, RunawayLimit};
+use crate::simulate::{state_error, RunawayLimit, SimSettings};
 use crate::stability::check_rk4_step;
 
 /// One RK4 scenario as a lane job: everything the lanes need, as values, and the caller's
@@ -96,13 +99,16 @@ fn prepare(model: &'static ModelAbi, sc: &Scenario) -> Result<Prepared, SimError
 impl<T> ScenarioJob<T> {
     /// Scenario `sc` of `model` as a lane job tagged `tag`, or why it cannot start.
     fn new(model: &'static ModelAbi, tag: T, sc: &Scenario) -> Result<Self, (T, SimError)> {
-        let p = match prepare(model, sc) {
-            Ok(p) => p,
-            Err(e) => return Err((tag, e)),
-        };
-        let s = &sc.settings;
+        match prepare(model, sc) {
+            Ok(p) => Ok(Self::prepared(model, tag, p, &sc.settings)),
+            Err(e) => Err((tag, e)),
+        }
+    }
+
+    /// The job of a prepared scenario of `model` under settings `s`.
+    fn prepared(model: &'static ModelAbi, tag: T, p: Prepared, s: &SimSettings) -> Self {
         let transient = s.transient_steps();
-        Ok(ScenarioJob {
+        ScenarioJob {
             tag,
             model,
             values: p.values,
@@ -117,7 +123,7 @@ impl<T> ScenarioJob<T> {
             runaway: s.runaway_limit,
             record: Some(p.record),
             left: None,
-        })
+        }
     }
 
     /// What the scenario measured, or why nothing; `None` when it was aborted (it
@@ -261,4 +267,53 @@ impl<R: Real, T> ObserveLanes<R, ScenarioJob<T>> for LaneMeter<R> {
     fn leave(&mut self, lane: usize, job: &mut ScenarioJob<T>, _end: &End) {
         job.record = LaneMeter::leave(self, lane);
     }
+}
+
+/// The measured time of one step of one scenario of the model of `p` under the step of `run`
+/// when the lanes of `isa` run such scenarios together (a study's RK4 runs, their meters
+/// included): every lane a short run on a flat road, timed, the faster of two; s per step
+/// and scenario. `None` when the probe run fails (the run itself then reports why).
+pub fn lane_step_cost(p: &ParamSet, run: &SimSettings, isa: Isa) -> Option<f64> {
+    const SAMPLES: u64 = 1000;
+    let model = p.model();
+    let (isa, _) = vdyn_lanes::runner::lane_fns(model, isa);
+    let s = SimSettings {
+        ramp_s: 0.0,
+        transient_s: 0.0,
+        record_s: SAMPLES as f64 * run.dt,
+        ..*run
+    };
+    // A flat road (a profile is periodic: a few samples are every distance).
+    let flat = || vdyn_road::Profile::new(0.0, 0.05, &[0.0; 64], &[0.0; 64]).ok();
+    let road = vdyn_road::Road {
+        left: flat()?,
+        right: flat()?,
+    };
+    let input = RoadInput::for_model(road, PROBE_SPEED_M_S, p).ok()?;
+    let job = || {
+        let prepared = Prepared {
+            values: p.values().to_vec(),
+            road: input.clone(),
+            start: p.equilibrium().to_vec(),
+            limits: vec![f64::INFINITY; model.n_state],
+            record: Record::new(p, s.record_steps(), 2, PROBE_SPEED_M_S, s.dt).ok()?,
+        };
+        Some(ScenarioJob::prepared(model, (), prepared, &s))
+    };
+    let probe = || {
+        let jobs: Vec<ScenarioJob<()>> = (0..isa.lanes()).map(|_| job()).collect::<Option<_>>()?;
+        let mut all_done = true;
+        let t0 = Instant::now();
+        run_jobs_with(
+            model,
+            isa,
+            jobs.into_iter(),
+            &Meters,
+            |_, end| all_done &= end == End::Done,
+            &|| false,
+        );
+        let wall = t0.elapsed().as_secs_f64();
+        all_done.then(|| wall / (isa.lanes() as u64 * s.record_steps()) as f64)
+    };
+    Some(probe()?.min(probe()?))
 }

@@ -14,7 +14,7 @@ const PROBE_SAMPLES: f64 = 1000.0;
 
 /// The speed the probe's meter is made for, m/s (80 km/h): the cost of a step does not
 /// depend on it, only the length of the aggregate force's delay lines does.
-const PROBE_SPEED_M_S: f64 = 80.0 / 3.6;
+pub(crate) const PROBE_SPEED_M_S: f64 = 80.0 / 3.6;
 
 /// The measured time of one sample of `M` with parameters `p` under the integrator and
 /// step of `run`, s; `None` when the probe run fails (the run itself then reports why).

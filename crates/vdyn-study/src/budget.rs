@@ -3,9 +3,12 @@
 //!
 //! - **Time**: steps per scenario (`transient/dt + L/v/dt`) times the cost of one step,
 //!   measured on this machine with the run's own model, parameters and integrator (the
-//!   faster of two runs of 1 000 samples on a flat road, with outputs and DLC statistics:
-//!   a few milliseconds), divided by the threads. DP45 takes more steps on rough roads, so
-//!   its estimate is a lower bound.
+//!   faster of two runs of 1 000 samples on a flat road, with outputs, DLC statistics and
+//!   metrics: a few milliseconds; RK4 in full lanes of the widest instruction set, as the
+//!   study runs it, `vdyn_sim::batch::lane_step_cost`, and counted by the share of a vector
+//!   a thread's scenarios fill), divided by the threads. DP45 takes more steps on rough
+//!   roads, so its estimate is a lower bound; the re-runs of diverged scenarios are not in
+//!   it (measured: the default study's estimate is 0.8× its CPU time).
 //! - **Memory**: per worker thread the roads of its scenarios (one per SIMD lane of the
 //!   widest instruction set for RK4, [`roads_per_thread`]; of each, both tracks, the
 //!   transform's bins and twiddles: 56 bytes per profile sample, [`ROAD_BYTES_PER_SAMPLE`]),
@@ -261,9 +264,16 @@ pub fn study_estimate(
         });
     };
     let probe = c.sim_settings(first.speed_kmh)?;
+    // RK4 runs in lanes, whose step costs a whole vector however few of its lanes are busy:
+    // with fewer scenarios per thread than lanes, each costs the vector's share it fills.
+    let lanes = roads_per_thread(c) as f64;
+    let per_thread = (todo.len() as f64 / threads as f64).ceil();
+    let occupancy = lanes / per_thread.clamp(1.0, lanes);
     for m in &c.models {
         let cost = catalog.get(m)?.step_cost(c, &probe)?;
-        let Some(cost) = cost else { continue };
+        let Some(cost) = cost.map(|s| s * occupancy) else {
+            continue;
+        };
         costs.push(cost);
         for k in todo.iter().filter(|k| &k.model == m) {
             let n = c.sim_settings(k.speed_kmh)?;

@@ -126,13 +126,19 @@ impl StudyModel {
         check_rk4_step(&build_params(self.0, overrides)?, overrides, c.dt_s)
     }
 
-    /// The measured time of one step under `probe`, s; `None` when the probe run fails.
+    /// The measured time of one step of one scenario under `probe` as the study runs it, s:
+    /// RK4 in full lanes of the widest instruction set (per scenario), DP45 alone; `None`
+    /// when the probe run fails.
     pub fn step_cost(
         &self,
         c: &StudyConfig,
         probe: &SimSettings,
     ) -> Result<Option<f64>, ConfigError> {
-        Ok(step_cost(&build_params(self.0, &c.overrides)?, probe))
+        let p = build_params(self.0, &c.overrides)?;
+        Ok(match probe.integrator {
+            Integrator::Rk4 => batch::lane_step_cost(&p, probe, Isa::best()),
+            Integrator::Dp45 { .. } => step_cost(&p, probe),
+        })
     }
 
     /// The slowest decaying mode with `overrides`; `None` if the modal analysis fails.
