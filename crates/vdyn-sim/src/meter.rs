@@ -62,6 +62,7 @@ struct Axle {
 /// in a lane of `f64`.
 #[derive(Debug)]
 pub struct Record {
+    model: &'static ModelAbi,
     axles: Vec<Axle>,
     metrics: Records,
     samples: u64,
@@ -114,6 +115,7 @@ impl Record {
             samples: n_samples,
         };
         Ok(Record {
+            model,
             axles,
             metrics: Records::new(&setup),
             samples: 0,
@@ -195,6 +197,7 @@ impl Record {
 /// meter's vectors) and how many samples its running batch still takes.
 #[derive(Debug)]
 struct Slot {
+    model: &'static ModelAbi,
     axles: Vec<Axle>,
     samples: u64,
     left_in_batch: u64,
@@ -269,6 +272,7 @@ impl<R: Real> LaneMeter<R> {
         }
         self.metrics.enter(i, record.metrics);
         *slot = Some(Slot {
+            model: record.model,
             axles: record.axles,
             samples: record.samples,
             left_in_batch,
@@ -291,6 +295,7 @@ impl<R: Real> LaneMeter<R> {
             a.liftoff = lifted.lane(i) as u64;
         }
         Some(Record {
+            model: slot.model,
             axles: slot.axles,
             metrics: self.metrics.leave(i)?,
             samples: slot.samples,
@@ -366,18 +371,11 @@ pub struct AxleMeter {
 }
 
 impl AxleMeter {
-    /// A meter for every axle of the model of `p` over a record of `n_samples` taken every
-    /// `dt` seconds at `speed_m_s`, in `n_batches` batches.
-    pub fn new(
-        p: &ParamSet,
-        n_samples: u64,
-        n_batches: usize,
-        speed_m_s: f64,
-        dt: f64,
-    ) -> Result<Self, SimError> {
-        let mut lane = LaneMeter::new(p.model());
-        lane.enter(0, Record::new(p, n_samples, n_batches, speed_m_s, dt)?);
-        Ok(AxleMeter { lane, record: None })
+    /// A meter filling `record`, from its first sample on (a new record).
+    pub fn new(record: Record) -> Self {
+        let mut lane = LaneMeter::new(record.model);
+        lane.enter(0, record);
+        AxleMeter { lane, record: None }
     }
 
     /// Samples recorded so far.

@@ -5,7 +5,7 @@ use std::time::Instant;
 
 use vdyn_model::ParamSet;
 
-use crate::meter::AxleMeter;
+use crate::meter::{AxleMeter, Record};
 use crate::simulate::{simulate, SimSettings};
 use crate::source::RoadSource;
 
@@ -27,7 +27,8 @@ pub fn step_cost(p: &ParamSet, run: &SimSettings) -> Option<f64> {
     };
     let road = Flat(p.model().n_road);
     let probe = || {
-        let mut meter = AxleMeter::new(p, s.record_steps(), 2, PROBE_SPEED_M_S, s.dt).ok()?;
+        let mut meter =
+            AxleMeter::new(Record::new(p, s.record_steps(), 2, PROBE_SPEED_M_S, s.dt).ok()?);
         let t0 = Instant::now();
         let stats = simulate(p, &road, &s, &mut meter).ok()?;
         Some(t0.elapsed().as_secs_f64() / stats.steps.max(1) as f64)

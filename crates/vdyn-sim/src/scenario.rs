@@ -6,7 +6,7 @@ use vdyn_model::{ModelAbi, ParamSet};
 use vdyn_road::{RoadInput, RoadSpec};
 
 use crate::error::{ConfigError, SimError};
-use crate::meter::{AxleMeter, Measured};
+use crate::meter::{AxleMeter, Measured, Record};
 use crate::params::{build_params, Override};
 use crate::simulate::{simulate, Integrator, Recorder, RunStats, SimSettings};
 use crate::stability::check_rk4_step;
@@ -53,7 +53,13 @@ impl Scenario {
         let p = build_params(model, &self.overrides)?;
         let s = &self.settings;
         let speed = self.speed_kmh / 3.6;
-        let mut meter = AxleMeter::new(&p, s.record_steps(), self.batches, speed, s.dt)?;
+        let mut meter = AxleMeter::new(Record::new(
+            &p,
+            s.record_steps(),
+            self.batches,
+            speed,
+            s.dt,
+        )?);
         self.run_with(&p, &mut meter)?;
         meter.results()
     }

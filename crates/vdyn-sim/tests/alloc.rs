@@ -9,7 +9,7 @@ mod common;
 use common::study_road;
 use vdyn_model::ParamSet;
 use vdyn_road::{RoadClass, RoadInput};
-use vdyn_sim::{simulate, AxleMeter, Integrator, SimSettings};
+use vdyn_sim::{simulate, AxleMeter, Integrator, Record, SimSettings};
 
 #[global_allocator]
 static GLOBAL: vdyn_alloc_count::CountingAllocator = vdyn_alloc_count::CountingAllocator;
@@ -26,7 +26,8 @@ fn allocations_during(integrator: Integrator, record_s: f64) -> usize {
         record_s,
         runaway_limit: vdyn_sim::RunawayLimit::default(),
     };
-    let mut meter = AxleMeter::new(&p, s.record_steps(), 20, 80.0 / 3.6, s.dt).unwrap();
+    let mut meter =
+        AxleMeter::new(Record::new(&p, s.record_steps(), 20, 80.0 / 3.6, s.dt).unwrap());
     let before = vdyn_alloc_count::thread_allocations();
     let stats = simulate(&p, &input, &s, &mut meter).unwrap();
     let after = vdyn_alloc_count::thread_allocations();

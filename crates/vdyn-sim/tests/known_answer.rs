@@ -6,7 +6,7 @@
 //! over √2, so DLC = |F|/(√2·F_static).
 
 use vdyn_model::ParamSet;
-use vdyn_sim::{model_offsets, simulate, AxleMeter, Integrator, SimSettings, Sinusoid};
+use vdyn_sim::{model_offsets, simulate, AxleMeter, Integrator, Record, SimSettings, Sinusoid};
 
 /// A complex number, enough for a 2×2 solve.
 #[derive(Clone, Copy, Debug)]
@@ -90,7 +90,7 @@ fn quarter_car_dlc_matches_the_frequency_response() {
             record_s: periods / f_hz,
             runaway_limit: vdyn_sim::RunawayLimit::default(),
         };
-        let mut meter = AxleMeter::new(&p, s.record_steps(), 20, speed, s.dt).unwrap();
+        let mut meter = AxleMeter::new(Record::new(&p, s.record_steps(), 20, speed, s.dt).unwrap());
         simulate(&p, &road, &s, &mut meter).unwrap();
         let measured = meter.results().unwrap();
         let r = &measured.axles[0];

@@ -80,7 +80,7 @@ fn every_lane_measures_what_its_record_measures_alone() {
 
     for (i, got) in lane_results.iter().enumerate() {
         let (len, speed, _) = plan(i);
-        let mut alone = AxleMeter::new(&p, len, batches, speed, dt).unwrap();
+        let mut alone = AxleMeter::new(Record::new(&p, len, batches, speed, dt).unwrap());
         for s in samples.iter().take(len as usize) {
             alone.record_outputs(s);
         }

@@ -206,7 +206,7 @@ pub(super) struct Lanes<R> {
     aggregate: Vec<R>,
     /// This sample's wheel forces, wheel by wheel (`w·LANES + i`).
     forces: Vec<f64>,
-    /// Every tire's forces around its passage, tire by tire (`j·LANES + i`, [`Record::stage`]).
+    /// Every tire's forces around its passage, tire by tire (`j·LANES + i`, [`Record::take`]).
     newer: Vec<f64>,
     older: Vec<f64>,
     /// The lanes with a position this sample.

@@ -13,7 +13,7 @@ use vdyn_integrate::Rk4;
 use vdyn_lanes::timing::lane_call;
 use vdyn_lanes::Isa;
 use vdyn_model::{ModelAbi, ParamSet};
-use vdyn_sim::{build_params, sig, AxleMeter, Num};
+use vdyn_sim::{build_params, sig, AxleMeter, Num, Record};
 use vdyn_study::{budget, Catalog, ScenarioKey, StudyConfig};
 
 use crate::cli::BenchArgs;
@@ -169,8 +169,9 @@ fn study_loop(c: &StudyConfig, p: &ParamSet) -> Result<f64, CliError> {
     let k = key(p.model(), 1);
     let fail = |source| vdyn_study::ScenarioError::new(k.clone(), source);
     let speed = k.speed_kmh / 3.6;
-    let mut meter =
-        AxleMeter::new(p, c.record_steps(k.speed_kmh), 20, speed, c.dt_s).map_err(fail)?;
+    let mut meter = AxleMeter::new(
+        Record::new(p, c.record_steps(k.speed_kmh), 20, speed, c.dt_s).map_err(fail)?,
+    );
     let t0 = Instant::now();
     let st = vdyn_study::run_with(c, &k, p, &mut meter).map_err(fail)?;
     Ok(st.steps as f64 / t0.elapsed().as_secs_f64())
