@@ -100,7 +100,8 @@ pub struct Outcome {
     /// their scenarios were computed from this configuration.
     pub foreign_lines: usize,
     /// Journal lines in another line format (written by an earlier vdyn, before the
-    /// road-damage metrics), ignored: their scenarios computed again by this run.
+    /// road-damage metrics) whose scenarios no line of this format has: ignored, their
+    /// scenarios computed again by this run.
     pub other_format_lines: usize,
     /// Journal lines of a model that changed since they were computed (another content
     /// hash), by model: ignored, their scenarios computed again by this run.
@@ -206,7 +207,7 @@ fn read_journals(
         out.all.lines.extend(l.lines);
         out.all.unreadable += l.unreadable + usize::from(l.truncated_tail);
         out.all.foreign += l.foreign;
-        out.all.other_format += l.other_format;
+        out.all.other_format.extend(l.other_format);
         for (model, n) in l.changed {
             *out.all.changed.entry(model).or_default() += n;
         }
@@ -270,17 +271,23 @@ pub fn run(
         })));
     }
     let resumable = stored.is_some();
-    let loaded = if resumable {
+    let mut loaded = if resumable {
         read_journals(dir, &fingerprint, &hashes)?
     } else {
         Journals::default()
     };
     let ignored_lines = loaded.all.unreadable;
     let foreign_lines = loaded.all.foreign;
-    let other_format_lines = loaded.all.other_format;
     let changed_lines = loaded.all.changed.clone();
     let (complete_len, truncated_tail) = (loaded.own_len, loaded.own_truncated);
+    let old_format = std::mem::take(&mut loaded.all.other_format);
     let done = by_id(loaded.all);
+    // Lines of an earlier format count only while no line of this one has their scenario
+    // (once recomputed, the old lines stay in the journal but are not news).
+    let other_format_lines = old_format
+        .iter()
+        .filter(|id| !done.contains_key(*id))
+        .count();
     let variants = Variants::of(catalog, &config)?;
     let mut all = scenarios(&config, &variants);
     if let Some(shard) = dir.shard() {

@@ -21,10 +21,11 @@ pub struct Loaded {
     pub unreadable: usize,
     /// Lines of another configuration (another fingerprint, or none): ignored, never used.
     pub foreign: usize,
-    /// Lines of this configuration in another line format ([`JOURNAL_FORMAT`]; a journal
-    /// written before the road-damage metrics has format 2): ignored, their scenarios
-    /// recomputed.
-    pub other_format: usize,
+    /// The scenario ids ([`crate::ScenarioKey::id`]) of the lines of this configuration in
+    /// another line format ([`JOURNAL_FORMAT`]; a journal written before the road-damage
+    /// metrics has format 2): ignored, their scenarios recomputed unless a line of this
+    /// format has them.
+    pub other_format: Vec<String>,
     /// Lines of this configuration computed by another version of their model (another
     /// content hash, or none): ignored, their scenarios recomputed; by model name.
     pub changed: ModelHashCounts,
@@ -60,7 +61,7 @@ pub fn read(path: &Path, fingerprint: &str, models: &ModelHashes) -> Result<Load
         }
         match serde_json::from_slice::<JournalEntry>(line) {
             Ok(e) if e.config.as_deref() != Some(fingerprint) => out.foreign += 1,
-            Ok(e) if e.format != Some(JOURNAL_FORMAT) => out.other_format += 1,
+            Ok(e) if e.format != Some(JOURNAL_FORMAT) => out.other_format.push(e.line.key().id()),
             Ok(e) => {
                 let model = &e.line.key().model;
                 let current = models.get(model);

@@ -552,10 +552,11 @@ fn a_study_written_before_the_metrics_resumes_and_recomputes_its_lines() {
     assert_eq!(again.other_format_lines, 8);
     run_and_write(&fresh, &c, &opts(1));
     assert_same_files(&d, &fresh);
+    // Computed again, the old lines stay in the journal but are no longer reported.
     let third = run_and_write(&d, &c, &opts(2));
     assert_eq!(
         (third.computed, third.reused, third.other_format_lines),
-        (0, 8, 8)
+        (0, 8, 0)
     );
 }
 
