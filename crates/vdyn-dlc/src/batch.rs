@@ -67,9 +67,7 @@ impl BatchStats {
     /// a batch: a complete batch, or the record's last samples. The same statistics as
     /// pushing its samples one by one.
     pub fn push_batch(&mut self, s: LoadStats) -> Result<(), DlcError> {
-        if self.current.count() > 0
-            || s.count() > self.batch_len
-            || s.f_static() != self.current.f_static()
+        if self.current.count() > 0 || s.count() > self.batch_len || s.f_static() != self.f_static()
         {
             return Err(DlcError::BadBatching {
                 batch_len: s.count(),
@@ -82,6 +80,11 @@ impl BatchStats {
             self.current = s;
         }
         Ok(())
+    }
+
+    /// Static load of the channel, N.
+    pub fn f_static(&self) -> f64 {
+        self.current.f_static()
     }
 
     /// Samples per batch.

@@ -61,14 +61,8 @@ impl<R: Real> LaneLoad<R> {
         self.n.lane(i) as u64
     }
 
-    /// Lane `i`'s statistics, against static load `f_static`; the lane starts again empty.
-    pub fn take(&mut self, i: usize, f_static: f64) -> LoadStats {
-        let s = LoadStats::from_parts(
-            f_static,
-            self.count(i),
-            [self.mean, self.m2, self.min, self.max].map(|v| v.lane(i)),
-            self.liftoff.lane(i) as u64,
-        );
+    /// Lane `i` without samples.
+    pub fn clear(&mut self, i: usize) {
         let empty = Self::new();
         for (v, e) in [
             (&mut self.n, empty.n),
@@ -80,6 +74,17 @@ impl<R: Real> LaneLoad<R> {
         ] {
             v.set_lane(i, e.lane(i));
         }
+    }
+
+    /// Lane `i`'s statistics, against static load `f_static`; the lane starts again empty.
+    pub fn take(&mut self, i: usize, f_static: f64) -> LoadStats {
+        let s = LoadStats::from_parts(
+            f_static,
+            self.count(i),
+            [self.mean, self.m2, self.min, self.max].map(|v| v.lane(i)),
+            self.liftoff.lane(i) as u64,
+        );
+        self.clear(i);
         s
     }
 }

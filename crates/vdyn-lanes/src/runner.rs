@@ -172,17 +172,6 @@ pub struct Shown<'s, R, J> {
 }
 
 impl<R, J> Shown<'_, R, J> {
-    /// The job of lane `i` (none for an idle lane).
-    pub fn job(&mut self, i: usize) -> Option<&mut J> {
-        self.lanes.get_mut(i)?.as_mut().map(|l| &mut l.job)
-    }
-    /// The step lane `i`'s state was reached by (0 for an idle lane).
-    pub fn step(&self, i: usize) -> u64 {
-        self.lanes
-            .get(i)
-            .and_then(Option::as_ref)
-            .map_or(0, |l| l.k)
-    }
     /// End lane `i`'s run after this step ([`End::Stopped`]).
     pub fn stop(&mut self, i: usize) {
         if let Some(Some(l)) = self.lanes.get_mut(i) {
@@ -227,12 +216,16 @@ impl<R: Real, J: Job> ObserveLanes<R, J> for PerJobLanes {
             scatter(s.u, &mut self.u, &mut self.column);
         }
         scatter(s.y, &mut self.y, &mut self.column);
-        for (i, slot) in s.lanes.iter_mut().enumerate() {
-            let Some(l) = slot else { continue };
-            if s.live.get(i) == Some(&true) {
-                let t = l.t();
-                let flow = l.job.observe(l.k, t, &self.x[i], &self.u[i], &self.y[i]);
-                l.stop |= flow.is_break();
+        for i in 0..s.lanes.len() {
+            let Some(Some(l)) = s.lanes.get_mut(i).filter(|_| s.live.get(i) == Some(&true)) else {
+                continue;
+            };
+            let t = l.t();
+            if l.job
+                .observe(l.k, t, &self.x[i], &self.u[i], &self.y[i])
+                .is_break()
+            {
+                s.stop(i);
             }
         }
     }

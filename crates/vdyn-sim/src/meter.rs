@@ -259,16 +259,12 @@ impl<R: Real> LaneMeter<R> {
         let Some(slot) = self.slots.get_mut(i) else {
             return;
         };
-        let left_in_batch = record
-            .axles
-            .first()
-            .map_or(u64::MAX, |a| a.stats.batch_len());
+        let left_in_batch = batch_len(&record.axles);
         for (a, l) in record.axles.iter().zip(&mut self.lifted) {
             l.set_lane(i, a.liftoff as f64);
         }
         for l in &mut self.loads {
-            // An empty running batch.
-            let _ = l.take(i, 1.0);
+            l.clear(i);
         }
         self.metrics.enter(i, record.metrics);
         *slot = Some(Slot {
@@ -287,7 +283,7 @@ impl<R: Real> LaneMeter<R> {
             .iter_mut()
             .zip(self.loads.iter_mut().zip(&self.lifted))
         {
-            let partial = l.take(i, a.stats.total().f_static());
+            let partial = l.take(i, a.stats.f_static());
             if partial.count() > 0 {
                 // The running batch started empty: it cannot be refused.
                 let _ = a.stats.push_batch(partial);
@@ -351,13 +347,18 @@ impl<R: Real> LaneMeter<R> {
             if slot.left_in_batch == 0 {
                 // A batch is complete: into the lane's record, and a new one begins.
                 for (a, l) in slot.axles.iter_mut().zip(&mut self.loads) {
-                    let b = l.take(i, a.stats.total().f_static());
+                    let b = l.take(i, a.stats.f_static());
                     let _ = a.stats.push_batch(b);
-                    slot.left_in_batch = a.stats.batch_len();
                 }
+                slot.left_in_batch = batch_len(&slot.axles);
             }
         }
     }
+}
+
+/// The samples of one batch of a record's axles (the same for all; none without axles).
+fn batch_len(axles: &[Axle]) -> u64 {
+    axles.first().map_or(u64::MAX, |a| a.stats.batch_len())
 }
 
 /// Records, per axle, the sum of its wheels' tire forces against the axle's static load, and

@@ -8,7 +8,7 @@
 //!   study runs it, `vdyn_sim::batch::lane_step_cost`, and counted by the share of a vector
 //!   a thread's scenarios fill), divided by the threads. DP45 takes more steps on rough
 //!   roads, so its estimate is a lower bound; the re-runs of diverged scenarios are not in
-//!   it (measured: the default study's estimate is 0.8× its CPU time).
+//!   it (measured: the default study's estimate is 0.85-0.9× its CPU time).
 //! - **Memory**: per worker thread the roads of its scenarios (one per SIMD lane of the
 //!   widest instruction set for RK4, [`roads_per_thread`]; of each, both tracks, the
 //!   transform's bins and twiddles: 56 bytes per profile sample, [`ROAD_BYTES_PER_SAMPLE`]),
